@@ -1,0 +1,282 @@
+"""The validated, numeric description of a serial arm: kinematics, inertia, actuators.
+
+Every robot file (DH or URDF) is turned into this one form, so the symbolic dynamics, the
+pinocchio reference and the analysis never see the file format.
+
+Conventions (all SI, radians):
+
+* Joint ``i`` rotates its *joint frame* about ``axis`` (a unit vector in that frame) by
+  ``q_i``; ``placement`` is the 4x4 pose of joint ``i``'s frame, at ``q_i = 0``, in joint
+  ``i-1``'s frame (joint 0 is the base). For modified (Craig) DH the joint frame is the link
+  frame; for standard DH the link frame is ``link_frame`` inside the joint frame.
+* The body moved by joint ``i`` (link ``i``, plus any lumped masses) is ``inertial``,
+  expressed in joint ``i``'s frame.
+* The operational point is ``tool`` in the last *link* frame.
+* ``torque_lower``/``torque_upper`` are joint-side bounds in N*m.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+def _frozen_array(values: object, shape: tuple[int, ...]) -> FloatArray:
+    array = np.array(values, dtype=float).reshape(shape)
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Inertial:
+    """Rigid-body inertia.
+
+    Args:
+        mass: Mass in [kg], >= 0.
+        com: Centre of mass [m] in the frame the inertial is expressed in.
+        inertia: 3x3 rotational inertia about the centre of mass in [kg*m^2].
+    """
+
+    mass: float
+    com: FloatArray
+    inertia: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "com", _frozen_array(self.com, (3,)))
+        object.__setattr__(self, "inertia", _frozen_array(self.inertia, (3, 3)))
+
+    @staticmethod
+    def zero() -> Inertial:
+        return Inertial(0.0, np.zeros(3), np.zeros((3, 3)))
+
+    @staticmethod
+    def point_mass(mass: float, position: FloatArray) -> Inertial:
+        return Inertial(mass, np.asarray(position, dtype=float), np.zeros((3, 3)))
+
+    def transformed(self, pose: FloatArray) -> Inertial:
+        """This inertial, expressed in frame F, re-expressed in the frame in which F is ``pose``."""
+        rotation, translation = pose[:3, :3], pose[:3, 3]
+        return Inertial(
+            self.mass,
+            rotation @ self.com + translation,
+            rotation @ self.inertia @ rotation.T,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Actuator:
+    """The drive of one joint.
+
+    Args:
+        gear_ratio: Motor angle over joint angle [-], non-zero, sign kept.
+        rotor_inertia: Motor-side rotor inertia [kg*m^2]; the joint sees ``gear_ratio**2`` times it.
+        torque_lower: Joint-side lower torque bound [N*m], < ``torque_upper``.
+        torque_upper: Joint-side upper torque bound [N*m].
+        motor_speed_max: Motor speed limit [rad/s], if known.
+    """
+
+    gear_ratio: float
+    rotor_inertia: float
+    torque_lower: float
+    torque_upper: float
+    motor_speed_max: float | None = None
+
+    @property
+    def reflected_inertia(self) -> float:
+        """Rotor inertia seen at the joint, ``G^2 J_m`` [kg*m^2]."""
+        return self.gear_ratio**2 * self.rotor_inertia
+
+    @property
+    def motor_torque_lower(self) -> float:
+        return self.torque_lower / abs(self.gear_ratio)
+
+    @property
+    def motor_torque_upper(self) -> float:
+        return self.torque_upper / abs(self.gear_ratio)
+
+
+@dataclass(frozen=True, eq=False)
+class Joint:
+    """One revolute joint and the link it moves (see the module docstring for frames)."""
+
+    name: str
+    placement: FloatArray
+    axis: FloatArray
+    inertial: Inertial
+    actuator: Actuator
+    link_frame: FloatArray = field(default_factory=lambda: np.eye(4))
+    limits: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "placement", _frozen_array(self.placement, (4, 4)))
+        axis = np.array(self.axis, dtype=float).reshape(3)
+        object.__setattr__(self, "axis", _frozen_array(axis / np.linalg.norm(axis), (3,)))
+        object.__setattr__(self, "link_frame", _frozen_array(self.link_frame, (4, 4)))
+
+
+@dataclass(frozen=True, eq=False)
+class Payload:
+    """A rigid body held at the operational point.
+
+    Args:
+        mass: Mass [kg], >= 0.
+        inertia: 3x3 inertia about its centre of mass (at the tool point), axes of the last
+            link frame [kg*m^2]; zero for a point mass.
+    """
+
+    mass: float
+    inertia: FloatArray = field(default_factory=lambda: np.zeros((3, 3)))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "inertia", _frozen_array(self.inertia, (3, 3)))
+
+
+@dataclass(frozen=True, eq=False)
+class RobotDescription:
+    """A serial arm of revolute joints, ready for modelling.
+
+    Args:
+        name: Display name.
+        joints: The joints from base to tip.
+        tool: Operational point [m] in the last link frame.
+        gravity: Gravity vector [m/s^2] in the base frame.
+        payload: Optional payload at the tool point.
+        source: The file it was read from, if any.
+    """
+
+    name: str
+    joints: tuple[Joint, ...]
+    tool: FloatArray = field(default_factory=lambda: np.zeros(3))
+    gravity: FloatArray = field(default_factory=lambda: np.array([0.0, 0.0, -9.81]))
+    payload: Payload | None = None
+    source: Path | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "joints", tuple(self.joints))
+        object.__setattr__(self, "tool", _frozen_array(self.tool, (3,)))
+        object.__setattr__(self, "gravity", _frozen_array(self.gravity, (3,)))
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    @property
+    def tool_in_joint_frame(self) -> FloatArray:
+        """The operational point [m] in the last joint frame."""
+        link_frame = self.joints[-1].link_frame
+        return link_frame[:3, :3] @ self.tool + link_frame[:3, 3]
+
+    @property
+    def torque_lower(self) -> FloatArray:
+        return np.array([j.actuator.torque_lower for j in self.joints])
+
+    @property
+    def torque_upper(self) -> FloatArray:
+        return np.array([j.actuator.torque_upper for j in self.joints])
+
+    @property
+    def gear_ratios(self) -> FloatArray:
+        return np.array([j.actuator.gear_ratio for j in self.joints])
+
+    @property
+    def rotor_inertias(self) -> FloatArray:
+        return np.array([j.actuator.rotor_inertia for j in self.joints])
+
+    @property
+    def joint_limits(self) -> FloatArray:
+        """(n, 2) joint limits [rad]; ``[-pi, pi]`` where none is given."""
+        return np.array([j.limits if j.limits is not None else (-np.pi, np.pi) for j in self.joints])
+
+    def with_tool(self, tool: FloatArray) -> RobotDescription:
+        return replace(self, tool=np.asarray(tool, dtype=float))
+
+    def with_gravity(self, gravity: FloatArray) -> RobotDescription:
+        return replace(self, gravity=np.asarray(gravity, dtype=float))
+
+    def with_payload(self, payload: Payload | None) -> RobotDescription:
+        return replace(self, payload=payload)
+
+    def with_torque_scale(self, scale: FloatArray) -> RobotDescription:
+        """Every joint's torque bounds multiplied by ``scale[i]`` (> 0)."""
+        joints = tuple(
+            replace(
+                j,
+                actuator=replace(
+                    j.actuator,
+                    torque_lower=j.actuator.torque_lower * s,
+                    torque_upper=j.actuator.torque_upper * s,
+                ),
+            )
+            for j, s in zip(self.joints, np.asarray(scale, dtype=float), strict=True)
+        )
+        return replace(self, joints=joints)
+
+    def to_dict(self) -> dict[str, object]:
+        """Plain-data form (JSON-serialisable, no source path): what the model depends on."""
+
+        def inertial(i: Inertial) -> dict[str, object]:
+            return {"mass": i.mass, "com": i.com.tolist(), "inertia": i.inertia.tolist()}
+
+        return {
+            "name": self.name,
+            "tool": self.tool.tolist(),
+            "gravity": self.gravity.tolist(),
+            "payload": None
+            if self.payload is None
+            else {"mass": self.payload.mass, "inertia": self.payload.inertia.tolist()},
+            "joints": [
+                {
+                    "name": j.name,
+                    "placement": j.placement.tolist(),
+                    "axis": j.axis.tolist(),
+                    "link_frame": j.link_frame.tolist(),
+                    "limits": None if j.limits is None else list(j.limits),
+                    "inertial": inertial(j.inertial),
+                    "actuator": {
+                        "gear_ratio": j.actuator.gear_ratio,
+                        "rotor_inertia": j.actuator.rotor_inertia,
+                        "torque_lower": j.actuator.torque_lower,
+                        "torque_upper": j.actuator.torque_upper,
+                        "motor_speed_max": j.actuator.motor_speed_max,
+                    },
+                }
+                for j in self.joints
+            ],
+        }
+
+    @staticmethod
+    def from_dict(data: dict[str, object]) -> RobotDescription:
+        """Inverse of :meth:`to_dict` (used to ship a robot to worker processes as plain data)."""
+        payload = data.get("payload")
+        joints = []
+        for j in data["joints"]:  # type: ignore[attr-defined]
+            joints.append(
+                Joint(
+                    name=j["name"],
+                    placement=np.array(j["placement"]),
+                    axis=np.array(j["axis"]),
+                    link_frame=np.array(j["link_frame"]),
+                    limits=None if j["limits"] is None else tuple(j["limits"]),
+                    inertial=Inertial(**{k: np.asarray(v) if k != "mass" else v for k, v in j["inertial"].items()}),
+                    actuator=Actuator(**j["actuator"]),
+                )
+            )
+        return RobotDescription(
+            name=str(data["name"]),
+            joints=tuple(joints),
+            tool=np.array(data["tool"]),
+            gravity=np.array(data["gravity"]),
+            payload=None if payload is None else Payload(payload["mass"], np.array(payload["inertia"])),  # type: ignore[index]
+        )
+
+    def fingerprint(self) -> str:
+        """A content hash of everything the dynamics depend on (cache key for compiled code)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]

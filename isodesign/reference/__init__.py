@@ -1,0 +1,1 @@
+"""Independent numeric reference implementations built on pinocchio (for checks and benchmarks)."""
