@@ -1,0 +1,26 @@
+"""The robot files shipped with isodesign under ``configs/robots/``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import isodesign
+
+
+def builtin_robot_dir() -> Path:
+    """The folder of the built-in robot files (``<repository>/configs/robots``)."""
+    return Path(isodesign.__file__).resolve().parents[1] / "configs" / "robots"
+
+
+def builtin_robot_names() -> list[str]:
+    """Names of the built-in robots (file stems of ``configs/robots/*.yaml``), sorted."""
+    directory = builtin_robot_dir()
+    if not directory.is_dir():
+        return []
+    return sorted(path.stem for path in directory.glob("*.yaml"))
+
+
+def builtin_robot_path(name: str) -> Path | None:
+    """The file of built-in robot ``name``, or None if there is none."""
+    path = builtin_robot_dir() / f"{name}.yaml"
+    return path if name in builtin_robot_names() else None

@@ -1,0 +1,241 @@
+"""Read a YAML robot file (or a built-in robot name) into a :class:`RobotDescription`.
+
+Errors are :class:`~isodesign.errors.ConfigError` with the file and the dotted key path
+(list entries counted from 1: ``joints.3.mass``); a physically inconsistent but positive
+inertia gives an :class:`~isodesign.description.schema.InertiaWarning` instead.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from isodesign.description.builtin import builtin_robot_names, builtin_robot_path
+from isodesign.description.dh import DHRow, dh_joint_frames
+from isodesign.description.robot import Actuator, Inertial, Joint, Payload, RobotDescription
+from isodesign.description.schema import (
+    ActuatorSpec,
+    DHJointSpec,
+    InertiaWarning,
+    RobotFileSpec,
+    violates_triangle_inequality,
+)
+from isodesign.errors import ConfigError
+
+SpecT = TypeVar("SpecT", bound=BaseModel)
+
+
+def _key_path(location: Sequence[int | str], prefix: str = "") -> str:
+    parts = [prefix] if prefix else []
+    parts += [str(part + 1) if isinstance(part, int) else str(part) for part in location]
+    return ".".join(parts)
+
+
+def _error_message(error: dict[str, Any]) -> str:
+    if error["type"] == "extra_forbidden":
+        return "unknown key (check the spelling; see isodesign.description.schema for the keys)"
+    if error["type"] == "missing":
+        return "missing required key"
+    message = str(error["msg"])
+    return message.removeprefix("Value error, ")
+
+
+def parse_spec(
+    model: type[SpecT], data: Any, *, file: Path | str | None, prefix: str = ""
+) -> SpecT:
+    """``model`` validated from ``data``; the first problem raised as a ConfigError."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors()
+        first = errors[0]
+        more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
+        key = _key_path(first["loc"], prefix) or None
+        raise ConfigError(_error_message(first) + more, file=file, key=key) from None
+
+
+def read_robot_yaml(path: Path) -> dict[str, Any]:
+    """The top-level mapping of a YAML robot file."""
+    if not path.is_file():
+        raise ConfigError("robot file not found", file=path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"YAML syntax error{where}: {problem}", file=path) from None
+    if data is None:
+        raise ConfigError("the robot file is empty", file=path)
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"expected a mapping of keys (name:, dh:, joints:, ...), got {type(data).__name__}",
+            file=path,
+        )
+    return data
+
+
+def _resolve_source(source: str | Path) -> Path:
+    path = Path(source)
+    if path.is_file():
+        return path
+    builtin = builtin_robot_path(str(source)) if isinstance(source, str) else None
+    if builtin is not None:
+        return builtin
+    names = ", ".join(builtin_robot_names()) or "none"
+    raise ConfigError(
+        f"robot file not found, and not a built-in robot name (built-in robots: {names})",
+        file=source,
+    )
+
+
+def make_actuator(spec: ActuatorSpec, *, effort_limit: float | None = None) -> Actuator:
+    """The :class:`Actuator` of a joint spec; ``effort_limit`` [N*m] if no bound is given."""
+    gear = abs(spec.gear_ratio)
+    if spec.motor_torque_bound is not None:
+        lower, upper = (gear * spec.motor_torque_bound[0], gear * spec.motor_torque_bound[1])
+    elif spec.joint_torque_bound is not None:
+        lower, upper = spec.joint_torque_bound
+    elif effort_limit is not None:
+        lower, upper = -effort_limit, effort_limit
+    else:  # pragma: no cover - the schema requires a bound for DH joints
+        raise ValueError("no torque bound")
+    return Actuator(
+        gear_ratio=spec.gear_ratio,
+        rotor_inertia=spec.rotor_inertia,
+        torque_lower=lower,
+        torque_upper=upper,
+        motor_speed_max=spec.motor_speed_max,
+    )
+
+
+def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
+    entries = [
+        parse_spec(DHJointSpec, entry, file=file, prefix=f"joints.{i}")
+        for i, entry in enumerate(spec.joints or [], start=1)
+    ]
+    rows = [
+        DHRow(
+            a=e.a,
+            alpha=e.alpha,
+            d=e.d,
+            offset=e.offset,
+            inertial=Inertial(e.mass, np.array(e.com), np.array(e.inertia)),
+        )
+        for e in entries
+    ]
+    frames = dh_joint_frames(rows, spec.dh)  # type: ignore[arg-type]
+    return tuple(
+        Joint(
+            name=e.name or f"joint{i}",
+            placement=f.placement,
+            axis=f.axis,
+            inertial=f.inertial,
+            actuator=make_actuator(e),
+            link_frame=f.link_frame,
+            limits=e.limits,
+        )
+        for i, (e, f) in enumerate(zip(entries, frames, strict=True), start=1)
+    )
+
+
+def _check_kinematics_keys(spec: RobotFileSpec, file: Path) -> None:
+    if spec.dh is None and spec.urdf is None:
+        raise ConfigError(
+            "missing kinematics: give dh: standard, dh: modified or urdf: PATH", file=file, key="dh"
+        )
+    if spec.dh is not None and spec.urdf is not None:
+        raise ConfigError("give either dh: or urdf:, not both", file=file, key="urdf")
+    if spec.urdf is not None and spec.tip is None:
+        raise ConfigError(
+            "missing required key: urdf: needs tip: FRAME, the URDF frame of the last link",
+            file=file,
+            key="tip",
+        )
+    if spec.dh is not None and spec.tip is not None:
+        raise ConfigError("tip: is only used with urdf:", file=file, key="tip")
+    if spec.dh is not None and not spec.joints:
+        raise ConfigError("dh: needs a non-empty list of joints", file=file, key="joints")
+
+
+def _warn_inconsistent_inertia(joints: Sequence[Joint], file: Path) -> None:
+    for i, joint in enumerate(joints, start=1):
+        if violates_triangle_inequality(joint.inertial.inertia):
+            moments = np.linalg.eigvalsh(joint.inertial.inertia)
+            warnings.warn(
+                f"{file}: joints.{i}.inertia: link of joint {i} ({joint.name}) breaks the "
+                f"triangle inequality (principal moments {np.round(moments, 6).tolist()} kg*m^2); "
+                "loaded unchanged",
+                InertiaWarning,
+                stacklevel=3,
+            )
+
+
+def _as_payload(payload: Payload | float | None) -> Payload | None:
+    if payload is None or isinstance(payload, Payload):
+        return payload
+    mass = float(payload)
+    if not mass >= 0.0:
+        raise ConfigError(f"payload mass must be >= 0 kg, got {mass:g}", key="payload")
+    return Payload(mass)
+
+
+def _as_vector3(value: Sequence[float], key: str) -> np.ndarray:
+    vector = np.asarray(value, dtype=float)
+    if vector.shape != (3,) or not np.all(np.isfinite(vector)):
+        raise ConfigError(f"expected 3 finite numbers, got {value!r}", key=key)
+    return vector
+
+
+def load_robot(
+    source: str | Path,
+    *,
+    tool: Sequence[float] | None = None,
+    gravity: Sequence[float] | None = None,
+    payload: Payload | float | None = None,
+) -> RobotDescription:
+    """Load a robot file or a built-in robot.
+
+    Args:
+        source: Path of a YAML robot file, or a built-in name (:func:`builtin_robot_names`,
+            e.g. ``"puma560"``).
+        tool: Overrides the file's operational point [m] in the last link frame.
+        gravity: Overrides the file's gravity [m/s^2] in the base frame.
+        payload: A :class:`Payload`, or a point mass [kg] at the tool point.
+
+    Returns:
+        The validated robot, with ``source`` set to the file read.
+
+    Raises:
+        ConfigError: The file is missing or malformed (message ``FILE: key.path: problem``).
+    """
+    path = _resolve_source(source)
+    data = read_robot_yaml(path)
+    spec = parse_spec(RobotFileSpec, data, file=path)
+    _check_kinematics_keys(spec, path)
+    if spec.urdf is not None:
+        from isodesign.description.urdf import urdf_joints
+
+        joints = urdf_joints(spec, path)
+    else:
+        joints = _dh_joints(spec, path)
+    _warn_inconsistent_inertia(joints, path)
+    return RobotDescription(
+        name=spec.name,
+        joints=joints,
+        tool=np.array(spec.tool) if tool is None else _as_vector3(tool, "tool"),
+        gravity=np.array(spec.gravity) if gravity is None else _as_vector3(gravity, "gravity"),
+        payload=_as_payload(payload),
+        source=path.resolve(),
+    )
+
+
+def validate_robot_file(path: str | Path) -> RobotDescription:
+    """Check a robot file (or built-in name) and return the robot; see :func:`load_robot`."""
+    return load_robot(path)

@@ -1,0 +1,271 @@
+"""The robot file format: pydantic models that check a parsed YAML robot file, key by key.
+
+A robot file (SI units, radians) has these top-level keys:
+
+* ``name`` (required): display name.
+* exactly one of ``dh: standard | modified`` (Craig) or ``urdf: PATH`` (relative to the file);
+  ``tip: FRAME`` is required with ``urdf`` and not allowed with ``dh``.
+* ``gravity: [gx, gy, gz]`` [m/s^2], default ``[0, 0, -9.81]``.
+* ``tool: [x, y, z]`` [m], the operational point in the last link frame, default ``[0, 0, 0]``.
+* ``joints:`` one entry per revolute joint, base to tip (see :class:`DHJointSpec` and
+  :class:`URDFJointSpec`).
+
+Every number may be written as arithmetic on numbers and the names ``pi`` and ``deg``
+(``pi/180``), e.g. ``alpha: -pi/2`` or ``limits: [-160*deg, 160*deg]`` (``+ - * / **`` and
+parentheses only). Keys are reported as dotted paths with list entries counted from 1, so
+``joints.3.mass`` is the mass of the third joint's link.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import BaseModel, BeforeValidator, ConfigDict, model_validator
+
+FloatArray = NDArray[np.float64]
+
+INERTIA_SYMMETRY_TOLERANCE = 1e-9
+"""Relative tolerance on ``|I - I^T|`` (relative to the largest entry)."""
+INERTIA_EIGENVALUE_TOLERANCE = 1e-12
+"""Relative tolerance on negative eigenvalues (relative to the largest entry)."""
+TRIANGLE_TOLERANCE = 1e-6
+"""Relative tolerance of the triangle inequality on principal moments (relative to the trace)."""
+
+
+class InertiaWarning(UserWarning):
+    """An inertia is positive semi-definite but not physically consistent (triangle inequality)."""
+
+
+_NAMES = {"pi": math.pi, "deg": math.pi / 180.0}
+_BINARY = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
+_UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
+
+
+def _evaluate(node: ast.AST) -> float:
+    if isinstance(node, ast.Constant) and isinstance(node.value, int | float):
+        if isinstance(node.value, bool):
+            raise ValueError("booleans are not numbers")
+        return float(node.value)
+    if isinstance(node, ast.Name) and node.id in _NAMES:
+        return _NAMES[node.id]
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+        return _BINARY[type(node.op)](_evaluate(node.left), _evaluate(node.right))
+    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+        return _UNARY[type(node.op)](_evaluate(node.operand))
+    raise ValueError("only numbers, pi, deg, + - * / ** and parentheses are allowed")
+
+
+def to_number(value: Any) -> float:
+    """A finite float from a YAML number or an arithmetic string such as ``"-pi/2"``."""
+    if isinstance(value, bool):
+        raise ValueError(f"expected a number, got {value!r}")
+    if isinstance(value, int | float):
+        number = float(value)
+    elif isinstance(value, str):
+        try:
+            number = _evaluate(ast.parse(value.strip(), mode="eval").body)
+        except (SyntaxError, ValueError, ZeroDivisionError, OverflowError) as error:
+            raise ValueError(f"cannot read {value!r} as a number ({error})") from None
+    else:
+        raise ValueError(f"expected a number, got {value!r}")
+    if not math.isfinite(number):
+        raise ValueError(f"expected a finite number, got {value!r}")
+    return number
+
+
+def _vector(value: Any, length: int) -> list[float]:
+    if not isinstance(value, list | tuple):
+        raise ValueError(f"expected a list of {length} numbers, got {value!r}")
+    if len(value) != length:
+        raise ValueError(f"expected {length} numbers, got {len(value)}")
+    return [to_number(v) for v in value]
+
+
+def _vector3(value: Any) -> tuple[float, float, float]:
+    x, y, z = _vector(value, 3)
+    return (x, y, z)
+
+
+def _non_negative(value: Any) -> float:
+    number = to_number(value)
+    if number < 0.0:
+        raise ValueError(f"must be >= 0, got {number:g}")
+    return number
+
+
+def _positive(value: Any) -> float:
+    number = to_number(value)
+    if number <= 0.0:
+        raise ValueError(f"must be > 0, got {number:g}")
+    return number
+
+
+def _non_zero(value: Any) -> float:
+    number = to_number(value)
+    if number == 0.0:
+        raise ValueError("must not be zero (the motor angle over the joint angle)")
+    return number
+
+
+def _interval(value: Any) -> tuple[float, float]:
+    lower, upper = _vector(value, 2)
+    if not lower < upper:
+        raise ValueError(f"lower {lower:g} must be below upper {upper:g}")
+    return (lower, upper)
+
+
+def _bound(value: Any) -> tuple[float, float]:
+    """A torque bound: a positive number ``b`` (meaning ``[-b, b]``) or ``[lower, upper]``."""
+    if isinstance(value, list | tuple):
+        lower, upper = _interval(value)
+        if not lower < 0.0 < upper:
+            raise ValueError(f"[lower, upper] = [{lower:g}, {upper:g}] must have lower < 0 < upper")
+        return (lower, upper)
+    bound = to_number(value)
+    if bound <= 0.0:
+        raise ValueError(f"must be > 0, got {bound:g}")
+    return (-bound, bound)
+
+
+def _inertia(value: Any) -> tuple[tuple[float, float, float], ...]:
+    """A 3x3 list or ``[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]``; checked symmetric and PSD."""
+    if (
+        isinstance(value, list | tuple)
+        and len(value) == 3
+        and all(isinstance(row, list | tuple) for row in value)
+    ):
+        matrix = np.array([_vector(row, 3) for row in value])
+    elif isinstance(value, list | tuple) and len(value) == 6:
+        ixx, iyy, izz, ixy, ixz, iyz = (to_number(v) for v in value)
+        matrix = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    else:
+        raise ValueError(
+            f"expected a 3x3 list or 6 numbers [Ixx, Iyy, Izz, Ixy, Ixz, Iyz], got {value!r}"
+        )
+    scale = max(float(np.abs(matrix).max()), np.finfo(float).tiny)
+    if np.abs(matrix - matrix.T).max() > INERTIA_SYMMETRY_TOLERANCE * scale:
+        raise ValueError(f"inertia matrix is not symmetric: {matrix.tolist()}")
+    eigenvalues = np.linalg.eigvalsh(0.5 * (matrix + matrix.T))
+    if eigenvalues.min() < -INERTIA_EIGENVALUE_TOLERANCE * scale:
+        raise ValueError(
+            f"inertia matrix has a negative eigenvalue {eigenvalues.min():g} "
+            "(it must be positive semi-definite)"
+        )
+    return tuple((float(r[0]), float(r[1]), float(r[2])) for r in matrix)
+
+
+def violates_triangle_inequality(inertia: FloatArray) -> bool:
+    """Whether the principal moments break ``I_a + I_b >= I_c`` (with :data:`TRIANGLE_TOLERANCE`)."""
+    moments = np.linalg.eigvalsh(0.5 * (inertia + np.transpose(inertia)))
+    slack = TRIANGLE_TOLERANCE * max(float(moments.sum()), np.finfo(float).tiny)
+    return bool(moments[0] + moments[1] < moments[2] - slack)
+
+
+Number = Annotated[float, BeforeValidator(to_number)]
+NonNegative = Annotated[float, BeforeValidator(_non_negative)]
+Positive = Annotated[float, BeforeValidator(_positive)]
+NonZero = Annotated[float, BeforeValidator(_non_zero)]
+Vector3 = Annotated[tuple[float, float, float], BeforeValidator(_vector3)]
+Interval = Annotated[tuple[float, float], BeforeValidator(_interval)]
+Bound = Annotated[tuple[float, float], BeforeValidator(_bound)]
+Inertia3 = Annotated[tuple[tuple[float, float, float], ...], BeforeValidator(_inertia)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ActuatorSpec(_Strict):
+    """The drive keys of one joint (shared by DH and URDF files).
+
+    Args:
+        name: Joint name; default ``joint{i}`` (DH) or the URDF joint name. With ``urdf`` a given
+            name must match the URDF joint.
+        limits: ``[lo, hi]`` joint range [rad], ``lo < hi``; default none (DH) or the URDF limits.
+        gear_ratio: Motor angle over joint angle ``G`` [-], non-zero, sign kept; default 1
+            (direct drive).
+        rotor_inertia: Motor-side rotor (+ drive) inertia ``J_m`` [kg*m^2] >= 0; the joint sees
+            ``G^2 J_m``; default 0.
+        motor_torque_bound: Motor-side bound [N*m]: ``b > 0`` (symmetric) or ``[lower, upper]``
+            with ``lower < 0 < upper``; the joint-side bound is ``|G|`` times it.
+        joint_torque_bound: Joint-side bound [N*m], same forms. Exactly one of the two is
+            required with ``dh``; with ``urdf`` neither means the URDF effort limit.
+        motor_speed_max: Motor speed limit [rad/s] > 0; default unknown.
+    """
+
+    name: str | None = None
+    limits: Interval | None = None
+    gear_ratio: NonZero = 1.0
+    rotor_inertia: NonNegative = 0.0
+    motor_torque_bound: Bound | None = None
+    joint_torque_bound: Bound | None = None
+    motor_speed_max: Positive | None = None
+
+    @model_validator(mode="after")
+    def _at_most_one_bound(self) -> ActuatorSpec:
+        if self.motor_torque_bound is not None and self.joint_torque_bound is not None:
+            raise ValueError(
+                "give exactly one of motor_torque_bound and joint_torque_bound, not both"
+            )
+        return self
+
+
+class URDFJointSpec(ActuatorSpec):
+    """A joint of a ``urdf:`` file: the actuator keys only (inertia comes from the URDF)."""
+
+
+class DHJointSpec(ActuatorSpec):
+    """A joint of a ``dh:`` file: the DH row, the link's inertia and the actuator keys.
+
+    Args:
+        a: DH link length [m] (``a_{i-1}`` for modified, ``a_i`` for standard DH).
+        alpha: DH link twist [rad] (``alpha_{i-1}`` for modified, ``alpha_i`` for standard).
+        d: DH link offset [m] (``d_i``).
+        offset: Joint angle at ``q_i = 0`` [rad] (``theta_i = q_i + offset``); default 0.
+        mass: Link mass [kg] >= 0 (0 is a massless link).
+        com: Centre of mass [m] in the link frame.
+        inertia: Inertia about the centre of mass in the link frame [kg*m^2]: a 3x3 list or
+            ``[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]`` with the products as tensor entries (URDF
+            convention); symmetric and positive semi-definite.
+    """
+
+    a: Number
+    alpha: Number
+    d: Number
+    offset: Number = 0.0
+    mass: NonNegative
+    com: Vector3
+    inertia: Inertia3
+
+    @model_validator(mode="after")
+    def _exactly_one_bound(self) -> DHJointSpec:
+        if self.motor_torque_bound is None and self.joint_torque_bound is None:
+            raise ValueError("give exactly one of motor_torque_bound and joint_torque_bound")
+        return self
+
+
+class RobotFileSpec(_Strict):
+    """The top level of a robot file (see the module docstring).
+
+    Which of ``dh``/``urdf``/``tip`` go together, and the ``joints`` entries, are checked by the
+    loader, which knows the file and reports the key.
+    """
+
+    name: str
+    dh: Literal["standard", "modified"] | None = None
+    urdf: str | None = None
+    tip: str | None = None
+    gravity: Vector3 = (0.0, 0.0, -9.81)
+    tool: Vector3 = (0.0, 0.0, 0.0)
+    joints: list[dict[str, Any]] | None = None
