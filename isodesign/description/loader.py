@@ -10,54 +10,23 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ValidationError
 
 from isodesign.description.builtin import builtin_robot_names, builtin_robot_path
 from isodesign.description.dh import DHRow, dh_joint_frames
-from isodesign.description.robot import Actuator, Inertial, Joint, Payload, RobotDescription
+from isodesign.description.robot import Inertial, Joint, Payload, RobotDescription
 from isodesign.description.schema import (
-    ActuatorSpec,
     DHJointSpec,
     InertiaWarning,
     RobotFileSpec,
+    parse_spec,
     violates_triangle_inequality,
 )
+from isodesign.description.urdf import urdf_joints
 from isodesign.errors import ConfigError
-
-SpecT = TypeVar("SpecT", bound=BaseModel)
-
-
-def _key_path(location: Sequence[int | str], prefix: str = "") -> str:
-    parts = [prefix] if prefix else []
-    parts += [str(part + 1) if isinstance(part, int) else str(part) for part in location]
-    return ".".join(parts)
-
-
-def _error_message(error: dict[str, Any]) -> str:
-    if error["type"] == "extra_forbidden":
-        return "unknown key (check the spelling; see isodesign.description.schema for the keys)"
-    if error["type"] == "missing":
-        return "missing required key"
-    message = str(error["msg"])
-    return message.removeprefix("Value error, ")
-
-
-def parse_spec(
-    model: type[SpecT], data: Any, *, file: Path | str | None, prefix: str = ""
-) -> SpecT:
-    """``model`` validated from ``data``; the first problem raised as a ConfigError."""
-    try:
-        return model.model_validate(data)
-    except ValidationError as exc:
-        errors = exc.errors()
-        first = errors[0]
-        more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
-        key = _key_path(first["loc"], prefix) or None
-        raise ConfigError(_error_message(first) + more, file=file, key=key) from None
 
 
 def read_robot_yaml(path: Path) -> dict[str, Any]:
@@ -95,26 +64,6 @@ def _resolve_source(source: str | Path) -> Path:
     )
 
 
-def make_actuator(spec: ActuatorSpec, *, effort_limit: float | None = None) -> Actuator:
-    """The :class:`Actuator` of a joint spec; ``effort_limit`` [N*m] if no bound is given."""
-    gear = abs(spec.gear_ratio)
-    if spec.motor_torque_bound is not None:
-        lower, upper = (gear * spec.motor_torque_bound[0], gear * spec.motor_torque_bound[1])
-    elif spec.joint_torque_bound is not None:
-        lower, upper = spec.joint_torque_bound
-    elif effort_limit is not None:
-        lower, upper = -effort_limit, effort_limit
-    else:  # pragma: no cover - the schema requires a bound for DH joints
-        raise ValueError("no torque bound")
-    return Actuator(
-        gear_ratio=spec.gear_ratio,
-        rotor_inertia=spec.rotor_inertia,
-        torque_lower=lower,
-        torque_upper=upper,
-        motor_speed_max=spec.motor_speed_max,
-    )
-
-
 def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
     entries = [
         parse_spec(DHJointSpec, entry, file=file, prefix=f"joints.{i}")
@@ -137,7 +86,7 @@ def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
             placement=f.placement,
             axis=f.axis,
             inertial=f.inertial,
-            actuator=make_actuator(e),
+            actuator=e.to_actuator(),
             link_frame=f.link_frame,
             limits=e.limits,
         )
@@ -219,12 +168,7 @@ def load_robot(
     data = read_robot_yaml(path)
     spec = parse_spec(RobotFileSpec, data, file=path)
     _check_kinematics_keys(spec, path)
-    if spec.urdf is not None:
-        from isodesign.description.urdf import urdf_joints
-
-        joints = urdf_joints(spec, path)
-    else:
-        joints = _dh_joints(spec, path)
+    joints = urdf_joints(spec, path) if spec.urdf is not None else _dh_joints(spec, path)
     _warn_inconsistent_inertia(joints, path)
     return RobotDescription(
         name=spec.name,

@@ -21,13 +21,19 @@ from __future__ import annotations
 import ast
 import math
 import operator
-from typing import Annotated, Any, Literal
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
-from pydantic import BaseModel, BeforeValidator, ConfigDict, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
+
+from isodesign.description.robot import Actuator
+from isodesign.errors import ConfigError
 
 FloatArray = NDArray[np.float64]
+SpecT = TypeVar("SpecT", bound=BaseModel)
 
 INERTIA_SYMMETRY_TOLERANCE = 1e-9
 """Relative tolerance on ``|I - I^T|`` (relative to the largest entry)."""
@@ -220,6 +226,25 @@ class ActuatorSpec(_Strict):
             )
         return self
 
+    def to_actuator(self, *, effort_limit: float | None = None) -> Actuator:
+        """The :class:`Actuator`; ``effort_limit`` [N*m] is the bound if none is given."""
+        gear = abs(self.gear_ratio)
+        if self.motor_torque_bound is not None:
+            lower, upper = gear * self.motor_torque_bound[0], gear * self.motor_torque_bound[1]
+        elif self.joint_torque_bound is not None:
+            lower, upper = self.joint_torque_bound
+        elif effort_limit is not None:
+            lower, upper = -effort_limit, effort_limit
+        else:
+            raise ValueError("no torque bound given and no effort limit to default to")
+        return Actuator(
+            gear_ratio=self.gear_ratio,
+            rotor_inertia=self.rotor_inertia,
+            torque_lower=lower,
+            torque_upper=upper,
+            motor_speed_max=self.motor_speed_max,
+        )
+
 
 class URDFJointSpec(ActuatorSpec):
     """A joint of a ``urdf:`` file: the actuator keys only (inertia comes from the URDF)."""
@@ -269,3 +294,32 @@ class RobotFileSpec(_Strict):
     gravity: Vector3 = (0.0, 0.0, -9.81)
     tool: Vector3 = (0.0, 0.0, 0.0)
     joints: list[dict[str, Any]] | None = None
+
+
+def _key_path(location: Sequence[int | str], prefix: str = "") -> str:
+    parts = [prefix] if prefix else []
+    parts += [str(part + 1) if isinstance(part, int) else str(part) for part in location]
+    return ".".join(parts)
+
+
+def _error_message(error: dict[str, Any]) -> str:
+    if error["type"] == "extra_forbidden":
+        return "unknown key (check the spelling; see isodesign.description.schema for the keys)"
+    if error["type"] == "missing":
+        return "missing required key"
+    message = str(error["msg"])
+    return message.removeprefix("Value error, ")
+
+
+def parse_spec(
+    model: type[SpecT], data: Any, *, file: Path | str | None, prefix: str = ""
+) -> SpecT:
+    """``model`` validated from ``data``; the first problem raised as a ConfigError."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors()
+        first = errors[0]
+        more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
+        key = _key_path(first["loc"], prefix) or None
+        raise ConfigError(_error_message(first) + more, file=file, key=key) from None
