@@ -1,0 +1,185 @@
+"""Where chunks run: in this process, in local worker processes, or on a Dask cluster.
+
+Each backend maps :func:`~isodesign.study.chunks.run_chunk` over tasks and yields results
+as they finish, keeping at most a few tasks per worker in flight so memory stays bounded.
+Order does not matter: the merge sorts by chunk index, so every backend writes the same bytes.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any, Protocol
+
+from isodesign.errors import ConfigError
+
+BACKENDS = ("serial", "process", "dask")
+IN_FLIGHT_PER_WORKER = 2
+"""Tasks submitted ahead per worker: enough to keep workers busy, few enough to bound memory."""
+
+
+class Backend(Protocol):
+    """Runs a function over tasks; results in completion order."""
+
+    name: str
+    workers: int
+    address: str | None
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]: ...
+
+    def close(self) -> None: ...
+
+
+class SerialBackend:
+    """Everything in this process, in order."""
+
+    name = "serial"
+
+    def __init__(self) -> None:
+        self.workers = 1
+        self.address: str | None = None
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        for task in tasks:
+            yield function(task)
+
+    def close(self) -> None:
+        return None
+
+
+def _bounded(
+    submit: Callable[[Any], Future[Any]],
+    tasks: Iterable[Any],
+    limit: int,
+) -> Iterator[Any]:
+    pending: set[Future[Any]] = set()
+    iterator = iter(tasks)
+    exhausted = False
+    while True:
+        while not exhausted and len(pending) < limit:
+            try:
+                pending.add(submit(next(iterator)))
+            except StopIteration:
+                exhausted = True
+        if not pending:
+            return
+        done, pending = wait(pending, return_when=FIRST_COMPLETED)
+        for future in done:
+            yield future.result()
+
+
+class ProcessBackend:
+    """Local worker processes (``spawn``: no inherited threads or CasADi state).
+
+    Args:
+        workers: Number of processes.
+    """
+
+    name = "process"
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.address: str | None = None
+        self._pool = ProcessPoolExecutor(
+            max_workers=workers, mp_context=multiprocessing.get_context("spawn")
+        )
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        return _bounded(
+            lambda task: self._pool.submit(function, task), tasks, IN_FLIGHT_PER_WORKER * self.workers
+        )
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskBackend:
+    """A dask.distributed cluster: the one at ``scheduler``, or a LocalCluster started here.
+
+    Args:
+        workers: Worker processes of the LocalCluster (ignored with ``scheduler``).
+        scheduler: Scheduler address, e.g. ``tcp://127.0.0.1:8786``.
+    """
+
+    name = "dask"
+
+    def __init__(self, workers: int, scheduler: str | None):
+        from distributed import Client, LocalCluster
+
+        self._cluster = None
+        if scheduler is None:
+            self._cluster = LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+            )
+            self._client = Client(self._cluster)
+        else:
+            try:
+                self._client = Client(scheduler, timeout="10s")
+            except (OSError, TimeoutError) as error:
+                raise ConfigError(
+                    f"cannot connect to the Dask scheduler {scheduler!r}: {error}", key="--scheduler"
+                ) from None
+        self.address = self._client.scheduler.address
+        self.workers = max(1, sum(self._client.nthreads().values())) if scheduler else workers
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        from distributed import as_completed
+
+        limit = IN_FLIGHT_PER_WORKER * self.workers
+        iterator = iter(tasks)
+        pending = as_completed()
+        count = 0
+        for task in iterator:
+            pending.add(self._client.submit(function, task, pure=False))
+            count += 1
+            if count >= limit:
+                break
+        for future in pending:
+            result = future.result()
+            future.release()
+            task = next(iterator, None)
+            if task is not None:
+                pending.add(self._client.submit(function, task, pure=False))
+            yield result
+
+    def close(self) -> None:
+        self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def make_backend(name: str, workers: int | None = None, scheduler: str | None = None) -> Backend:
+    """The backend ``name`` (one of :data:`BACKENDS`).
+
+    Args:
+        name: ``serial``, ``process`` or ``dask``.
+        workers: Worker count (default: the CPU count; serial uses one).
+        scheduler: Dask scheduler address (dask only).
+
+    Raises:
+        ConfigError: An unknown backend, a worker count below 1, or a scheduler address
+            given to a backend other than dask.
+    """
+    check_backend_options(name, workers, scheduler)
+    count = workers or os.cpu_count() or 1
+    if name == "serial":
+        return SerialBackend()
+    if name == "process":
+        return ProcessBackend(count)
+    return DaskBackend(count, scheduler)
+
+
+def check_backend_options(name: str, workers: int | None, scheduler: str | None) -> None:
+    """Validate backend options without starting anything (see :func:`make_backend`)."""
+    if name not in BACKENDS:
+        raise ConfigError(f"unknown backend {name!r} (choose {', '.join(BACKENDS)})", key="--backend")
+    if workers is not None and workers < 1:
+        raise ConfigError(f"must be >= 1, got {workers}", key="--workers")
+    if scheduler is not None and name != "dask":
+        raise ConfigError("a scheduler address needs --backend dask", key="--scheduler")

@@ -1,0 +1,199 @@
+"""The unit of parallel work: one chunk of configurations, plain data in, table rows out.
+
+A :class:`ChunkTask` holds only plain data (the robot as :meth:`RobotDescription.to_dict`,
+bounds as lists, the configuration block's recipe), so it pickles to any process or Dask
+worker. :func:`run_chunk` evaluates the operational terms once per design and runs the
+isotropy analysis of every variant on them; it returns the formatted CSV rows (formatting
+in the workers keeps the merge cheap and the bytes independent of the backend) and compact
+numeric columns for the report, the plots and the requirements gate.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.description.robot import RobotDescription
+from isodesign.study.configurations import make_block
+
+STATUSES = ("ok", "singular", "gravity_overload", "out_of_limits")
+"""Status of a row; the numeric summaries store the index into this tuple."""
+
+SUMMARY_FLOATS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
+SUMMARY_JOINTS = ("a_limit_joint", "b_limit_joint", "e_limit_joint")
+
+_ROBOTS: dict[str, RobotDescription] = {}
+"""Per-process cache of rebuilt robots, so the compiled-model cache sees one object per design."""
+
+
+@dataclass(frozen=True)
+class DesignTask:
+    """One robot design and the torque-bound variants analysed on it.
+
+    Attributes:
+        robot: ``RobotDescription.to_dict()`` of the design.
+        fingerprint: Its ``fingerprint()`` (the cache key).
+        variants: ``(name, lower, upper)`` with joint-side bounds [N*m] per joint.
+    """
+
+    robot: dict[str, Any]
+    fingerprint: str
+    variants: tuple[tuple[str, tuple[float, ...], tuple[float, ...]], ...]
+
+
+@dataclass(frozen=True)
+class ChunkTask:
+    """Everything a worker needs to compute one chunk (plain, picklable data).
+
+    Attributes:
+        index: Chunk number, 0-based.
+        start: First config_id.
+        stop: One past the last config_id.
+        configurations: Block recipe (:meth:`ConfigurationSet.block_spec`).
+        designs: The designs and their variants.
+        weights: (6,) velocity weights.
+        ab_curve: Whether to compute the a-b curves.
+        ab_curve_limit: Only configurations with ``config_id`` below this get a curve.
+        float_format: printf format of the floats.
+    """
+
+    index: int
+    start: int
+    stop: int
+    configurations: dict[str, Any]
+    designs: tuple[DesignTask, ...]
+    weights: tuple[float, ...]
+    ab_curve: bool
+    ab_curve_limit: int | None
+    float_format: str
+
+
+@dataclass(frozen=True)
+class ChunkResult:
+    """The rows and numbers of one chunk.
+
+    Attributes:
+        index: Chunk number.
+        isotropy_rows: Per variant, the isotropy.csv rows (no header), UTF-8.
+        ab_curve_rows: Per variant, the ab_curve.csv rows (no header), UTF-8.
+        summary: Per variant, numeric columns ``a_iso`` ... (float64), ``*_limit_joint``
+            (int16, 0 where undefined) and ``status`` (int8 index into :data:`STATUSES`).
+        seconds: Compute time in the worker [s].
+    """
+
+    index: int
+    isotropy_rows: dict[str, bytes]
+    ab_curve_rows: dict[str, bytes]
+    summary: dict[str, dict[str, NDArray[Any]]] = field(repr=False)
+    seconds: float = 0.0
+
+
+def _robot(design: DesignTask) -> RobotDescription:
+    robot = _ROBOTS.get(design.fingerprint)
+    if robot is None:
+        robot = RobotDescription.from_dict(design.robot)
+        _ROBOTS[design.fingerprint] = robot
+    return robot
+
+
+def _floats(values: NDArray[np.float64], valid: NDArray[np.bool_], fmt: str) -> list[str]:
+    return [
+        fmt % v if ok and v == v else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)
+    ]
+
+
+def _ints(values: NDArray[Any], valid: NDArray[np.bool_]) -> list[str]:
+    return [str(v) if ok else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)]
+
+
+def _csv(columns: list[list[str]]) -> bytes:
+    if not columns or not columns[0]:
+        return b""
+    return ("\n".join(",".join(row) for row in zip(*columns, strict=True)) + "\n").encode()
+
+
+def run_chunk(task: ChunkTask) -> ChunkResult:
+    """Compute one chunk (runs in a worker process; imports the dynamics lazily).
+
+    Args:
+        task: The chunk.
+
+    Returns:
+        Its rows and summaries, per variant.
+    """
+    from isodesign.analysis.isotropy import isotropy
+    from isodesign.dynamics.compiled import evaluate_operational
+
+    began = time.perf_counter()
+    block = make_block(task.configurations, task.start, task.stop)
+    m, n = block.q.shape
+    fmt = task.float_format
+    inside = np.flatnonzero(block.in_limits)
+    q_columns = [[fmt % v for v in block.q[:, j].tolist()] for j in range(n)]
+    ids = [str(i) for i in block.config_id.tolist()]
+    weights = np.asarray(task.weights, dtype=float)
+
+    isotropy_rows: dict[str, bytes] = {}
+    ab_rows: dict[str, bytes] = {}
+    summary: dict[str, dict[str, NDArray[Any]]] = {}
+    for design in task.designs:
+        op = evaluate_operational(_robot(design), block.q[inside]) if inside.size else None
+        for name, lower, upper in design.variants:
+            columns = {k: np.full(m, np.nan) for k in SUMMARY_FLOATS}
+            joints = {k: np.zeros(m, dtype=np.int16) for k in SUMMARY_JOINTS}
+            status = np.full(m, STATUSES.index("out_of_limits"), dtype=np.int8)
+            lo, hi = np.asarray(lower), np.asarray(upper)
+            if op is not None:
+                result = isotropy(op, lo, hi, weights=weights)
+                for k in SUMMARY_FLOATS:
+                    columns[k][inside] = getattr(result, k)
+                for k in SUMMARY_JOINTS:
+                    joints[k][inside] = getattr(result, k)
+                status[inside] = [STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()]
+            defined = (status == STATUSES.index("ok")) | (status == STATUSES.index("gravity_overload"))
+            for k in SUMMARY_JOINTS:
+                joints[k][~defined] = 0
+            table = [[name] * m, ids, *q_columns]
+            for value, joint in zip(SUMMARY_FLOATS[:3], SUMMARY_JOINTS, strict=True):
+                table += [_floats(columns[value], defined, fmt), _ints(joints[joint], defined)]
+            table += [_floats(columns[k], defined, fmt) for k in SUMMARY_FLOATS[3:]]
+            table.append([STATUSES[s] for s in status.tolist()])
+            isotropy_rows[name] = _csv(table)
+            summary[name] = {**columns, **joints, "status": status}
+            if task.ab_curve:
+                ab_rows[name] = _ab_curve_rows(task, op, inside, status, block.config_id, name, lo, hi)
+    return ChunkResult(task.index, isotropy_rows, ab_rows, summary, time.perf_counter() - began)
+
+
+def _ab_curve_rows(
+    task: ChunkTask,
+    op: Any,
+    inside: NDArray[np.intp],
+    status: NDArray[np.int8],
+    config_id: NDArray[np.int64],
+    name: str,
+    lower: NDArray[np.float64],
+    upper: NDArray[np.float64],
+) -> bytes:
+    from isodesign.analysis.ab_curve import ab_curves
+    from isodesign.analysis.normalise import normalise
+
+    if op is None:
+        return b""
+    local = np.flatnonzero(status[inside] == STATUSES.index("ok"))
+    if task.ab_curve_limit is not None:
+        local = local[config_id[inside][local] < task.ab_curve_limit]
+    if local.size == 0:
+        return b""
+    curves = ab_curves(normalise(op.take(local), lower, upper))
+    fmt = task.float_format
+    lines = []
+    for position, curve in zip(local.tolist(), curves, strict=True):
+        cid = int(config_id[inside[position]])
+        for k, vertex in enumerate(curve.vertices):
+            lines.append(f"{name},{cid},{k},{fmt % vertex.b},{fmt % vertex.a},{vertex.limit_joint}")
+    return ("\n".join(lines) + "\n").encode()

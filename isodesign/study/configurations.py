@@ -1,0 +1,227 @@
+"""Configuration sets of a study (list, grid, random), generated block by block.
+
+A :class:`ConfigurationSet` never holds a whole sweep: :meth:`ConfigurationSet.block` makes
+the configurations ``start <= config_id < stop`` from plain data (:attr:`ConfigurationSet.spec`),
+so a worker process can make its own chunk. Random sets are drawn in fixed blocks of
+:data:`RANDOM_BLOCK` from generators seeded by ``(seed, block)``, so the values do not
+depend on the chunk size, the backend or the worker count.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.description.robot import RobotDescription
+from isodesign.errors import ConfigError
+from isodesign.study.schema import (
+    DEFAULT_MAX_POINTS,
+    GridAxis,
+    GridConfigurations,
+    ListConfigurations,
+    RandomConfigurations,
+)
+
+RANDOM_BLOCK = 65_536
+"""Rows drawn per seeded generator of a random set."""
+
+LIMIT_TOLERANCE = 1e-12
+"""Slack [rad] of the joint-limit check, so a grid end written in degrees stays inside."""
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class ConfigurationBlock:
+    """Configurations ``start <= config_id < stop``.
+
+    Attributes:
+        config_id: (m,) ids, 0-based.
+        q: (m, n) joint values [rad].
+        in_limits: (m,) False where a joint is outside its stated limits.
+    """
+
+    config_id: NDArray[np.int64]
+    q: FloatArray
+    in_limits: BoolArray
+
+
+@dataclass(frozen=True)
+class ConfigurationSet:
+    """The configurations of a study.
+
+    Attributes:
+        kind: ``list``, ``grid`` or ``random``.
+        count: Number of configurations.
+        dof: Joints per configuration.
+        spec: Plain data from which :func:`make_block` rebuilds any block.
+        shape: Grid shape per joint (1 for fixed joints); ``None`` for other kinds.
+        axes: Grid values [rad] per joint; ``None`` for other kinds.
+    """
+
+    kind: str
+    count: int
+    dof: int
+    spec: dict[str, Any]
+    shape: tuple[int, ...] | None = None
+    axes: tuple[tuple[float, ...], ...] | None = None
+
+    @property
+    def swept_joints(self) -> tuple[int, ...]:
+        """0-based joints a grid sweeps (more than one value)."""
+        return () if self.shape is None else tuple(i for i, s in enumerate(self.shape) if s > 1)
+
+    def block(self, start: int, stop: int) -> ConfigurationBlock:
+        """The configurations ``start <= config_id < stop``."""
+        return make_block(self.spec, start, stop)
+
+    def block_spec(self, start: int, stop: int) -> dict[str, Any]:
+        """Plain data for one block (a list set ships only its own rows)."""
+        if self.kind != "list":
+            return self.spec
+        return {**self.spec, "values": self.spec["values"][start:stop], "offset": start}
+
+
+def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBlock:
+    """Build the configurations ``start <= config_id < stop`` from plain data (worker side)."""
+    ids = np.arange(start, stop, dtype=np.int64)
+    kind = spec["kind"]
+    if kind == "list":
+        offset = spec.get("offset", 0)
+        q = np.array(spec["values"][start - offset : stop - offset], dtype=float)
+    elif kind == "grid":
+        shape = tuple(len(a) for a in spec["axes"])
+        index = np.unravel_index(ids, shape)
+        q = np.column_stack([np.asarray(a, dtype=float)[i] for a, i in zip(spec["axes"], index)])
+    elif kind == "random":
+        q = _random_rows(spec, start, stop)
+    else:  # pragma: no cover - the schema rules it out
+        raise ValueError(f"unknown configuration kind {kind!r}")
+    q = q.reshape(len(ids), len(spec["limits"]))
+    return ConfigurationBlock(ids, q, _in_limits(q, spec["limits"]))
+
+
+def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:
+    low = np.array([lo for lo, _ in spec["bounds"]])
+    high = np.array([hi for _, hi in spec["bounds"]])
+    parts = []
+    for block in range(start // RANDOM_BLOCK, (stop - 1) // RANDOM_BLOCK + 1 if stop > start else 0):
+        rng = np.random.default_rng([spec["seed"], block])
+        unit = rng.random((RANDOM_BLOCK, len(low)))
+        first = block * RANDOM_BLOCK
+        lo, hi = max(start, first) - first, min(stop, first + RANDOM_BLOCK) - first
+        parts.append(low + (high - low) * unit[lo:hi])
+    return np.concatenate(parts) if parts else np.zeros((0, len(low)))
+
+
+def _in_limits(q: FloatArray, limits: list[list[float] | None]) -> BoolArray:
+    inside = np.ones(q.shape[0], dtype=bool)
+    for j, bound in enumerate(limits):
+        if bound is not None:
+            inside &= (q[:, j] >= bound[0] - LIMIT_TOLERANCE) & (q[:, j] <= bound[1] + LIMIT_TOLERANCE)
+    return inside
+
+
+def build_configurations(
+    spec: ListConfigurations | GridConfigurations | RandomConfigurations,
+    robot: RobotDescription,
+    *,
+    file: str | Path,
+) -> ConfigurationSet:
+    """Check a study's ``configurations`` block against the robot and plan its generation.
+
+    Args:
+        spec: The validated block.
+        robot: The robot (joint count and limits).
+        file: The study file, for error messages.
+
+    Raises:
+        ConfigError: Joint counts that do not match, non-finite values, or a sweep above
+            :data:`~isodesign.study.schema.DEFAULT_MAX_POINTS` without ``allow_large``.
+    """
+    n = robot.dof
+    limits = [None if j.limits is None else [float(j.limits[0]), float(j.limits[1])] for j in robot.joints]
+    if isinstance(spec, ListConfigurations):
+        for i, row in enumerate(spec.values):
+            if len(row) != n:
+                raise ConfigError(
+                    f"has {len(row)} joint values, the robot {robot.name!r} has {n}",
+                    file=file,
+                    key=f"configurations.values.{i}",
+                )
+            if not all(math.isfinite(v) for v in row):
+                raise ConfigError("values must be finite", file=file, key=f"configurations.values.{i}")
+        array = np.array(spec.values, dtype=float)
+        values = (np.deg2rad(array) if spec.units == "deg" else array).tolist()
+        return ConfigurationSet(
+            "list", len(values), n, {"kind": "list", "values": values, "limits": limits}
+        )
+    if isinstance(spec, GridConfigurations):
+        return _grid(spec, robot, limits, file)
+    if spec.count > DEFAULT_MAX_POINTS and not spec.allow_large:
+        raise ConfigError(
+            f"{spec.count:.3g} configurations is above {DEFAULT_MAX_POINTS:.0e}; "
+            "set configurations.allow_large: true to run it anyway",
+            file=file,
+            key="configurations.count",
+        )
+    bounds = robot.joint_limits.tolist()
+    return ConfigurationSet(
+        "random",
+        spec.count,
+        n,
+        {"kind": "random", "seed": spec.seed, "bounds": bounds, "limits": limits},
+    )
+
+
+def _grid(
+    spec: GridConfigurations, robot: RobotDescription, limits: list[list[float] | None], file: str | Path
+) -> ConfigurationSet:
+    n = robot.dof
+    names = [f"q{i + 1}" for i in range(n)]
+    for key in spec.joints:
+        if key not in names:
+            raise ConfigError(
+                f"unknown joint (the robot {robot.name!r} has {names[0]}..{names[-1]})",
+                file=file,
+                key=f"configurations.joints.{key}",
+            )
+    axes = []
+    for key in names:
+        if key not in spec.joints:
+            raise ConfigError(
+                f"required: give every joint {names[0]}..{names[-1]} a value or a start/stop/num",
+                file=file,
+                key=f"configurations.joints.{key}",
+            )
+        entry = spec.joints[key]
+        if isinstance(entry, GridAxis):
+            values = np.linspace(entry.start, entry.stop, entry.num)
+        else:
+            values = np.array([float(entry)])
+        if not np.all(np.isfinite(values)):
+            raise ConfigError("values must be finite", file=file, key=f"configurations.joints.{key}")
+        axes.append(tuple(float(v) for v in (np.deg2rad(values) if spec.units == "deg" else values)))
+    shape = tuple(len(a) for a in axes)
+    count = math.prod(shape)
+    if count > DEFAULT_MAX_POINTS and not spec.allow_large:
+        raise ConfigError(
+            f"the grid has {count:.3g} points, above {DEFAULT_MAX_POINTS:.0e}; "
+            "set configurations.allow_large: true to run it anyway",
+            file=file,
+            key="configurations.joints",
+        )
+    return ConfigurationSet(
+        "grid",
+        count,
+        n,
+        {"kind": "grid", "axes": [list(a) for a in axes], "limits": limits},
+        shape=shape,
+        axes=tuple(axes),
+    )

@@ -1,0 +1,166 @@
+"""Read and fully validate a study file into a frozen :class:`Study`.
+
+Everything that can be wrong with a study is found here, before anything touches the disk:
+the schema, the robot file (it is loaded), joint counts of variants and configurations, the
+grid size, the requirement variants, the map axes and the sizing block.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from isodesign.description import Payload, RobotDescription, load_robot
+from isodesign.errors import ConfigError
+from isodesign.study.configurations import ConfigurationSet, build_configurations
+from isodesign.study.schema import StudyFile, parse_study_data
+
+SIZED_VARIANT = "sized"
+"""Name of the extra variant holding the design found by the study's ``sizing`` block."""
+
+
+@dataclass(frozen=True, eq=False)
+class Study:
+    """A validated study, ready to run.
+
+    Attributes:
+        path: The study file.
+        spec: The validated file contents.
+        robot: The robot with the study's overrides applied.
+        variants: ``(name, scale)`` pairs sorted by name; ``scale`` (n,) multiplies the bounds.
+        configurations: The configurations to analyse.
+        weights: (6,) velocity weights, the diagonal of W.
+        normalised: The study as plain data with defaults filled in and the robot resolved.
+        study_hash: SHA-256 (hex, 16 chars) of :attr:`normalised`; keys chunks for resume.
+    """
+
+    path: Path
+    spec: StudyFile
+    robot: RobotDescription
+    variants: tuple[tuple[str, np.ndarray], ...]
+    configurations: ConfigurationSet
+    weights: np.ndarray
+    normalised: dict[str, Any]
+    study_hash: str
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def variant_names(self) -> tuple[str, ...]:
+        return tuple(name for name, _ in self.variants)
+
+
+def read_yaml(path: str | Path) -> object:
+    """The parsed YAML document of ``path``; ConfigError if missing or unreadable."""
+    file = Path(path)
+    if not file.is_file():
+        raise ConfigError("file not found", file=file)
+    try:
+        data = yaml.safe_load(file.read_text())
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(error, "problem", None) or str(error)
+        raise ConfigError(f"YAML syntax error{where}: {problem}", file=file) from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ConfigError(f"cannot read the file: {error}", file=file) from None
+    if data is None:
+        raise ConfigError("the file is empty", file=file)
+    return data
+
+
+def load_study(path: str | Path) -> Study:
+    """Read ``path`` and validate everything in it (see the module docstring).
+
+    Raises:
+        ConfigError: ``FILE: key.path: what is wrong`` for the first problem found.
+    """
+    file = Path(path)
+    spec = parse_study_data(read_yaml(file), file=file)
+    robot = _load_study_robot(spec, file)
+    n = robot.dof
+
+    variants_spec = spec.variants or {"base": [1.0] * n}
+    for name, scale in variants_spec.items():
+        if len(scale) != n:
+            raise ConfigError(
+                f"has {len(scale)} scale factors, the robot {robot.name!r} has {n} joints",
+                file=file,
+                key=f"variants.{name}",
+            )
+    if spec.sizing is not None and SIZED_VARIANT in variants_spec:
+        raise ConfigError(
+            f"the name {SIZED_VARIANT!r} is reserved for the sizing result", file=file, key="variants"
+        )
+    variants = tuple((name, np.array(variants_spec[name], dtype=float)) for name in sorted(variants_spec))
+    configurations = build_configurations(spec.configurations, robot, file=file)
+    names = set(variants_spec) | ({SIZED_VARIANT} if spec.sizing is not None else set())
+    if spec.requirements is not None and spec.requirements.variants is not None:
+        for i, name in enumerate(spec.requirements.variants):
+            if name not in names:
+                raise ConfigError(
+                    f"unknown variant {name!r} (variants: {', '.join(sorted(names))})",
+                    file=file,
+                    key=f"requirements.variants.{i + 1}",
+                )
+    _check_map_axes(spec, configurations, file)
+    weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
+    normalised = _normalised(spec, robot, variants)
+    digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
+    return Study(file, spec, robot, variants, configurations, weights, normalised, digest)
+
+
+def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
+    candidate = (file.parent / spec.robot).resolve()
+    looks_like_path = "/" in spec.robot or spec.robot.endswith((".yaml", ".yml"))
+    if looks_like_path and not candidate.is_file():
+        raise ConfigError(f"robot file {candidate} not found", file=file, key="robot")
+    payload = None
+    if spec.payload is not None:
+        inertia = np.zeros((3, 3)) if spec.payload.inertia is None else np.array(spec.payload.inertia)
+        payload = Payload(spec.payload.mass, np.diag(inertia) if inertia.ndim == 1 else inertia)
+    try:
+        robot = load_robot(
+            candidate if candidate.is_file() else spec.robot,
+            tool=spec.tool,
+            gravity=spec.gravity,
+            payload=payload,
+        )
+    except ConfigError as error:
+        if error.file is None or error.file == spec.robot:
+            raise ConfigError(error.detail, file=file, key="robot") from None
+        raise
+    return robot
+
+
+def _check_map_axes(spec: StudyFile, configurations: ConfigurationSet, file: Path) -> None:
+    axes = spec.output.map_axes
+    if axes is None:
+        return
+    swept = [f"q{j + 1}" for j in configurations.swept_joints]
+    if configurations.kind != "grid":
+        raise ConfigError("maps need a grid of configurations", file=file, key="output.map_axes")
+    if len(axes) != 2 or len(set(axes)) != 2 or not set(axes) <= set(swept):
+        raise ConfigError(
+            f"give two different swept joints (swept: {', '.join(swept) or 'none'})",
+            file=file,
+            key="output.map_axes",
+        )
+
+
+def _normalised(
+    spec: StudyFile, robot: RobotDescription, variants: tuple[tuple[str, np.ndarray], ...]
+) -> dict[str, Any]:
+    data = spec.model_dump(mode="json")
+    data["output"].pop("dir", None)  # where results go does not change them
+    data["variants"] = {name: scale.tolist() for name, scale in variants}
+    data["robot_model"] = {"name": robot.name, "fingerprint": robot.fingerprint()}
+    return data

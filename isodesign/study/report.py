@@ -1,0 +1,136 @@
+"""report.md: what was run, the headline table, the plots and the requirement verdicts."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.study.chunks import STATUSES
+from isodesign.study.loader import Study
+from isodesign.study.requirements import UNITS, format_violations
+from isodesign.study.tables import atomic_write_text
+
+if TYPE_CHECKING:
+    from isodesign.study.runner import StudyResult
+
+HEADLINE = (("a_iso", "a_limit_joint"), ("b_iso", "b_limit_joint"), ("e_max", "e_limit_joint"))
+
+
+def _number(value: float) -> str:
+    return "n/a" if value != value else ("inf" if np.isinf(value) else f"{value:.4g}")
+
+
+def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[dict[str, Any]]:
+    """Per variant and quantity: min, median, max over the analysed configurations and the worst one."""
+    defined_codes = [STATUSES.index("ok"), STATUSES.index("gravity_overload")]
+    rows = []
+    for variant, columns in summaries.items():
+        defined = np.isin(columns["status"], defined_codes)
+        for metric, joint in HEADLINE:
+            values = columns[metric][defined]
+            ids = np.flatnonzero(defined)
+            if values.size == 0:
+                rows.append({"variant": variant, "metric": metric, "count": 0})
+                continue
+            worst = int(np.argmin(values))
+            rows.append(
+                {
+                    "variant": variant,
+                    "metric": metric,
+                    "count": int(values.size),
+                    "min": float(values.min()),
+                    "median": float(np.median(values)),
+                    "max": float(values.max()),
+                    "worst_config": int(ids[worst]),
+                    "worst_joint": int(columns[joint][ids[worst]]),
+                }
+            )
+    return rows
+
+
+def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> str:
+    """The Markdown text of report.md."""
+    spec = study.spec
+    configurations = study.configurations
+    lines = [f"# Study `{study.name}`", ""]
+    if spec.description:
+        lines += [spec.description.strip(), ""]
+    lines += [
+        "## What was run",
+        "",
+        f"- Robot: {study.robot.name} (`{spec.robot}`), {study.robot.dof} joints, "
+        f"tool {study.robot.tool.tolist()} m in the last link frame, gravity {study.robot.gravity.tolist()} m/s^2"
+        + (f", payload {study.robot.payload.mass:g} kg" if study.robot.payload is not None else ""),
+        f"- Configurations: {configurations.count} ({configurations.kind})"
+        + (
+            f", grid shape {list(configurations.shape)}"
+            if configurations.shape is not None
+            else ""
+        ),
+        "- Variants (torque-bound scale factors per joint): "
+        + "; ".join(f"`{name}` {scale.tolist()}" for name, scale in study.variants)
+        + ("; `sized` (the sizing result)" if "sized" in summaries else ""),
+        f"- Velocity weights W: {study.weights.tolist()}",
+        f"- Analyses: {', '.join(spec.analyses)}; study hash `{study.study_hash}`",
+        f"- Rows by status: "
+        + "; ".join(
+            f"{v}: " + ", ".join(f"{k} {n}" for k, n in counts.items() if n)
+            for v, counts in result.status_counts.items()
+        ),
+        "",
+        "## Headline",
+        "",
+        "Over the configurations with status ok or gravity_overload (worst = smallest value).",
+        "",
+        "| variant | quantity | min | median | max | worst config_id | limiting joint there |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in headline_rows(summaries):
+        label = f"{row['metric']} [{UNITS[row['metric']]}]"
+        if row["count"] == 0:
+            lines.append(f"| {row['variant']} | {label} | n/a | n/a | n/a | - | - |")
+            continue
+        lines.append(
+            f"| {row['variant']} | {label} | {_number(row['min'])} | {_number(row['median'])} | "
+            f"{_number(row['max'])} | {row['worst_config']} | {row['worst_joint']} |"
+        )
+    lines += ["", "## Requirements", ""]
+    if result.requirements is None:
+        lines.append("No requirements stated.")
+    else:
+        lines += ["| requirement | verdict | checked | violated | worst value |", "|---|---|---|---|---|"]
+        for v in result.requirements.verdicts:
+            verdict = "pass" if v.passed else "**FAIL**"
+            lines.append(f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |")
+        failures = format_violations(result.requirements)
+        if failures:
+            lines += ["", "```", *failures, "```"]
+    if result.sizing is not None:
+        lines += ["", "## Sizing", "", f"Status: `{result.sizing.status}`."]
+        if "sizing" in result.files:
+            lines.append("The sized design is in `sizing.csv` and analysed as variant `sized`.")
+    lines += ["", "## Plots", ""]
+    if not result.plots:
+        lines.append("No plots.")
+    for plot in result.plots:
+        relative = plot.relative_to(result.out_dir).as_posix()
+        lines += [f"![{plot.stem}]({relative})", ""]
+    lines += [
+        "",
+        "## Files",
+        "",
+        *(f"- `{p.relative_to(result.out_dir).as_posix()}`" for p in result.files.values()),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_report(
+    path: str | Path, study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+) -> None:
+    """Write report.md atomically."""
+    atomic_write_text(path, render_report(study, result, summaries))

@@ -1,0 +1,163 @@
+"""The requirements gate: check a study's stated bounds at every configuration.
+
+Configurations outside the joint limits are not checked. A singular configuration fails
+every bound under ``singular: fail`` (nothing is guaranteed there) and is skipped under
+``singular: ignore``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.study.chunks import STATUSES
+from isodesign.study.schema import Requirements
+
+WORST_SHOWN = 5
+"""Violations listed per requirement (worst first)."""
+
+LIMIT_JOINT_OF = {"a_iso": "a_limit_joint", "b_iso": "b_limit_joint", "e_max": "e_limit_joint"}
+UNITS = {"a_iso": "m/s^2", "b_iso": "rad/s^2", "e_max": "-", "kappa_Ev": "-", "kappa_Ew": "-"}
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One configuration that breaks a bound.
+
+    Attributes:
+        variant: Variant name.
+        config_id: Configuration id.
+        value: The quantity there (NaN at a singular configuration).
+        limit_joint: The limiting joint (1-based), ``None`` for condition numbers/singular.
+        status: Row status.
+    """
+
+    variant: str
+    config_id: int
+    value: float
+    limit_joint: int | None
+    status: str
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of one bound (``metric >= threshold`` or ``metric <= threshold``).
+
+    Attributes:
+        metric: Quantity name.
+        side: ``min`` or ``max``.
+        threshold: The bound.
+        checked: Configurations checked (summed over variants).
+        violated: Configurations that break it.
+        worst: Up to :data:`WORST_SHOWN` violations, worst first.
+        extreme: The worst value over the checked configurations (NaN if none).
+    """
+
+    metric: str
+    side: str
+    threshold: float
+    checked: int
+    violated: int
+    worst: tuple[Violation, ...]
+    extreme: float
+
+    @property
+    def passed(self) -> bool:
+        return self.violated == 0
+
+    @property
+    def text(self) -> str:
+        sign = ">=" if self.side == "min" else "<="
+        return f"{self.metric} {sign} {self.threshold:g} {UNITS[self.metric]}"
+
+
+@dataclass(frozen=True)
+class RequirementReport:
+    """All verdicts of a study's requirements block."""
+
+    verdicts: tuple[Verdict, ...]
+
+    @property
+    def passed(self) -> bool:
+        return all(v.passed for v in self.verdicts)
+
+
+def check_requirements(
+    requirements: Requirements, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+) -> RequirementReport:
+    """Check every bound of ``requirements`` on the per-variant summaries.
+
+    Args:
+        requirements: The study's requirements block.
+        summaries: Per variant, numeric columns as written by the chunk worker
+            (``a_iso`` ..., ``*_limit_joint``, ``status``), indexed by config_id.
+
+    Returns:
+        One verdict per stated bound.
+    """
+    names = requirements.variants or list(summaries)
+    ok_codes = [STATUSES.index("ok"), STATUSES.index("gravity_overload")]
+    singular = STATUSES.index("singular")
+    verdicts = []
+    for metric, bound in requirements.bounds().items():
+        for side, threshold in (("min", bound.min), ("max", bound.max)):
+            if threshold is None:
+                continue
+            found: list[tuple[float, Violation]] = []
+            checked = violated = 0
+            extreme = np.nan
+            for variant in names:
+                columns = summaries[variant]
+                status = columns["status"]
+                values = columns[metric]
+                defined = np.isin(status, ok_codes)
+                considered = defined | (status == singular) if requirements.singular == "fail" else defined
+                checked += int(considered.sum())
+                bad = defined & ((values < threshold) if side == "min" else (values > threshold))
+                bad |= considered & ~defined
+                violated += int(bad.sum())
+                if defined.any():
+                    worst_here = values[defined].min() if side == "min" else values[defined].max()
+                    extreme = worst_here if np.isnan(extreme) else (
+                        min(extreme, worst_here) if side == "min" else max(extreme, worst_here)
+                    )
+                index = np.flatnonzero(bad)
+                # the worst values first; singular rows (no value) after them
+                severity = np.where(
+                    np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
+                )
+                top = np.argsort(-severity, kind="stable")[:WORST_SHOWN]
+                joints = columns.get(LIMIT_JOINT_OF.get(metric, ""), None)
+                for k in top.tolist():
+                    i = int(index[k])
+                    joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
+                    violation = Violation(variant, i, float(values[i]), joint, STATUSES[int(status[i])])
+                    found.append((float(severity[k]), violation))
+            found.sort(key=lambda item: -item[0])
+            verdicts.append(
+                Verdict(
+                    metric, side, float(threshold), checked, violated,
+                    tuple(v for _, v in found[:WORST_SHOWN]), float(extreme),
+                )
+            )
+    return RequirementReport(tuple(verdicts))
+
+
+def format_violations(report: RequirementReport) -> list[str]:
+    """Plain-text lines naming every failed bound and its worst configurations."""
+    lines = []
+    for verdict in report.verdicts:
+        if verdict.passed:
+            continue
+        lines.append(
+            f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} configurations; worst:"
+        )
+        for v in verdict.worst:
+            value = "singular" if np.isnan(v.value) else f"{v.value:.6g} {UNITS[verdict.metric]}"
+            joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
+            lines.append(f"  variant {v.variant}, config_id {v.config_id}: {verdict.metric} = {value}{joint}")
+    return lines

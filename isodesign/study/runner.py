@@ -1,0 +1,258 @@
+"""Run a validated study: chunks on a backend, streamed tables, plots, report, manifest.
+
+The order of work keeps bad input and interruptions harmless: the study is validated
+(:func:`~isodesign.study.loader.load_study`) and the sizing solved before the output directory
+is touched; chunk results are stored atomically as they finish; the final tables are merged
+from the chunks into temporary files and renamed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from isodesign.description.robot import RobotDescription
+from isodesign.study.backends import check_backend_options, make_backend
+from isodesign.study.chunks import STATUSES, ChunkTask, DesignTask, run_chunk
+from isodesign.study.loader import SIZED_VARIANT, Study
+from isodesign.study.manifest import write_manifest
+from isodesign.study.requirements import RequirementReport, check_requirements
+from isodesign.study.tables import (
+    AB_CURVE_COLUMNS,
+    ChunkStore,
+    atomic_file,
+    atomic_write_text,
+    isotropy_columns,
+    merge_table,
+)
+
+ProgressCallback = Callable[[int, int], None]
+"""Called with (chunks done, chunks in total) after every chunk."""
+
+
+@dataclass(frozen=True)
+class SizingOutcome:
+    """What the study's sizing block produced (``None`` fields when there is no design)."""
+
+    status: str
+    robot: RobotDescription | None
+    table: Any
+    manifest: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """The outcome of :func:`run_study`.
+
+    Attributes:
+        out_dir: The output directory.
+        study_hash: Hash of the normalised study.
+        files: Output files by role (``isotropy``, ``ab_curve``, ``report``, ``manifest`` ...).
+        plots: PNG files written.
+        requirements: The gate's verdicts, if the study states requirements.
+        sizing: The sizing outcome, if the study has a sizing block.
+        chunks: Chunks in the run.
+        chunks_resumed: Chunks taken from a previous, interrupted run.
+        status_counts: Per variant, rows per status.
+        timings: Wall times [s] of the stages.
+    """
+
+    out_dir: Path
+    study_hash: str
+    files: dict[str, Path]
+    plots: tuple[Path, ...]
+    requirements: RequirementReport | None
+    sizing: SizingOutcome | None
+    chunks: int
+    chunks_resumed: int
+    status_counts: dict[str, dict[str, int]]
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        """True unless a requirement is violated or the sizing found no design."""
+        sizing_ok = self.sizing is None or self.sizing.robot is not None
+        return sizing_ok and (self.requirements is None or self.requirements.passed)
+
+
+def _design(robot: RobotDescription, variants: list[tuple[str, np.ndarray]]) -> DesignTask:
+    lower, upper = robot.torque_lower, robot.torque_upper
+    return DesignTask(
+        robot=robot.to_dict(),
+        fingerprint=robot.fingerprint(),
+        variants=tuple(
+            (name, tuple((lower * s).tolist()), tuple((upper * s).tolist())) for name, s in variants
+        ),
+    )
+
+
+def _size(study: Study) -> SizingOutcome | None:
+    if study.spec.sizing is None:
+        return None
+    from isodesign.sizing.run import size_design
+
+    block = study.configurations.block(0, study.configurations.count)
+    result = size_design(study.spec.sizing, study.robot, block.q[block.in_limits], study.path.parent)
+    return SizingOutcome(str(result.status), result.robot, result.table, dict(result.manifest))
+
+
+def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]:
+    """Every chunk of the study, in config_id order."""
+    size = study.spec.output.chunk_size
+    count = study.configurations.count
+    tasks = []
+    for index, start in enumerate(range(0, count, size)):
+        stop = min(start + size, count)
+        tasks.append(
+            ChunkTask(
+                index=index,
+                start=start,
+                stop=stop,
+                configurations=study.configurations.block_spec(start, stop),
+                designs=designs,
+                weights=tuple(study.weights.tolist()),
+                ab_curve="ab_curve" in study.spec.analyses,
+                ab_curve_limit=study.spec.output.ab_curve_limit,
+                float_format=study.spec.output.float_format,
+            )
+        )
+    return tasks
+
+
+def run_study(
+    study: Study,
+    out_dir: str | Path,
+    *,
+    backend: str = "serial",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: ProgressCallback | None = None,
+    command: list[str] | None = None,
+    after_chunk: Callable[[int], None] | None = None,
+) -> StudyResult:
+    """Run ``study`` and write its outputs into ``out_dir``.
+
+    Args:
+        study: The validated study.
+        out_dir: Output directory (created).
+        backend: ``serial``, ``process`` or ``dask``.
+        workers: Worker count (default: the CPU count).
+        scheduler: Dask scheduler address; a LocalCluster is started when absent.
+        resume: Keep the chunks of an interrupted run of the same study.
+        progress: Called after every chunk with (done, total).
+        command: The command line, recorded in run.json.
+        after_chunk: Called with each stored chunk's index (tests use it to interrupt).
+
+    Returns:
+        The :class:`StudyResult`; the caller decides the exit code from ``passed``.
+    """
+    check_backend_options(backend, workers, scheduler)
+    timings: dict[str, float] = {}
+    began = time.perf_counter()
+    sizing = _size(study)
+    timings["sizing"] = time.perf_counter() - began
+
+    designs = [_design(study.robot, list(study.variants))]
+    if sizing is not None and sizing.robot is not None:
+        designs.append(_design(sizing.robot, [(SIZED_VARIANT, np.ones(study.robot.dof))]))
+    variants = sorted(name for d in designs for name, _, _ in d.variants)
+    run_key = hashlib.sha256(
+        (study.study_hash + "".join(d.fingerprint for d in designs)).encode()
+    ).hexdigest()[:16]
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    store = ChunkStore(out, run_key)
+    finished = store.prepare(resume=resume)
+    tasks = plan_tasks(study, tuple(designs))
+    todo = [t for t in tasks if t.index not in finished]
+    resumed = len(tasks) - len(todo)
+
+    stage = time.perf_counter()
+    runner = make_backend(backend, workers, scheduler)
+    workers_used, address = runner.workers, runner.address
+    done = resumed
+    if progress is not None:
+        progress(done, len(tasks))
+    try:
+        for result in runner.map_unordered(run_chunk, todo):
+            store.write(result)
+            done += 1
+            if progress is not None:
+                progress(done, len(tasks))
+            if after_chunk is not None:
+                after_chunk(result.index)
+    finally:
+        runner.close()
+    timings["evaluate"] = time.perf_counter() - stage
+
+    stage = time.perf_counter()
+    indices = [t.index for t in tasks]
+    files = {"isotropy": out / "isotropy.csv"}
+    merge_table(files["isotropy"], isotropy_columns(study.robot.dof), store, "iso", variants, indices)
+    if "ab_curve" in study.spec.analyses:
+        files["ab_curve"] = out / "ab_curve.csv"
+        merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
+    summaries = {name: store.summary(indices, name) for name in variants}
+    timings["merge"] = time.perf_counter() - stage
+
+    if sizing is not None and sizing.table is not None:
+        files["sizing"] = out / "sizing.csv"
+        with atomic_file(files["sizing"]) as stream:
+            stream.write(sizing.table.to_csv(index=False, float_format="%.10g").encode())
+
+    requirements = None
+    if study.spec.requirements is not None:
+        requirements = check_requirements(study.spec.requirements, summaries)
+
+    stage = time.perf_counter()
+    plots: list[Path] = []
+    if study.spec.output.plots:
+        from isodesign.study.plots import write_plots
+
+        plots = write_plots(study, designs, summaries, out / "plots")
+    timings["plots"] = time.perf_counter() - stage
+
+    counts = {
+        name: {s: int((summaries[name]["status"] == i).sum()) for i, s in enumerate(STATUSES)}
+        for name in variants
+    }
+    files["normalised_study"] = out / "study.normalised.yaml"
+    atomic_write_text(files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True))
+    files["report"] = out / "report.md"
+    files["manifest"] = out / "run.json"
+    timings["total"] = time.perf_counter() - began
+    result = StudyResult(
+        out_dir=out,
+        study_hash=study.study_hash,
+        files=files,
+        plots=tuple(plots),
+        requirements=requirements,
+        sizing=sizing,
+        chunks=len(tasks),
+        chunks_resumed=resumed,
+        status_counts=counts,
+        timings=timings,
+    )
+    from isodesign.study.report import write_report
+
+    write_report(files["report"], study, result, summaries)
+    write_manifest(
+        files["manifest"],
+        study,
+        result,
+        backend=backend,
+        workers=workers_used,
+        scheduler=address,
+        command=command,
+    )
+    store.discard()
+    return result

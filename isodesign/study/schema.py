@@ -1,0 +1,317 @@
+"""The study-file schema: pydantic models that forbid unknown keys.
+
+A study file says which robot to analyse (with optional overrides), which torque-bound
+variants to compare, which configurations to sweep, what to compute, what to require and
+where to write. :func:`parse_study_data` turns the YAML mapping into a frozen
+:class:`StudyFile` or raises :class:`~isodesign.errors.ConfigError` whose message reads
+``FILE: key.path: what is wrong``.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from isodesign.errors import ConfigError
+
+try:  # the sizing helper's schema, when it is installed
+    from isodesign.sizing.spec import SizingSpec as _SizingSpec
+
+    SizingBlock: Any = _SizingSpec
+except ImportError:  # pragma: no cover - placeholder until the sizing layer lands
+    SizingBlock = dict[str, Any]
+
+METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
+"""Per-configuration quantities a requirement can bound."""
+
+ANALYSES = ("isotropy", "ab_curve")
+"""Tables a study can ask for; ``isotropy`` is always computed (requirements use it)."""
+
+DEFAULT_MAX_POINTS = 100_000_000
+"""Sweeps larger than this need ``allow_large: true`` (a confirmation, not a limit)."""
+
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+
+
+class GridAxis(_Strict):
+    """One swept joint of a grid: ``num`` evenly spaced values from ``start`` to ``stop``.
+
+    Args:
+        start: First value [deg or rad, the study's ``units``].
+        stop: Last value (included) [deg or rad].
+        num: Number of values, >= 1 (1 gives ``start`` only).
+    """
+
+    start: float
+    stop: float
+    num: Annotated[int, Field(ge=1)]
+
+
+GridJoint = Annotated[
+    Annotated[GridAxis, Tag("axis")] | Annotated[float, Tag("value")],
+    Discriminator(lambda v: "axis" if isinstance(v, dict | GridAxis) else "value"),
+]
+"""A grid joint: a fixed value or a :class:`GridAxis`."""
+
+
+class ListConfigurations(_Strict):
+    """Explicit configurations, one list of n joint values each."""
+
+    kind: Literal["list"]
+    units: Literal["deg", "rad"] = "rad"
+    values: Annotated[list[list[float]], Field(min_length=1)]
+
+
+class GridConfigurations(_Strict):
+    """The Cartesian product of per-joint values, ``q1`` varying slowest.
+
+    Every joint ``q1`` ... ``qn`` is given either as a fixed value or as a :class:`GridAxis`.
+    """
+
+    kind: Literal["grid"]
+    units: Literal["deg", "rad"] = "rad"
+    joints: dict[str, GridJoint]
+    allow_large: bool = False
+
+
+class RandomConfigurations(_Strict):
+    """``count`` configurations drawn uniformly within the joint limits, seeded."""
+
+    kind: Literal["random"]
+    count: Annotated[int, Field(ge=1)]
+    seed: int
+    allow_large: bool = False
+
+
+Configurations = Annotated[
+    ListConfigurations | GridConfigurations | RandomConfigurations, Field(discriminator="kind")
+]
+
+
+class PayloadSpec(_Strict):
+    """A payload at the tool point: ``mass`` [kg] and optional ``inertia`` [kg*m^2].
+
+    ``inertia`` is about the payload's centre of mass in the last link frame, as a 3x3 list
+    or the diagonal ``[Ixx, Iyy, Izz]``; zero (a point mass) when absent.
+    """
+
+    mass: Annotated[float, Field(ge=0)]
+    inertia: list[list[float]] | list[float] | None = None
+
+    @field_validator("inertia")
+    @classmethod
+    def _shape(cls, value: Any) -> Any:
+        if value is None:
+            return value
+        if all(isinstance(v, list) for v in value):
+            if len(value) != 3 or any(len(row) != 3 for row in value):
+                raise ValueError("must be a 3x3 list or the diagonal [Ixx, Iyy, Izz]")
+        elif len(value) != 3:
+            raise ValueError("must be a 3x3 list or the diagonal [Ixx, Iyy, Izz]")
+        return value
+
+
+class Bound(_Strict):
+    """A requirement on one quantity: ``min`` and/or ``max`` at every configuration."""
+
+    min: float | None = None
+    max: float | None = None
+
+    @model_validator(mode="after")
+    def _one_given(self) -> Bound:
+        if self.min is None and self.max is None:
+            raise ValueError("give min, max or both")
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"min ({self.min}) is above max ({self.max})")
+        return self
+
+
+class Requirements(_Strict):
+    """The CI gate: bounds checked at every configuration of the chosen variants.
+
+    Args:
+        a_iso: Bound on the isotropic linear acceleration [m/s^2].
+        b_iso: Bound on the isotropic angular acceleration [rad/s^2].
+        e_max: Bound on the largest sustainable velocity norm [-].
+        kappa_Ev: Bound on the condition number of E_v [-].
+        kappa_Ew: Bound on the condition number of E_w [-].
+        variants: The variants checked (default: all, including ``sized``).
+        singular: ``fail`` counts a singular configuration as a violation of every bound
+            (the default: nothing is guaranteed there); ``ignore`` skips it.
+    """
+
+    a_iso: Bound | None = None
+    b_iso: Bound | None = None
+    e_max: Bound | None = None
+    kappa_Ev: Bound | None = None
+    kappa_Ew: Bound | None = None
+    variants: list[str] | None = None
+    singular: Literal["fail", "ignore"] = "fail"
+
+    @model_validator(mode="after")
+    def _something(self) -> Requirements:
+        if all(getattr(self, m) is None for m in METRICS):
+            raise ValueError(f"state at least one of {', '.join(METRICS)}")
+        return self
+
+    def bounds(self) -> dict[str, Bound]:
+        """The stated bounds by metric name, in the order of :data:`METRICS`."""
+        return {m: getattr(self, m) for m in METRICS if getattr(self, m) is not None}
+
+
+class OutputOptions(_Strict):
+    """Where and how results are written.
+
+    Args:
+        dir: Output directory, relative to the current directory (``--out`` wins);
+            default ``results/<name>``.
+        chunk_size: Configurations per chunk (the unit of parallel work and of resume).
+        float_format: printf format of every float in the tables.
+        plots: Write PNG plots (maps for grids, curves for short lists).
+        ab_curve_limit: Write the a-b curve of only the first this many configurations.
+        map_axes: The two swept joints of the grid maps (default: the first two swept).
+        curve_plots_limit: Curve plots for at most this many configurations.
+    """
+
+    dir: str | None = None
+    chunk_size: Annotated[int, Field(ge=1, le=1_000_000)] = 10_000
+    float_format: str = "%.10g"
+    plots: bool = True
+    ab_curve_limit: Annotated[int, Field(ge=0)] | None = None
+    map_axes: list[str] | None = None
+    curve_plots_limit: Annotated[int, Field(ge=0)] = 6
+
+    @field_validator("float_format")
+    @classmethod
+    def _format(cls, value: str) -> str:
+        try:
+            text = value % 1.5
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"{value!r} is not a printf float format like '%.10g'") from error
+        if "," in text or "\n" in text:
+            raise ValueError(f"{value!r} must not produce commas or newlines")
+        return value
+
+
+class StudyFile(_Strict):
+    """The whole study file (see the module docstring and the README for an example).
+
+    Args:
+        name: Study name (letters, digits, ``_.-``); names the default output directory.
+        description: Free text shown in the report.
+        robot: A robot file path relative to the study file, or a built-in name.
+        tool: Operational point override [m] in the last link frame.
+        gravity: Gravity override [m/s^2] in the base frame.
+        payload: Payload override at the tool point.
+        velocity_weights: Diagonal of W for ``[v; w]`` (6 positive values).
+        variants: Named torque-bound scale factors per joint; ``{base: ones}`` when absent.
+        configurations: The configurations to analyse.
+        analyses: Tables to write: ``isotropy`` (always computed) and ``ab_curve``.
+        requirements: Optional CI gate.
+        sizing: Optional actuator sizing (the sizing layer's schema).
+        output: Output options.
+    """
+
+    name: str
+    description: str | None = None
+    robot: str
+    tool: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
+    gravity: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
+    payload: PayloadSpec | None = None
+    velocity_weights: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
+    variants: dict[str, list[float]] | None = None
+    configurations: Configurations
+    analyses: Annotated[list[Literal["isotropy", "ab_curve"]], Field(min_length=1)] = ["isotropy"]
+    requirements: Requirements | None = None
+    sizing: SizingBlock | None = None
+    output: OutputOptions = OutputOptions()
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, value: str) -> str:
+        if not _NAME.match(value):
+            raise ValueError(f"{value!r} must be letters, digits and _.- (it names a directory)")
+        return value
+
+    @field_validator("velocity_weights")
+    @classmethod
+    def _weights(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None and any(not w > 0 for w in value):
+            raise ValueError("every weight must be > 0")
+        return value
+
+    @field_validator("variants")
+    @classmethod
+    def _variants(cls, value: dict[str, list[float]] | None) -> dict[str, list[float]] | None:
+        if value is None:
+            return value
+        if not value:
+            raise ValueError("give at least one variant or leave the key out")
+        for name, scale in value.items():
+            if not _NAME.match(name):
+                raise ValueError(f"variant name {name!r} must be letters, digits and _.-")
+            if any(not s > 0 for s in scale):
+                raise ValueError(f"{name}: every scale factor must be > 0")
+        return value
+
+
+def _location(loc: tuple[int | str, ...]) -> str:
+    parts = [str(p + 1) if isinstance(p, int) else str(p) for p in loc]
+    # a discriminated union puts the tag into the path: configurations.grid.joints -> configurations.joints
+    if len(parts) >= 2 and parts[0] == "configurations" and parts[1] in ("list", "grid", "random"):
+        del parts[1]
+    # a union of alternatives adds their type names; keep the user's keys only
+    parts = [p for p in parts if not _is_type_tag(p)]
+    return ".".join(parts)
+
+
+def _is_type_tag(part: str) -> bool:
+    return part in ("axis", "value", "list[float]", "list[list[float]]") or part.startswith(
+        ("function-", "constrained-")
+    )
+
+
+def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
+    """Validate a study file's YAML mapping against :class:`StudyFile`.
+
+    Args:
+        data: The parsed YAML document.
+        file: The file it came from, for the error message.
+
+    Raises:
+        ConfigError: ``FILE: key.path: what is wrong`` for the first problem found.
+    """
+    if not isinstance(data, dict):
+        raise ConfigError("a study file must be a YAML mapping of keys", file=file)
+    try:
+        return StudyFile.model_validate(data)
+    except ValidationError as error:
+        first = error.errors()[0]
+        key = _location(first["loc"]) or None
+        message = first["msg"].removeprefix("Value error, ")
+        if first["type"] == "extra_forbidden":
+            message = "unknown key (check the spelling)"
+        elif first["type"] == "missing":
+            message = "required key is missing"
+        elif first["type"] == "union_tag_invalid":
+            message = f"kind must be one of list, grid, random (got {first['input'].get('kind')!r})"
+        elif first["type"] == "union_tag_not_found":
+            key = "configurations.kind"
+            message = "required key is missing (list, grid or random)"
+        raise ConfigError(message, file=file, key=key) from None

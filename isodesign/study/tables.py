@@ -1,0 +1,157 @@
+"""Result tables: column names with units, atomic writes, chunk files, the streaming merge.
+
+Every file is written to a temporary name in the same directory and renamed over the
+target, so a reader (or an interrupted run) never sees a truncated table. Chunk results live
+in ``DIR/.chunks/<run key>/chunk-NNNNNN.npz`` until the merge, which streams them per
+variant in chunk order into the final CSV.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
+
+AB_CURVE_COLUMNS = ("variant", "config_id", "vertex", "b [rad/s^2]", "a [m/s^2]", "limit_joint")
+"""Columns of ab_curve.csv (long form: one row per curve vertex, from b = 0 to a = 0)."""
+
+CHUNK_DIR = ".chunks"
+FILE_MODE = 0o644
+
+
+def isotropy_columns(dof: int) -> tuple[str, ...]:
+    """Columns of isotropy.csv for an arm of ``dof`` joints."""
+    return (
+        "variant",
+        "config_id",
+        *(f"q{i + 1} [rad]" for i in range(dof)),
+        "a_iso [m/s^2]",
+        "a_limit_joint",
+        "b_iso [rad/s^2]",
+        "b_limit_joint",
+        "e_max [-]",
+        "e_limit_joint",
+        "kappa_Ev [-]",
+        "kappa_Ew [-]",
+        "status",
+    )
+
+
+@contextlib.contextmanager
+def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
+    """Open a temporary file next to ``path``; rename it over ``path`` only on success."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        os.chmod(temporary, FILE_MODE)
+        with os.fdopen(handle, "wb") as stream:
+            yield stream
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temporary)
+        raise
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    with atomic_file(path) as stream:
+        stream.write(text.encode())
+
+
+class ChunkStore:
+    """The finished chunks of one run, keyed by the run key (study hash and designs).
+
+    Args:
+        out_dir: The run's output directory.
+        run_key: Key of what the chunks depend on; chunks of other keys are stale.
+    """
+
+    def __init__(self, out_dir: str | Path, run_key: str):
+        self.root = Path(out_dir) / CHUNK_DIR
+        self.directory = self.root / run_key
+
+    def prepare(self, *, resume: bool) -> set[int]:
+        """Create the chunk directory; return the chunks already finished.
+
+        Without ``resume`` every existing chunk is discarded; with it, chunks of other run
+        keys are discarded and those of this key kept.
+        """
+        if self.root.exists():
+            for entry in self.root.iterdir():
+                if not resume or entry != self.directory:
+                    shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
+        self.directory.mkdir(parents=True, exist_ok=True)
+        return self.finished()
+
+    def finished(self) -> set[int]:
+        """Indices of the chunk files present."""
+        done = set()
+        for file in self.directory.glob("chunk-*.npz"):
+            with contextlib.suppress(ValueError):
+                done.add(int(file.stem.removeprefix("chunk-")))
+        return done
+
+    def path(self, index: int) -> Path:
+        return self.directory / f"chunk-{index:06d}.npz"
+
+    def write(self, result: ChunkResult) -> None:
+        """Store one chunk atomically."""
+        arrays: dict[str, NDArray[Any]] = {}
+        for variant, rows in result.isotropy_rows.items():
+            arrays[f"iso__{variant}"] = np.frombuffer(rows, dtype=np.uint8)
+        for variant, rows in result.ab_curve_rows.items():
+            arrays[f"ab__{variant}"] = np.frombuffer(rows, dtype=np.uint8)
+        for variant, columns in result.summary.items():
+            for column, values in columns.items():
+                arrays[f"sum__{variant}__{column}"] = values
+        with atomic_file(self.path(result.index)) as stream:
+            np.savez(stream, **arrays)
+
+    def rows(self, index: int, table: str, variant: str) -> bytes:
+        """The CSV rows of ``table`` (``iso`` or ``ab``) for one variant of one chunk."""
+        with np.load(self.path(index)) as data:
+            key = f"{table}__{variant}"
+            return data[key].tobytes() if key in data.files else b""
+
+    def summary(self, indices: Sequence[int], variant: str) -> dict[str, NDArray[Any]]:
+        """The numeric columns of one variant over the chunks ``indices``, concatenated."""
+        names = (*SUMMARY_FLOATS, *SUMMARY_JOINTS, "status")
+        parts: dict[str, list[NDArray[Any]]] = {name: [] for name in names}
+        for index in indices:
+            with np.load(self.path(index)) as data:
+                for name in names:
+                    parts[name].append(data[f"sum__{variant}__{name}"])
+        return {name: np.concatenate(values) for name, values in parts.items()}
+
+    def discard(self) -> None:
+        """Remove every chunk (after a successful merge)."""
+        shutil.rmtree(self.root, ignore_errors=True)
+
+
+def merge_table(
+    path: str | Path,
+    header: Sequence[str],
+    store: ChunkStore,
+    table: str,
+    variants: Sequence[str],
+    chunks: Sequence[int],
+) -> None:
+    """Stream the rows of every variant, in chunk order, into one CSV written atomically."""
+    with atomic_file(path) as stream:
+        stream.write((",".join(header) + "\n").encode())
+        for variant in variants:
+            for index in chunks:
+                stream.write(store.rows(index, table, variant))
