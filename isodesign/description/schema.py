@@ -319,6 +319,13 @@ def parse_spec(
         return model.model_validate(data)
     except ValidationError as exc:
         errors = exc.errors()
+        if isinstance(data, dict):
+            order = list(data)
+            errors.sort(
+                key=lambda e: (
+                    order.index(e["loc"][0]) if e["loc"] and e["loc"][0] in order else len(order)
+                )
+            )
         first = errors[0]
         more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
         key = _key_path(first["loc"], prefix) or None

@@ -19,24 +19,28 @@ from isodesign.description.robot import Inertial, Joint
 from isodesign.description.schema import RobotFileSpec, URDFJointSpec, parse_spec
 from isodesign.errors import ConfigError
 
-_AXES = {
-    "JointModelRX": (1.0, 0.0, 0.0),
-    "JointModelRY": (0.0, 1.0, 0.0),
-    "JointModelRZ": (0.0, 0.0, 1.0),
-    "JointModelRUBX": (1.0, 0.0, 0.0),
-    "JointModelRUBY": (0.0, 1.0, 0.0),
-    "JointModelRUBZ": (0.0, 0.0, 1.0),
-}
-_UNALIGNED = ("JointModelRevoluteUnaligned", "JointModelRevoluteUnboundedUnaligned")
+AXIS_TOLERANCE = 1e-12
+"""Largest linear part of a joint's motion subspace still taken as a pure rotation."""
 
 
-def _revolute_axis(joint_model: pin.JointModel) -> np.ndarray | None:
-    name = joint_model.shortname()
-    if name in _AXES:
-        return np.array(_AXES[name])
-    if name in _UNALIGNED:
-        return np.array(joint_model.extract().axis, dtype=float)
-    return None
+def joint_axes(model: pin.Model) -> list[np.ndarray | None]:
+    """Per joint id, the rotation axis in the joint frame, or None if the joint is not revolute.
+
+    Read from the motion subspace ``S`` at the neutral configuration, so every revolute model
+    (RX/RY/RZ, unaligned, and the continuous "unbounded" ones) is covered alike.
+    """
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    axes: list[np.ndarray | None] = [None]
+    for joint_id in range(1, model.njoints):
+        subspace = np.asarray(data.joints[joint_id].S, dtype=float)
+        if subspace.size != 6:
+            axes.append(None)
+            continue
+        motion = subspace.reshape(6)
+        revolute = np.abs(motion[:3]).max() <= AXIS_TOLERANCE and np.linalg.norm(motion[3:]) > 0.5
+        axes.append(motion[3:].copy() if revolute else None)
+    return axes
 
 
 def read_urdf_model(urdf_path: Path, *, file: Path) -> pin.Model:
@@ -77,11 +81,12 @@ def chain_to_tip(model: pin.Model, tip: str, *, file: Path) -> tuple[list[int], 
             file=file,
             key="tip",
         )
+    axes = joint_axes(model)
     for j in path:
-        if _revolute_axis(model.joints[j]) is None:
+        if axes[j] is None:
             raise ConfigError(
                 f"joint {model.names[j]!r} is a {model.joints[j].shortname()}; "
-                "only revolute (and continuous) joints are supported",
+                "only revolute and continuous joints are supported",
                 file=file,
                 key="urdf",
             )
@@ -104,6 +109,7 @@ def urdf_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
     assert spec.urdf is not None and spec.tip is not None
     model = read_urdf_model((file.parent / spec.urdf).resolve(), file=file)
     path, tip_frame = chain_to_tip(model, spec.tip, file=file)
+    axes = joint_axes(model)
     names = [model.names[j] for j in path]
     if spec.joints is None:
         entries = [URDFJointSpec() for _ in path]
@@ -143,7 +149,7 @@ def urdf_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
             Joint(
                 name=name,
                 placement=model.jointPlacements[joint_id].homogeneous,
-                axis=_revolute_axis(model.joints[joint_id]),
+                axis=axes[joint_id],
                 inertial=Inertial(
                     float(inertia.mass), np.array(inertia.lever), np.array(inertia.inertia)
                 ),
