@@ -302,9 +302,10 @@ def _key_path(location: Sequence[int | str], prefix: str = "") -> str:
     return ".".join(parts)
 
 
-def _error_message(error: dict[str, Any]) -> str:
+def _error_message(error: dict[str, Any], model: type[BaseModel]) -> str:
     if error["type"] == "extra_forbidden":
-        return "unknown key (check the spelling; see isodesign.description.schema for the keys)"
+        keys = ", ".join(model.model_fields) if len(error["loc"]) == 1 else "see the docs"
+        return f"unknown key (valid keys here: {keys})"
     if error["type"] == "missing":
         return "missing required key"
     message = str(error["msg"])
@@ -329,4 +330,4 @@ def parse_spec(
         first = errors[0]
         more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
         key = _key_path(first["loc"], prefix) or None
-        raise ConfigError(_error_message(first) + more, file=file, key=key) from None
+        raise ConfigError(_error_message(first, model) + more, file=file, key=key) from None

@@ -328,6 +328,20 @@ def test_yaml_syntax_error_names_file_and_line(tmp_path):
     expect_error(path, None, r"YAML syntax error at line \d+")
 
 
+def test_repeated_key_is_an_error(tmp_path):
+    path = tmp_path / "twice.yaml"
+    path.write_text("name: x\nname: y\ndh: modified\njoints: []\n")
+    expect_error(path, None, r"YAML syntax error at line 2, column 1: duplicate key 'name'")
+
+
+def test_unknown_key_lists_the_valid_keys(tmp_path):
+    data = two_link_robot()
+    data["joints"][0]["gear"] = 10.0
+    expect_error(
+        write_yaml(tmp_path, data), "joints.1.gear", r"unknown key \(valid keys here: .*gear_ratio"
+    )
+
+
 def test_empty_file(tmp_path):
     path = tmp_path / "empty.yaml"
     path.write_text("# nothing here\n")
