@@ -245,3 +245,14 @@ def test_missing_effort_limit_needs_a_bound(tmp_path):
         tmp_path, urdf, "link2", [{"joint_torque_bound": 5.0}, {"joint_torque_bound": 2.0}]
     )
     np.testing.assert_array_equal(load_robot(fixed).torque_upper, [5.0, 2.0])
+
+
+def test_malformed_urdf_is_a_config_error(tmp_path):
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text("<robot name='arm'><link name='base'>")
+    expect_error(write_robot(tmp_path, urdf, "base"), "urdf", "pinocchio cannot read")
+
+
+def test_tip_fixed_to_the_base_is_rejected(tmp_path):
+    urdf = write_urdf(tmp_path, chain("revolute"))
+    expect_error(write_robot(tmp_path, urdf, "base"), "tip", "frame 'base' is fixed to the base")
