@@ -1,0 +1,373 @@
+"""CasADi symbolic dynamics of a serial arm as functions of ``q``, ``qd`` and the design parameters.
+
+The model is isodesign's own (the ``pin`` wheel has no ``pinocchio.casadi``): base-frame
+forward kinematics, a composite-rigid-body mass matrix, gravity from composite first moments,
+and the velocity terms from Christoffel symbols and the kinematic Hessian (METHOD.md,
+"Evaluating it fast"):
+
+.. math::
+
+    \\Gamma_i[j,k] = \\tfrac12(\\partial_k A_{ij} + \\partial_j A_{ik} - \\partial_i A_{jk}),\\quad
+    b_i = \\dot q^T \\Gamma_i \\dot q,\\quad
+    H_l[j,k] = \\partial_k J_{lj},\\quad (\\dot J \\dot q)_l = \\dot q^T H_l \\dot q.
+
+Flattened matrices are row-major: ``christoffel`` is ``(n, n*n)`` with entry ``(i, j*n + k)``,
+``jacobian_hessian`` is ``(6, n*n)`` with entry ``(l, j*n + k)``. The design parameters ``p``
+are laid out by :class:`~isodesign.dynamics.parameters.DesignParameters`; everything that is
+not in ``p`` (geometry, centres of mass, inertias about them, tool, gravity, payload inertia)
+is a constant of the graph and is named by :func:`structure_key`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
+from isodesign.dynamics.spatial import Frame, RigidInertia, axis_rotation, constant, joint_motion
+from isodesign.dynamics.terms import JointSpaceTerms
+from isodesign.errors import ModelError
+
+MODEL_FORMAT = "isodesign-dynamics-1"
+"""Bumped whenever the generated graph changes meaning (part of the compiled-code cache key)."""
+
+OPERATIONAL_DOF = 6
+
+
+def _payload_inertia(robot: RobotDescription) -> FloatArray:
+    """Payload inertia about its COM in the last joint frame [kg*m^2] (zero without payload)."""
+    if robot.payload is None:
+        return np.zeros((3, 3))
+    rotation = robot.joints[-1].link_frame[:3, :3]
+    return rotation @ robot.payload.inertia @ rotation.T
+
+
+def structure_key(robot: RobotDescription) -> str:
+    """A hash of everything the symbolic graph holds as constants (not ``p``, not the bounds)."""
+    data = {
+        "format": MODEL_FORMAT,
+        "casadi": ca.__version__,
+        "gravity": robot.gravity.tolist(),
+        "tool": robot.tool_in_joint_frame.tolist(),
+        "payload_inertia": _payload_inertia(robot).tolist(),
+        "joints": [
+            {
+                "placement": j.placement.tolist(),
+                "axis": j.axis.tolist(),
+                "com": j.inertial.com.tolist(),
+                "inertia": j.inertial.inertia.tolist(),
+            }
+            for j in robot.joints
+        ],
+    }
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _row_major(x: ca.SX) -> ca.SX:
+    return ca.vec(x.T)
+
+
+@dataclass(frozen=True, eq=False)
+class _Graph:
+    q: ca.SX
+    p: ca.SX
+    mass_matrix: ca.SX
+    jacobian: ca.SX
+    gravity: ca.SX
+    tool_position: ca.SX
+
+
+def _build_graph(robot: RobotDescription) -> _Graph:
+    n = robot.dof
+    layout = DesignParameters(n)
+    q = ca.SX.sym("q", n)
+    p = ca.SX.sym("p", layout.size)
+    rotor, gear = p[layout.rotor_inertia], p[layout.gear_ratio]
+    link_mass, carried = p[layout.link_mass], p[layout.carried_mass]
+    payload_mass = p[layout.payload_mass]
+
+    frame = Frame(ca.SX.eye(3), ca.SX.zeros(3))
+    frames: list[Frame] = []
+    for i, joint in enumerate(robot.joints):
+        frame = frame.child(joint.placement, axis_rotation(joint.axis, q[i]))
+        frames.append(frame)
+    tool_local = robot.tool_in_joint_frame
+    tool = frames[-1].point(tool_local)
+
+    bodies: list[RigidInertia] = []
+    for i, joint in enumerate(robot.joints):
+        f = frames[i]
+        body = RigidInertia.from_body(
+            link_mass[i], f.point(joint.inertial.com), constant(joint.inertial.inertia), f.rotation
+        )
+        carried_at = robot.joints[i + 1].placement[:3, 3] if i + 1 < n else tool_local
+        body = body + RigidInertia.from_body(
+            carried[i], f.point(carried_at), ca.SX(3, 3), f.rotation
+        )
+        if i == n - 1:
+            body = body + RigidInertia.from_body(
+                payload_mass, tool, constant(_payload_inertia(robot)), f.rotation
+            )
+        bodies.append(body)
+
+    composites: list[RigidInertia] = [bodies[-1]]
+    for body in reversed(bodies[:-1]):
+        composites.insert(0, composites[0] + body)
+
+    axes = [f.direction(j.axis) for f, j in zip(frames, robot.joints, strict=True)]
+    motions = [joint_motion(z, f.origin) for z, f in zip(axes, frames, strict=True)]
+    a = ca.SX(n, n)
+    for k in range(n):
+        moment, force = composites[k].apply(*motions[k])
+        for j in range(k + 1):
+            value = ca.dot(motions[j][0], moment) + ca.dot(motions[j][1], force)
+            if j == k:
+                value = value + gear[k] ** 2 * rotor[k]
+            a[j, k] = value
+            a[k, j] = value
+
+    g_vec = constant(robot.gravity)
+    gravity = ca.SX(n, 1)
+    for j in range(n):
+        c = composites[j]
+        gravity[j] = -(
+            ca.dot(motions[j][0], ca.cross(c.first_moment, g_vec))
+            + ca.dot(motions[j][1], c.mass * g_vec)
+        )
+
+    jac = ca.SX(OPERATIONAL_DOF, n)
+    for j in range(n):
+        jac[0:3, j] = ca.cross(axes[j], tool - frames[j].origin)
+        jac[3:6, j] = axes[j]
+    return _Graph(q, p, a, jac, gravity, tool)
+
+
+def _christoffel(a: ca.SX, q: ca.SX) -> ca.SX:
+    n = q.shape[0]
+    d = ca.jacobian(ca.vec(a), q)  # row i + j n holds dA_ij/dq
+    gamma = ca.SX(n, n * n)
+    for i in range(n):
+        for j in range(n):
+            for k in range(j, n):
+                value = 0.5 * (d[i + j * n, k] + d[i + k * n, j] - d[j + k * n, i])
+                gamma[i, j * n + k] = value
+                gamma[i, k * n + j] = value
+    return gamma
+
+
+def _jacobian_hessian(jac: ca.SX, q: ca.SX) -> ca.SX:
+    rows, n = jac.shape
+    d = ca.jacobian(ca.vec(jac), q)  # row l + j rows holds dJ_lj/dq (l the Jacobian row)
+    hessian = ca.SX(rows, n * n)
+    for row in range(rows):
+        for j in range(n):
+            for k in range(n):
+                hessian[row, j * n + k] = d[row + j * rows, k]
+    return hessian
+
+
+def _quadratic_forms(flat: ca.SX, x: ca.SX) -> ca.SX:
+    n = x.shape[0]
+    return ca.vertcat(*[ca.bilin(ca.reshape(flat[r, :], n, n), x, x) for r in range(flat.shape[0])])
+
+
+@dataclass(frozen=True, eq=False)
+class OperationalExpressions:
+    """Normalised operational terms of METHOD.md as CasADi expressions (SX, MX or DM).
+
+    With ``N = diag(2 / (upper - lower))`` and the bound centre ``c = (upper + lower) / 2``
+    (so symmetric bounds give ``N = diag(1 / tau_bound)`` and ``c = 0``).
+
+    Attributes:
+        reflected: n x 6 ``R = A J^-1`` [N*m per (m/s^2) / (rad/s^2)].
+        e_v: n x 3 ``N R[:, 0:3]``.
+        e_w: n x 3 ``N R[:, 3:6]``.
+        gravity: n x 1 normalised gravity ``N (g - c)`` [-].
+        velocity_forms: n symmetric 6 x 6 ``M_i = N_ii J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1``.
+    """
+
+    reflected: object
+    e_v: object
+    e_w: object
+    gravity: object
+    velocity_forms: tuple[object, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class SymbolicModel:
+    """CasADi functions of one robot (see the module docstring for the flattened layouts).
+
+    Attributes:
+        robot: The description it was built from.
+        parameters: Layout of ``p``.
+        nominal: The robot's own ``p`` (:func:`nominal_parameters`).
+        structure: :func:`structure_key` of the robot.
+        mass_matrix: ``(q, p) -> A`` (n x n, reflected rotor inertia included) [kg*m^2].
+        jacobian: ``q -> J`` (6 x n, rows ``[v; w]`` of the tool point, base frame).
+        gravity: ``(q, p) -> g`` (n) [N*m].
+        velocity_torque: ``(q, qd, p) -> b`` (n), Coriolis and centrifugal torque [N*m].
+        jdot_qdot: ``(q, qd) -> Jdot qd`` (6), classical tool acceleration at ``qdd = 0``.
+        christoffel: ``(q, p) -> Gamma`` (n x n*n).
+        jacobian_hessian: ``q -> H`` (6 x n*n).
+        tool_position: ``q -> x`` (3) tool point in the base frame [m].
+        joint_space: ``(q, p) -> flat`` with A, J, g, Gamma, H row-major stacked in one column
+            (:func:`split_joint_space` undoes it).
+    """
+
+    robot: RobotDescription
+    parameters: DesignParameters
+    nominal: FloatArray
+    structure: str
+    mass_matrix: ca.Function
+    jacobian: ca.Function
+    gravity: ca.Function
+    velocity_torque: ca.Function
+    jdot_qdot: ca.Function
+    christoffel: ca.Function
+    jacobian_hessian: ca.Function
+    tool_position: ca.Function
+    joint_space: ca.Function
+
+    @property
+    def dof(self) -> int:
+        return self.robot.dof
+
+    def operational(
+        self, q: object, p: object, *, lower: object, upper: object
+    ) -> OperationalExpressions:
+        """The normalised operational terms at one configuration, differentiable in p and bounds.
+
+        Args:
+            q: Configuration [rad] (numeric or CasADi).
+            p: Design parameters (numeric, SX or MX).
+            lower: Joint-side lower torque bounds [N*m] (numeric or CasADi).
+            upper: Joint-side upper torque bounds [N*m].
+
+        Returns:
+            The expressions; their type follows the inputs (MX in, MX out).
+        """
+        n = self.dof
+        a = self.mass_matrix(q, p)
+        jac = self.jacobian(q)
+        gamma = self.christoffel(q, p)
+        hessian = self.jacobian_hessian(q)
+        inverse = ca.solve(jac, ca.DM.eye(n))
+        reflected = ca.mtimes(a, inverse)
+        scale = 2 / (upper - lower)
+        centre = (upper + lower) / 2
+        normalised = reflected * ca.repmat(scale, 1, OPERATIONAL_DOF)
+        forms = []
+        for i in range(n):
+            inner = ca.reshape(gamma[i, :], n, n).T
+            for row in range(OPERATIONAL_DOF):
+                h = ca.reshape(hessian[row, :], n, n).T
+                inner = inner - reflected[i, row] * (h + h.T) / 2
+            form = scale[i] * ca.mtimes([inverse.T, inner, inverse])
+            forms.append((form + form.T) / 2)
+        return OperationalExpressions(
+            reflected=reflected,
+            e_v=normalised[:, 0:3],
+            e_w=normalised[:, 3:6],
+            gravity=scale * (self.gravity(q, p) - centre),
+            velocity_forms=tuple(forms),
+        )
+
+
+def joint_space_sizes(n: int) -> tuple[int, int, int, int, int]:
+    """Lengths of the A, J, g, Gamma, H blocks of the flat ``joint_space`` output."""
+    return n * n, OPERATIONAL_DOF * n, n, n**3, OPERATIONAL_DOF * n * n
+
+
+def split_joint_space(q: FloatArray, flat: FloatArray) -> JointSpaceTerms:
+    """Unpack an (N, K) array of flat ``joint_space`` outputs into :class:`JointSpaceTerms`."""
+    count, n = q.shape
+    sizes = joint_space_sizes(n)
+    edges = np.cumsum((0, *sizes))
+    blocks = [flat[:, edges[b] : edges[b + 1]] for b in range(len(sizes))]
+    return JointSpaceTerms(
+        q=q,
+        mass_matrix=blocks[0].reshape(count, n, n),
+        jacobian=blocks[1].reshape(count, OPERATIONAL_DOF, n),
+        gravity=blocks[2].reshape(count, n),
+        christoffel=blocks[3].reshape(count, n, n, n),
+        jacobian_hessian=blocks[4].reshape(count, OPERATIONAL_DOF, n, n),
+    )
+
+
+_FUNCTIONS: dict[str, dict[str, ca.Function]] = {}
+_MODELS: dict[str, SymbolicModel] = {}
+
+
+def _functions(robot: RobotDescription, key: str) -> dict[str, ca.Function]:
+    if key in _FUNCTIONS:
+        return _FUNCTIONS[key]
+    graph = _build_graph(robot)
+    q, p = graph.q, graph.p
+    qd = ca.SX.sym("qd", robot.dof)
+    gamma = _christoffel(graph.mass_matrix, q)
+    hessian = _jacobian_hessian(graph.jacobian, q)
+    flat = ca.vertcat(
+        _row_major(graph.mass_matrix),
+        _row_major(graph.jacobian),
+        graph.gravity,
+        _row_major(gamma),
+        _row_major(hessian),
+    )
+    opts = {"cse": True}
+    functions = {
+        "mass_matrix": ca.Function(
+            "mass_matrix", [q, p], [graph.mass_matrix], ["q", "p"], ["A"], opts
+        ),
+        "jacobian": ca.Function("jacobian", [q], [graph.jacobian], ["q"], ["J"], opts),
+        "gravity": ca.Function("gravity", [q, p], [graph.gravity], ["q", "p"], ["g"], opts),
+        "velocity_torque": ca.Function(
+            "velocity_torque",
+            [q, qd, p],
+            [_quadratic_forms(gamma, qd)],
+            ["q", "qd", "p"],
+            ["b"],
+            opts,
+        ),
+        "jdot_qdot": ca.Function(
+            "jdot_qdot", [q, qd], [_quadratic_forms(hessian, qd)], ["q", "qd"], ["jdot_qdot"], opts
+        ),
+        "christoffel": ca.Function("christoffel", [q, p], [gamma], ["q", "p"], ["Gamma"], opts),
+        "jacobian_hessian": ca.Function("jacobian_hessian", [q], [hessian], ["q"], ["H"], opts),
+        "tool_position": ca.Function(
+            "tool_position", [q], [graph.tool_position], ["q"], ["x"], opts
+        ),
+        "joint_space": ca.Function(
+            "joint_space", [q, p], [ca.densify(flat)], ["q", "p"], ["flat"], opts
+        ),
+    }
+    _FUNCTIONS[key] = functions
+    return functions
+
+
+def build_symbolic_model(robot: RobotDescription) -> SymbolicModel:
+    """The CasADi model of ``robot`` (cached in-process by ``robot.fingerprint()``).
+
+    Raises:
+        ModelError: The arm has no joints.
+    """
+    if robot.dof == 0:
+        raise ModelError(f"robot {robot.name!r} has no joints")
+    fingerprint = robot.fingerprint()
+    if fingerprint in _MODELS:
+        return _MODELS[fingerprint]
+    key = structure_key(robot)
+    model = SymbolicModel(
+        robot=robot,
+        parameters=DesignParameters(robot.dof),
+        nominal=nominal_parameters(robot),
+        structure=key,
+        **_functions(robot, key),
+    )
+    _MODELS[fingerprint] = model
+    return model

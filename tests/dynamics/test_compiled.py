@@ -1,0 +1,165 @@
+"""The compiled batch path: equal to the symbolic functions, cached by structure, with fallback."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import SEED
+
+from isodesign.description.robot import Payload, RobotDescription
+from isodesign.dynamics import compiled
+from isodesign.dynamics.compiled import (
+    CompiledModel,
+    compiled_model,
+    evaluate_operational,
+    library_key,
+    load_joint_space,
+)
+from isodesign.dynamics.operational import operational_terms
+from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
+from isodesign.errors import ConfigError
+
+EXACT = 1e-12
+COUNT = 37
+
+
+def _configurations(robot: RobotDescription, count: int = COUNT) -> np.ndarray:
+    return np.random.default_rng(SEED).uniform(-np.pi, np.pi, (count, robot.dof))
+
+
+def _symbolic_flat(robot: RobotDescription, q: np.ndarray, p: np.ndarray) -> np.ndarray:
+    return np.array(build_symbolic_model(robot).joint_space(q.T, p)).T
+
+
+def _close(actual: np.ndarray, expected: np.ndarray) -> None:
+    scale = max(1.0, float(np.nanmax(np.abs(expected))))
+    np.testing.assert_allclose(actual, expected, rtol=EXACT, atol=EXACT * scale)
+
+
+def test_compiled_equals_symbolic(payload_arm: RobotDescription) -> None:
+    model = compiled_model(payload_arm)
+    assert model.compiled
+    q = _configurations(payload_arm)
+    p = build_symbolic_model(payload_arm).nominal * 1.3
+    _close(model.evaluate_flat(q, p), _symbolic_flat(payload_arm, q, p))
+    nominal = build_symbolic_model(payload_arm).nominal
+    _close(model.evaluate_flat(q), _symbolic_flat(payload_arm, q, nominal))
+
+
+def test_chunks_and_remainders_give_the_same_rows(payload_arm: RobotDescription) -> None:
+    model = compiled_model(payload_arm)
+    q = _configurations(payload_arm)
+    chunked = CompiledModel(payload_arm, model.function, model.library, chunk=8)
+    _close(chunked.evaluate_flat(q), model.evaluate_flat(q))
+
+
+def test_evaluate_returns_joint_space_terms(arm: RobotDescription) -> None:
+    q = _configurations(arm)
+    js = compiled_model(arm).evaluate(q)
+    reference = split_joint_space(q, _symbolic_flat(arm, q, build_symbolic_model(arm).nominal))
+    for name in ("mass_matrix", "jacobian", "gravity", "christoffel", "jacobian_hessian"):
+        _close(getattr(js, name), getattr(reference, name))
+
+
+def test_evaluate_operational_matches_the_symbolic_path(puma: RobotDescription) -> None:
+    q = _configurations(puma)
+    q[3, 4] = 0.0  # a wrist singularity among them
+    op = evaluate_operational(puma, q)
+    nominal = build_symbolic_model(puma).nominal
+    reference = operational_terms(split_joint_space(q, _symbolic_flat(puma, q, nominal)))
+    np.testing.assert_array_equal(op.singular, reference.singular)
+    assert op.singular[3]
+    for name in ("reflected", "gravity", "velocity_forms", "jacobian_conditioning"):
+        np.testing.assert_allclose(
+            getattr(op, name), getattr(reference, name), rtol=1e-12, atol=1e-12
+        )
+
+
+def test_evaluate_operational_uses_the_robots_own_parameters(arm: RobotDescription) -> None:
+    heavier = arm.with_payload(Payload(3.0))
+    q = _configurations(arm, 5)
+    direct = evaluate_operational(heavier, q)
+    p = build_symbolic_model(heavier).nominal
+    explicit = evaluate_operational(arm.with_payload(Payload(0.0)), q, p)
+    _close(direct.reflected, explicit.reflected)
+    assert not np.allclose(
+        direct.reflected, evaluate_operational(arm.with_payload(Payload(0.0)), q).reflected
+    )
+
+
+def test_single_configuration_is_accepted(arm: RobotDescription) -> None:
+    q = _configurations(arm, 1)
+    assert evaluate_operational(arm, q[0]).count == 1
+
+
+def test_cache_key_ignores_parameters_and_bounds(arm: RobotDescription) -> None:
+    key = library_key(arm, "gcc")
+    joints = tuple(
+        replace(
+            j,
+            actuator=replace(
+                j.actuator,
+                rotor_inertia=2 * j.actuator.rotor_inertia,
+                gear_ratio=-j.actuator.gear_ratio,
+            ),
+            inertial=replace(j.inertial, mass=j.inertial.mass + 1.0),
+        )
+        for j in arm.joints
+    )
+    variant = (
+        replace(arm, joints=joints)
+        .with_torque_scale(np.full(arm.dof, 1.15))
+        .with_payload(Payload(4.0))
+    )
+    assert library_key(variant, "gcc") == key
+    assert library_key(arm.with_tool(arm.tool + 0.01), "gcc") != key
+    assert library_key(arm.with_gravity(2 * arm.gravity), "gcc") != key
+    assert library_key(arm.with_payload(Payload(1.0, np.eye(3) * 0.01)), "gcc") != key
+
+
+def test_second_load_reuses_the_library(
+    arm: RobotDescription, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv(compiled.CACHE_ENV, str(tmp_path))
+    _, library = load_joint_space(arm)
+    assert library is not None and library.parent == tmp_path
+    stamp = library.stat().st_mtime_ns
+    compiled._LIBRARIES.clear()
+    _, again = load_joint_space(arm.with_torque_scale(np.full(arm.dof, 2.0)))
+    assert again == library and library.stat().st_mtime_ns == stamp
+    assert [p.name for p in tmp_path.iterdir()] == [library.name]  # no temporary left behind
+
+
+def test_falls_back_to_interpreted_without_a_compiler(
+    arm: RobotDescription, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("CC", "no-such-compiler-isodesign")
+    monkeypatch.setattr(compiled, "_warned_fallback", False)
+    with pytest.warns(RuntimeWarning, match="interpreted dynamics"):
+        function, library = load_joint_space(arm)
+    assert library is None
+    q = _configurations(arm, 9)
+    fallback = CompiledModel(arm, function, None, chunk=4)
+    _close(fallback.evaluate_flat(q), compiled_model(arm).evaluate_flat(q))
+
+
+@pytest.mark.parametrize(
+    ("q_shape", "p_size", "match"),
+    [((4, 5), None, r"\(N, 6\) is needed"), ((4, 6), 7, "25 entries are needed")],
+)
+def test_rejects_bad_shapes(
+    arm: RobotDescription, q_shape: tuple[int, int], p_size: int | None, match: str
+) -> None:
+    p = None if p_size is None else np.zeros(p_size)
+    with pytest.raises(ConfigError, match=match):
+        compiled_model(arm).evaluate(np.zeros(q_shape), p)
+
+
+def test_rejects_non_finite_configurations(arm: RobotDescription) -> None:
+    q = _configurations(arm, 2)
+    q[1, 2] = np.nan
+    with pytest.raises(ConfigError, match="NaN or infinite"):
+        evaluate_operational(arm, q)
