@@ -1,0 +1,86 @@
+"""Motor families: rotor inertia and motor mass as power laws of the rated (motor-side) torque.
+
+For geometrically similar electric motors with the same cooling, the scaling laws of Budinger,
+Liscouet, Hospital and Mare (2012, "Estimation models for the preliminary design of
+electromechanical actuators", Proc. IMechE Part G 226(3)) give, with a length scale ``l``,
+rated torque ``T ~ l^3.5``, mass ``M ~ l^3`` and rotor inertia ``J ~ l^5``; hence
+
+.. math::
+
+    J(T) = J_0 (T / T_0)^{5/3.5}, \\qquad M(T) = c_M T^{3/3.5}.
+
+The inertia law is *anchored* at each joint's present motor (``T_0`` its motor-side bound,
+``J_0`` its rotor inertia), so the nominal design reproduces the robot. The mass coefficient
+``c_M`` is an illustrative default (about 1.2 kg for a 1 N*m brushless servo motor, the order of
+catalogue values); set it from your catalogue. By default the robot's link masses are taken to
+include its present motors, so a motor of mass ``M(T)`` adds ``M(T) - M(T_0)`` to the link that
+carries it (``motors_in_links``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from isodesign.description.robot import FloatArray
+
+INERTIA_EXPONENT = 5.0 / 3.5
+"""Rotor inertia over rated torque exponent of the Budinger et al. (2012) scaling laws."""
+MASS_EXPONENT = 3.0 / 3.5
+"""Motor mass over rated torque exponent of the Budinger et al. (2012) scaling laws."""
+MASS_COEFFICIENT = 1.2
+"""Illustrative motor mass [kg] of a 1 N*m rated motor (set from a catalogue)."""
+
+
+class MotorFamily(BaseModel):
+    """Rotor inertia and mass of a motor family against rated torque.
+
+    Attributes:
+        scaling: False holds every rotor inertia and motor mass at its nominal value.
+        inertia_exponent: ``J ~ T^p`` exponent [-].
+        mass_exponent: ``M ~ T^p`` exponent [-].
+        mass_coefficient: Motor mass at 1 N*m rated torque [kg].
+        motors_in_links: The robot's link masses already include the nominal motors.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    scaling: bool = True
+    inertia_exponent: float = Field(default=INERTIA_EXPONENT, ge=0.0)
+    mass_exponent: float = Field(default=MASS_EXPONENT, ge=0.0)
+    mass_coefficient: float = Field(default=MASS_COEFFICIENT, ge=0.0)
+    motors_in_links: bool = True
+
+    def rotor_inertia(
+        self, torque: FloatArray, nominal_torque: FloatArray, nominal_inertia: FloatArray
+    ):
+        """Rotor inertia [kg*m^2] at motor-side rated ``torque`` [N*m] (numpy or CasADi)."""
+        if not self.scaling:
+            return nominal_inertia + 0 * torque
+        return nominal_inertia * (torque / nominal_torque) ** self.inertia_exponent
+
+    def mass(self, torque: FloatArray, nominal_torque: FloatArray):
+        """Motor mass [kg] at motor-side rated ``torque`` [N*m] (numpy or CasADi)."""
+        if not self.scaling:
+            return self.mass_coefficient * nominal_torque**self.mass_exponent + 0 * torque
+        return self.mass_coefficient * torque**self.mass_exponent
+
+    def added_mass(self, torque: FloatArray, nominal_torque: FloatArray):
+        """Mass [kg] the motor adds to the link that carries it, over the robot's own."""
+        base = (
+            self.mass_coefficient * nominal_torque**self.mass_exponent
+            if self.motors_in_links
+            else 0.0
+        )
+        return self.mass(torque, nominal_torque) - base
+
+
+def carried_masses(added: FloatArray) -> FloatArray:
+    """Per-link carried mass [kg] from per-joint added motor mass: motor i+1 rides on link i.
+
+    Joint 1's motor sits on the base; the last link carries no motor.
+    """
+    added = np.asarray(added, dtype=float)
+    carried = np.zeros_like(added)
+    carried[:-1] = added[1:]
+    return carried

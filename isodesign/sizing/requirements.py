@@ -1,0 +1,173 @@
+"""Per-configuration required-torque coefficients: the isotropic surface, un-normalised.
+
+METHOD.md, "From analysis to sizing": with ``R = A J^-1`` split into rows ``r_v,i``, ``r_w,i``,
+gravity ``g_i`` and the weighted velocity forms ``Qhat_i = W^-1/2 Mhat_i W^-1/2``, the
+requirement ``(a, b, e)`` is met at a configuration iff, for every joint ``i``,
+
+.. math::
+
+    \\tau_{upper,i} \\ge g_i + a |r_{v,i}| + b |r_{w,i}| + e^2 \\max(\\lambda_{max}(\\hat Q_i), 0)
+
+    -\\tau_{lower,i} \\ge -g_i + a |r_{v,i}| + b |r_{w,i}| - e^2 \\min(\\lambda_{min}(\\hat Q_i), 0)
+
+Both right-hand sides are linear in ``(a, b, e^2)``; for fixed inertias they do not depend on
+the torque bounds, which makes the sizing problem an LP in the bounds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.terms import BoolArray, OperationalTerms
+from isodesign.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class RequirementLevels:
+    """Isotropic requirements met together.
+
+    Args:
+        a: Linear acceleration magnitude [m/s^2], >= 0 (0: not required).
+        b: Angular acceleration magnitude [rad/s^2], >= 0.
+        e: Weighted operational speed ``sqrt(theta^T W theta)`` [-], >= 0.
+    """
+
+    a: float = 0.0
+    b: float = 0.0
+    e: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("a", "b", "e"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise ConfigError(f"requirement {name} must be finite and >= 0, got {value}")
+
+    @property
+    def e2(self) -> float:
+        return self.e**2
+
+    def scaled(self, t: float) -> RequirementLevels:
+        """The budget-form family: ``(t a, t b, sqrt(t) e)``, i.e. ``e^2`` scaled by ``t``."""
+        return RequirementLevels(t * self.a, t * self.b, float(np.sqrt(t)) * self.e)
+
+
+@dataclass(frozen=True, eq=False)
+class RequirementCoefficients:
+    """Coefficients of the required torque at N configurations of an n-joint arm.
+
+    Attributes:
+        q: (N, n) configurations [rad].
+        linear: (N, n) ``|r_v,i|`` [N*m per m/s^2] (joint side).
+        angular: (N, n) ``|r_w,i|`` [N*m per rad/s^2].
+        velocity_upper: (N, n) ``max(lambda_max(Qhat_i), 0)`` [N*m].
+        velocity_lower: (N, n) ``-min(lambda_min(Qhat_i), 0)`` [N*m].
+        gravity: (N, n) gravity torque ``g_i`` [N*m].
+        singular: (N,) kinematically singular configurations (their coefficients are NaN).
+    """
+
+    q: FloatArray
+    linear: FloatArray
+    angular: FloatArray
+    velocity_upper: FloatArray
+    velocity_lower: FloatArray
+    gravity: FloatArray
+    singular: BoolArray
+
+    @property
+    def count(self) -> int:
+        return int(self.q.shape[0])
+
+    @property
+    def dof(self) -> int:
+        return int(self.q.shape[1])
+
+    def dynamic_upper(self, levels: RequirementLevels) -> FloatArray:
+        """(N, n) acceleration and velocity torque against the upper face [N*m]."""
+        return levels.a * self.linear + levels.b * self.angular + levels.e2 * self.velocity_upper
+
+    def dynamic_lower(self, levels: RequirementLevels) -> FloatArray:
+        """(N, n) acceleration and velocity torque against the lower face [N*m]."""
+        return levels.a * self.linear + levels.b * self.angular + levels.e2 * self.velocity_lower
+
+    def required_upper(self, levels: RequirementLevels) -> FloatArray:
+        """(N, n) smallest ``tau_upper`` meeting ``levels`` [N*m]."""
+        return self.gravity + self.dynamic_upper(levels)
+
+    def required_lower(self, levels: RequirementLevels) -> FloatArray:
+        """(N, n) smallest ``-tau_lower`` meeting ``levels`` [N*m]."""
+        return -self.gravity + self.dynamic_lower(levels)
+
+    def required_symmetric(self, levels: RequirementLevels) -> FloatArray:
+        """(N, n) smallest symmetric bound ``tau`` (``-tau <= torque <= tau``) [N*m]."""
+        return np.maximum(self.required_upper(levels), self.required_lower(levels))
+
+    def take(self, index: np.ndarray | slice) -> RequirementCoefficients:
+        return RequirementCoefficients(
+            q=self.q[index],
+            linear=self.linear[index],
+            angular=self.angular[index],
+            velocity_upper=self.velocity_upper[index],
+            velocity_lower=self.velocity_lower[index],
+            gravity=self.gravity[index],
+            singular=self.singular[index],
+        )
+
+
+def weighted_velocity_forms(op: OperationalTerms, weights: FloatArray | None) -> FloatArray:
+    """(N, n, 6, 6) ``Qhat_i = W^-1/2 Mhat_i W^-1/2`` (``W = diag(weights)``, identity if None)."""
+    if weights is None:
+        return op.velocity_forms
+    w = np.asarray(weights, dtype=float).reshape(-1)
+    if w.shape != (6,) or np.any(~np.isfinite(w)) or np.any(w <= 0):
+        raise ConfigError(
+            f"velocity weights must be 6 positive numbers, got {np.asarray(weights).tolist()}",
+            key="velocity_weights",
+        )
+    inv_sqrt = 1.0 / np.sqrt(w)
+    return op.velocity_forms * inv_sqrt[:, None] * inv_sqrt[None, :]
+
+
+def requirement_coefficients(
+    op: OperationalTerms, weights: FloatArray | None = None
+) -> RequirementCoefficients:
+    """The required-torque coefficients of every configuration in ``op``.
+
+    Args:
+        op: Operational terms (un-normalised, NaN at singular configurations).
+        weights: The 6 diagonal velocity weights of ``W`` [-]; identity if None.
+
+    Returns:
+        The batched coefficients; fully vectorised (batched ``eigvalsh`` of the 6x6 forms).
+    """
+    singular = np.asarray(op.singular, dtype=bool)
+    forms = weighted_velocity_forms(op, weights)
+    count, n = op.gravity.shape
+    eigenvalues = np.full((count, n, 6), np.nan)
+    regular = ~singular
+    if np.any(regular):
+        symmetric = 0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2))
+        eigenvalues[regular] = np.linalg.eigvalsh(symmetric)
+    return RequirementCoefficients(
+        q=np.asarray(op.q, dtype=float),
+        linear=np.linalg.norm(op.reflected[..., :3], axis=-1),
+        angular=np.linalg.norm(op.reflected[..., 3:], axis=-1),
+        velocity_upper=np.maximum(eigenvalues[..., -1], 0.0),
+        velocity_lower=-np.minimum(eigenvalues[..., 0], 0.0),
+        gravity=np.asarray(op.gravity, dtype=float),
+        singular=singular,
+    )
+
+
+def operational_terms(robot: RobotDescription, q: FloatArray) -> OperationalTerms:
+    """Operational terms of ``robot`` at ``q``: the compiled fast path, else the pinocchio loop."""
+    configurations = np.atleast_2d(np.asarray(q, dtype=float))
+    try:
+        from isodesign.dynamics.compiled import evaluate_operational
+    except ImportError:
+        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+        return operational_terms_pinocchio(robot, configurations)
+    return evaluate_operational(robot, configurations)

@@ -1,0 +1,188 @@
+"""The study's ``sizing:`` block, validated (pydantic, unknown keys forbidden).
+
+Example::
+
+    sizing:
+      method: convex              # convex | nlp
+      objective: min_cost         # min_cost | max_scale | min_mass (nlp only)
+      requirements: {a_iso: 5.0, b_iso: 20.0, e_max: 0.5}   # met together, everywhere
+      cost: [1, 1, 1, 1, 1, 1]    # per joint, on the joint-side torque bound [1/(N*m)]
+      caps: [200, 300, 150, null, null, null]               # joint side [N*m]
+      shared_motors: [[4, 5, 6]]  # one motor type: equal motor-side bounds
+      budget: {kind: torque, match_scale: [1, 1.15, 1.15, 1, 1, 1]}   # max_scale only
+
+Joint lists have one entry per joint (checked against the robot in
+:func:`isodesign.sizing.run.size_design`); joints in ``shared_motors`` are numbered from 1.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+
+from isodesign.sizing.motors import MotorFamily
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class RequirementSpec(_Strict):
+    """Isotropic requirements met together at every configuration (omit or 0: not required).
+
+    Attributes:
+        a_iso: Linear acceleration [m/s^2].
+        b_iso: Angular acceleration [rad/s^2].
+        e_max: Weighted operational speed [-] at which a and b must still hold.
+    """
+
+    a_iso: float = Field(default=0.0, ge=0.0)
+    b_iso: float = Field(default=0.0, ge=0.0)
+    e_max: float = Field(default=0.0, ge=0.0)
+
+    @model_validator(mode="after")
+    def _something_required(self) -> RequirementSpec:
+        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0:
+            raise ValueError("give at least one positive requirement of a_iso, b_iso, e_max")
+        return self
+
+
+class BudgetSpec(_Strict):
+    """The budget of the ``max_scale`` objective, spent on top of the robot's own bounds.
+
+    Attributes:
+        kind: ``torque`` (sum of added joint-side torque [N*m]) or ``cost`` (sum of cost times
+            added torque).
+        amount: The budget, >= 0.
+        match_scale: Instead of ``amount``: spend what these per-joint scale factors of the
+            robot's bounds would add (the paper's ``[1, 1.15, 1.15, 1, 1, 1]``).
+    """
+
+    kind: Literal["torque", "cost"] = "torque"
+    amount: float | None = Field(default=None, ge=0.0)
+    match_scale: list[PositiveFloat] | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> BudgetSpec:
+        if (self.amount is None) == (self.match_scale is None):
+            raise ValueError("give exactly one of amount or match_scale")
+        if self.match_scale is not None and any(s < 1 for s in self.match_scale):
+            raise ValueError("match_scale factors must be >= 1 (the budget adds torque)")
+        return self
+
+
+class ParetoSpec(_Strict):
+    """A requirement-versus-cost sweep: ``min_cost`` re-solved at each scale ``s`` of the
+    requirements, ``(s a, s b, sqrt(s) e)`` (the budget-form family).
+
+    Attributes:
+        scales: The requirement scales, > 0.
+    """
+
+    scales: list[PositiveFloat] = Field(min_length=1)
+
+
+class NlpSpec(_Strict):
+    """Options of the nonlinear (CasADi + IPOPT) sizing.
+
+    Attributes:
+        gear_ratio_range: ``[lo, hi]`` factors on the robot's ``|G|``; ``[1, 1]`` fixes them.
+        motor_speed_max: Motor speed limit [rad/s], one number or one per joint; default the
+            robot's ``motor_speed_max`` (no limit where unknown).
+        motors: The motor family (rotor inertia and mass against rated torque).
+        max_iterations: IPOPT iteration limit per solve.
+        tolerance: IPOPT ``tol``.
+        max_rounds: Outer rounds (eigenvector cuts and violated configurations added).
+    """
+
+    gear_ratio_range: tuple[PositiveFloat, PositiveFloat] = (0.5, 2.0)
+    motor_speed_max: float | list[float | None] | None = None
+    motors: MotorFamily = MotorFamily()
+    max_iterations: int = Field(default=500, ge=1)
+    tolerance: float = Field(default=1e-10, gt=0.0)
+    max_rounds: int = Field(default=12, ge=1)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> NlpSpec:
+        lo, hi = self.gear_ratio_range
+        if lo > hi:
+            raise ValueError(f"gear_ratio_range lower factor {lo} is above the upper {hi}")
+        return self
+
+
+class SizingSpec(_Strict):
+    """The ``sizing:`` block of a study (see the module docstring)."""
+
+    method: Literal["convex", "nlp"] = "convex"
+    objective: Literal["min_cost", "max_scale", "min_mass"] = "min_cost"
+    requirements: RequirementSpec
+    velocity_weights: list[PositiveFloat] | None = Field(default=None, min_length=6, max_length=6)
+    cost: list[PositiveFloat] | None = None
+    caps: list[PositiveFloat | None] | None = None
+    lower_bounds: list[PositiveFloat | None] | None = None
+    shared_motors: list[list[int]] = Field(default_factory=list)
+    budget: BudgetSpec | None = None
+    pareto: ParetoSpec | None = None
+    compare_with_scale: list[PositiveFloat] | None = None
+    binding_tolerance: float = Field(default=1e-6, gt=0.0, lt=1.0)
+    nlp: NlpSpec = NlpSpec()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> SizingSpec:
+        if self.objective == "max_scale" and self.budget is None:
+            raise ValueError("objective max_scale needs a budget")
+        if self.objective != "max_scale" and self.budget is not None:
+            raise ValueError(f"budget is only used by objective max_scale, not {self.objective}")
+        if self.objective == "min_mass" and self.method != "nlp":
+            raise ValueError("objective min_mass needs method nlp (motor masses are NLP variables)")
+        if self.method == "nlp" and self.objective == "max_scale":
+            raise ValueError("method nlp supports objectives min_cost and min_mass")
+        seen: set[int] = set()
+        for group in self.shared_motors:
+            if len(group) < 2:
+                raise ValueError(f"shared_motors group {group} needs at least two joints")
+            if any(j < 1 for j in group):
+                raise ValueError(f"shared_motors joints are numbered from 1, got {group}")
+            if seen & set(group):
+                raise ValueError(
+                    f"joint(s) {sorted(seen & set(group))} in two shared_motors groups"
+                )
+            seen |= set(group)
+        return self
+
+    def check_dof(self, dof: int) -> None:
+        """Raise :class:`ConfigError` when a per-joint list does not fit a ``dof``-joint robot."""
+        from isodesign.errors import ConfigError
+
+        for key in ("cost", "caps", "lower_bounds", "compare_with_scale"):
+            values = getattr(self, key)
+            if values is not None and len(values) != dof:
+                raise ConfigError(
+                    f"has {len(values)} entries but the robot has {dof} joints", key=f"sizing.{key}"
+                )
+        budget_scale = None if self.budget is None else self.budget.match_scale
+        if budget_scale is not None and len(budget_scale) != dof:
+            raise ConfigError(
+                f"has {len(budget_scale)} entries but the robot has {dof} joints",
+                key="sizing.budget.match_scale",
+            )
+        for index, group in enumerate(self.shared_motors):
+            if max(group) > dof:
+                raise ConfigError(
+                    f"joint {max(group)} does not exist (the robot has {dof} joints)",
+                    key=f"sizing.shared_motors.{index}",
+                )
+        speed = self.nlp.motor_speed_max
+        if isinstance(speed, list) and len(speed) != dof:
+            raise ConfigError(
+                f"has {len(speed)} entries but the robot has {dof} joints",
+                key="sizing.nlp.motor_speed_max",
+            )
+        if self.caps is not None and self.lower_bounds is not None:
+            for joint, (cap, low) in enumerate(zip(self.caps, self.lower_bounds, strict=True), 1):
+                if cap is not None and low is not None and low > cap:
+                    raise ConfigError(
+                        f"lower bound {low} N*m of joint {joint} is above its cap {cap} N*m",
+                        key="sizing.lower_bounds",
+                    )

@@ -1,0 +1,99 @@
+"""Independent re-verification of a sized design by re-analysis.
+
+The sized robot is evaluated afresh (its own rotor inertias, gear ratios and carried masses),
+then checked two ways: the combined requirement ``(a, b, e)`` face by face from freshly
+computed coefficients, and each requirement alone against the analysis layer's
+:func:`isodesign.analysis.isotropy.isotropy` (``a_iso >= a``, ``b_iso >= b``, ``e_max >= e``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    operational_terms,
+    requirement_coefficients,
+)
+
+VERIFY_TOLERANCE = 1e-6
+"""Relative tolerance of the re-verification (issue 5)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Verification:
+    """Re-analysis of a sized design at N configurations.
+
+    Attributes:
+        margin: (N, n) smallest relative face margin ``(bound - required) / bound`` [-].
+        a_iso: (N,) isotropic linear acceleration of the design [m/s^2] (analysis layer).
+        b_iso: (N,) isotropic angular acceleration [rad/s^2].
+        e_max: (N,) sustainable weighted speed [-].
+        status: (N,) analysis status per configuration.
+        levels: The requirement levels checked.
+        tolerance: Relative tolerance [-].
+    """
+
+    margin: FloatArray
+    a_iso: FloatArray
+    b_iso: FloatArray
+    e_max: FloatArray
+    status: np.ndarray
+    levels: RequirementLevels
+    tolerance: float
+
+    @property
+    def worst_margin(self) -> float:
+        return float(np.nanmin(self.margin)) if self.margin.size else np.inf
+
+    @property
+    def worst(self) -> tuple[int, int]:
+        """(configuration, 1-based joint) of the smallest margin."""
+        flat = int(np.nanargmin(self.margin))
+        config, joint = np.unravel_index(flat, self.margin.shape)
+        return int(config), int(joint) + 1
+
+    @property
+    def met(self) -> bool:
+        """Every requirement holds everywhere, combined and alone, to ``tolerance``."""
+        if np.any(np.isnan(self.margin)) or self.worst_margin < -self.tolerance:
+            return False
+        slack = 1.0 - self.tolerance
+        return bool(
+            np.all(self.a_iso >= slack * self.levels.a)
+            and np.all(self.b_iso >= slack * self.levels.b)
+            and np.all(self.e_max >= np.sqrt(slack) * self.levels.e)
+        )
+
+
+def verify_design(
+    robot: RobotDescription,
+    q: FloatArray,
+    levels: RequirementLevels,
+    *,
+    weights: FloatArray | None = None,
+    tolerance: float = VERIFY_TOLERANCE,
+) -> Verification:
+    """Re-analyse ``robot`` (the sized design) at ``q`` against ``levels``."""
+    from isodesign.analysis.isotropy import isotropy
+
+    op = operational_terms(robot, q)
+    coefficients = requirement_coefficients(op, weights)
+    upper, lower = robot.torque_upper, -robot.torque_lower
+    margin = np.minimum(
+        (upper - coefficients.required_upper(levels)) / upper,
+        (lower - coefficients.required_lower(levels)) / lower,
+    )
+    batch = isotropy(op, robot.torque_lower, robot.torque_upper, weights)
+    return Verification(
+        margin=margin,
+        a_iso=np.asarray(batch.a_iso, dtype=float),
+        b_iso=np.asarray(batch.b_iso, dtype=float),
+        e_max=np.asarray(batch.e_max, dtype=float),
+        status=np.asarray(batch.status),
+        levels=levels,
+        tolerance=tolerance,
+    )
