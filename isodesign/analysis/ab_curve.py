@@ -1,0 +1,148 @@
+"""The a-b isotropicity curve: every ``|vdot| <= a`` together with every ``|wdot| <= b``.
+
+Feasible iff, for every actuator i,
+
+.. math::
+
+    a |e_{v,i}| + b |e_{\\omega,i}| \\le \\min(s_i^+ - e^2 \\lambda_i^+,\\ s_i^- - e^2 \\lambda_i^-),
+
+(``e = 0`` in the paper's figures; a positive ``speed`` gives the slice of the a-b-e surface
+at that speed). The boundary is the exact lower envelope of these lines in the (b, a) plane.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.analysis.envelope import lower_envelope
+from isodesign.analysis.isotropy import (
+    STATUS_GRAVITY_OVERLOAD,
+    STATUS_OK,
+    STATUS_SINGULAR,
+    velocity_extremes,
+)
+from isodesign.analysis.normalise import NormalisedTerms
+from isodesign.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class ABVertex:
+    """A vertex of the a-b curve.
+
+    Attributes:
+        b: Angular acceleration [rad/s^2].
+        a: Linear acceleration [m/s^2].
+        limit_joint: Actuator (from 1) of the segment starting at this vertex; for the last
+            vertex (``a = 0``) the actuator of the segment ending there, i.e. the one limiting b.
+    """
+
+    b: float
+    a: float
+    limit_joint: int
+
+
+@dataclass(frozen=True)
+class ABSegment:
+    """A straight piece of the curve, limited by one actuator ([rad/s^2], [m/s^2])."""
+
+    b_start: float
+    b_end: float
+    a_start: float
+    a_end: float
+    limit_joint: int
+
+
+@dataclass(frozen=True)
+class ABCurve:
+    """The a-b isotropicity curve of one configuration.
+
+    Attributes:
+        vertices: From ``b = 0, a = a_iso`` to ``a = 0, b = b_iso``; empty unless status is ok.
+        segments: ``len(vertices) - 1`` pieces between consecutive vertices.
+        status: ``"ok"``, ``"singular"`` or ``"gravity_overload"`` (some slack, after the
+            velocity torques at ``speed``, is negative: no acceleration is isotropic).
+        speed: The weighted operational speed ``e`` of this slice.
+    """
+
+    vertices: tuple[ABVertex, ...]
+    segments: tuple[ABSegment, ...]
+    status: str
+    speed: float = 0.0
+
+    @property
+    def a_iso(self) -> float:
+        return self.vertices[0].a if self.vertices else float("nan")
+
+    @property
+    def b_iso(self) -> float:
+        return self.vertices[-1].b if self.vertices else float("nan")
+
+    def a_at(self, b: float | np.ndarray) -> np.ndarray:
+        """Largest isotropic a [m/s^2] with isotropic angular acceleration ``b`` [rad/s^2]."""
+        if not self.vertices:
+            return np.full(np.shape(b), np.nan)
+        bs = np.array([v.b for v in self.vertices])
+        as_ = np.array([v.a for v in self.vertices])
+        if len(bs) > 1 and bs[-1] == bs[-2]:  # vertical last piece: a drops to 0 at b_iso
+            bs, as_ = bs[:-1], as_[:-1]
+        value = np.interp(b, bs, as_, right=0.0)
+        return np.where(np.asarray(b) > self.b_iso, np.nan, value)
+
+    def to_dict(self) -> list[dict[str, float | int]]:
+        """The vertices as ``[{"b": ..., "a": ..., "limit_joint": ...}, ...]``."""
+        return [{"b": v.b, "a": v.a, "limit_joint": v.limit_joint} for v in self.vertices]
+
+
+def ab_curve(
+    norm: NormalisedTerms,
+    index: int,
+    *,
+    speed: float = 0.0,
+    weights: np.ndarray | None = None,
+) -> ABCurve:
+    """The a-b isotropicity curve of configuration ``index``.
+
+    Args:
+        norm: Normalised terms of a batch.
+        index: Configuration within the batch.
+        speed: Weighted operational speed ``e`` (>= 0) at which the slice is taken.
+        weights: Diagonal of the velocity weight ``W`` (default identity).
+
+    Returns:
+        The :class:`ABCurve`.
+
+    Raises:
+        ConfigError: A negative or non-finite speed.
+    """
+    if not (np.isfinite(speed) and speed >= 0.0):
+        raise ConfigError(f"speed must be finite and >= 0, got {speed}", key="speed")
+    if norm.singular[index]:
+        return ABCurve((), (), STATUS_SINGULAR, speed)
+    slack = norm.slack[index]
+    if speed > 0.0:
+        one = norm.take(int(index))
+        upper, lower = velocity_extremes(one, weights)
+        slack = np.minimum(
+            norm.slack_upper[index] - speed**2 * upper[0],
+            norm.slack_lower[index] - speed**2 * lower[0],
+        )
+    if np.any(slack < 0.0):
+        return ABCurve((), (), STATUS_GRAVITY_OVERLOAD, speed)
+    linear = np.linalg.norm(norm.linear[index], axis=1)
+    angular = np.linalg.norm(norm.angular[index], axis=1)
+    corners = lower_envelope(linear, angular, slack)
+    vertices = tuple(ABVertex(c.x, c.y, c.constraint + 1) for c in corners)
+    segments = tuple(
+        ABSegment(start.b, end.b, start.a, end.a, start.limit_joint)
+        for start, end in zip(vertices[:-1], vertices[1:], strict=True)
+    )
+    return ABCurve(vertices, segments, STATUS_OK, speed)
+
+
+def ab_curves(
+    norm: NormalisedTerms, *, speed: float = 0.0, weights: np.ndarray | None = None
+) -> list[ABCurve]:
+    """:func:`ab_curve` for every configuration of the batch."""
+    return [ab_curve(norm, k, speed=speed, weights=weights) for k in range(norm.count)]

@@ -1,0 +1,215 @@
+"""Everything the analysis says about one configuration (what ``isodesign analyse`` prints)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.analysis.ab_curve import ABCurve, ab_curve
+from isodesign.analysis.isotropy import STATUS_OK, isotropy_from_normalised, velocity_weights
+from isodesign.analysis.manipulability import dynamic_manipulability
+from isodesign.analysis.normalise import normalise
+from isodesign.analysis.polytope import PolytopeCheck, polytope_check
+from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
+from isodesign.description.robot import Payload, RobotDescription
+from isodesign.dynamics.terms import FloatArray, OperationalTerms
+from isodesign.errors import ConfigError
+
+Evaluator = Callable[[RobotDescription, FloatArray], OperationalTerms]
+
+
+@dataclass(frozen=True)
+class Yoshikawa:
+    """Smallest semi-axes of Yoshikawa's ellipsoids (see :mod:`isodesign.analysis.manipulability`)."""
+
+    combined: float
+    combined_gravity: float
+    linear: float
+    linear_gravity: float
+    angular: float
+    angular_gravity: float
+
+
+@dataclass(frozen=True, eq=False)
+class ConfigurationAnalysis:
+    """The isotropic characteristics of one configuration.
+
+    Float values are NaN and limiting joints 0 when ``status == "singular"``; see
+    :class:`~isodesign.analysis.isotropy.IsotropyBatch` for the conventions.
+
+    Attributes:
+        robot: The analysed arm (bounds scaled, payload attached).
+        q: (n,) configuration [rad].
+        weights: (6,) velocity weights (diagonal of W).
+        status: ``"ok"``, ``"singular"`` or ``"gravity_overload"``.
+        a_iso: Isotropic linear acceleration [m/s^2]; ``a_limit_joint`` its actuator.
+        b_iso: Isotropic angular acceleration [rad/s^2]; ``b_limit_joint`` its actuator.
+        e_max: Sustainable weighted speed at a = b = 0; ``e_limit_joint`` its actuator.
+        kappa_Ev: Condition number of ``E_v`` [-].
+        kappa_Ew: Condition number of ``E_w`` [-].
+        jacobian_conditioning: ``sigma_min(J)/sigma_max(J)`` [-].
+        ab_curve: The a-b isotropicity curve (at e = 0).
+        surface: The a-b-e surface (facets, a-e and b-e curves).
+        yoshikawa: Yoshikawa's smallest semi-axes, or None if singular.
+        polytope: The convex-optimisation check of a, or None unless status is ok.
+    """
+
+    robot: RobotDescription
+    q: FloatArray
+    weights: FloatArray
+    status: str
+    a_iso: float
+    a_limit_joint: int
+    b_iso: float
+    b_limit_joint: int
+    e_max: float
+    e_limit_joint: int
+    kappa_Ev: float
+    kappa_Ew: float
+    jacobian_conditioning: float
+    ab_curve: ABCurve
+    surface: IsotropicSurface
+    yoshikawa: Yoshikawa | None
+    polytope: PolytopeCheck | None
+
+    def to_dict(self) -> dict[str, object]:
+        """Plain JSON-ready data; every non-finite number (singular values, infinite e_max) is None."""
+
+        def number(value: float) -> float | None:
+            return float(value) if math.isfinite(value) else None
+
+        def speed_curve(curve: SpeedCurve) -> list[dict[str, object]]:
+            return [
+                {"e": number(v.e), curve.quantity: v.value, "limit_joint": v.joint, "face": v.face}
+                for v in curve.vertices
+            ]
+
+        return {
+            "robot": self.robot.name,
+            "q": self.q.tolist(),
+            "status": self.status,
+            "a_iso": number(self.a_iso),
+            "a_limit_joint": self.a_limit_joint or None,
+            "b_iso": number(self.b_iso),
+            "b_limit_joint": self.b_limit_joint or None,
+            "e_max": number(self.e_max),
+            "e_limit_joint": self.e_limit_joint or None,
+            "kappa_Ev": number(self.kappa_Ev),
+            "kappa_Ew": number(self.kappa_Ew),
+            "jacobian_conditioning": number(self.jacobian_conditioning),
+            "ab_curve": self.ab_curve.to_dict(),
+            "a_e_curve": speed_curve(self.surface.a_e_curve),
+            "b_e_curve": speed_curve(self.surface.b_e_curve),
+            "yoshikawa": None
+            if self.yoshikawa is None
+            else {k: number(v) for k, v in vars(self.yoshikawa).items()},
+            "polytope_a_iso": None if self.polytope is None else self.polytope.a_iso,
+            "chebyshev_radius": None if self.polytope is None else self.polytope.chebyshev_radius,
+        }
+
+
+def default_evaluator() -> Evaluator:
+    """The compiled CasADi path if it is available, else the pinocchio reference."""
+    try:
+        from isodesign.dynamics.compiled import evaluate_operational
+    except ImportError:
+        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+        return operational_terms_pinocchio
+    return evaluate_operational
+
+
+def prepared_robot(
+    robot: RobotDescription,
+    *,
+    scale: FloatArray | None = None,
+    payload: float | Payload | None = None,
+) -> RobotDescription:
+    """``robot`` with its torque bounds scaled joint by joint and a payload attached.
+
+    Raises:
+        ConfigError: Wrong number of scale factors, a factor <= 0, or a negative payload mass.
+    """
+    if scale is not None:
+        factors = np.asarray(scale, dtype=float).reshape(-1)
+        if factors.shape != (robot.dof,):
+            raise ConfigError(
+                f"scale needs {robot.dof} values (one per joint), got {factors.size}", key="scale"
+            )
+        if not np.all(np.isfinite(factors) & (factors > 0.0)):
+            raise ConfigError(
+                f"scale factors must be positive, got {factors.tolist()}", key="scale"
+            )
+        robot = robot.with_torque_scale(factors)
+    if payload is not None:
+        if not isinstance(payload, Payload):
+            mass = float(payload)
+            if not (math.isfinite(mass) and mass >= 0.0):
+                raise ConfigError(f"payload mass must be >= 0 kg, got {payload}", key="payload")
+            payload = Payload(mass)
+        robot = robot.with_payload(payload)
+    return robot
+
+
+def analyse_configuration(
+    robot: RobotDescription,
+    q: FloatArray,
+    *,
+    weights: FloatArray | None = None,
+    scale: FloatArray | None = None,
+    payload: float | Payload | None = None,
+    evaluator: Evaluator | None = None,
+) -> ConfigurationAnalysis:
+    """Analyse one configuration: a, b, e_max, kappas, a-b curve, surface and comparisons.
+
+    Args:
+        robot: The arm.
+        q: (n,) joint configuration [rad].
+        weights: Diagonal of the velocity weight ``W`` over ``[v; w]`` (default identity).
+        scale: (n,) factors multiplying the torque bounds joint by joint.
+        payload: Payload at the tool point: a mass [kg] (point mass) or a :class:`Payload`.
+        evaluator: Computes the operational terms (default :func:`default_evaluator`).
+
+    Returns:
+        The :class:`ConfigurationAnalysis`.
+
+    Raises:
+        ConfigError: Bad q, weights, scale or payload.
+    """
+    config = np.asarray(q, dtype=float).reshape(-1)
+    if config.shape != (robot.dof,):
+        raise ConfigError(f"q needs {robot.dof} joint values, got {config.size}", key="q")
+    if not np.all(np.isfinite(config)):
+        raise ConfigError(f"q must be finite, got {config.tolist()}", key="q")
+    w = velocity_weights(weights)
+    robot = prepared_robot(robot, scale=scale, payload=payload)
+    op = (evaluator or default_evaluator())(robot, config[None, :])
+    norm = normalise(op, robot.torque_lower, robot.torque_upper)
+    iso = isotropy_from_normalised(norm, w)
+    status = str(iso.status[0])
+    yoshikawa = None
+    if not norm.singular[0]:
+        batch = dynamic_manipulability(norm)
+        yoshikawa = Yoshikawa(**{k: float(getattr(batch, k)[0]) for k in vars(batch)})
+    return ConfigurationAnalysis(
+        robot=robot,
+        q=config,
+        weights=w,
+        status=status,
+        a_iso=float(iso.a_iso[0]),
+        a_limit_joint=int(iso.a_limit_joint[0]),
+        b_iso=float(iso.b_iso[0]),
+        b_limit_joint=int(iso.b_limit_joint[0]),
+        e_max=float(iso.e_max[0]),
+        e_limit_joint=int(iso.e_limit_joint[0]),
+        kappa_Ev=float(iso.kappa_Ev[0]),
+        kappa_Ew=float(iso.kappa_Ew[0]),
+        jacobian_conditioning=float(norm.jacobian_conditioning[0]),
+        ab_curve=ab_curve(norm, 0),
+        surface=isotropic_surface(norm, 0, weights=w),
+        yoshikawa=yoshikawa,
+        polytope=polytope_check(norm, 0) if status == STATUS_OK else None,
+    )

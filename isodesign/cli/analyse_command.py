@@ -1,0 +1,138 @@
+"""``isodesign analyse ROBOT --q ...``: the isotropic characteristics of one configuration.
+
+Prints a readable summary, or with ``--json`` one JSON object (SI units, joints from 1, null
+for values that do not exist, e.g. at a singular configuration).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
+from isodesign.description.robot import RobotDescription
+from isodesign.errors import ConfigError
+
+
+def parse_values(text: str, option: str, count: int | None = None) -> np.ndarray:
+    """Comma- (or space-) separated numbers of a command-line option.
+
+    Raises:
+        ConfigError: An entry is not a finite number, or their count is not ``count``.
+    """
+    parts = [part for part in text.replace(",", " ").split() if part]
+    try:
+        values = np.array([float(part) for part in parts])
+    except ValueError:
+        raise ConfigError(f"{option} must be comma-separated numbers, got {text!r}") from None
+    if not np.all(np.isfinite(values)):
+        raise ConfigError(f"{option} values must be finite, got {text!r}")
+    if count is not None and values.size != count:
+        raise ConfigError(f"{option} needs {count} values, got {values.size} ({text!r})")
+    return values
+
+
+def _load(robot: str, tool: str | None) -> tuple[RobotDescription, list[str]]:
+    """The robot and its loader warnings (shown only after a successful analysis, so that bad
+    input stays a one-line error)."""
+    from isodesign.description import load_robot
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        description = load_robot(
+            robot, tool=None if tool is None else parse_values(tool, "--tool", 3)
+        )
+    return description, [str(warning.message) for warning in caught]
+
+
+def _number(value: float, unit: str = "") -> str:
+    if math.isnan(value):
+        return "-"
+    return f"{value:.4g}{' ' + unit if unit else ''}"
+
+
+def summary(analysis: ConfigurationAnalysis) -> str:
+    """The readable report of one analysis."""
+    q = ", ".join(f"{v:.4g}" for v in analysis.q)
+    lines = [f"{analysis.robot.name} at q = [{q}] rad: status {analysis.status}"]
+    if analysis.status == "singular":
+        lines.append(
+            f"  kinematically singular (sigma_min/sigma_max of J = {analysis.jacobian_conditioning:.3g})"
+        )
+        return "\n".join(lines)
+    face = analysis.surface.e_limit_face
+    rows = [
+        ("a (isotropic linear acc.)", _number(analysis.a_iso, "m/s^2"), analysis.a_limit_joint, ""),
+        (
+            "b (isotropic angular acc.)",
+            _number(analysis.b_iso, "rad/s^2"),
+            analysis.b_limit_joint,
+            "",
+        ),
+        ("e_max (sustainable speed)", _number(analysis.e_max), analysis.e_limit_joint, face),
+    ]
+    for name, value, joint, side in rows:
+        limit = f"limited by joint {joint}" + (f" ({side} bound)" if side else "") if joint else ""
+        lines.append(f"  {name:<28}{value:<18}{limit}")
+    lines.append(
+        f"  kappa(E_v) = {_number(analysis.kappa_Ev)}   kappa(E_w) = {_number(analysis.kappa_Ew)}"
+    )
+    if analysis.ab_curve.vertices:
+        lines.append("  a-b curve (b [rad/s^2], a [m/s^2], limiting joint of the next piece):")
+        lines += [
+            f"    {v.b:10.4g} {v.a:10.4g}   {v.limit_joint}" for v in analysis.ab_curve.vertices
+        ]
+    if analysis.polytope is not None and analysis.yoshikawa is not None:
+        lines.append(
+            f"  checks: a by Clarabel = {analysis.polytope.a_iso:.6g} m/s^2; Yoshikawa smallest "
+            f"semi-axis (linear, with gravity) = {analysis.yoshikawa.linear_gravity:.4g} m/s^2"
+        )
+    return "\n".join(lines)
+
+
+def analyse(
+    robot: Annotated[str, typer.Argument(help="Robot file (YAML) or built-in name, e.g. puma560.")],
+    q: Annotated[
+        str, typer.Option("--q", help="Joint values 'q1,...,qn' [rad], e.g. --q=-0.5,1.2,...")
+    ],
+    deg: Annotated[bool, typer.Option("--deg", help="Read --q in degrees.")] = False,
+    tool: Annotated[
+        str | None,
+        typer.Option("--tool", help="Operational point 'x,y,z' [m] in the last link frame."),
+    ] = None,
+    scale: Annotated[
+        str | None,
+        typer.Option("--scale", help="Torque-bound factors 's1,...,sn', joint by joint."),
+    ] = None,
+    weights: Annotated[
+        str | None, typer.Option("--weights", help="Velocity weights 'w1,...,w6' over [v; w].")
+    ] = None,
+    payload: Annotated[
+        float | None, typer.Option("--payload", help="Point-mass payload at the tool [kg].")
+    ] = None,
+    json_: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Isotropic accelerations, sustainable speed and a-b curve at one configuration."""
+    description, loader_warnings = _load(robot, tool)
+    n = description.dof
+    config = parse_values(q, "--q", n)
+    if deg:
+        config = np.deg2rad(config)
+    analysis = analyse_configuration(
+        description,
+        config,
+        weights=None if weights is None else parse_values(weights, "--weights", 6),
+        scale=None if scale is None else parse_values(scale, "--scale", n),
+        payload=payload,
+    )
+    if json_:
+        typer.echo(json.dumps(analysis.to_dict()))
+    else:
+        typer.echo(summary(analysis))
+    for message in loader_warnings:
+        typer.echo(f"warning: {message}", err=True)
