@@ -153,10 +153,10 @@ def build_configurations(
                 raise ConfigError(
                     f"has {len(row)} joint values, the robot {robot.name!r} has {n}",
                     file=file,
-                    key=f"configurations.values.{i}",
+                    key=f"configurations.values.{i + 1}",
                 )
             if not all(math.isfinite(v) for v in row):
-                raise ConfigError("values must be finite", file=file, key=f"configurations.values.{i}")
+                raise ConfigError("values must be finite", file=file, key=f"configurations.values.{i + 1}")
         array = np.array(spec.values, dtype=float)
         values = (np.deg2rad(array) if spec.units == "deg" else array).tolist()
         return ConfigurationSet(

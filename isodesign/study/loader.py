@@ -100,6 +100,11 @@ def load_study(path: str | Path) -> Study:
         raise ConfigError(
             f"the name {SIZED_VARIANT!r} is reserved for the sizing result", file=file, key="variants"
         )
+    if spec.sizing is not None and hasattr(spec.sizing, "check_dof"):
+        try:
+            spec.sizing.check_dof(n)
+        except ConfigError as error:
+            raise ConfigError(error.detail, file=file, key=error.key) from None
     variants = tuple((name, np.array(variants_spec[name], dtype=float)) for name in sorted(variants_spec))
     configurations = build_configurations(spec.configurations, robot, file=file)
     names = set(variants_spec) | ({SIZED_VARIANT} if spec.sizing is not None else set())

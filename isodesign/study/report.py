@@ -76,7 +76,7 @@ def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Map
         + ("; `sized` (the sizing result)" if "sized" in summaries else ""),
         f"- Velocity weights W: {study.weights.tolist()}",
         f"- Analyses: {', '.join(spec.analyses)}; study hash `{study.study_hash}`",
-        f"- Rows by status: "
+        "- Rows by status: "
         + "; ".join(
             f"{v}: " + ", ".join(f"{k} {n}" for k, n in counts.items() if n)
             for v, counts in result.status_counts.items()

@@ -72,7 +72,8 @@ class Verdict:
     @property
     def text(self) -> str:
         sign = ">=" if self.side == "min" else "<="
-        return f"{self.metric} {sign} {self.threshold:g} {UNITS[self.metric]}"
+        unit = UNITS[self.metric]
+        return f"{self.metric} {sign} {self.threshold:g}" + ("" if unit == "-" else f" {unit}")
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ class SizingOutcome:
     robot: RobotDescription | None
     table: Any
     manifest: dict[str, Any]
+    extra_tables: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -99,8 +100,15 @@ def _size(study: Study) -> SizingOutcome | None:
     from isodesign.sizing.run import size_design
 
     block = study.configurations.block(0, study.configurations.count)
-    result = size_design(study.spec.sizing, study.robot, block.q[block.in_limits], study.path.parent)
-    return SizingOutcome(str(result.status), result.robot, result.table, dict(result.manifest))
+    result = size_design(
+        study.spec.sizing,
+        study.robot,
+        block.q[block.in_limits],
+        study.path.parent,
+        weights=study.weights,
+    )
+    extra = {f"sizing_{name}": table for name, table in getattr(result, "tables", {}).items()}
+    return SizingOutcome(str(result.status), result.robot, result.table, dict(result.manifest), extra)
 
 
 def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]:
@@ -208,6 +216,10 @@ def run_study(
         files["sizing"] = out / "sizing.csv"
         with atomic_file(files["sizing"]) as stream:
             stream.write(sizing.table.to_csv(index=False, float_format="%.10g").encode())
+        for name, table in sizing.extra_tables.items():
+            files[name] = out / f"{name}.csv"
+            with atomic_file(files[name]) as stream:
+                stream.write(table.to_csv(index=False, float_format="%.10g").encode())
 
     requirements = None
     if study.spec.requirements is not None:

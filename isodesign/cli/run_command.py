@@ -1,0 +1,136 @@
+"""``isodesign run STUDY.yaml``: run a study and gate on its requirements.
+
+Exit codes: 0 success, 1 a stated requirement is violated (the worst violations are printed)
+or the sizing found no design, 2 bad input (raised as ConfigError; nothing is written).
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from isodesign.errors import ConfigError
+from isodesign.study.backends import check_backend_options
+from isodesign.study.loader import Study, load_study
+from isodesign.study.requirements import UNITS
+from isodesign.study.runner import StudyResult, run_study
+
+EXIT_REQUIREMENT_VIOLATED = 1
+
+
+def _print_warnings(caught: list[warnings.WarningMessage]) -> None:
+    for warning in caught:
+        print(f"warning: {warning.message}", file=sys.stderr)
+
+
+def output_directory(study: Study, out: Path | None) -> Path:
+    """``--out``, else the study's ``output.dir``, else ``results/<name>``."""
+    if out is not None:
+        target = out
+    elif study.spec.output.dir is not None:
+        target = Path(study.spec.output.dir)
+    else:
+        target = Path("results") / study.name
+    if target.exists() and not target.is_dir():
+        raise ConfigError(f"{target} exists and is not a directory", key="--out")
+    return target
+
+
+def _violations(study: Study, result: StudyResult) -> list[str]:
+    lines = []
+    if result.sizing is not None and result.sizing.robot is None:
+        lines.append(f"sizing found no design: status {result.sizing.status}")
+    if result.requirements is None:
+        return lines
+    for verdict in result.requirements.verdicts:
+        if verdict.passed:
+            continue
+        lines.append(
+            f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} "
+            "configurations; worst:"
+        )
+        for v in verdict.worst:
+            q = study.configurations.block(v.config_id, v.config_id + 1).q[0]
+            degrees = ", ".join(f"{x:.4g}" for x in np.rad2deg(q))
+            value = "singular" if v.value != v.value else f"{v.value:.6g} {UNITS[verdict.metric]}"
+            joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
+            lines.append(
+                f"  variant {v.variant}, config_id {v.config_id}, q = [{degrees}] deg: "
+                f"{verdict.metric} = {value}{joint}"
+            )
+    return lines
+
+
+def _progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
+    if quiet or not sys.stderr.isatty():
+        return None, None
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    bar = Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        transient=True,
+    )
+    task = bar.add_task("chunks", total=None)
+
+    def update(done: int, total: int) -> None:
+        bar.update(task, completed=done, total=total)
+
+    return bar, update
+
+
+def run(
+    study: Path = typer.Argument(..., help="The study file (YAML)."),
+    out: Path | None = typer.Option(None, "--out", help="Output directory [default: results/<name>]."),
+    backend: str = typer.Option("serial", "--backend", help="serial, process or dask."),
+    workers: int | None = typer.Option(None, "--workers", help="Worker count [default: CPU count]."),
+    scheduler: str | None = typer.Option(
+        None, "--scheduler", help="Dask scheduler address; a LocalCluster is started without it."
+    ),
+    resume: bool = typer.Option(False, "--resume", help="Continue from the chunks of an interrupted run."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary."),
+) -> None:
+    """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
+    check_backend_options(backend, workers, scheduler)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        loaded = load_study(study)
+    if not quiet:
+        _print_warnings(caught)
+    target = output_directory(loaded, out)
+    bar, update = _progress_bar(quiet)
+    if bar is not None:
+        bar.start()
+    try:
+        result = run_study(
+            loaded,
+            target,
+            backend=backend,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            progress=update,
+            command=list(sys.argv),
+        )
+    finally:
+        if bar is not None:
+            bar.stop()
+    if not quiet:
+        resumed = f" ({result.chunks_resumed} resumed)" if result.chunks_resumed else ""
+        print(
+            f"{loaded.name}: {loaded.configurations.count} configurations x "
+            f"{len(result.status_counts)} variants in {result.chunks} chunks{resumed}, "
+            f"{result.timings['total']:.2f} s -> {target}"
+        )
+        if result.requirements is not None and result.requirements.passed:
+            print("requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts))
+    if not result.passed:
+        for line in _violations(loaded, result):
+            print(line, file=sys.stderr)
+        raise typer.Exit(EXIT_REQUIREMENT_VIOLATED)

@@ -1,0 +1,62 @@
+"""``isodesign validate FILE...``: check robot and study files without running anything.
+
+A robot file has a ``joints`` key, a study file ``configurations`` or ``analyses``. Each bad
+file gives one line ``error: FILE: key.path: what is wrong`` on stderr; exit 2 if any is bad
+(the last error is raised, so the command line prints it and sets the code).
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+import typer
+
+from isodesign.description import validate_robot_file
+from isodesign.errors import ConfigError
+from isodesign.study.loader import load_study, read_yaml
+
+
+def validate_file(path: Path) -> str:
+    """Validate one robot or study file; a one-line description of it.
+
+    Raises:
+        ConfigError: The file is invalid or of neither kind.
+    """
+    data = read_yaml(path)
+    if isinstance(data, dict) and "joints" in data:
+        robot = validate_robot_file(path)
+        return f"robot {robot.name!r}, {robot.dof} joints"
+    if isinstance(data, dict) and ("configurations" in data or "analyses" in data):
+        study = load_study(path)
+        return (
+            f"study {study.name!r}, {study.configurations.count} configurations, "
+            f"variants {', '.join(study.variant_names)}"
+        )
+    raise ConfigError(
+        "neither a robot file (has `joints`) nor a study file (has `configurations`)", file=path
+    )
+
+
+def validate(
+    files: list[Path] = typer.Argument(..., help="Robot and study files (YAML)."),
+) -> None:
+    """Check robot and study files; exit 0 when all are valid, 2 otherwise."""
+    failures: list[ConfigError] = []
+    for path in files:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                text = validate_file(path)
+            except ConfigError as error:
+                failures.append(error)
+                if len(failures) > 1:
+                    print(f"error: {failures[-2]}", file=sys.stderr)
+                continue
+        for warning in caught:
+            print(f"warning: {warning.message}", file=sys.stderr)
+        print(f"{path}: ok ({text})")
+    if failures:
+        # the command line prints the last one and exits with code 2
+        raise failures[-1]
