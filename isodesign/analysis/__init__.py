@@ -1,1 +1,43 @@
-"""analysis layer."""
+"""The ellipsoid-expansion analysis: normalisation, isotropic accelerations, curves, surface, checks.
+
+Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
+workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy`` and ``ab_curve``
+share their module's name, so import them from the module: ``from isodesign.analysis.isotropy
+import isotropy``.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+_EXPORTS = {
+    "ABCurve": "ab_curve",
+    "ABSegment": "ab_curve",
+    "ABVertex": "ab_curve",
+    "ab_curves": "ab_curve",
+    "ConfigurationAnalysis": "configuration",
+    "analyse_configuration": "configuration",
+    "IsotropyBatch": "isotropy",
+    "isotropy_from_normalised": "isotropy",
+    "ManipulabilityBatch": "manipulability",
+    "dynamic_manipulability": "manipulability",
+    "NormalisedTerms": "normalise",
+    "normalise": "normalise",
+    "PolytopeCheck": "polytope",
+    "isotropic_acceleration_by_optimisation": "polytope",
+    "polytope_check": "polytope",
+    "IsotropicSurface": "surface",
+    "SpeedCurve": "surface",
+    "isotropic_surface": "surface",
+    "plot_ab_curves": "plots",
+    "plot_isotropy_curves": "plots",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)

@@ -12,6 +12,7 @@ at that speed). The boundary is the exact lower envelope of these lines in the (
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,7 +137,7 @@ def ab_curve(
     vertices = tuple(ABVertex(c.x, c.y, c.constraint + 1) for c in corners)
     segments = tuple(
         ABSegment(start.b, end.b, start.a, end.a, start.limit_joint)
-        for start, end in zip(vertices[:-1], vertices[1:], strict=True)
+        for start, end in itertools.pairwise(vertices)
     )
     return ABCurve(vertices, segments, STATUS_OK, speed)
 

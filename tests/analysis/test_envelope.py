@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -41,7 +43,7 @@ def test_envelope_matches_the_minimum_of_the_lines(seed):
     x = np.linspace(0.0, vertices[-1].x, 501)
     expected = np.maximum(_brute_force(weight, slope, bound, x), 0.0)
     assert np.allclose(_interpolated(vertices, x), expected, rtol=ENVELOPE_TOLERANCE, atol=1e-12)
-    for start, end in zip(vertices[:-1], vertices[1:], strict=True):
+    for start, end in itertools.pairwise(vertices):
         middle = 0.5 * (start.x + end.x)
         k = start.constraint
         on_line = (bound[k] - slope[k] * middle) / weight[k]
