@@ -9,6 +9,7 @@ from __future__ import annotations
 import sys
 import warnings
 from pathlib import Path
+from typing import Annotated
 
 import numpy as np
 import typer
@@ -86,15 +87,24 @@ def _progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
 
 
 def run(
-    study: Path = typer.Argument(..., help="The study file (YAML)."),
-    out: Path | None = typer.Option(None, "--out", help="Output directory [default: results/<name>]."),
-    backend: str = typer.Option("serial", "--backend", help="serial, process or dask."),
-    workers: int | None = typer.Option(None, "--workers", help="Worker count [default: CPU count]."),
-    scheduler: str | None = typer.Option(
-        None, "--scheduler", help="Dask scheduler address; a LocalCluster is started without it."
-    ),
-    resume: bool = typer.Option(False, "--resume", help="Continue from the chunks of an interrupted run."),
-    quiet: bool = typer.Option(False, "--quiet", help="No progress bar and no summary."),
+    study: Annotated[Path, typer.Argument(help="The study file (YAML).")],
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Output directory (default: results/NAME).")
+    ] = None,
+    backend: Annotated[str, typer.Option("--backend", help="serial, process or dask.")] = "serial",
+    workers: Annotated[
+        int | None, typer.Option("--workers", help="Worker count (default: the CPU count).")
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler", help="Dask scheduler address; a LocalCluster is started without it."
+        ),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue from the chunks of an interrupted run.")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar and no summary.")] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
     check_backend_options(backend, workers, scheduler)
@@ -129,7 +139,9 @@ def run(
             f"{result.timings['total']:.2f} s -> {target}"
         )
         if result.requirements is not None and result.requirements.passed:
-            print("requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts))
+            print(
+                "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)
+            )
     if not result.passed:
         for line in _violations(loaded, result):
             print(line, file=sys.stderr)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import warnings
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -40,7 +41,7 @@ def validate_file(path: Path) -> str:
 
 
 def validate(
-    files: list[Path] = typer.Argument(..., help="Robot and study files (YAML)."),
+    files: Annotated[list[Path], typer.Argument(help="Robot and study files (YAML).")],
 ) -> None:
     """Check robot and study files; exit 0 when all are valid, 2 otherwise."""
     failures: list[ConfigError] = []

@@ -16,6 +16,8 @@ from typing import Any, Protocol
 from isodesign.errors import ConfigError
 
 BACKENDS = ("serial", "process", "dask")
+CONNECT_TIMEOUT = "5s"
+"""How long to wait for a Dask scheduler given by address."""
 IN_FLIGHT_PER_WORKER = 2
 """Tasks submitted ahead per worker: enough to keep workers busy, few enough to bound memory."""
 
@@ -27,7 +29,9 @@ class Backend(Protocol):
     workers: int
     address: str | None
 
-    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]: ...
+    def map_unordered(
+        self, function: Callable[[Any], Any], tasks: Iterable[Any]
+    ) -> Iterator[Any]: ...
 
     def close(self) -> None: ...
 
@@ -88,7 +92,9 @@ class ProcessBackend:
 
     def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         return _bounded(
-            lambda task: self._pool.submit(function, task), tasks, IN_FLIGHT_PER_WORKER * self.workers
+            lambda task: self._pool.submit(function, task),
+            tasks,
+            IN_FLIGHT_PER_WORKER * self.workers,
         )
 
     def close(self) -> None:
@@ -120,10 +126,11 @@ class DaskBackend:
             self._client = Client(self._cluster)
         else:
             try:
-                self._client = Client(scheduler, timeout="10s")
+                self._client = Client(scheduler, timeout=CONNECT_TIMEOUT)
             except (OSError, TimeoutError) as error:
                 raise ConfigError(
-                    f"cannot connect to the Dask scheduler {scheduler!r}: {error}", key="--scheduler"
+                    f"cannot connect to the Dask scheduler {scheduler!r}: {error}",
+                    key="--scheduler",
                 ) from None
         self.address = self._client.scheduler.address
         self.workers = max(1, sum(self._client.nthreads().values())) if scheduler else workers
@@ -134,10 +141,8 @@ class DaskBackend:
         limit = IN_FLIGHT_PER_WORKER * self.workers
         iterator = iter(tasks)
         pending = as_completed()
-        count = 0
-        for task in iterator:
+        for count, task in enumerate(iterator, start=1):
             pending.add(self._client.submit(function, task, pure=False))
-            count += 1
             if count >= limit:
                 break
         for future in pending:
@@ -178,7 +183,9 @@ def make_backend(name: str, workers: int | None = None, scheduler: str | None = 
 def check_backend_options(name: str, workers: int | None, scheduler: str | None) -> None:
     """Validate backend options without starting anything (see :func:`make_backend`)."""
     if name not in BACKENDS:
-        raise ConfigError(f"unknown backend {name!r} (choose {', '.join(BACKENDS)})", key="--backend")
+        raise ConfigError(
+            f"unknown backend {name!r} (choose {', '.join(BACKENDS)})", key="--backend"
+        )
     if workers is not None and workers < 1:
         raise ConfigError(f"must be >= 1, got {workers}", key="--workers")
     if scheduler is not None and name != "dask":

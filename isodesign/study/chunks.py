@@ -102,7 +102,8 @@ def _robot(design: DesignTask) -> RobotDescription:
 
 def _floats(values: NDArray[np.float64], valid: NDArray[np.bool_], fmt: str) -> list[str]:
     return [
-        fmt % v if ok and v == v else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)
+        fmt % v if ok and v == v else ""
+        for v, ok in zip(values.tolist(), valid.tolist(), strict=True)
     ]
 
 
@@ -153,8 +154,12 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
                     columns[k][inside] = getattr(result, k)
                 for k in SUMMARY_JOINTS:
                     joints[k][inside] = getattr(result, k)
-                status[inside] = [STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()]
-            defined = (status == STATUSES.index("ok")) | (status == STATUSES.index("gravity_overload"))
+                status[inside] = [
+                    STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()
+                ]
+            defined = (status == STATUSES.index("ok")) | (
+                status == STATUSES.index("gravity_overload")
+            )
             for k in SUMMARY_JOINTS:
                 joints[k][~defined] = 0
             table = [[name] * m, ids, *q_columns]
@@ -165,7 +170,9 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
             isotropy_rows[name] = _csv(table)
             summary[name] = {**columns, **joints, "status": status}
             if task.ab_curve:
-                ab_rows[name] = _ab_curve_rows(task, op, inside, status, block.config_id, name, lo, hi)
+                ab_rows[name] = _ab_curve_rows(
+                    task, op, inside, status, block.config_id, name, lo, hi
+                )
     return ChunkResult(task.index, isotropy_rows, ab_rows, summary, time.perf_counter() - began)
 
 

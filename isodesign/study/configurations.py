@@ -98,7 +98,9 @@ def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBloc
     elif kind == "grid":
         shape = tuple(len(a) for a in spec["axes"])
         index = np.unravel_index(ids, shape)
-        q = np.column_stack([np.asarray(a, dtype=float)[i] for a, i in zip(spec["axes"], index)])
+        q = np.column_stack(
+            [np.asarray(a, dtype=float)[i] for a, i in zip(spec["axes"], index, strict=True)]
+        )
     elif kind == "random":
         q = _random_rows(spec, start, stop)
     else:  # pragma: no cover - the schema rules it out
@@ -111,7 +113,9 @@ def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:
     low = np.array([lo for lo, _ in spec["bounds"]])
     high = np.array([hi for _, hi in spec["bounds"]])
     parts = []
-    for block in range(start // RANDOM_BLOCK, (stop - 1) // RANDOM_BLOCK + 1 if stop > start else 0):
+    for block in range(
+        start // RANDOM_BLOCK, (stop - 1) // RANDOM_BLOCK + 1 if stop > start else 0
+    ):
         rng = np.random.default_rng([spec["seed"], block])
         unit = rng.random((RANDOM_BLOCK, len(low)))
         first = block * RANDOM_BLOCK
@@ -124,7 +128,9 @@ def _in_limits(q: FloatArray, limits: list[list[float] | None]) -> BoolArray:
     inside = np.ones(q.shape[0], dtype=bool)
     for j, bound in enumerate(limits):
         if bound is not None:
-            inside &= (q[:, j] >= bound[0] - LIMIT_TOLERANCE) & (q[:, j] <= bound[1] + LIMIT_TOLERANCE)
+            inside &= (q[:, j] >= bound[0] - LIMIT_TOLERANCE) & (
+                q[:, j] <= bound[1] + LIMIT_TOLERANCE
+            )
     return inside
 
 
@@ -146,7 +152,9 @@ def build_configurations(
             :data:`~isodesign.study.schema.DEFAULT_MAX_POINTS` without ``allow_large``.
     """
     n = robot.dof
-    limits = [None if j.limits is None else [float(j.limits[0]), float(j.limits[1])] for j in robot.joints]
+    limits = [
+        None if j.limits is None else [float(j.limits[0]), float(j.limits[1])] for j in robot.joints
+    ]
     if isinstance(spec, ListConfigurations):
         for i, row in enumerate(spec.values):
             if len(row) != n:
@@ -156,7 +164,9 @@ def build_configurations(
                     key=f"configurations.values.{i + 1}",
                 )
             if not all(math.isfinite(v) for v in row):
-                raise ConfigError("values must be finite", file=file, key=f"configurations.values.{i + 1}")
+                raise ConfigError(
+                    "values must be finite", file=file, key=f"configurations.values.{i + 1}"
+                )
         array = np.array(spec.values, dtype=float)
         values = (np.deg2rad(array) if spec.units == "deg" else array).tolist()
         return ConfigurationSet(
@@ -181,7 +191,10 @@ def build_configurations(
 
 
 def _grid(
-    spec: GridConfigurations, robot: RobotDescription, limits: list[list[float] | None], file: str | Path
+    spec: GridConfigurations,
+    robot: RobotDescription,
+    limits: list[list[float] | None],
+    file: str | Path,
 ) -> ConfigurationSet:
     n = robot.dof
     names = [f"q{i + 1}" for i in range(n)]
@@ -206,8 +219,12 @@ def _grid(
         else:
             values = np.array([float(entry)])
         if not np.all(np.isfinite(values)):
-            raise ConfigError("values must be finite", file=file, key=f"configurations.joints.{key}")
-        axes.append(tuple(float(v) for v in (np.deg2rad(values) if spec.units == "deg" else values)))
+            raise ConfigError(
+                "values must be finite", file=file, key=f"configurations.joints.{key}"
+            )
+        axes.append(
+            tuple(float(v) for v in (np.deg2rad(values) if spec.units == "deg" else values))
+        )
     shape = tuple(len(a) for a in axes)
     count = math.prod(shape)
     if count > DEFAULT_MAX_POINTS and not spec.allow_large:

@@ -98,14 +98,18 @@ def load_study(path: str | Path) -> Study:
             )
     if spec.sizing is not None and SIZED_VARIANT in variants_spec:
         raise ConfigError(
-            f"the name {SIZED_VARIANT!r} is reserved for the sizing result", file=file, key="variants"
+            f"the name {SIZED_VARIANT!r} is reserved for the sizing result",
+            file=file,
+            key="variants",
         )
     if spec.sizing is not None and hasattr(spec.sizing, "check_dof"):
         try:
             spec.sizing.check_dof(n)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
-    variants = tuple((name, np.array(variants_spec[name], dtype=float)) for name in sorted(variants_spec))
+    variants = tuple(
+        (name, np.array(variants_spec[name], dtype=float)) for name in sorted(variants_spec)
+    )
     configurations = build_configurations(spec.configurations, robot, file=file)
     names = set(variants_spec) | ({SIZED_VARIANT} if spec.sizing is not None else set())
     if spec.requirements is not None and spec.requirements.variants is not None:
@@ -130,7 +134,9 @@ def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
         raise ConfigError(f"robot file {candidate} not found", file=file, key="robot")
     payload = None
     if spec.payload is not None:
-        inertia = np.zeros((3, 3)) if spec.payload.inertia is None else np.array(spec.payload.inertia)
+        inertia = (
+            np.zeros((3, 3)) if spec.payload.inertia is None else np.array(spec.payload.inertia)
+        )
         payload = Payload(spec.payload.mass, np.diag(inertia) if inertia.ndim == 1 else inertia)
     try:
         robot = load_robot(

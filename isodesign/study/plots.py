@@ -35,7 +35,9 @@ def map_axes(study: Study) -> tuple[int, int] | None:
     return int(chosen[0][1:]) - 1, int(chosen[1][1:]) - 1
 
 
-def worst_case_map(study: Study, values: NDArray[np.float64], status: NDArray[np.int8]) -> NDArray[np.float64]:
+def worst_case_map(
+    study: Study, values: NDArray[np.float64], status: NDArray[np.int8]
+) -> NDArray[np.float64]:
     """(len(axis i), len(axis j)) minimum of ``values`` over every other grid axis.
 
     Cells where no configuration is ok (or gravity-overloaded) are NaN; ``inf`` stays ``inf``.
@@ -56,7 +58,9 @@ def _save(figure: Any, path: Path) -> None:
         figure.savefig(stream, format="png", dpi=110)
 
 
-def plot_maps(study: Study, summaries: Mapping[str, Mapping[str, NDArray[Any]]], directory: Path) -> list[Path]:
+def plot_maps(
+    study: Study, summaries: Mapping[str, Mapping[str, NDArray[Any]]], directory: Path
+) -> list[Path]:
     """One PNG per variant with the a_iso, b_iso and e_max maps side by side."""
     import matplotlib
 

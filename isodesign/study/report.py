@@ -52,7 +52,9 @@ def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[d
     return rows
 
 
-def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> str:
+def render_report(
+    study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+) -> str:
     """The Markdown text of report.md."""
     spec = study.spec
     configurations = study.configurations
@@ -67,9 +69,7 @@ def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Map
         + (f", payload {study.robot.payload.mass:g} kg" if study.robot.payload is not None else ""),
         f"- Configurations: {configurations.count} ({configurations.kind})"
         + (
-            f", grid shape {list(configurations.shape)}"
-            if configurations.shape is not None
-            else ""
+            f", grid shape {list(configurations.shape)}" if configurations.shape is not None else ""
         ),
         "- Variants (torque-bound scale factors per joint): "
         + "; ".join(f"`{name}` {scale.tolist()}" for name, scale in study.variants)
@@ -102,10 +102,15 @@ def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Map
     if result.requirements is None:
         lines.append("No requirements stated.")
     else:
-        lines += ["| requirement | verdict | checked | violated | worst value |", "|---|---|---|---|---|"]
+        lines += [
+            "| requirement | verdict | checked | violated | worst value |",
+            "|---|---|---|---|---|",
+        ]
         for v in result.requirements.verdicts:
             verdict = "pass" if v.passed else "**FAIL**"
-            lines.append(f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |")
+            lines.append(
+                f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
+            )
         failures = format_violations(result.requirements)
         if failures:
             lines += ["", "```", *failures, "```"]
@@ -130,7 +135,10 @@ def render_report(study: Study, result: StudyResult, summaries: Mapping[str, Map
 
 
 def write_report(
-    path: str | Path, study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+    path: str | Path,
+    study: Study,
+    result: StudyResult,
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
 ) -> None:
     """Write report.md atomically."""
     atomic_write_text(path, render_report(study, result, summaries))

@@ -116,15 +116,21 @@ def check_requirements(
                 status = columns["status"]
                 values = columns[metric]
                 defined = np.isin(status, ok_codes)
-                considered = defined | (status == singular) if requirements.singular == "fail" else defined
+                considered = (
+                    defined | (status == singular) if requirements.singular == "fail" else defined
+                )
                 checked += int(considered.sum())
                 bad = defined & ((values < threshold) if side == "min" else (values > threshold))
                 bad |= considered & ~defined
                 violated += int(bad.sum())
                 if defined.any():
                     worst_here = values[defined].min() if side == "min" else values[defined].max()
-                    extreme = worst_here if np.isnan(extreme) else (
-                        min(extreme, worst_here) if side == "min" else max(extreme, worst_here)
+                    extreme = (
+                        worst_here
+                        if np.isnan(extreme)
+                        else (
+                            min(extreme, worst_here) if side == "min" else max(extreme, worst_here)
+                        )
                     )
                 index = np.flatnonzero(bad)
                 # the worst values first; singular rows (no value) after them
@@ -136,13 +142,20 @@ def check_requirements(
                 for k in top.tolist():
                     i = int(index[k])
                     joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
-                    violation = Violation(variant, i, float(values[i]), joint, STATUSES[int(status[i])])
+                    violation = Violation(
+                        variant, i, float(values[i]), joint, STATUSES[int(status[i])]
+                    )
                     found.append((float(severity[k]), violation))
             found.sort(key=lambda item: -item[0])
             verdicts.append(
                 Verdict(
-                    metric, side, float(threshold), checked, violated,
-                    tuple(v for _, v in found[:WORST_SHOWN]), float(extreme),
+                    metric,
+                    side,
+                    float(threshold),
+                    checked,
+                    violated,
+                    tuple(v for _, v in found[:WORST_SHOWN]),
+                    float(extreme),
                 )
             )
     return RequirementReport(tuple(verdicts))
@@ -160,5 +173,7 @@ def format_violations(report: RequirementReport) -> list[str]:
         for v in verdict.worst:
             value = "singular" if np.isnan(v.value) else f"{v.value:.6g} {UNITS[verdict.metric]}"
             joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
-            lines.append(f"  variant {v.variant}, config_id {v.config_id}: {verdict.metric} = {value}{joint}")
+            lines.append(
+                f"  variant {v.variant}, config_id {v.config_id}: {verdict.metric} = {value}{joint}"
+            )
     return lines

@@ -108,7 +108,9 @@ def _size(study: Study) -> SizingOutcome | None:
         weights=study.weights,
     )
     extra = {f"sizing_{name}": table for name, table in getattr(result, "tables", {}).items()}
-    return SizingOutcome(str(result.status), result.robot, result.table, dict(result.manifest), extra)
+    return SizingOutcome(
+        str(result.status), result.robot, result.table, dict(result.manifest), extra
+    )
 
 
 def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]:
@@ -205,7 +207,9 @@ def run_study(
     stage = time.perf_counter()
     indices = [t.index for t in tasks]
     files = {"isotropy": out / "isotropy.csv"}
-    merge_table(files["isotropy"], isotropy_columns(study.robot.dof), store, "iso", variants, indices)
+    merge_table(
+        files["isotropy"], isotropy_columns(study.robot.dof), store, "iso", variants, indices
+    )
     if "ab_curve" in study.spec.analyses:
         files["ab_curve"] = out / "ab_curve.csv"
         merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)

@@ -51,7 +51,9 @@ def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
     """Open a temporary file next to ``path``; rename it over ``path`` only on success."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    handle, temporary = tempfile.mkstemp(
+        prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
+    )
     try:
         os.chmod(temporary, FILE_MODE)
         with os.fdopen(handle, "wb") as stream:

@@ -21,7 +21,9 @@ ANGLE_TOLERANCE = 1e-15
 def test_list_in_degrees_and_limits(tmp_path: Path) -> None:
     values = [[0, -45, 150, 0, 45, 0], [0, 0, -60, 0, 0, 0], [170, 0, 0, 0, 0, 0]]
     study = load_study(
-        write_study(tmp_path, LIST_STUDY, configurations={"kind": "list", "units": "deg", "values": values})
+        write_study(
+            tmp_path, LIST_STUDY, configurations={"kind": "list", "units": "deg", "values": values}
+        )
     )
     block = study.configurations.block(0, 3)
     assert study.configurations.count == 3
@@ -34,7 +36,9 @@ def test_list_in_degrees_and_limits(tmp_path: Path) -> None:
 def test_list_block_spec_ships_only_its_rows(tmp_path: Path) -> None:
     values = [[i, 0, 0, 0, 10, 0] for i in range(10)]
     study = load_study(
-        write_study(tmp_path, LIST_STUDY, configurations={"kind": "list", "units": "deg", "values": values})
+        write_study(
+            tmp_path, LIST_STUDY, configurations={"kind": "list", "units": "deg", "values": values}
+        )
     )
     spec = study.configurations.block_spec(4, 7)
     assert len(spec["values"]) == 3

@@ -9,10 +9,14 @@ from isodesign.study.chunks import STATUSES
 from isodesign.study.requirements import check_requirements, format_violations
 from isodesign.study.schema import Requirements
 
-OK, SINGULAR, OVERLOAD, OUT = (STATUSES.index(s) for s in ("ok", "singular", "gravity_overload", "out_of_limits"))
+OK, SINGULAR, OVERLOAD, OUT = (
+    STATUSES.index(s) for s in ("ok", "singular", "gravity_overload", "out_of_limits")
+)
 
 
-def summary(a: list[float], status: list[int], joints: list[int] | None = None) -> dict[str, np.ndarray]:
+def summary(
+    a: list[float], status: list[int], joints: list[int] | None = None
+) -> dict[str, np.ndarray]:
     n = len(a)
     values = np.array(a, dtype=float)
     return {
@@ -29,13 +33,22 @@ def summary(a: list[float], status: list[int], joints: list[int] | None = None) 
 
 
 def test_min_bound_worst_first_and_out_of_limits_skipped() -> None:
-    data = {"base": summary([6, 4, np.nan, 1, 0, 9], [OK, OK, SINGULAR, OK, OVERLOAD, OUT], [1, 2, 0, 3, 4, 0])}
+    data = {
+        "base": summary(
+            [6, 4, np.nan, 1, 0, 9], [OK, OK, SINGULAR, OK, OVERLOAD, OUT], [1, 2, 0, 3, 4, 0]
+        )
+    }
     data["base"]["a_iso"][5] = -100.0  # out of limits: never checked
     report = check_requirements(Requirements(a_iso={"min": 5.0}), data)
     (verdict,) = report.verdicts
     assert not report.passed
     assert verdict.checked == 5 and verdict.violated == 4
-    assert [(v.config_id, v.limit_joint) for v in verdict.worst] == [(4, 4), (3, 3), (1, 2), (2, None)]
+    assert [(v.config_id, v.limit_joint) for v in verdict.worst] == [
+        (4, 4),
+        (3, 3),
+        (1, 2),
+        (2, None),
+    ]
     assert verdict.extreme == 0.0
     lines = format_violations(report)
     assert lines[0].startswith("requirement a_iso >= 5 m/s^2 violated at 4 of 5")
@@ -48,7 +61,11 @@ def test_singular_ignore_and_max_bound() -> None:
     assert report.passed and report.verdicts[0].checked == 2
     report = check_requirements(Requirements(kappa_Ev={"max": 2.0}, singular="ignore"), data)
     (verdict,) = report.verdicts
-    assert verdict.violated == 1 and verdict.worst[0].config_id == 1 and verdict.worst[0].limit_joint is None
+    assert (
+        verdict.violated == 1
+        and verdict.worst[0].config_id == 1
+        and verdict.worst[0].limit_joint is None
+    )
     assert verdict.text == "kappa_Ev <= 2"
 
 
@@ -62,6 +79,9 @@ def test_variant_selection_and_inf_passes() -> None:
 def test_min_and_max_together() -> None:
     data = {"base": summary([1, 5, 9], [OK, OK, OK])}
     report = check_requirements(Requirements(a_iso={"min": 2.0, "max": 8.0}), data)
-    assert [(v.side, v.violated, v.worst[0].config_id) for v in report.verdicts] == [("min", 1, 0), ("max", 1, 2)]
-    with pytest.raises(ValueError, match="min .* is above max"):
+    assert [(v.side, v.violated, v.worst[0].config_id) for v in report.verdicts] == [
+        ("min", 1, 0),
+        ("max", 1, 2),
+    ]
+    with pytest.raises(ValueError, match=r"min .* is above max"):
         Requirements(a_iso={"min": 8.0, "max": 2.0})

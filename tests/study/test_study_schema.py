@@ -34,7 +34,10 @@ CASES = [
     ({"variants": {}}, r"variants: give at least one variant"),
     ({"robot": "no_such_robot"}, r"study\.yaml: robot: .*not a built-in robot name"),
     ({"robot": "robots/missing.yaml"}, r"study\.yaml: robot: robot file .*missing\.yaml not found"),
-    ({"configurations": {"kind": "sweep"}}, r"configurations: kind must be one of list, grid, random"),
+    (
+        {"configurations": {"kind": "sweep"}},
+        r"configurations: kind must be one of list, grid, random",
+    ),
     ({"configurations": {"units": "deg"}}, r"configurations\.kind: required key is missing"),
     ({"configurations": {"kind": "list", "values": []}}, r"configurations\.values: .*at least 1"),
     (
@@ -45,36 +48,72 @@ CASES = [
         {"configurations": {"kind": "list", "units": "grad", "values": [[0] * 6]}},
         r"configurations\.units: .*'deg' or 'rad'",
     ),
-    ({"configurations": {"kind": "random", "count": 0, "seed": 1}}, r"configurations\.count: .*greater than or equal to 1"),
-    ({"configurations": {"kind": "random", "count": -5, "seed": 1}}, r"configurations\.count: .*greater than or equal to 1"),
-    ({"configurations": {"kind": "random", "count": 10}}, r"configurations\.seed: required key is missing"),
-    ({"configurations": {"kind": "random", "count": 10**9, "seed": 1}}, r"configurations\.count: .*above 1e\+08.*allow_large"),
-    ({"configurations": grid_with(q7=0)}, r"configurations\.joints\.q7: unknown joint"),
-    ({"configurations": grid_with(q2={"start": 0, "stop": 1})}, r"configurations\.joints\.q2\.num: required key is missing"),
-    ({"configurations": grid_with(q2={"start": 0, "stop": 1, "num": 0})}, r"configurations\.joints\.q2\.num: .*greater than or equal to 1"),
     (
-        {"configurations": grid_with(**{f"q{i}": {"start": 0, "stop": 1, "num": 30} for i in range(1, 7)})},
+        {"configurations": {"kind": "random", "count": 0, "seed": 1}},
+        r"configurations\.count: .*greater than or equal to 1",
+    ),
+    (
+        {"configurations": {"kind": "random", "count": -5, "seed": 1}},
+        r"configurations\.count: .*greater than or equal to 1",
+    ),
+    (
+        {"configurations": {"kind": "random", "count": 10}},
+        r"configurations\.seed: required key is missing",
+    ),
+    (
+        {"configurations": {"kind": "random", "count": 10**9, "seed": 1}},
+        r"configurations\.count: .*above 1e\+08.*allow_large",
+    ),
+    ({"configurations": grid_with(q7=0)}, r"configurations\.joints\.q7: unknown joint"),
+    (
+        {"configurations": grid_with(q2={"start": 0, "stop": 1})},
+        r"configurations\.joints\.q2\.num: required key is missing",
+    ),
+    (
+        {"configurations": grid_with(q2={"start": 0, "stop": 1, "num": 0})},
+        r"configurations\.joints\.q2\.num: .*greater than or equal to 1",
+    ),
+    (
+        {
+            "configurations": grid_with(
+                **{f"q{i}": {"start": 0, "stop": 1, "num": 30} for i in range(1, 7)}
+            )
+        },
         r"configurations\.joints: the grid has 7\.29e\+08 points, above 1e\+08.*allow_large: true",
     ),
     ({"analyses": ["isotropy", "ab_curves"]}, r"analyses\.2: .*'isotropy' or 'ab_curve'"),
     ({"analyses": []}, r"analyses: .*at least 1"),
     ({"requirements": {"singular": "ignore"}}, r"requirements: state at least one of a_iso"),
     ({"requirements": {"a_iso": {}}}, r"requirements\.a_iso: give min, max or both"),
-    ({"requirements": {"a_iso": {"min": 5, "max": 1}}}, r"requirements\.a_iso: min \(5\.0\) is above max"),
-    ({"requirements": {"a_iso": {"min": 1}, "variants": ["bse"]}}, r"requirements\.variants\.1: unknown variant 'bse'"),
+    (
+        {"requirements": {"a_iso": {"min": 5, "max": 1}}},
+        r"requirements\.a_iso: min \(5\.0\) is above max",
+    ),
+    (
+        {"requirements": {"a_iso": {"min": 1}, "variants": ["bse"]}},
+        r"requirements\.variants\.1: unknown variant 'bse'",
+    ),
     ({"output": {"chunk_size": 0}}, r"output\.chunk_size: .*greater than or equal to 1"),
     ({"output": {"float_format": "%d,"}}, r"output\.float_format: .*commas"),
     ({"output": {"float_format": "%s %s"}}, r"output\.float_format: .*printf float format"),
-    ({"output": {"map_axes": ["q2", "q4"]}}, r"output\.map_axes: give two different swept joints \(swept: q2, q3, q5\)"),
+    (
+        {"output": {"map_axes": ["q2", "q4"]}},
+        r"output\.map_axes: give two different swept joints \(swept: q2, q3, q5\)",
+    ),
     ({"payload": {"mass": -1}}, r"payload\.mass: .*greater than or equal to 0"),
     ({"payload": {"mass": 1, "inertia": [1, 2]}}, r"payload\.inertia: must be a 3x3 list"),
-    ({"sizing": {"requirements": {"a_iso": 1}, "cost": [1, 1]}}, r"sizing\.cost: has 2 entries but the robot has 6"),
+    (
+        {"sizing": {"requirements": {"a_iso": 1}, "cost": [1, 1]}},
+        r"sizing\.cost: has 2 entries but the robot has 6",
+    ),
     ({"sizing": {"requirements": {"a_iso": 1}, "methd": "convex"}}, r"sizing\.methd: unknown key"),
 ]
 
 
 @pytest.mark.parametrize(("changes", "message"), CASES)
-def test_each_rule_names_file_and_key(tmp_path: Path, changes: dict[str, object], message: str) -> None:
+def test_each_rule_names_file_and_key(
+    tmp_path: Path, changes: dict[str, object], message: str
+) -> None:
     path = write_study(tmp_path, GRID_STUDY, **changes)
     with pytest.raises(ConfigError, match=message):
         load_study(path)

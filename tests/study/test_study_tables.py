@@ -44,8 +44,14 @@ def test_atomic_write_leaves_nothing_partial(tmp_path: Path) -> None:
 def chunk(index: int, variants: tuple[str, ...] = ("a", "b")) -> ChunkResult:
     summary = {
         v: {
-            **{k: np.full(2, float(index)) for k in ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")},
-            **{k: np.ones(2, dtype=np.int16) for k in ("a_limit_joint", "b_limit_joint", "e_limit_joint")},
+            **{
+                k: np.full(2, float(index))
+                for k in ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
+            },
+            **{
+                k: np.ones(2, dtype=np.int16)
+                for k in ("a_limit_joint", "b_limit_joint", "e_limit_joint")
+            },
             "status": np.zeros(2, dtype=np.int8),
         }
         for v in variants
@@ -74,7 +80,9 @@ def test_store_discards_without_resume_or_other_key(tmp_path: Path) -> None:
     store.write(chunk(0))
     assert ChunkStore(tmp_path, "key1").prepare(resume=False) == set()
     store.write(chunk(0))
-    assert ChunkStore(tmp_path, "key2").prepare(resume=True) == set(), "chunks of another study are stale"
+    assert ChunkStore(tmp_path, "key2").prepare(resume=True) == set(), (
+        "chunks of another study are stale"
+    )
     assert not (tmp_path / CHUNK_DIR / "key1").exists()
     store2 = ChunkStore(tmp_path, "key2")
     store2.discard()

@@ -1,0 +1,227 @@
+"""The runner end to end on the real pipeline: tables, independent values, determinism
+across backends, resume, atomicity, maps, sizing hook."""
+
+from __future__ import annotations
+
+import csv
+import io
+import types
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from study_support import GRID_STUDY, LIST_STUDY, write_study
+
+from isodesign.analysis.isotropy import isotropy
+from isodesign.dynamics.compiled import evaluate_operational
+from isodesign.study.loader import load_study
+from isodesign.study.runner import run_study
+from isodesign.study.tables import CHUNK_DIR, isotropy_columns
+
+pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
+
+TABLE_PRECISION = 1e-9
+"""Relative agreement of the printed %.10g values with the direct computation."""
+
+
+class Interrupted(Exception):
+    pass
+
+
+def table_bytes(out: Path) -> dict[str, bytes]:
+    return {name: (out / name).read_bytes() for name in ("isotropy.csv", "ab_curve.csv")}
+
+
+@pytest.fixture(scope="module")
+def grid_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[object, Path, dict[str, bytes]]:
+    folder = tmp_path_factory.mktemp("grid")
+    study = load_study(write_study(folder, GRID_STUDY))
+    out = folder / "serial"
+    result = run_study(study, out)
+    return study, out, table_bytes(out), result
+
+
+def test_tables_columns_order_and_status(grid_run) -> None:  # type: ignore[no-untyped-def]
+    _study, out, _, result = grid_run
+    frame = pd.read_csv(out / "isotropy.csv", keep_default_na=False)
+    assert tuple(frame.columns) == isotropy_columns(6)
+    assert list(zip(frame["variant"], frame["config_id"], strict=True)) == [
+        (v, i) for v in ("base", "plus15") for i in range(126)
+    ]
+    singular = frame[frame["status"] == "singular"]
+    # q5 = 0 is the PUMA wrist singularity: the middle of three q5 values
+    assert sorted(set(singular["config_id"] % 3)) == [1]
+    assert (singular["a_iso [m/s^2]"] == "").all() and (singular["kappa_Ew [-]"] == "").all()
+    assert result.status_counts["base"]["singular"] == len(singular) // 2
+    assert {p.name for p in result.plots} == {"maps_base.png", "maps_plus15.png"}
+    assert all(p.stat().st_size > 10_000 for p in result.plots)
+    assert not (out / CHUNK_DIR).exists()
+    report = (out / "report.md").read_text()
+    assert "| base | a_iso [m/s^2] |" in report and "maps_plus15.png" in report
+
+
+def test_values_match_a_direct_computation(grid_run) -> None:  # type: ignore[no-untyped-def]
+    study, out, _, _ = grid_run
+    frame = pd.read_csv(out / "isotropy.csv")
+    q = study.configurations.block(0, study.configurations.count).q
+    op = evaluate_operational(study.robot, q)
+    for name, scale in study.variants:
+        direct = isotropy(op, study.robot.torque_lower * scale, study.robot.torque_upper * scale)
+        rows = frame[frame["variant"] == name]
+        ok = direct.status == "ok"
+        np.testing.assert_array_equal(rows["status"].to_numpy() == "ok", ok)
+        np.testing.assert_allclose(
+            rows["a_iso [m/s^2]"].to_numpy()[ok], direct.a_iso[ok], rtol=TABLE_PRECISION
+        )
+        np.testing.assert_allclose(
+            rows["e_max [-]"].to_numpy()[ok], direct.e_max[ok], rtol=TABLE_PRECISION
+        )
+        np.testing.assert_array_equal(
+            rows["b_limit_joint"].to_numpy()[ok], direct.b_limit_joint[ok]
+        )
+        np.testing.assert_allclose(rows["q3 [rad]"].to_numpy(), q[:, 2], rtol=TABLE_PRECISION)
+
+
+def test_ab_curve_ends_at_a_iso_and_b_iso(grid_run) -> None:  # type: ignore[no-untyped-def]
+    _, out, _, _ = grid_run
+    iso = pd.read_csv(out / "isotropy.csv").set_index(["variant", "config_id"])
+    curve = pd.read_csv(out / "ab_curve.csv")
+    assert tuple(curve.columns) == (
+        "variant",
+        "config_id",
+        "vertex",
+        "b [rad/s^2]",
+        "a [m/s^2]",
+        "limit_joint",
+    )
+    for (variant, cid), vertices in curve.groupby(["variant", "config_id"]):
+        first, last = vertices.iloc[0], vertices.iloc[-1]
+        row = iso.loc[(variant, cid)]
+        assert first["b [rad/s^2]"] == 0 and np.isclose(
+            first["a [m/s^2]"], row["a_iso [m/s^2]"], rtol=TABLE_PRECISION
+        )
+        assert last["a [m/s^2]"] == pytest.approx(0, abs=1e-9)
+        assert np.isclose(last["b [rad/s^2]"], row["b_iso [rad/s^2]"], rtol=TABLE_PRECISION)
+        assert np.all(np.diff(vertices["a [m/s^2]"]) <= 0) and np.all(
+            np.diff(vertices["b [rad/s^2]"]) >= 0
+        )
+
+
+def test_process_backend_is_byte_identical(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    study, _, expected, _ = grid_run
+    run_study(study, tmp_path / "process", backend="process", workers=2)
+    assert table_bytes(tmp_path / "process") == expected
+
+
+def test_resume_after_interruption_is_byte_identical(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    study, _, expected, _ = grid_run
+    out = tmp_path / "resumed"
+    seen: list[int] = []
+
+    def stop_after_three(index: int) -> None:
+        seen.append(index)
+        if len(seen) == 3:
+            raise Interrupted
+
+    with pytest.raises(Interrupted):
+        run_study(study, out, after_chunk=stop_after_three)
+    assert not (out / "isotropy.csv").exists(), "an interrupted run leaves no table"
+    assert len(list((out / CHUNK_DIR).rglob("chunk-*.npz"))) == 3
+    result = run_study(study, out, resume=True)
+    assert result.chunks_resumed == 3 and result.chunks == 7
+    assert table_bytes(out) == expected
+
+
+def test_without_resume_chunks_are_discarded(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    study, _, expected, _ = grid_run
+    out = tmp_path / "fresh"
+
+    def stop(index: int) -> None:
+        raise Interrupted
+
+    with pytest.raises(Interrupted):
+        run_study(study, out, after_chunk=stop)
+    result = run_study(study, out)
+    assert result.chunks_resumed == 0
+    assert table_bytes(out) == expected
+
+
+def test_deleted_chunks_are_recomputed_on_resume(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    study, _, expected, _ = grid_run
+    out = tmp_path / "holes"
+    calls: list[int] = []
+
+    def stop_at_end(index: int) -> None:
+        calls.append(index)
+        if len(calls) == 7:
+            raise Interrupted  # all chunks stored, merge never ran
+
+    with pytest.raises(Interrupted):
+        run_study(study, out, after_chunk=stop_at_end)
+    for chunk in sorted((out / CHUNK_DIR).rglob("chunk-*.npz"))[1::2]:
+        chunk.unlink()
+    result = run_study(study, out, resume=True)
+    assert result.chunks_resumed == 4
+    assert table_bytes(out) == expected
+
+
+def test_out_of_limits_and_requirements(tmp_path: Path) -> None:
+    values = [[0, -45, 150, 0, 45, 0], [0, -45, -60, 0, 45, 0], [0, -45, 150, 0, 0, 0]]
+    path = write_study(
+        tmp_path,
+        LIST_STUDY,
+        configurations={"kind": "list", "units": "deg", "values": values},
+        requirements={"a_iso": {"min": 1.0}, "singular": "ignore"},
+    )
+    study = load_study(path)
+    result = run_study(study, tmp_path / "out")
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "out" / "isotropy.csv").read_text())))
+    assert [r["status"] for r in rows] == ["ok", "out_of_limits", "singular"]
+    assert rows[1]["a_iso [m/s^2]"] == "" and rows[1]["q3 [rad]"] != ""
+    assert result.passed and result.requirements is not None
+    assert result.requirements.verdicts[0].checked == 1
+    strict = load_study(
+        write_study(
+            tmp_path,
+            LIST_STUDY,
+            filename="strict.yaml",
+            configurations={"kind": "list", "units": "deg", "values": values},
+            requirements={"a_iso": {"min": 1.0}},
+        )
+    )
+    assert not run_study(strict, tmp_path / "strict").passed, (
+        "a singular configuration fails by default"
+    )
+
+
+def test_sizing_block_adds_the_sized_variant(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    calls: dict[str, object] = {}
+
+    def fake_size_design(spec, robot, q, study_dir, *, weights=None):  # type: ignore[no-untyped-def]
+        calls.update(q=q, study_dir=study_dir)
+        table = pd.DataFrame(
+            {"joint": [1, 2, 3, 4, 5, 6], "torque_bound [N*m]": robot.torque_upper * 2}
+        )
+        return types.SimpleNamespace(
+            status="optimal", robot=robot.with_torque_scale(np.full(6, 2.0)), table=table,
+            manifest={"objective": "fake"}, tables={},
+        )  # fmt: skip
+
+    monkeypatch.setattr("isodesign.sizing.run.size_design", fake_size_design)
+    path = write_study(tmp_path, LIST_STUDY, sizing={"requirements": {"a_iso": 1.0}})
+    study = load_study(path)
+    result = run_study(study, tmp_path / "out")
+    frame = pd.read_csv(tmp_path / "out" / "isotropy.csv")
+    assert list(dict.fromkeys(frame["variant"])) == ["base", "sized"]
+    base = frame[frame["variant"] == "base"]["a_iso [m/s^2]"].to_numpy()
+    sized = frame[frame["variant"] == "sized"]["a_iso [m/s^2]"].to_numpy()
+    ok = ~np.isnan(base)
+    assert ok.sum() == 2
+    # gravity fixed, bounds doubled: every slack grows, so a grows by more than a factor 2
+    assert np.all(sized[ok] > 2 * base[ok])
+    assert (tmp_path / "out" / "sizing.csv").read_text().startswith("joint,torque_bound [N*m]")
+    assert calls["study_dir"] == tmp_path and np.asarray(calls["q"]).shape == (3, 6)
+    assert result.sizing is not None and result.sizing.status == "optimal"
