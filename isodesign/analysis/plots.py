@@ -103,6 +103,7 @@ def plot_isotropy_curves(
         q = ", ".join(f"{v:.3g}" for v in analysis.q)
         title = f"{analysis.robot.name}  q = [{q}] rad  ({analysis.status})"
     figure.suptitle(title)
+    figure.text(0.005, 0.005, "numbers on the curves: limiting actuator", fontsize=8, color="0.4")
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=120)
     plt.close(figure)
@@ -133,6 +134,7 @@ def plot_ab_curves(
         axes.legend()
     if title:
         axes.set_title(title)
+    figure.text(0.005, 0.005, "numbers on the curves: limiting actuator", fontsize=8, color="0.4")
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=120)
     plt.close(figure)

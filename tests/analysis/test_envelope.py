@@ -6,6 +6,8 @@ import itertools
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from isodesign.analysis.envelope import lower_envelope
 
@@ -67,3 +69,26 @@ def test_tied_intercepts_start_on_the_steepest_line():
 
 def test_unbounded_y_gives_no_vertices():
     assert lower_envelope(np.zeros(2), np.ones(2), np.ones(2)) == ()
+
+
+coefficient = st.one_of(st.just(0.0), st.floats(1e-3, 5.0))
+line_coefficients = st.lists(
+    st.tuples(coefficient, coefficient, coefficient), min_size=1, max_size=8
+)
+
+
+@settings(derandomize=True, deadline=None, max_examples=200, database=None)
+@given(line_coefficients)
+def test_envelope_is_feasible_concave_and_tight(lines):
+    weight, slope, bound = (np.array(column) for column in zip(*lines, strict=True))
+    assume(np.any(weight > 0) and np.any(slope > 0))
+    vertices = lower_envelope(weight, slope, bound)
+    x = np.array([v.x for v in vertices])
+    y = np.array([v.y for v in vertices])
+    assert np.all(np.diff(x) >= 0) and np.all(np.diff(y) <= 0) and y[-1] == 0.0
+    # every vertex satisfies every constraint, and each lies on at least one
+    residual = weight[:, None] * y[None, :] + slope[:, None] * x[None, :] - bound[:, None]
+    scale = 1.0 + np.abs(bound).max()
+    assert np.all(residual <= 1e-9 * scale)
+    tight = np.abs(residual).min(axis=0) <= 1e-9 * scale
+    assert np.all(tight | (y == 0.0) | (x == 0.0))
