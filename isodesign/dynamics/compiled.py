@@ -13,6 +13,7 @@ configurations on threads and exchanges NumPy buffers with CasADi without copies
 
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import os
 import platform
@@ -30,15 +31,242 @@ import numpy as np
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
-from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space, structure_key
+from isodesign.dynamics.symbolic import (
+    OPERATIONAL_DOF,
+    build_symbolic_model,
+    split_joint_space,
+    structure_key,
+)
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, OperationalTerms
 from isodesign.errors import ConfigError, ModelError
 
 CACHE_ENV = "ISODESIGN_CACHE_DIR"
-COMPILER_FLAGS = ("-O2", "-shared", "-fPIC")
+COMPILER_FLAGS = ("-O2", "-shared", "-fPIC", "-pthread")
 CHUNK = 4096
 """Configurations per mapped call: bounds the working memory (about 17 MB for 6 joints)."""
 THREADS = 2
+
+KERNEL_SOURCE = r"""
+/* isodesign batch driver, appended to the CasADi-generated joint_space. */
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+
+#define ISO_M 6
+#define ISO_P (4 * ISO_N + 1)
+#define ISO_J (ISO_N * ISO_N)
+#define ISO_G (ISO_J + ISO_M * ISO_N)
+#define ISO_GAMMA (ISO_G + ISO_N)
+#define ISO_H (ISO_GAMMA + ISO_N * ISO_N * ISO_N)
+#define ISO_K (ISO_H + ISO_M * ISO_N * ISO_N)
+#define ISO_MAX_ARGS 16
+
+/* One-sided (Hestenes) Jacobi: sigma_min / sigma_max of the 6 x n row-major matrix m.
+   Column norms are updated through each rotation and recomputed at the end. */
+static double iso_conditioning(const double* m) {
+  double a[ISO_N][ISO_M], norm[ISO_N];
+  int i, j, k, sweep;
+  for (j = 0; j < ISO_N; ++j) {
+    norm[j] = 0;
+    for (i = 0; i < ISO_M; ++i) {
+      a[j][i] = m[i * ISO_N + j];
+      norm[j] += a[j][i] * a[j][i];
+    }
+  }
+  for (sweep = 0; sweep < 30; ++sweep) {
+    int rotated = 0;
+    for (i = 0; i < ISO_N - 1; ++i)
+      for (j = i + 1; j < ISO_N; ++j) {
+        double gamma = 0, zeta, t, c, s;
+        for (k = 0; k < ISO_M; ++k) gamma += a[i][k] * a[j][k];
+        if (gamma == 0.0 || fabs(gamma) <= 1e-15 * sqrt(norm[i] * norm[j])) continue;
+        rotated = 1;
+        zeta = (norm[j] - norm[i]) / (2.0 * gamma);
+        t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+        c = 1.0 / sqrt(1.0 + t * t);
+        s = c * t;
+        for (k = 0; k < ISO_M; ++k) {
+          double x = a[i][k], y = a[j][k];
+          a[i][k] = c * x - s * y;
+          a[j][k] = s * x + c * y;
+        }
+        norm[i] -= t * gamma;
+        norm[j] += t * gamma;
+      }
+    if (!rotated) break;
+  }
+  {
+    double smin = INFINITY, smax = 0.0;
+    for (j = 0; j < ISO_N; ++j) {
+      double value = 0;
+      for (k = 0; k < ISO_M; ++k) value += a[j][k] * a[j][k];
+      value = sqrt(value);
+      if (value < smin) smin = value;
+      if (value > smax) smax = value;
+    }
+    return smax > 0.0 ? smin / smax : 0.0;
+  }
+}
+
+/* Gauss-Jordan inverse with partial pivoting of the row-major 6 x 6 m; 1 if singular. */
+static int iso_invert(const double* m, double* inv) {
+  double a[ISO_M][2 * ISO_M];
+  int i, j, c, r;
+  for (i = 0; i < ISO_M; ++i)
+    for (j = 0; j < ISO_M; ++j) {
+      a[i][j] = m[i * ISO_M + j];
+      a[i][ISO_M + j] = i == j;
+    }
+  for (c = 0; c < ISO_M; ++c) {
+    int pivot = c;
+    double d;
+    for (r = c + 1; r < ISO_M; ++r)
+      if (fabs(a[r][c]) > fabs(a[pivot][c])) pivot = r;
+    if (a[pivot][c] == 0.0) return 1;
+    if (pivot != c)
+      for (j = 0; j < 2 * ISO_M; ++j) {
+        double x = a[c][j];
+        a[c][j] = a[pivot][j];
+        a[pivot][j] = x;
+      }
+    d = 1.0 / a[c][c];
+    for (j = 0; j < 2 * ISO_M; ++j) a[c][j] *= d;
+    for (r = 0; r < ISO_M; ++r) {
+      double f = a[r][c];
+      if (r == c || f == 0.0) continue;
+      for (j = 0; j < 2 * ISO_M; ++j) a[r][j] -= f * a[c][j];
+    }
+  }
+  for (i = 0; i < ISO_M; ++i)
+    for (j = 0; j < ISO_M; ++j) inv[i * ISO_M + j] = a[i][ISO_M + j];
+  return 0;
+}
+
+/* R = A J^-1, g, Mhat_i = J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1 from one flat output. */
+static void iso_operational(const double* flat, double tolerance, double* refl, double* grav,
+                            double* forms, double* cond, unsigned char* singular) {
+  double inv[ISO_M * ISO_M], sym[ISO_M][ISO_N][ISO_N], inner[ISO_N][ISO_N], half[ISO_N][ISO_M];
+  int i, j, k, l, a, b;
+  *cond = iso_conditioning(flat + ISO_J);
+  *singular = !(*cond >= tolerance) || iso_invert(flat + ISO_J, inv);
+  if (*singular) {
+    for (i = 0; i < ISO_N * ISO_M; ++i) refl[i] = NAN;
+    for (i = 0; i < ISO_N; ++i) grav[i] = NAN;
+    for (i = 0; i < ISO_N * ISO_M * ISO_M; ++i) forms[i] = NAN;
+    return;
+  }
+  for (i = 0; i < ISO_N; ++i) {
+    grav[i] = flat[ISO_G + i];
+    for (j = 0; j < ISO_M; ++j) {
+      double sum = 0;
+      for (k = 0; k < ISO_N; ++k) sum += flat[i * ISO_N + k] * inv[k * ISO_M + j];
+      refl[i * ISO_M + j] = sum;
+    }
+  }
+  for (l = 0; l < ISO_M; ++l)
+    for (j = 0; j < ISO_N; ++j)
+      for (k = 0; k < ISO_N; ++k)
+        sym[l][j][k] = 0.5 * (flat[ISO_H + (l * ISO_N + j) * ISO_N + k]
+                              + flat[ISO_H + (l * ISO_N + k) * ISO_N + j]);
+  for (i = 0; i < ISO_N; ++i) {
+    double* form = forms + i * ISO_M * ISO_M;
+    for (j = 0; j < ISO_N; ++j)
+      for (k = 0; k < ISO_N; ++k) {
+        double sum = flat[ISO_GAMMA + (i * ISO_N + j) * ISO_N + k];
+        for (l = 0; l < ISO_M; ++l) sum -= refl[i * ISO_M + l] * sym[l][j][k];
+        inner[j][k] = sum;
+      }
+    for (j = 0; j < ISO_N; ++j)
+      for (b = 0; b < ISO_M; ++b) {
+        double sum = 0;
+        for (k = 0; k < ISO_N; ++k) sum += inner[j][k] * inv[k * ISO_M + b];
+        half[j][b] = sum;
+      }
+    for (a = 0; a < ISO_M; ++a)
+      for (b = a; b < ISO_M; ++b) {
+        double x = 0, y = 0;
+        for (j = 0; j < ISO_N; ++j) {
+          x += inv[j * ISO_M + a] * half[j][b];
+          y += inv[j * ISO_M + b] * half[j][a];
+        }
+        form[a * ISO_M + b] = form[b * ISO_M + a] = 0.5 * (x + y);
+      }
+  }
+}
+
+typedef struct {
+  const double* q;
+  const double* p;
+  long start, stop;
+  double tolerance;
+  double *flat, *refl, *grav, *forms, *cond;
+  unsigned char* singular;
+  int status;
+} iso_task;
+
+static void* iso_worker(void* data) {
+  iso_task* t = (iso_task*)data;
+  casadi_int n_arg, n_res, n_iw, n_w;
+  const casadi_real* arg[ISO_MAX_ARGS];
+  casadi_real* res[ISO_MAX_ARGS];
+  casadi_int* iw;
+  casadi_real* w;
+  double local[ISO_K];
+  long k;
+  joint_space_work(&n_arg, &n_res, &n_iw, &n_w);
+  if (n_arg > ISO_MAX_ARGS || n_res > ISO_MAX_ARGS) { t->status = 2; return 0; }
+  iw = (casadi_int*)malloc(sizeof(casadi_int) * (n_iw + 1));
+  w = (casadi_real*)malloc(sizeof(casadi_real) * (n_w + 1));
+  arg[1] = t->p;
+  for (k = t->start; k < t->stop; ++k) {
+    double* out = t->flat ? t->flat + k * ISO_K : local;
+    arg[0] = t->q + k * ISO_N;
+    res[0] = out;
+    if (joint_space(arg, res, iw, w, 0)) { t->status = 1; break; }
+    if (t->refl)
+      iso_operational(out, t->tolerance, t->refl + k * ISO_N * ISO_M, t->grav + k * ISO_N,
+                      t->forms + k * ISO_N * ISO_M * ISO_M, t->cond + k, t->singular + k);
+  }
+  free(iw);
+  free(w);
+  return 0;
+}
+
+/* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
+   with refl/grav/forms/cond/singular (n == 6 only): the operational terms. 0 on success. */
+CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
+                                         double tolerance, double* flat, double* refl,
+                                         double* grav, double* forms, double* cond,
+                                         unsigned char* singular, int threads) {
+  iso_task tasks[64];
+  pthread_t handles[64];
+  int created[64];
+  int i, status = 0;
+  if (threads < 1) threads = 1;
+  if (threads > 64) threads = 64;
+  if (count < 64 * threads) threads = 1;
+  for (i = 0; i < threads; ++i) {
+    iso_task* t = &tasks[i];
+    t->q = q; t->p = p; t->tolerance = tolerance;
+    t->flat = flat; t->refl = refl; t->grav = grav; t->forms = forms; t->cond = cond;
+    t->singular = singular; t->status = 0;
+    t->start = count * i / threads;
+    t->stop = count * (i + 1) / threads;
+  }
+  for (i = 1; i < threads; ++i)
+    created[i] = pthread_create(&handles[i], 0, iso_worker, &tasks[i]) == 0;
+  iso_worker(&tasks[0]);
+  for (i = 1; i < threads; ++i) {
+    if (created[i])
+      pthread_join(handles[i], 0);
+    else
+      iso_worker(&tasks[i]);
+  }
+  for (i = 0; i < threads; ++i)
+    if (tasks[i].status) status = tasks[i].status;
+  return status;
+}
+"""
 
 _warned_fallback = False
 
@@ -55,8 +283,15 @@ def _compiler() -> str | None:
 
 def library_key(robot: RobotDescription, compiler: str) -> str:
     """Cache key of the compiled ``joint_space`` of ``robot`` (see the module docstring)."""
+    kernel = hashlib.sha256(KERNEL_SOURCE.encode()).hexdigest()
     text = "|".join(
-        (structure_key(robot), Path(compiler).name, " ".join(COMPILER_FLAGS), platform.machine())
+        (
+            structure_key(robot),
+            kernel,
+            Path(compiler).name,
+            " ".join(COMPILER_FLAGS),
+            platform.machine(),
+        )
     )
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -68,9 +303,12 @@ def _compile(robot: RobotDescription, compiler: str, target: Path) -> None:
         generator = ca.CodeGenerator("joint_space.c", {"with_header": False})
         generator.add(function)
         generator.generate(build + os.sep)
+        source = Path(build) / "joint_space.c"
+        with source.open("a") as stream:
+            stream.write(f"\n#define ISO_N {robot.dof}\n{KERNEL_SOURCE}")
         partial = Path(build) / target.name
         completed = subprocess.run(
-            [compiler, *COMPILER_FLAGS, "-o", str(partial), str(Path(build) / "joint_space.c")],
+            [compiler, *COMPILER_FLAGS, "-o", str(partial), str(source), "-lm"],
             capture_output=True,
             text=True,
             check=False,
@@ -116,16 +354,42 @@ def load_joint_space(robot: RobotDescription) -> tuple[ca.Function, Path | None]
 _LIBRARIES: dict[Path, ca.Function] = {}
 
 
+def _batch_function(library: Path) -> ctypes._CFuncPtr:
+    batch = ctypes.CDLL(str(library)).isodesign_batch
+    pointer = ctypes.c_void_p
+    batch.restype = ctypes.c_int
+    batch.argtypes = [
+        pointer,
+        pointer,
+        ctypes.c_long,
+        ctypes.c_double,
+        *[pointer] * 6,
+        ctypes.c_int,
+    ]
+    return batch
+
+
+def _address(array: np.ndarray | None) -> int | None:
+    return None if array is None else array.ctypes.data
+
+
 @dataclass(eq=False)
 class CompiledModel:
-    """Batched evaluation of the joint-space terms of one robot structure.
+    """Batched evaluation of one robot's dynamics.
+
+    With a compiled library, a C driver compiled with the generated code loops over the
+    configurations on ``threads`` POSIX threads (the GIL is released) and can also compute the
+    operational terms per configuration (Gauss-Jordan inverse, one-sided Jacobi singular values,
+    the velocity forms), so no (N, K) intermediate is formed. Without one (the interpreted
+    fallback), the CasADi function is ``map``-ped over chunks on threads and the operational
+    terms come from NumPy (:func:`operational_terms`).
 
     Attributes:
         robot: The robot whose nominal ``p`` is used when none is given.
         function: ``joint_space`` (compiled, or interpreted as the fallback).
         library: The shared library loaded, or None for the interpreted fallback.
-        chunk: Configurations per mapped call.
-        threads: Threads per mapped call.
+        chunk: Configurations per mapped call of the fallback.
+        threads: Threads per call.
     """
 
     robot: RobotDescription
@@ -135,10 +399,24 @@ class CompiledModel:
     threads: int = THREADS
     _maps: dict[int, tuple[object, object, FloatArray]] = field(default_factory=dict, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    _batch: object | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.library is not None and self._batch is None:
+            self._batch = _batch_function(self.library)
 
     @property
     def compiled(self) -> bool:
         return self.library is not None
+
+    @property
+    def size(self) -> int:
+        """Length K of one flat ``joint_space`` output."""
+        return int(self.function.sparsity_out(0).nnz())
+
+    def _parameters(self, p: FloatArray | None) -> FloatArray:
+        layout = DesignParameters(self.robot.dof)
+        return nominal_parameters(self.robot) if p is None else layout.check(p)
 
     def _mapped(self, size: int) -> tuple[object, object, FloatArray]:
         if size not in self._maps:
@@ -150,18 +428,38 @@ class CompiledModel:
             self._maps[size] = (buffer, run, p)
         return self._maps[size]
 
-    def evaluate_flat(self, q: FloatArray, p: FloatArray | None = None) -> FloatArray:
-        """The (N, K) flat ``joint_space`` outputs at the rows of ``q`` (see ``split_joint_space``)."""
+    def _run_batch(
+        self, q: FloatArray, p: FloatArray, *outputs: np.ndarray | None, tolerance: float = 0.0
+    ) -> None:
+        status = self._batch(  # type: ignore[misc]
+            _address(q), _address(p), q.shape[0], tolerance, *map(_address, outputs), self.threads
+        )
+        if status != 0:
+            raise ModelError(
+                f"the compiled dynamics of {self.robot.name!r} failed (status {status})"
+            )
+
+    def evaluate_flat(
+        self, q: FloatArray, p: FloatArray | None = None, *, use_driver: bool = True
+    ) -> FloatArray:
+        """The (N, K) flat ``joint_space`` outputs at the rows of ``q`` (see ``split_joint_space``).
+
+        Args:
+            q: (N, n) configurations [rad].
+            p: Design parameters; the robot's nominal ones if None.
+            use_driver: Use the compiled C driver when there is one (else the CasADi map).
+        """
         q = _check_configurations(q, self.robot.dof)
-        layout = DesignParameters(self.robot.dof)
-        p = nominal_parameters(self.robot) if p is None else layout.check(p)
-        count = q.shape[0]
-        out = np.empty((count, self.function.sparsity_out(0).nnz()))
+        p = self._parameters(p)
+        out = np.empty((q.shape[0], self.size))
+        if use_driver and self._batch is not None:
+            self._run_batch(q, p, out, None, None, None, None, None)
+            return out
         # CasADi's column-major (n, N) input and (K, N) output are NumPy's C-order (N, n)
         # and (N, K): the buffers are handed over without copies.
         with self._lock:
-            for start in range(0, count, self.chunk):
-                stop = min(start + self.chunk, count)
+            for start in range(0, q.shape[0], self.chunk):
+                stop = min(start + self.chunk, q.shape[0])
                 buffer, run, p_buffer = self._mapped(stop - start)
                 if not np.array_equal(p_buffer[0], p):
                     p_buffer[:] = p
@@ -174,6 +472,55 @@ class CompiledModel:
         """Joint-space terms at the N configurations ``q`` (N, n) [rad] for parameters ``p``."""
         q = _check_configurations(q, self.robot.dof)
         return split_joint_space(q, self.evaluate_flat(q, p))
+
+    def operational(
+        self,
+        q: FloatArray,
+        p: FloatArray | None = None,
+        *,
+        tolerance: float = SINGULARITY_TOLERANCE,
+    ) -> OperationalTerms:
+        """Operational terms at ``q`` (N, n) [rad]; the same numbers as
+        ``operational_terms(self.evaluate(q, p), tolerance)``, computed in C when compiled."""
+        q = _check_configurations(q, self.robot.dof)
+        n = self.robot.dof
+        if self._batch is None or n != OPERATIONAL_DOF:
+            parts = [
+                operational_terms(self.evaluate(q[start : start + self.chunk], p), tolerance)
+                for start in range(0, q.shape[0], self.chunk)
+            ] or [operational_terms(self.evaluate(q, p), tolerance)]
+            return _concatenate(q, parts)
+        count = q.shape[0]
+        reflected = np.empty((count, n, OPERATIONAL_DOF))
+        gravity = np.empty((count, n))
+        forms = np.empty((count, n, OPERATIONAL_DOF, OPERATIONAL_DOF))
+        conditioning = np.empty(count)
+        singular = np.empty(count, dtype=np.bool_)
+        self._run_batch(
+            q,
+            self._parameters(p),
+            None,
+            reflected,
+            gravity,
+            forms,
+            conditioning,
+            singular,
+            tolerance=tolerance,
+        )
+        return OperationalTerms(q, reflected, gravity, forms, conditioning, singular)
+
+
+def _concatenate(q: FloatArray, parts: list[OperationalTerms]) -> OperationalTerms:
+    if len(parts) == 1:
+        return parts[0]
+    return OperationalTerms(
+        q=q,
+        reflected=np.concatenate([t.reflected for t in parts]),
+        gravity=np.concatenate([t.gravity for t in parts]),
+        velocity_forms=np.concatenate([t.velocity_forms for t in parts]),
+        jacobian_conditioning=np.concatenate([t.jacobian_conditioning for t in parts]),
+        singular=np.concatenate([t.singular for t in parts]),
+    )
 
 
 def _check_configurations(q: FloatArray, dof: int) -> FloatArray:
@@ -214,19 +561,4 @@ def evaluate_operational(
         p: Design parameters (:class:`~isodesign.dynamics.parameters.DesignParameters`).
         tolerance: Singularity tolerance on ``sigma_min(J)/sigma_max(J)``.
     """
-    model = compiled_model(robot)
-    q = _check_configurations(q, robot.dof)
-    parts = []
-    for start in range(0, q.shape[0], 8 * model.chunk):
-        chunk = q[start : start + 8 * model.chunk]
-        parts.append(operational_terms(model.evaluate(chunk, p), tolerance))
-    if len(parts) == 1:
-        return parts[0]
-    return OperationalTerms(
-        q=q,
-        reflected=np.concatenate([t.reflected for t in parts]),
-        gravity=np.concatenate([t.gravity for t in parts]),
-        velocity_forms=np.concatenate([t.velocity_forms for t in parts]),
-        jacobian_conditioning=np.concatenate([t.jacobian_conditioning for t in parts]),
-        singular=np.concatenate([t.singular for t in parts]),
-    )
+    return compiled_model(robot).operational(q, p, tolerance=tolerance)

@@ -23,6 +23,8 @@ from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
 from isodesign.errors import ConfigError
 
 EXACT = 1e-12
+NORMWISE = 1e-10
+CONDITIONING_TOLERANCE = 1e-13
 COUNT = 37
 
 
@@ -37,6 +39,16 @@ def _symbolic_flat(robot: RobotDescription, q: np.ndarray, p: np.ndarray) -> np.
 def _close(actual: np.ndarray, expected: np.ndarray) -> None:
     scale = max(1.0, float(np.nanmax(np.abs(expected))))
     np.testing.assert_allclose(actual, expected, rtol=EXACT, atol=EXACT * scale)
+
+
+def _close_per_configuration(actual: np.ndarray, expected: np.ndarray) -> None:
+    """Normwise relative agreement per configuration (the inverse of J differs in rounding)."""
+    np.testing.assert_array_equal(np.isnan(actual), np.isnan(expected))
+    count = expected.shape[0]
+    a = np.nan_to_num(actual.reshape(count, -1))
+    e = np.nan_to_num(expected.reshape(count, -1))
+    scale = np.maximum(np.abs(e).max(axis=1), 1e-300)
+    assert (np.abs(a - e).max(axis=1) / scale).max() < NORMWISE
 
 
 def test_compiled_equals_symbolic(payload_arm: RobotDescription) -> None:
@@ -72,10 +84,22 @@ def test_evaluate_operational_matches_the_symbolic_path(puma: RobotDescription) 
     reference = operational_terms(split_joint_space(q, _symbolic_flat(puma, q, nominal)))
     np.testing.assert_array_equal(op.singular, reference.singular)
     assert op.singular[3]
-    for name in ("reflected", "gravity", "velocity_forms", "jacobian_conditioning"):
-        np.testing.assert_allclose(
-            getattr(op, name), getattr(reference, name), rtol=1e-12, atol=1e-12
-        )
+    np.testing.assert_allclose(
+        op.jacobian_conditioning,
+        reference.jacobian_conditioning,
+        rtol=0,
+        atol=CONDITIONING_TOLERANCE,
+    )
+    for name in ("reflected", "gravity", "velocity_forms"):
+        _close_per_configuration(getattr(op, name), getattr(reference, name))
+
+
+def test_driver_and_casadi_map_agree(puma: RobotDescription) -> None:
+    model = compiled_model(puma)
+    q = _configurations(puma, 300)
+    np.testing.assert_array_equal(model.evaluate_flat(q), model.evaluate_flat(q, use_driver=False))
+    single = CompiledModel(puma, model.function, model.library, threads=1)
+    np.testing.assert_array_equal(single.evaluate_flat(q), model.evaluate_flat(q))
 
 
 def test_evaluate_operational_uses_the_robots_own_parameters(arm: RobotDescription) -> None:

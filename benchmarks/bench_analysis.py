@@ -1,0 +1,190 @@
+"""Analysis speed benchmark (issue 6): compiled batch path against a per-configuration pinocchio loop.
+
+Prints, for the PUMA 560 on this machine:
+
+(a) compiled ``joint_space`` throughput on 100k configurations,
+(b) ``operational_terms`` (NumPy) throughput,
+(c) end-to-end analysis throughput (``evaluate_operational`` + ``isotropy``),
+(d) the straightforward per-configuration pinocchio loop, the ratio and the largest relative
+    difference between the two paths,
+(e) compile time of the dynamics, cold and from the cache,
+(f) peak memory of a 10^6-configuration sweep evaluated in chunks.
+
+Run: ``python benchmarks/bench_analysis.py [--configs 100000] [--reference 2000]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import tempfile
+import time
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+
+from isodesign.description import load_robot
+from isodesign.description.robot import RobotDescription
+from isodesign.dynamics import compiled
+from isodesign.dynamics.compiled import compiled_model, evaluate_operational
+from isodesign.dynamics.operational import operational_terms
+
+SEED = 560
+SWEEP = 1_000_000
+SWEEP_CHUNK = 50_000
+REPEATS = 3
+
+
+def _best(function: Callable[[], object], repeats: int = REPEATS) -> tuple[float, object]:
+    best, result = np.inf, None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def _configurations(robot: RobotDescription, count: int, seed: int = SEED) -> np.ndarray:
+    limits = robot.joint_limits
+    rng = np.random.default_rng(seed)
+    return rng.uniform(limits[:, 0], limits[:, 1], size=(count, robot.dof))
+
+
+def _analysis() -> Callable[..., object] | None:
+    try:
+        from isodesign.analysis.isotropy import isotropy
+    except ImportError:
+        return None
+    return isotropy
+
+
+def _peak_rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def sweep_memory(robot: RobotDescription, analyse: Callable[..., object] | None) -> None:
+    q = _configurations(robot, SWEEP_CHUNK, SEED + 1)
+    start = time.perf_counter()
+    for _ in range(SWEEP // SWEEP_CHUNK):
+        op = evaluate_operational(robot, q)
+        if analyse is not None:
+            analyse(op, robot.torque_lower, robot.torque_upper)
+    elapsed = time.perf_counter() - start
+    print(
+        f"(f) 10^6-configuration sweep in chunks of {SWEEP_CHUNK}: {elapsed:.1f} s, "
+        f"peak RSS {_peak_rss_mib():.0f} MiB"
+    )
+
+
+def compile_times(robot: RobotDescription) -> None:
+    with tempfile.TemporaryDirectory() as directory:
+        previous = os.environ.get(compiled.CACHE_ENV)
+        os.environ[compiled.CACHE_ENV] = directory
+        try:
+            compiled._LIBRARIES.clear()
+            start = time.perf_counter()
+            compiled.load_joint_space(robot)
+            cold = time.perf_counter() - start
+            compiled._LIBRARIES.clear()
+            start = time.perf_counter()
+            compiled.load_joint_space(robot)
+            cached = time.perf_counter() - start
+        finally:
+            if previous is None:
+                os.environ.pop(compiled.CACHE_ENV)
+            else:
+                os.environ[compiled.CACHE_ENV] = previous
+    print(f"(e) compile: cold {cold:.2f} s, cached load {cached * 1e3:.1f} ms")
+
+
+def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
+    mask = np.isfinite(reference) & np.isfinite(fast)
+    scale = np.maximum(np.abs(reference[mask]), 1.0)
+    return float(np.max(np.abs(fast[mask] - reference[mask]) / scale)) if mask.any() else 0.0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--configs", type=int, default=100_000)
+    parser.add_argument("--reference", type=int, default=2_000)
+    parser.add_argument("--no-sweep", action="store_true", help="skip the 10^6 memory sweep")
+    args = parser.parse_args()
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        robot = load_robot("puma560")
+    analyse = _analysis()
+    model = compiled_model(robot)
+    print(f"PUMA 560, {os.cpu_count()} CPUs, compiled={model.compiled}, threads={model.threads}")
+    evaluate_operational(robot, _configurations(robot, 1000))  # warm up
+
+    if not args.no_sweep:
+        sweep_memory(robot, analyse)
+
+    q = _configurations(robot, args.configs)
+    count = len(q)
+    elapsed, js = _best(lambda: model.evaluate(q))
+    print(
+        f"(a) compiled joint_space: {count / elapsed:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
+    )
+    elapsed, _ = _best(lambda: operational_terms(js))
+    print(
+        f"(b) operational_terms:    {count / elapsed:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
+    )
+    elapsed, _ = _best(lambda: evaluate_operational(robot, q))
+    print(
+        f"    evaluate_operational: {count / elapsed:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
+    )
+
+    def end_to_end(configurations: np.ndarray) -> object:
+        op = evaluate_operational(robot, configurations)
+        return op if analyse is None else analyse(op, robot.torque_lower, robot.torque_upper)
+
+    if analyse is None:
+        print("(c) end-to-end analysis: skipped (isodesign.analysis.isotropy not available)")
+        fast_rate = count / elapsed
+    else:
+        elapsed, _ = _best(lambda: end_to_end(q))
+        fast_rate = count / elapsed
+        print(
+            f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
+        )
+
+    from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+    def reference_path(configurations: np.ndarray) -> object:
+        op = operational_terms_pinocchio(robot, configurations)
+        return op if analyse is None else analyse(op, robot.torque_lower, robot.torque_upper)
+
+    qr = q[: args.reference]
+    elapsed, slow = _best(lambda: reference_path(qr), repeats=1)
+    slow_rate = len(qr) / elapsed
+    print(
+        f"(d) pinocchio loop:       {slow_rate:,.0f} configs/s ({elapsed / len(qr) * 1e6:.1f} us)"
+    )
+    print(f"    ratio fast / pinocchio: {fast_rate / slow_rate:.1f}x")
+    fast_op = evaluate_operational(robot, qr)
+    slow_op = operational_terms_pinocchio(robot, qr)
+    worst = max(
+        _relative_difference(getattr(fast_op, name), getattr(slow_op, name))
+        for name in ("reflected", "gravity", "velocity_forms", "jacobian_conditioning")
+    )
+    print(f"    max relative difference of the operational terms: {worst:.1e}")
+    if analyse is not None:
+        fast = end_to_end(qr)
+        names = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
+        worst = max(_relative_difference(getattr(fast, n), getattr(slow, n)) for n in names)
+        same = all(
+            np.array_equal(getattr(fast, n), getattr(slow, n))
+            for n in ("a_limit_joint", "b_limit_joint", "e_limit_joint")
+        )
+        print(
+            f"    max relative difference of {', '.join(names)}: {worst:.1e}; limiting joints equal: {same}"
+        )
+    compile_times(robot)
+
+
+if __name__ == "__main__":
+    main()
