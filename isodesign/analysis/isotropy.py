@@ -127,15 +127,16 @@ def velocity_extremes(
     ``theta^T W theta <= e^2``, ``-e^2 lambda-`` the smallest. NaN at singular configurations.
     """
     scale = 1.0 / np.sqrt(velocity_weights(weights))
-    forms = norm.velocity_forms
+    forms = norm.unscaled_velocity_forms
     if norm.singular.any():
         forms = forms.copy()
         forms[norm.singular] = 0.0
     if np.any(scale != 1.0):
         forms = forms * (scale[:, None] * scale[None, :])
+    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0
     eigenvalues = np.linalg.eigvalsh(forms)
-    upper = np.maximum(eigenvalues[..., -1], 0.0)
-    lower = -np.minimum(eigenvalues[..., 0], 0.0)
+    upper = np.maximum(eigenvalues[..., -1], 0.0) / norm.half_width
+    lower = -np.minimum(eigenvalues[..., 0], 0.0) / norm.half_width
     upper[norm.singular] = np.nan
     lower[norm.singular] = np.nan
     return upper, lower

@@ -15,6 +15,7 @@ the centre exactly as gravity does.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -33,7 +34,9 @@ class NormalisedTerms:
         linear: (N, n, 3) ``E_v`` [1/(m/s^2)].
         angular: (N, n, 3) ``E_w`` [1/(rad/s^2)].
         gravity: (N, n) ``g_tilde`` [-].
-        velocity_forms: (N, n, 6, 6) symmetric ``M_i`` (per unit squared operational speed).
+        unscaled_velocity_forms: (N, n, 6, 6) symmetric ``Mhat_i`` [N*m per unit squared
+            speed], kept un-divided: scaling 10^5 x 216 numbers per variant costs more than the
+            eigenvalues, which scale with ``1/h_i`` anyway. ``velocity_forms`` gives ``M_i``.
         slack_upper: (N, n) ``1 - g_tilde`` [-].
         slack_lower: (N, n) ``1 + g_tilde`` [-].
         jacobian_conditioning: (N,) ``sigma_min(J) / sigma_max(J)``.
@@ -46,7 +49,7 @@ class NormalisedTerms:
     linear: FloatArray
     angular: FloatArray
     gravity: FloatArray
-    velocity_forms: FloatArray
+    unscaled_velocity_forms: FloatArray
     slack_upper: FloatArray
     slack_lower: FloatArray
     jacobian_conditioning: FloatArray
@@ -59,6 +62,11 @@ class NormalisedTerms:
     @property
     def dof(self) -> int:
         return int(self.q.shape[1])
+
+    @cached_property
+    def velocity_forms(self) -> FloatArray:
+        """(N, n, 6, 6) symmetric ``M_i = Mhat_i / h_i`` (per unit squared operational speed)."""
+        return self.unscaled_velocity_forms / self.half_width[:, :, None, None]
 
     @property
     def slack(self) -> FloatArray:
@@ -129,7 +137,7 @@ def normalise(op: OperationalTerms, lower: FloatArray, upper: FloatArray) -> Nor
         linear=op.reflected[:, :, :3] * scale[:, :, None],
         angular=op.reflected[:, :, 3:] * scale[:, :, None],
         gravity=gravity,
-        velocity_forms=op.velocity_forms * scale[:, :, None, None],
+        unscaled_velocity_forms=op.velocity_forms,
         slack_upper=1.0 - gravity,
         slack_lower=1.0 + gravity,
         jacobian_conditioning=op.jacobian_conditioning,
