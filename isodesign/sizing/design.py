@@ -8,12 +8,15 @@ import numpy as np
 
 from isodesign.description.robot import FloatArray, Inertial, RobotDescription
 
+NEGLIGIBLE_MASS = 1e-9
+"""Carried masses below this [kg] (solver round-off around zero) are not added."""
+
 
 def with_point_mass(inertial: Inertial, mass: float, position: FloatArray) -> Inertial:
     """``inertial`` plus a point mass [kg] at ``position`` [m] (same frame); ``mass`` may be
     negative (a lighter motor than the one the link data include) while the total stays positive.
     """
-    if mass == 0.0:
+    if abs(mass) <= NEGLIGIBLE_MASS:
         return inertial
     total = inertial.mass + mass
     if total <= 0.0:

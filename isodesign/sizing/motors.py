@@ -14,7 +14,8 @@ The inertia law is *anchored* at each joint's present motor (``T_0`` its motor-s
 ``c_M`` is an illustrative default (about 1.2 kg for a 1 N*m brushless servo motor, the order of
 catalogue values); set it from your catalogue. By default the robot's link masses are taken to
 include its present motors, so a motor of mass ``M(T)`` adds ``M(T) - M(T_0)`` to the link that
-carries it (``motors_in_links``).
+carries it (``motors_in_links``; motor i+1 rides on link i, at joint i+1's origin); a lighter
+motor may remove at most :data:`MAX_MOTOR_SHARE` of the link's recorded mass.
 """
 
 from __future__ import annotations
@@ -30,6 +31,10 @@ MASS_EXPONENT = 3.0 / 3.5
 """Motor mass over rated torque exponent of the Budinger et al. (2012) scaling laws."""
 MASS_COEFFICIENT = 1.2
 """Illustrative motor mass [kg] of a 1 N*m rated motor (set from a catalogue)."""
+MAX_MOTOR_SHARE = 0.5
+"""A lighter motor may take at most this share of its carrying link's recorded mass away, so no
+link is left without mass (AKB's PUMA wrist links are lighter than the family law's nominal
+motors: the PUMA's wrist motors actually sit in the forearm)."""
 
 
 class MotorFamily(BaseModel):
@@ -66,13 +71,25 @@ class MotorFamily(BaseModel):
         return self.mass_coefficient * torque**self.mass_exponent
 
     def added_mass(self, torque: FloatArray, nominal_torque: FloatArray):
-        """Mass [kg] the motor adds to the link that carries it, over the robot's own."""
-        base = (
-            self.mass_coefficient * nominal_torque**self.mass_exponent
-            if self.motors_in_links
-            else 0.0
+        """Mass [kg] the motor adds to the link that carries it: ``M(T) - M(T_0)`` when the
+        link data include the present motor (``motors_in_links``), else ``M(T)``."""
+        if not self.motors_in_links:
+            return self.mass(torque, nominal_torque)
+        return self.mass(torque, nominal_torque) - self.mass(nominal_torque, nominal_torque)
+
+    def smallest_torque(self, nominal_torque: FloatArray, link_mass: FloatArray) -> FloatArray:
+        """Smallest motor-side rated torque [N*m] whose lighter motor still leaves the carrying
+        link at least ``1 - MAX_MOTOR_SHARE`` of its recorded mass (0 where unconstrained)."""
+        nominal = np.asarray(nominal_torque, float)
+        if not (self.scaling and self.motors_in_links) or self.mass_exponent == 0:
+            return np.zeros_like(nominal)
+        mass = self.mass_coefficient * nominal**self.mass_exponent - MAX_MOTOR_SHARE * np.asarray(
+            link_mass, float
         )
-        return self.mass(torque, nominal_torque) - base
+        smallest = np.zeros_like(nominal)
+        positive = mass > 0
+        smallest[positive] = (mass[positive] / self.mass_coefficient) ** (1.0 / self.mass_exponent)
+        return smallest
 
 
 def carried_masses(added: FloatArray) -> FloatArray:

@@ -146,6 +146,7 @@ def finish(
     carried_mass: FloatArray | None = None,
     motor_mass: FloatArray | None = None,
     reference_levels: RequirementLevels | None = None,
+    at_variable_limit: np.ndarray | None = None,
 ) -> SizingResult:
     """Re-verify a solution, count binding configurations and assemble the result."""
     n = robot.dof
@@ -167,6 +168,7 @@ def finish(
     )
     rotors = robot.rotor_inertias if rotor_inertia is None else np.asarray(rotor_inertia, float)
     masses = np.full(n, np.nan) if motor_mass is None else np.asarray(motor_mass, float)
+    limited = np.zeros(n, bool) if at_variable_limit is None else np.asarray(at_variable_limit)
     if not solution.found:
         manifest["total_time_s"] = time.perf_counter() - started
         table = _table(
@@ -181,6 +183,7 @@ def finish(
             masses,
             spec,
             None,
+            limited,
         )
         return SizingResult(
             solution.status, None, solution.torque_bound, gear, rotors, masses, np.zeros(n, int),
@@ -236,6 +239,7 @@ def finish(
         masses,
         spec,
         verification.margin,
+        limited,
     )
     return SizingResult(
         status, design, solution.torque_bound, gear, rotors, masses, binding, solution.objective,
@@ -255,6 +259,7 @@ def _table(
     masses: FloatArray,
     spec: SizingSpec,
     margin: FloatArray | None,
+    limited: np.ndarray,
 ) -> pd.DataFrame:
     n = robot.dof
     tolerance = spec.binding_tolerance
@@ -276,6 +281,7 @@ def _table(
             "lower_bound [N*m]": np.where(lower_bounds > 0, lower_bounds, np.nan),
             "at_cap": np.isfinite(caps) & (bound >= caps * (1 - tolerance)),
             "at_lower_bound": (lower_bounds > 0) & (bound <= lower_bounds * (1 + tolerance)),
+            "at_variable_limit": limited,
             "shared_motor_group": group,
             "nominal_torque_bound [N*m]": nominal,
             "added_torque [N*m]": bound - nominal,

@@ -88,6 +88,7 @@ class NlpSpec(_Strict):
 
     Attributes:
         gear_ratio_range: ``[lo, hi]`` factors on the robot's ``|G|``; ``[1, 1]`` fixes them.
+        motor_torque_range: ``[lo, hi]`` factors on the robot's motor-side bounds.
         motor_speed_max: Motor speed limit [rad/s], one number or one per joint; default the
             robot's ``motor_speed_max`` (no limit where unknown).
         motors: The motor family (rotor inertia and mass against rated torque).
@@ -97,6 +98,7 @@ class NlpSpec(_Strict):
     """
 
     gear_ratio_range: tuple[PositiveFloat, PositiveFloat] = (0.5, 2.0)
+    motor_torque_range: tuple[PositiveFloat, PositiveFloat] = (1e-3, 1e3)
     motor_speed_max: float | list[float | None] | None = None
     motors: MotorFamily = MotorFamily()
     max_iterations: int = Field(default=500, ge=1)
@@ -105,9 +107,10 @@ class NlpSpec(_Strict):
 
     @model_validator(mode="after")
     def _ordered(self) -> NlpSpec:
-        lo, hi = self.gear_ratio_range
-        if lo > hi:
-            raise ValueError(f"gear_ratio_range lower factor {lo} is above the upper {hi}")
+        for name in ("gear_ratio_range", "motor_torque_range"):
+            lo, hi = getattr(self, name)
+            if lo > hi:
+                raise ValueError(f"{name} lower factor {lo} is above the upper {hi}")
         return self
 
 
@@ -136,6 +139,8 @@ class SizingSpec(_Strict):
             raise ValueError(f"budget is only used by objective max_scale, not {self.objective}")
         if self.objective == "min_mass" and self.method != "nlp":
             raise ValueError("objective min_mass needs method nlp (motor masses are NLP variables)")
+        if self.objective == "min_mass" and not self.nlp.motors.scaling:
+            raise ValueError("objective min_mass needs motor scaling (nlp.motors.scaling: true)")
         if self.method == "nlp" and self.objective == "max_scale":
             raise ValueError("method nlp supports objectives min_cost and min_mass")
         seen: set[int] = set()

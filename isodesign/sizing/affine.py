@@ -1,0 +1,126 @@
+"""Operational terms as exact affine functions of the inertial design parameters.
+
+At a fixed configuration the mass matrix, gravity and Christoffel symbols are linear in the
+inertial parameters, and the Jacobian and its Hessian do not depend on them; hence
+``R = A J^-1``, ``g`` and ``Mhat_i = J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1`` are *affine* in
+
+.. math::
+
+    \\pi = [d_1 \\dots d_n,\\ c_1 \\dots c_{n-1}],
+
+the reflected rotor inertias ``d_i = G_i^2 J_m,i`` [kg*m^2] and the carried masses ``c_i`` [kg]
+(motor i+1 on link i, at joint i+1's origin). The basis is read off ``2n`` evaluations of the
+model with unit steps: exact up to rounding, so derivatives built on it are exact, and one
+model evaluation per configuration serves every NLP iteration. Row i of ``dR/dd_i`` is row i of
+``J^-1``, which gives the joint speeds for the speed limit at no extra cost.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.terms import OperationalTerms
+from isodesign.sizing.design import sized_robot
+
+
+@dataclass(frozen=True, eq=False)
+class AffineTerms:
+    """Operational terms at N configurations, affine in ``pi`` (see the module docstring).
+
+    Attributes:
+        base: The terms at the robot's own ``pi0`` (``d = G^2 J_m``, no carried mass).
+        nominal: (P,) ``pi0``.
+        reflected: (P, N, n, 6) ``dR/dpi``.
+        gravity: (P, N, n) ``dg/dpi``.
+        velocity_forms: (P, N, n, 6, 6) ``dMhat/dpi``.
+    """
+
+    base: OperationalTerms
+    nominal: FloatArray
+    reflected: FloatArray
+    gravity: FloatArray
+    velocity_forms: FloatArray
+
+    @property
+    def size(self) -> int:
+        return int(self.nominal.size)
+
+    @property
+    def jacobian_inverse(self) -> FloatArray:
+        """(N, n, 6) rows of ``J^-1`` (from the reflected-inertia directions)."""
+        n = self.base.dof
+        return np.stack([self.reflected[i, :, i, :] for i in range(n)], axis=1)
+
+    def at(self, pi: FloatArray) -> OperationalTerms:
+        """The operational terms at ``pi``."""
+        delta = np.asarray(pi, dtype=float) - self.nominal
+        b = self.base
+        return OperationalTerms(
+            q=b.q,
+            reflected=b.reflected + np.tensordot(delta, self.reflected, axes=1),
+            gravity=b.gravity + np.tensordot(delta, self.gravity, axes=1),
+            velocity_forms=b.velocity_forms + np.tensordot(delta, self.velocity_forms, axes=1),
+            jacobian_conditioning=b.jacobian_conditioning,
+            singular=b.singular,
+        )
+
+
+def nominal_pi(robot: RobotDescription) -> FloatArray:
+    """``pi0``: the robot's reflected inertias and zero carried masses."""
+    return np.concatenate([robot.gear_ratios**2 * robot.rotor_inertias, np.zeros(robot.dof - 1)])
+
+
+def _evaluator(robot: RobotDescription, q: FloatArray):
+    """``f(rotor_inertia, carried_mass) -> OperationalTerms``: the compiled path with design
+    parameters ``p`` if available, else pinocchio on the modified description."""
+    try:
+        from isodesign.dynamics.compiled import evaluate_operational
+        from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
+    except ImportError:
+        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+        def slow(rotor: FloatArray, carried: FloatArray) -> OperationalTerms:
+            variant = sized_robot(
+                robot, torque_bound=robot.torque_upper, rotor_inertia=rotor, carried_mass=carried
+            )
+            return operational_terms_pinocchio(variant, q)
+
+        return slow
+    layout = DesignParameters(robot.dof)
+    p0 = nominal_parameters(robot)
+
+    def fast(rotor: FloatArray, carried: FloatArray) -> OperationalTerms:
+        p = p0.copy()
+        p[layout.rotor_inertia] = rotor
+        p[layout.carried_mass] = carried
+        return evaluate_operational(robot, q, p)
+
+    return fast
+
+
+def affine_terms(robot: RobotDescription, q: FloatArray) -> AffineTerms:
+    """The affine basis of the operational terms of ``robot`` at ``q`` (``2n`` evaluations)."""
+    n = robot.dof
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    evaluate = _evaluator(robot, q)
+    rotor0, ratio2 = robot.rotor_inertias, robot.gear_ratios**2
+    base = evaluate(rotor0, np.zeros(n))
+    steps = []
+    for i in range(n):
+        rotor = rotor0.copy()
+        rotor[i] += 1.0 / ratio2[i]
+        steps.append(evaluate(rotor, np.zeros(n)))
+    for i in range(n - 1):
+        carried = np.zeros(n)
+        carried[i] = 1.0
+        steps.append(evaluate(rotor0, carried))
+    return AffineTerms(
+        base=base,
+        nominal=nominal_pi(robot),
+        reflected=np.stack([s.reflected - base.reflected for s in steps]),
+        gravity=np.stack([s.gravity - base.gravity for s in steps]),
+        velocity_forms=np.stack([s.velocity_forms - base.velocity_forms for s in steps]),
+    )

@@ -1,0 +1,466 @@
+"""Nonlinear actuator sizing (CasADi + IPOPT): motors, gear ratios and carried motor masses.
+
+Variables per joint: the motor-side rated torque ``m_i`` [N*m] and the gear ratio ``|G_i|``.
+The joint-side bound is ``tau_i = |G_i| m_i``; the rotor inertia ``J_i(m_i)`` and motor mass
+``M_i(m_i)`` follow the motor family (:mod:`isodesign.sizing.motors`); the reflected inertia
+``d_i = G_i^2 J_i`` and the mass motor i+1 adds to link i enter the dynamics through the exact
+affine basis of :mod:`isodesign.sizing.affine`. Constraints, for every configuration ``k``,
+joint ``i`` and face (METHOD.md):
+
+.. math::
+
+    \\tau_i \\mp g_{k,i}(\\pi) - a |r_{v,k,i}(\\pi)| - b |r_{w,k,i}(\\pi)|
+    - e^2 \\lambda^\\pm(\\hat Q_{k,i}(\\pi)) \\ge 0,
+
+and the joint-speed limit: every operational speed ``|W^1/2 theta| <= e`` needs joint speeds
+``|(J^-1 theta)_i| <= omega_max,i / |G_i|``, i.e. ``|G_i| <= omega_max,i / (e max_k
+|(J^-1 W^-1/2)_{k,i}|)`` — a bound on the gear ratio.
+
+``lambda_max`` of a 6x6 is not differentiable where eigenvalues cross, so IPOPT never sees it:
+``lambda_max(Q(pi)) = max_|u|=1 u^T Q(pi) u`` is a maximum of functions affine in ``pi``, and
+the NLP uses *eigenvector cuts* ``u^T Q(pi) u`` (plus the cut 0 for ``max(., 0)``) with ``u`` the
+extreme eigenvectors at earlier iterates — an outer approximation that is exact at the
+eigenvectors and tightens each round (Kelley's cutting planes). Each outer round also adds the
+configurations that are near-active or violated (an active set), so large studies stay small
+NLPs. The loop ends when the exact eigenvalue check over *every* configuration holds to
+:data:`CONVERGED`; the result is then re-verified by re-analysis of the sized robot.
+Warm start: the convex (fixed-inertia) optimum.
+"""
+
+from __future__ import annotations
+
+import time
+
+import casadi as ca
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.sizing.affine import AffineTerms, affine_terms
+from isodesign.sizing.convex import ConvexSizing, ConvexSolution
+from isodesign.sizing.motors import MotorFamily
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    requirement_coefficients,
+    weighted_velocity_forms,
+)
+from isodesign.sizing.result import SizingResult
+from isodesign.sizing.spec import SizingSpec
+
+CONVERGED = 1e-9
+"""Largest relative violation (over all configurations) accepted as converged [-]."""
+SAFETY = 1e-8
+"""Relative torque reserve of the NLP rows, so IPOPT's own feasibility tolerance never leaves
+a requirement violated [-]."""
+ACTIVE_BAND = 0.1
+"""Rows whose requirement is within this fraction of the bound enter the active set."""
+LIMIT_TOLERANCE = 1e-6
+"""Relative distance to a variable bound under which a motor or gear counts as at its limit."""
+GEAR_SPEED_MARGIN = 1.0
+"""Factor on the speed-limited gear ratio bound (1: the limit exactly)."""
+
+
+def motor_speed_limits(spec: SizingSpec, robot: RobotDescription) -> FloatArray:
+    """(n,) motor speed limits [rad/s] (inf where unknown): the spec's, else the robot's."""
+    n = robot.dof
+    setting = spec.nlp.motor_speed_max
+    if setting is None:
+        values = [j.actuator.motor_speed_max for j in robot.joints]
+    elif isinstance(setting, list):
+        values = list(setting)
+    else:
+        values = [setting] * n
+    return np.array([np.inf if v is None else float(v) for v in values])
+
+
+class _Rows:
+    """The active set: per (config, joint, face) the eigenvector cuts collected so far."""
+
+    def __init__(self) -> None:
+        self.cuts: dict[tuple[int, int, int], list[FloatArray]] = {}
+
+    def add(self, key: tuple[int, int, int], cut: FloatArray | None) -> None:
+        cuts = self.cuts.setdefault(key, [])
+        if cut is not None and not any(abs(abs(float(c @ cut)) - 1.0) < 1e-12 for c in cuts):
+            cuts.append(cut)
+
+    def __len__(self) -> int:
+        return sum(1 + len(c) for c in self.cuts.values())
+
+
+class NlpSizing:
+    """The NLP over a study's configurations (see the module docstring).
+
+    Args:
+        robot: The robot (nominal motors, gears, bounds).
+        affine: The affine basis of its operational terms at the configurations.
+        levels: The requirements met together.
+        spec: The sizing block (objective, cost, caps, lower bounds, shared motors, options).
+        weights: Velocity weights ``W`` (identity if None).
+    """
+
+    def __init__(
+        self,
+        robot: RobotDescription,
+        affine: AffineTerms,
+        levels: RequirementLevels,
+        spec: SizingSpec,
+        weights: FloatArray | None,
+    ):
+        n = robot.dof
+        self.robot, self.affine, self.levels, self.spec = robot, affine, levels, spec
+        self.weights = weights
+        self.family: MotorFamily = spec.nlp.motors
+        self.gear0 = np.abs(robot.gear_ratios)
+        self.baseline = np.minimum(robot.torque_upper, -robot.torque_lower)
+        self.motor0 = self.baseline / self.gear0
+        self.rotor0 = robot.rotor_inertias
+        # Motor i sits on link i-1 (joint 1's on the base, which carries anything).
+        carrier = np.array([np.inf] + [j.inertial.mass for j in robot.joints[:-1]])
+        self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
+        self.cost = np.ones(n) if spec.cost is None else np.asarray(spec.cost, float)
+        self.caps = np.array([np.inf if c is None else c for c in (spec.caps or [None] * n)], float)
+        self.lower = np.array(
+            [0.0 if c is None else c for c in (spec.lower_bounds or [None] * n)], float
+        )
+        self.groups = [[j - 1 for j in g] for g in spec.shared_motors]
+        regular = ~affine.base.singular
+        forms_w = np.sqrt(np.asarray(weights, float)) if weights is not None else np.ones(6)
+        self.q_base = weighted_velocity_forms(affine.base, weights)
+        self.q_basis = affine.velocity_forms / np.sqrt(np.outer(forms_w, forms_w))
+        lo, hi = spec.nlp.gear_ratio_range
+        self.gear_lo = lo * np.ones(n)
+        self.gear_hi = hi * np.ones(n)
+        speed = motor_speed_limits(spec, robot)
+        if levels.e > 0 and np.any(regular):
+            jinv = affine.jacobian_inverse[regular] / forms_w[None, None, :]
+            joint_speed = levels.e * np.max(np.linalg.norm(jinv, axis=-1), axis=0)
+            with np.errstate(divide="ignore"):
+                limit = GEAR_SPEED_MARGIN * speed / joint_speed / self.gear0
+            self.gear_hi = np.minimum(self.gear_hi, limit)
+        self.joint_speed_limited = self.gear_hi < hi * (1 - 1e-12)
+
+    def variable_bounds(self) -> tuple[FloatArray, FloatArray]:
+        """Bounds of ``x = [m / m0, |G| / |G0|]``."""
+        n = self.robot.dof
+        lo, hi = self.spec.nlp.motor_torque_range
+        motor_lo = np.minimum(np.maximum(lo, self.smallest_motor * (1 + 1e-9)), hi)
+        return (
+            np.concatenate([motor_lo, self.gear_lo]),
+            np.concatenate([np.full(n, hi), np.maximum(self.gear_hi, self.gear_lo)]),
+        )
+
+    def at_limits(self, x: FloatArray) -> tuple[np.ndarray, np.ndarray]:
+        """(n,) joints whose motor torque, and whose gear ratio, sits at a variable bound."""
+        n = self.robot.dof
+        lbx, ubx = self.variable_bounds()
+        near = (x <= lbx * (1 + LIMIT_TOLERANCE)) | (x >= ubx * (1 - LIMIT_TOLERANCE))
+        return near[:n], near[n:]
+
+    def diagnose(self, x: FloatArray) -> tuple[int, int, str]:
+        """The (1-based joint, configuration) most violated at ``x``, and a message."""
+        violation, _, _ = self.exact(x)
+        flat = int(np.nanargmax(np.max(violation, axis=-1)))
+        config, joint = np.unravel_index(flat, violation.shape[:2])
+        motor_limit, gear_limit = self.at_limits(x)
+        limits = [f"joint {j + 1} gear ratio" for j in np.flatnonzero(gear_limit)]
+        limits += [f"joint {j + 1} motor torque" for j in np.flatnonzero(motor_limit)]
+        hint = f"; at their range limits: {', '.join(limits)}" if limits else ""
+        return (
+            int(joint) + 1,
+            int(config),
+            f"IPOPT found no feasible design; the requirement of joint {int(joint) + 1} at "
+            f"configuration {int(config)} is the most violated "
+            f"({float(np.max(violation[config, joint])):.3g} relative){hint}",
+        )
+
+    # ----- the design as a function of the variables (numpy or CasADi) --------------------
+    def design(self, x):
+        """(motor torque, |G|, joint bound, rotor inertia, added motor mass) from ``x``."""
+        n = self.robot.dof
+        numeric = isinstance(x, np.ndarray)
+        const = (lambda v: v) if numeric else ca.DM
+        motor0, rotor0 = const(self.motor0), const(self.rotor0)
+        motor = motor0 * x[:n]
+        gear = const(self.gear0) * x[n:]
+        rotor = self.family.rotor_inertia(motor, motor0, rotor0)
+        added = self.family.added_mass(motor, motor0)
+        return motor, gear, gear * motor, rotor, added
+
+    def pi(self, x):
+        _, gear, _, rotor, added = self.design(x)
+        if isinstance(x, np.ndarray):
+            return np.concatenate([gear**2 * rotor, added[1:]])
+        return ca.vertcat(gear**2 * rotor, added[1:])
+
+    # ----- exact check over every configuration --------------------------------------------
+    def exact(self, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(N, n, 2) relative violations ``(required - tau) / tau`` (upper, lower face), and
+        the extreme eigenvectors (N, n, 6) of ``Qhat`` for the upper and lower faces."""
+        op = self.affine.at(self.pi(x))
+        _, _, tau, _, _ = self.design(x)
+        coefficients = requirement_coefficients(op, self.weights)
+        forms = weighted_velocity_forms(op, self.weights)
+        regular = ~op.singular
+        values, vectors = np.linalg.eigh(
+            0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2))
+        )
+        del values
+        upper = np.zeros(forms.shape[:3])
+        lower = np.zeros(forms.shape[:3])
+        upper[regular] = vectors[..., :, -1]
+        lower[regular] = vectors[..., :, 0]
+        violation = np.stack(
+            [
+                (coefficients.required_upper(self.levels) - tau) / tau,
+                (coefficients.required_lower(self.levels) - tau) / tau,
+            ],
+            axis=-1,
+        )
+        return violation, upper, lower
+
+    # ----- one NLP over the active set -----------------------------------------------------
+    def _solve(self, rows: _Rows, x0: FloatArray) -> tuple[FloatArray, dict[str, object]]:
+        n = self.robot.dof
+        x = ca.SX.sym("x", 2 * n)
+        motor, gear, tau, _, _ = self.design(x)
+        pi_delta = self.pi(x) - self.affine.nominal
+        a, b, e2 = self.levels.a, self.levels.b, self.levels.e2
+        base, basis = self.affine.base, self.affine
+        keys = list(rows.cuts)
+        k_idx = np.array([k for k, _, _ in keys])
+        j_idx = np.array([j for _, j, _ in keys])
+        sign = np.array([1.0 if f == 0 else -1.0 for _, _, f in keys])
+        g_terms = []
+        if keys:
+            rv0 = base.reflected[k_idx, j_idx, :3]
+            rw0 = base.reflected[k_idx, j_idx, 3:]
+            bv = np.moveaxis(basis.reflected[:, k_idx, j_idx, :3], 0, -1)  # (R, 3, P)
+            bw = np.moveaxis(basis.reflected[:, k_idx, j_idx, 3:], 0, -1)
+            rv = ca.reshape(
+                ca.DM(rv0.reshape(-1)) + ca.DM(bv.reshape(-1, bv.shape[-1])) @ pi_delta, 3, -1
+            )
+            rw = ca.reshape(
+                ca.DM(rw0.reshape(-1)) + ca.DM(bw.reshape(-1, bw.shape[-1])) @ pi_delta, 3, -1
+            )
+            norm_v = ca.sqrt(ca.sum1(rv**2)).T
+            norm_w = ca.sqrt(ca.sum1(rw**2)).T
+            gravity = (
+                ca.DM(base.gravity[k_idx, j_idx])
+                + ca.DM(basis.gravity[:, k_idx, j_idx].T) @ pi_delta
+            )
+            demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity
+            slack = tau[j_idx.tolist()] * (1.0 - SAFETY) - demand
+            scale = ca.DM(1.0 / self.baseline[j_idx])
+            g_terms.append(slack * scale)
+            cut_rows, cut_vectors = [], []
+            for r, key in enumerate(keys):
+                for u in rows.cuts[key]:
+                    cut_rows.append(r)
+                    cut_vectors.append(u)
+            if cut_rows and e2 > 0:
+                cr = np.array(cut_rows)
+                u = np.array(cut_vectors)
+                kk, jj = k_idx[cr], j_idx[cr]
+                c0 = np.einsum("rj,rjk,rk->r", u, self.q_base[kk, jj], u)
+                c1 = np.einsum("rj,prjk,rk->rp", u, self.q_basis[:, kk, jj], u)
+                velocity = ca.DM(c0) + ca.DM(c1) @ pi_delta
+                cut_slack = slack[cr.tolist()] - e2 * ca.DM(sign[cr]) * velocity
+                g_terms.append(cut_slack * ca.DM(1.0 / self.baseline[jj]))
+        lbg, ubg = (
+            [np.zeros(sum(t.shape[0] for t in g_terms))],
+            [np.full(sum(t.shape[0] for t in g_terms), np.inf)],
+        )
+        capped = np.flatnonzero(np.isfinite(self.caps))
+        if capped.size:
+            g_terms.append(
+                (tau[capped.tolist()] - ca.DM(self.caps[capped])) / ca.DM(self.caps[capped])
+            )
+            lbg.append(np.full(capped.size, -np.inf))
+            ubg.append(np.zeros(capped.size))
+        floored = np.flatnonzero(self.lower > 0)
+        if floored.size:
+            g_terms.append(
+                (tau[floored.tolist()] - ca.DM(self.lower[floored])) / ca.DM(self.lower[floored])
+            )
+            lbg.append(np.zeros(floored.size))
+            ubg.append(np.full(floored.size, np.inf))
+        for group in self.groups:
+            for other in group[1:]:
+                g_terms.append((motor[other] - motor[group[0]]) / self.motor0[group[0]])
+                lbg.append(np.zeros(1))
+                ubg.append(np.zeros(1))
+        if self.spec.objective == "min_mass":
+            objective = ca.sum1(self.family.mass(motor, ca.DM(self.motor0))) / float(
+                np.sum(self.family.mass(self.motor0, self.motor0))
+            )
+        else:
+            objective = ca.dot(ca.DM(self.cost), tau) / float(self.cost @ self.baseline)
+        problem = {"x": x, "f": objective, "g": ca.vertcat(*g_terms)}
+        options = {
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.sb": "yes",
+            "ipopt.tol": self.spec.nlp.tolerance,
+            "ipopt.constr_viol_tol": self.spec.nlp.tolerance,
+            "ipopt.max_iter": self.spec.nlp.max_iterations,
+            "ipopt.mu_strategy": "adaptive",
+        }
+        solver = ca.nlpsol("sizing", "ipopt", problem, options)
+        began = time.perf_counter()
+        lbx, ubx = self.variable_bounds()
+        solution = solver(
+            x0=np.clip(x0, lbx, ubx),
+            lbx=lbx,
+            ubx=ubx,
+            lbg=np.concatenate(lbg),
+            ubg=np.concatenate(ubg),
+        )
+        stats = dict(solver.stats())
+        stats["solve_time"] = time.perf_counter() - began
+        return np.asarray(solution["x"], dtype=float).reshape(-1), stats
+
+    def solve(self, warm: FloatArray) -> tuple[str, FloatArray, dict[str, object]]:
+        """Outer loop from the warm start ``warm`` (variables ``[m/m0, |G|/|G0|]``)."""
+        x = warm.copy()
+        rows = _Rows()
+        self.history: list[tuple[int, float, int]] = []
+        iterations, solve_time = 0, 0.0
+        status, violation_max, rounds = "solver_error", np.inf, 0
+        return_status = ""
+        for rounds in range(1, self.spec.nlp.max_rounds + 1):
+            violation, upper, lower = self.exact(x)
+            self._grow(rows, violation, upper, lower)
+            x, stats = self._solve(rows, x)
+            iterations += int(stats.get("iter_count", 0))
+            solve_time += float(stats["solve_time"])
+            return_status = str(stats.get("return_status", ""))
+            if not stats.get("success", False) and return_status != "Solved_To_Acceptable_Level":
+                status = "infeasible" if "Infeasible" in return_status else "solver_error"
+                break
+            violation, upper, lower = self.exact(x)
+            violation_max = float(np.nanmax(violation))
+            self.history.append((len(rows), violation_max, int(stats.get("iter_count", 0))))
+            if violation_max <= CONVERGED:
+                status = "optimal"
+                break
+            status = "optimal_inaccurate"
+        info = {
+            "rounds": rounds,
+            "iterations": iterations,
+            "solve_time": solve_time,
+            "active_rows": len(rows),
+            "ipopt_status": return_status,
+            "max_relative_violation": violation_max,
+        }
+        return status, x, info
+
+    def _grow(
+        self, rows: _Rows, violation: FloatArray, upper: FloatArray, lower: FloatArray
+    ) -> None:
+        near = violation >= -ACTIVE_BAND
+        near &= ~self.affine.base.singular[:, None, None]
+        worst = np.nanargmax(violation, axis=0)  # (n, 2): keep each joint's worst configuration
+        for j in range(violation.shape[1]):
+            for f in range(2):
+                near[worst[j, f], j, f] = True
+        for k, j, f in zip(*np.nonzero(near), strict=True):
+            cut = upper[k, j] if f == 0 else lower[k, j]
+            rows.add((int(k), int(j), int(f)), cut if self.levels.e > 0 else None)
+
+
+def size_nlp(
+    spec: SizingSpec,
+    robot: RobotDescription,
+    q: FloatArray,
+    levels: RequirementLevels,
+    *,
+    weights: FloatArray | None = None,
+) -> SizingResult:
+    """Nonlinear sizing of ``robot`` at ``q`` (see the module docstring)."""
+    from isodesign.sizing.run import finish
+
+    started = time.perf_counter()
+    affine = affine_terms(robot, q)
+    coefficients = requirement_coefficients(affine.base, weights)
+    convex = ConvexSizing(
+        coefficients,
+        gear_ratios=robot.gear_ratios,
+        cost=None if spec.cost is None else np.asarray(spec.cost, float),
+        caps=spec.caps,
+        lower_bounds=spec.lower_bounds,
+        shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
+        baseline=np.minimum(robot.torque_upper, -robot.torque_lower),
+    )
+    warm = convex.min_cost(levels)
+    manifest: dict[str, object] = {
+        "method": "nlp",
+        "objective": spec.objective,
+        "solver": "IPOPT (CasADi, exact derivatives)",
+        "requirements": {"a_iso": levels.a, "b_iso": levels.b, "e_max": levels.e},
+        "configurations": int(np.atleast_2d(q).shape[0]),
+        "warm_start": {"status": warm.status, "objective_value": warm.objective},
+        "motor_family": spec.nlp.motors.model_dump(),
+    }
+    common = {
+        "weights": weights,
+        "tables": {},
+        "started": started,
+        "cost": convex.cost,
+        "caps": convex.caps,
+        "lower_bounds": convex.lower_bounds,
+    }
+    if not warm.found:
+        return finish(spec, robot, q, warm, manifest=manifest, **common)
+    nlp = NlpSizing(robot, affine, levels, spec, weights)
+    n = robot.dof
+    x0 = np.concatenate([warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)])
+    wall = time.perf_counter()
+    status, x, info = nlp.solve(x0)
+    wall = time.perf_counter() - wall
+    motor, gear, tau, rotor, added = nlp.design(x)
+    masses = nlp.family.mass(motor, nlp.motor0)
+    manifest.update(
+        rounds=info["rounds"],
+        active_rows=info["active_rows"],
+        ipopt_status=info["ipopt_status"],
+        max_relative_violation=info["max_relative_violation"],
+        speed_limited_gears=[int(j) + 1 for j in np.flatnonzero(nlp.joint_speed_limited)],
+        total_motor_mass_kg=float(np.sum(masses)),
+    )
+    objective = float(np.sum(masses)) if spec.objective == "min_mass" else float(convex.cost @ tau)
+    found = status in ("optimal", "optimal_inaccurate")
+    joint, config = None, None
+    message = f"IPOPT: {info['ipopt_status']} after {info['rounds']} round(s)"
+    if not found:
+        joint, config, message = nlp.diagnose(x)
+    motor_limit, gear_limit = nlp.at_limits(x)
+    manifest.update(
+        motor_torque_at_range_limit=[int(j) + 1 for j in np.flatnonzero(motor_limit)],
+        gear_ratio_at_range_limit=[int(j) + 1 for j in np.flatnonzero(gear_limit)],
+    )
+    solution = ConvexSolution(
+        status,
+        tau if found else np.full(n, np.nan),
+        None,
+        levels,
+        objective if found else np.nan,
+        int(info["iterations"]),
+        float(info["solve_time"]),
+        wall,
+        message,
+        joint,
+        config,
+    )
+    return finish(
+        spec,
+        robot,
+        q,
+        solution,
+        manifest=manifest,
+        gear_ratio=gear,
+        rotor_inertia=rotor,
+        carried_mass=np.concatenate([added[1:], [0.0]]),
+        motor_mass=masses,
+        at_variable_limit=motor_limit | gear_limit,
+        **common,
+    )

@@ -1,0 +1,117 @@
+"""Nonlinear sizing: exact affine basis, agreement with the convex optimum, re-analysis, limits."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from isodesign.reference.pinocchio_model import build_pinocchio_model
+from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+from isodesign.sizing.affine import affine_terms
+from isodesign.sizing.design import sized_robot
+from isodesign.sizing.run import size_design
+from isodesign.sizing.spec import SizingSpec
+
+AFFINE_TOLERANCE = 1e-9
+"""Relative agreement of the affine basis with a direct evaluation of the modified robot."""
+NLP_CONVEX_TOLERANCE = 1e-5
+"""The NLP without motor scaling and with fixed gears reproduces the convex optimum (issue 5)."""
+BINDING_TOLERANCE = 1e-6
+REQUIREMENTS = {"a_iso": 2.0, "b_iso": 5.0, "e_max": 0.5}
+MOTOR_SPEED = 300.0
+"""Motor speed limit of the speed-limit test [rad/s]."""
+
+
+@pytest.fixture(scope="module")
+def q(puma_q):
+    return puma_q[:30]
+
+
+def test_affine_basis_is_exact(puma, q):
+    rng = np.random.default_rng(3)
+    affine = affine_terms(puma, q)
+    rotor = puma.rotor_inertias * rng.uniform(0.3, 3.0, 6)
+    carried = np.concatenate([rng.uniform(0.0, 2.0, 5), [0.0]])
+    pi = np.concatenate([puma.gear_ratios**2 * rotor, carried[:-1]])
+    predicted = affine.at(pi)
+    variant = sized_robot(
+        puma, torque_bound=puma.torque_upper, rotor_inertia=rotor, carried_mass=carried
+    )
+    direct = operational_terms_pinocchio(variant, q)
+    for name in ("reflected", "gravity", "velocity_forms"):
+        expected, got = getattr(direct, name), getattr(predicted, name)
+        scale = np.max(np.abs(expected))
+        assert np.max(np.abs(got - expected)) <= AFFINE_TOLERANCE * scale, name
+
+
+def test_nlp_without_scaling_reproduces_convex(puma, q):
+    base = {"requirements": REQUIREMENTS, "shared_motors": [[4, 5, 6]]}
+    convex = size_design(SizingSpec.model_validate(base), puma, q)
+    nlp_spec = {
+        **base,
+        "method": "nlp",
+        "nlp": {"gear_ratio_range": [1, 1], "motors": {"scaling": False}},
+    }
+    nlp = size_design(SizingSpec.model_validate(nlp_spec), puma, q)
+    assert convex.status == "optimal" and nlp.status == "optimal"
+    np.testing.assert_allclose(nlp.torque_bound, convex.torque_bound, rtol=NLP_CONVEX_TOLERANCE)
+    assert nlp.objective == pytest.approx(convex.objective, rel=NLP_CONVEX_TOLERANCE)
+    np.testing.assert_array_equal(nlp.gear_ratio, puma.gear_ratios)
+
+
+@pytest.mark.parametrize("objective", ["min_mass", "min_cost"])
+def test_scaled_motors_verified_by_reanalysis(puma, q, objective):
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": REQUIREMENTS,
+            "method": "nlp",
+            "objective": objective,
+            "nlp": {"gear_ratio_range": [0.2, 5.0], "motor_speed_max": MOTOR_SPEED},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "optimal", result.message
+    assert result.verification is not None and result.verification.met
+    # The sized robot carries its motors: rotor inertias follow the family law.
+    family = spec.nlp.motors
+    motor = result.torque_bound / np.abs(result.gear_ratio)
+    motor0 = puma.torque_upper / np.abs(puma.gear_ratios)
+    np.testing.assert_allclose(
+        result.rotor_inertia, family.rotor_inertia(motor, motor0, puma.rotor_inertias), rtol=1e-12
+    )
+    np.testing.assert_allclose(result.robot.rotor_inertias, result.rotor_inertia, rtol=1e-15)
+    # Every joint not held by a range limit is binding somewhere.
+    free = ~result.table["at_variable_limit"].to_numpy()
+    assert np.all(result.binding_configs[free] >= 1)
+    # Joint speeds at the required operational speed stay within omega_max / |G|.
+    reference = build_pinocchio_model(result.robot)
+    for config in q:
+        jacobian = pin.computeFrameJacobian(
+            reference.model,
+            reference.data,
+            config,
+            reference.tool_frame_id,
+            pin.LOCAL_WORLD_ALIGNED,
+        )
+        rows = np.linalg.norm(np.linalg.inv(jacobian), axis=1)
+        speed = REQUIREMENTS["e_max"] * rows * np.abs(result.gear_ratio)
+        assert np.all(speed <= MOTOR_SPEED * (1 + 1e-9))
+
+
+def test_unreachable_requirement_is_infeasible_with_joint_and_configuration(puma, q):
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": {"a_iso": 8.0, "b_iso": 40.0, "e_max": 0.5},
+            "method": "nlp",
+            "objective": "min_mass",
+            "nlp": {"gear_ratio_range": [0.9, 1.1], "motor_torque_range": [0.1, 3.0]},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "infeasible"
+    assert result.robot is None
+    assert 1 <= result.limiting_joint <= 6
+    assert 0 <= result.limiting_config < len(q)
+    assert f"joint {result.limiting_joint}" in result.message
+    assert f"configuration {result.limiting_config}" in result.message
