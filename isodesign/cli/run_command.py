@@ -69,6 +69,7 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
 def _progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
     if quiet or not sys.stderr.isatty():
         return None, None
+    from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     bar = Progress(
@@ -76,6 +77,7 @@ def _progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
         BarColumn(),
         MofNCompleteColumn(),
         TimeRemainingColumn(),
+        console=Console(stderr=True),
         transient=True,
     )
     task = bar.add_task("chunks", total=None)

@@ -190,11 +190,13 @@ def run_study(
     runner = make_backend(backend, workers, scheduler)
     workers_used, address = runner.workers, runner.address
     done = resumed
+    compute = 0.0
     if progress is not None:
         progress(done, len(tasks))
     try:
         for result in runner.map_unordered(run_chunk, todo):
             store.write(result)
+            compute += result.seconds
             done += 1
             if progress is not None:
                 progress(done, len(tasks))
@@ -203,6 +205,7 @@ def run_study(
     finally:
         runner.close()
     timings["evaluate"] = time.perf_counter() - stage
+    timings["chunk_compute_summed"] = compute
 
     stage = time.perf_counter()
     indices = [t.index for t in tasks]

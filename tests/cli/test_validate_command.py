@@ -53,3 +53,10 @@ def test_bad_files_exit_2_with_one_line_each(
 def test_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["validate", str(tmp_path / "nope.yaml")]) == 2
     assert "nope.yaml: file not found" in capsys.readouterr().err
+
+
+def test_example_studies_are_valid(capsys: pytest.CaptureFixture[str]) -> None:
+    examples = sorted((REPO / "studies" / "examples").glob("*.yaml"))
+    assert examples
+    assert main(["validate", *map(str, examples)]) == 0
+    assert capsys.readouterr().out.count(": ok (study ") == len(examples)
