@@ -100,9 +100,15 @@ def compile_times(robot: RobotDescription) -> None:
 
 
 def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
-    mask = np.isfinite(reference) & np.isfinite(fast)
-    scale = np.maximum(np.abs(reference[mask]), 1.0)
-    return float(np.max(np.abs(fast[mask] - reference[mask]) / scale)) if mask.any() else 0.0
+    """Largest over configurations of max|fast - reference| / max|reference| (normwise)."""
+    count = reference.shape[0]
+    f = fast.reshape(count, -1)
+    r = reference.reshape(count, -1)
+    rows = np.isfinite(r).all(axis=1) & np.isfinite(f).all(axis=1)
+    if not rows.any():
+        return 0.0
+    scale = np.maximum(np.abs(r[rows]).max(axis=1), np.finfo(float).tiny)
+    return float((np.abs(f[rows] - r[rows]).max(axis=1) / scale).max())
 
 
 def main() -> None:

@@ -271,6 +271,143 @@ CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long 
 _warned_fallback = False
 
 
+LINALG_SOURCE = r"""
+/* isodesign batched symmetric eigenvalue range: Householder tridiagonalisation + implicit QL. */
+#include <float.h>
+#include <math.h>
+#include <pthread.h>
+
+static void iso_range(const double* m, int n, double* lo, double* hi) {
+  double a[n][n], d[n], e[n];
+  int i, j, k, l, iter;
+  for (i = 0; i < n; ++i)
+    for (j = 0; j < n; ++j) a[i][j] = m[i * n + j];
+  for (i = n - 1; i > 0; --i) {
+    double h = 0.0, scale = 0.0;
+    l = i - 1;
+    if (l > 0) {
+      for (k = 0; k <= l; ++k) scale += fabs(a[i][k]);
+      if (scale == 0.0) {
+        e[i] = a[i][l];
+      } else {
+        double f, g, hh;
+        for (k = 0; k <= l; ++k) {
+          a[i][k] /= scale;
+          h += a[i][k] * a[i][k];
+        }
+        f = a[i][l];
+        g = f >= 0.0 ? -sqrt(h) : sqrt(h);
+        e[i] = scale * g;
+        h -= f * g;
+        a[i][l] = f - g;
+        f = 0.0;
+        for (j = 0; j <= l; ++j) {
+          g = 0.0;
+          for (k = 0; k <= j; ++k) g += a[j][k] * a[i][k];
+          for (k = j + 1; k <= l; ++k) g += a[k][j] * a[i][k];
+          e[j] = g / h;
+          f += e[j] * a[i][j];
+        }
+        hh = f / (h + h);
+        for (j = 0; j <= l; ++j) {
+          f = a[i][j];
+          e[j] = g = e[j] - hh * f;
+          for (k = 0; k <= j; ++k) a[j][k] -= f * e[k] + g * a[i][k];
+        }
+      }
+    } else {
+      e[i] = a[i][l];
+    }
+  }
+  for (i = 0; i < n; ++i) d[i] = a[i][i];
+  for (i = 1; i < n; ++i) e[i - 1] = e[i];
+  e[n - 1] = 0.0;
+  for (l = 0; l < n; ++l) {
+    int mm;
+    iter = 0;
+    do {
+      for (mm = l; mm < n - 1; ++mm) {
+        double dd = fabs(d[mm]) + fabs(d[mm + 1]);
+        if (fabs(e[mm]) <= DBL_EPSILON * dd) break;
+      }
+      if (mm != l) {
+        double g, r, s, c, p, f, b;
+        int underflow = 0;
+        if (iter++ == 60) break;
+        g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+        r = sqrt(g * g + 1.0);
+        g = d[mm] - d[l] + e[l] / (g + (g >= 0.0 ? r : -r));
+        s = c = 1.0;
+        p = 0.0;
+        for (i = mm - 1; i >= l; --i) {
+          f = s * e[i];
+          b = c * e[i];
+          e[i + 1] = r = sqrt(f * f + g * g);
+          if (r == 0.0) {
+            d[i + 1] -= p;
+            e[mm] = 0.0;
+            underflow = 1;
+            break;
+          }
+          s = f / r;
+          c = g / r;
+          g = d[i + 1] - p;
+          r = (d[i] - g) * s + 2.0 * c * b;
+          d[i + 1] = g + (p = s * r);
+          g = c * r - b;
+        }
+        if (underflow) continue;
+        d[l] -= p;
+        e[l] = g;
+        e[mm] = 0.0;
+      }
+    } while (mm != l);
+  }
+  *lo = *hi = d[0];
+  for (i = 1; i < n; ++i) {
+    if (d[i] < *lo) *lo = d[i];
+    if (d[i] > *hi) *hi = d[i];
+  }
+}
+
+typedef struct { const double* m; long start, stop; int n; double *lo, *hi; } iso_range_task;
+
+static void* iso_range_worker(void* data) {
+  iso_range_task* t = (iso_range_task*)data;
+  long k;
+  for (k = t->start; k < t->stop; ++k)
+    iso_range(t->m + k * t->n * t->n, t->n, t->lo + k, t->hi + k);
+  return 0;
+}
+
+int isodesign_eigenvalue_range(const double* m, long count, int n, double* lo, double* hi,
+                               int threads) {
+  iso_range_task tasks[64];
+  pthread_t handles[64];
+  int created[64];
+  int i;
+  if (threads < 1) threads = 1;
+  if (threads > 64) threads = 64;
+  if (count < 256 * threads) threads = 1;
+  for (i = 0; i < threads; ++i) {
+    tasks[i].m = m; tasks[i].n = n; tasks[i].lo = lo; tasks[i].hi = hi;
+    tasks[i].start = count * i / threads;
+    tasks[i].stop = count * (i + 1) / threads;
+  }
+  for (i = 1; i < threads; ++i)
+    created[i] = pthread_create(&handles[i], 0, iso_range_worker, &tasks[i]) == 0;
+  iso_range_worker(&tasks[0]);
+  for (i = 1; i < threads; ++i) {
+    if (created[i])
+      pthread_join(handles[i], 0);
+    else
+      iso_range_worker(&tasks[i]);
+  }
+  return 0;
+}
+"""
+
+
 def cache_directory() -> Path:
     """Where compiled libraries live: ``$ISODESIGN_CACHE_DIR`` or ``~/.cache/isodesign``."""
     configured = os.environ.get(CACHE_ENV)
@@ -296,19 +433,15 @@ def library_key(robot: RobotDescription, compiler: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _compile(robot: RobotDescription, compiler: str, target: Path) -> None:
+def _compile_source(source: str, compiler: str, target: Path) -> None:
+    """Compile C ``source`` into the shared library ``target`` (atomically: temp + rename)."""
     target.parent.mkdir(parents=True, exist_ok=True)
-    function = build_symbolic_model(robot).joint_space
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=".build-") as build:
-        generator = ca.CodeGenerator("joint_space.c", {"with_header": False})
-        generator.add(function)
-        generator.generate(build + os.sep)
-        source = Path(build) / "joint_space.c"
-        with source.open("a") as stream:
-            stream.write(f"\n#define ISO_N {robot.dof}\n{KERNEL_SOURCE}")
+        path = Path(build) / "source.c"
+        path.write_text(source)
         partial = Path(build) / target.name
         completed = subprocess.run(
-            [compiler, *COMPILER_FLAGS, "-o", str(partial), str(source), "-lm"],
+            [compiler, *COMPILER_FLAGS, "-o", str(partial), str(path), "-lm"],
             capture_output=True,
             text=True,
             check=False,
@@ -316,6 +449,17 @@ def _compile(robot: RobotDescription, compiler: str, target: Path) -> None:
         if completed.returncode != 0:
             raise ModelError(f"compiling the dynamics failed: {completed.stderr.strip()[-500:]}")
         os.replace(partial, target)
+
+
+def _compile(robot: RobotDescription, compiler: str, target: Path) -> None:
+    function = build_symbolic_model(robot).joint_space
+    with tempfile.TemporaryDirectory(prefix="isodesign-codegen-") as build:
+        generator = ca.CodeGenerator("joint_space.c", {"with_header": False})
+        generator.add(function)
+        generator.generate(build + os.sep)
+        generated = (Path(build) / "joint_space.c").read_text()
+    source = f"{generated}\n#define ISO_N {robot.dof}\n{KERNEL_SOURCE}"
+    _compile_source(source, compiler, target)
 
 
 def _warn_fallback(reason: str) -> None:
@@ -562,3 +706,73 @@ def evaluate_operational(
         tolerance: Singularity tolerance on ``sigma_min(J)/sigma_max(J)``.
     """
     return compiled_model(robot).operational(q, p, tolerance=tolerance)
+
+
+_RANGE: list[object] = []
+
+
+def _range_function() -> object | None:
+    """The compiled eigenvalue-range routine (robot-independent), None without a compiler."""
+    if _RANGE:
+        return _RANGE[0]
+    compiler = _compiler()
+    function = None
+    if compiler is not None:
+        text = "|".join((LINALG_SOURCE, Path(compiler).name, " ".join(COMPILER_FLAGS)))
+        key = hashlib.sha256(text.encode()).hexdigest()[:20]
+        library = cache_directory() / f"linalg_{key}.so"
+        try:
+            if not library.exists():
+                _compile_source(LINALG_SOURCE, compiler, library)
+            function = ctypes.CDLL(str(library)).isodesign_eigenvalue_range
+            pointer = ctypes.c_void_p
+            function.restype = ctypes.c_int
+            function.argtypes = [
+                pointer,
+                ctypes.c_long,
+                ctypes.c_int,
+                pointer,
+                pointer,
+                ctypes.c_int,
+            ]
+        except (ModelError, OSError):
+            function = None
+    _RANGE.append(function)
+    return function
+
+
+def eigenvalue_range(
+    matrices: FloatArray, *, threads: int = THREADS
+) -> tuple[FloatArray, FloatArray]:
+    """Smallest and largest eigenvalues of a stack of symmetric matrices.
+
+    The same numbers as ``np.linalg.eigvalsh(matrices)[..., 0]`` and ``[..., -1]`` (to rounding),
+    several times faster for small matrices: compiled C (tridiagonalisation and implicit QL) on
+    threads, NumPy when no C compiler is available. Only the lower triangle is read.
+
+    Args:
+        matrices: (..., m, m) symmetric matrices, finite.
+        threads: Threads to use.
+
+    Returns:
+        ``(lowest, highest)``, each of shape ``matrices.shape[:-2]``.
+    """
+    stack = np.ascontiguousarray(matrices, dtype=float)
+    if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
+        raise ModelError(f"eigenvalue_range needs (..., m, m) matrices, got {stack.shape=}")
+    shape, size = stack.shape[:-2], stack.shape[-1]
+    function = _range_function()
+    if function is None or size == 0:
+        values = np.linalg.eigvalsh(stack)
+        return values[..., 0], values[..., -1]
+    lowest = np.empty(shape)
+    highest = np.empty(shape)
+    function(
+        stack.ctypes.data,
+        int(np.prod(shape)),
+        size,
+        lowest.ctypes.data,
+        highest.ctypes.data,
+        threads,
+    )
+    return lowest, highest

@@ -14,6 +14,7 @@ from isodesign.dynamics import compiled
 from isodesign.dynamics.compiled import (
     CompiledModel,
     compiled_model,
+    eigenvalue_range,
     evaluate_operational,
     library_key,
     load_joint_space,
@@ -187,3 +188,42 @@ def test_rejects_non_finite_configurations(arm: RobotDescription) -> None:
     q[1, 2] = np.nan
     with pytest.raises(ConfigError, match="NaN or infinite"):
         evaluate_operational(arm, q)
+
+
+EIGEN_TOLERANCE = 1e-12
+
+
+def test_eigenvalue_range_matches_lapack() -> None:
+    rng = np.random.default_rng(SEED)
+    x = rng.normal(size=(500, 6, 6))
+    matrices = np.concatenate(
+        [
+            x + np.swapaxes(x, -1, -2),
+            np.zeros((1, 6, 6)),
+            np.eye(6)[None] * 3.0,
+            np.diag([1.0, 1.0, 2.0, 2.0, -3.0, -3.0])[None],
+            np.outer(np.arange(6.0), np.arange(6.0))[None],
+            1e-12 * (x[:3] + np.swapaxes(x[:3], -1, -2)),
+        ]
+    )
+    lowest, highest = eigenvalue_range(
+        matrices.reshape(-1, 3, 6, 6)[:, :, :, :].reshape(matrices.shape)
+    )
+    expected = np.linalg.eigvalsh(matrices)
+    scale = np.maximum(np.abs(expected).max(axis=1), 1e-300)
+    assert (np.abs(lowest - expected[:, 0]) / scale).max() < EIGEN_TOLERANCE
+    assert (np.abs(highest - expected[:, -1]) / scale).max() < EIGEN_TOLERANCE
+
+
+def test_eigenvalue_range_keeps_the_batch_shape() -> None:
+    x = np.random.default_rng(SEED).normal(size=(4, 3, 5, 5))
+    lowest, highest = eigenvalue_range(x + np.swapaxes(x, -1, -2))
+    assert lowest.shape == highest.shape == (4, 3)
+    assert (lowest <= highest).all()
+
+
+def test_eigenvalue_range_rejects_non_square() -> None:
+    from isodesign.errors import ModelError
+
+    with pytest.raises(ModelError, match="needs"):
+        eigenvalue_range(np.zeros((3, 4)))
