@@ -222,7 +222,7 @@ class NlpSizing:
     def _solve(self, rows: _Rows, x0: FloatArray) -> tuple[FloatArray, dict[str, object]]:
         n = self.robot.dof
         x = ca.SX.sym("x", 2 * n)
-        motor, gear, tau, _, _ = self.design(x)
+        motor, _, tau, _, _ = self.design(x)
         pi_delta = self.pi(x) - self.affine.nominal
         a, b, e2 = self.levels.a, self.levels.b, self.levels.e2
         base, basis = self.affine.base, self.affine
@@ -327,7 +327,8 @@ class NlpSizing:
         iterations, solve_time = 0, 0.0
         status, violation_max, rounds = "solver_error", np.inf, 0
         return_status = ""
-        for rounds in range(1, self.spec.nlp.max_rounds + 1):
+        for index in range(self.spec.nlp.max_rounds):
+            rounds = index + 1
             violation, upper, lower = self.exact(x)
             self._grow(rows, violation, upper, lower)
             x, stats = self._solve(rows, x)

@@ -280,7 +280,8 @@ def _table(
             "cap [N*m]": np.where(np.isfinite(caps), caps, np.nan),
             "lower_bound [N*m]": np.where(lower_bounds > 0, lower_bounds, np.nan),
             "at_cap": np.isfinite(caps) & (bound >= caps * (1 - tolerance)),
-            "at_lower_bound": (lower_bounds > 0) & (bound <= lower_bounds * (1 + tolerance)),
+            "at_lower_bound": ((lower_bounds > 0) & (bound <= lower_bounds * (1 + tolerance)))
+            | ((spec.objective == "max_scale") & (bound <= nominal * (1 + tolerance))),
             "at_variable_limit": limited,
             "shared_motor_group": group,
             "nominal_torque_bound [N*m]": nominal,

@@ -1,0 +1,45 @@
+# The paper's "+15 %" question, answered optimally (issue 5).
+#
+# Bowling & Khatib (1995, Fig. 13) raise the torque bounds of joints 2 and 3 by 15 %. That adds
+# 0.15 * (183.26 + 87.0102) = 40.54 N*m of joint-side torque. This study spends the same added
+# torque optimally over all six joints: it maximises the uniform requirement scale t, with
+# (a, b, e^2) = t * (a*, b*, e*^2), where (a*, b*, e*) are the base design's own a_iso, b_iso and
+# e_max at this configuration (so t is "how much of the base design's isotropy is met together").
+# sizing_comparison.csv (and run.json "sizing.comparison") gives a, b, e_max, the condition
+# numbers and the limiting joints of the base design, the paper's choice and the optimal one.
+#
+# Configuration: a PLACEHOLDER well-conditioned configuration with kappa(E_v) = 2.78 and
+# kappa(E_w) = 2.09 at the tool (1.10 at the wrist point), joint 2 limiting a and b, as the
+# paper's Fig. 11; the paper does not state its configuration. Replace it with the one the
+# analysis study (studies/paper_puma560.yaml) settles on, and update requirements to that
+# configuration's base a_iso, b_iso, e_max (isodesign analyse puma560 --q=... --deg
+# --tool 0,0,0.1524 --json).
+#
+# Workspace version: replace `configurations` by a grid that avoids singular configurations
+# (sizing for isotropy at a singular configuration is infeasible and reported so), e.g.
+#   configurations:
+#     kind: grid
+#     units: deg
+#     joints: {q1: 0, q2: {start: -90, stop: 30, num: 7}, q3: {start: 120, stop: 200, num: 9},
+#              q4: {start: -90, stop: 90, num: 5}, q5: {start: 30, stop: 90, num: 3}, q6: 0}
+name: puma560_plus15
+description: >
+  PUMA 560 (AKB 1986), operational point 0.1524 m out from the wrist: the paper's +15 % on
+  joints 2 and 3 against the same added torque spent optimally (cvxpy + Clarabel, max_scale).
+robot: puma560
+tool: [0, 0, 0.1524]
+variants:
+  base: [1, 1, 1, 1, 1, 1]
+  plus15: [1, 1.15, 1.15, 1, 1, 1]
+configurations:
+  kind: list
+  units: deg
+  values:
+    - [0, 15.2, 161.3, 94.4, -88.2, 0]
+analyses: [isotropy, ab_curve]
+sizing:
+  method: convex
+  objective: max_scale
+  requirements: {a_iso: 9.160, b_iso: 60.157, e_max: 2.114}
+  budget: {kind: torque, match_scale: [1, 1.15, 1.15, 1, 1, 1]}
+  compare_with_scale: [1, 1.15, 1.15, 1, 1, 1]
