@@ -74,8 +74,20 @@ def _bounded(
             yield future.result()
 
 
+WORKER_PRELOAD = (
+    "isodesign.study.chunks",
+    "isodesign.dynamics.compiled",
+    "isodesign.analysis.isotropy",
+)
+"""Modules the fork server imports once, so every worker starts with them loaded."""
+
+
 class ProcessBackend:
-    """Local worker processes (``spawn``: no inherited threads or CasADi state).
+    """Local worker processes forked from a clean ``forkserver`` process.
+
+    The fork server is a fresh, single-threaded interpreter (no inherited threads, CasADi or
+    BLAS state of the caller) that has imported :data:`WORKER_PRELOAD`; forking workers from
+    it avoids paying the imports once per worker as ``spawn`` would.
 
     Args:
         workers: Number of processes.
@@ -86,9 +98,9 @@ class ProcessBackend:
     def __init__(self, workers: int):
         self.workers = workers
         self.address: str | None = None
-        self._pool = ProcessPoolExecutor(
-            max_workers=workers, mp_context=multiprocessing.get_context("spawn")
-        )
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(list(WORKER_PRELOAD))
+        self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
 
     def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         return _bounded(

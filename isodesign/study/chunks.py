@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.description.robot import RobotDescription
-from isodesign.study.configurations import make_block
+from isodesign.study.blocks import make_block
 
 STATUSES = ("ok", "singular", "gravity_overload", "out_of_limits")
 """Status of a row; the numeric summaries store the index into this tuple."""

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
+from isodesign.study.blocks import ConfigurationBlock, make_block
 from isodesign.study.schema import (
     DEFAULT_MAX_POINTS,
     GridAxis,
@@ -27,29 +28,7 @@ from isodesign.study.schema import (
     RandomConfigurations,
 )
 
-RANDOM_BLOCK = 65_536
-"""Rows drawn per seeded generator of a random set."""
-
-LIMIT_TOLERANCE = 1e-12
-"""Slack [rad] of the joint-limit check, so a grid end written in degrees stays inside."""
-
 FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-
-
-@dataclass(frozen=True)
-class ConfigurationBlock:
-    """Configurations ``start <= config_id < stop``.
-
-    Attributes:
-        config_id: (m,) ids, 0-based.
-        q: (m, n) joint values [rad].
-        in_limits: (m,) False where a joint is outside its stated limits.
-    """
-
-    config_id: NDArray[np.int64]
-    q: FloatArray
-    in_limits: BoolArray
 
 
 @dataclass(frozen=True)
@@ -86,52 +65,6 @@ class ConfigurationSet:
         if self.kind != "list":
             return self.spec
         return {**self.spec, "values": self.spec["values"][start:stop], "offset": start}
-
-
-def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBlock:
-    """Build the configurations ``start <= config_id < stop`` from plain data (worker side)."""
-    ids = np.arange(start, stop, dtype=np.int64)
-    kind = spec["kind"]
-    if kind == "list":
-        offset = spec.get("offset", 0)
-        q = np.array(spec["values"][start - offset : stop - offset], dtype=float)
-    elif kind == "grid":
-        shape = tuple(len(a) for a in spec["axes"])
-        index = np.unravel_index(ids, shape)
-        q = np.column_stack(
-            [np.asarray(a, dtype=float)[i] for a, i in zip(spec["axes"], index, strict=True)]
-        )
-    elif kind == "random":
-        q = _random_rows(spec, start, stop)
-    else:  # pragma: no cover - the schema rules it out
-        raise ValueError(f"unknown configuration kind {kind!r}")
-    q = q.reshape(len(ids), len(spec["limits"]))
-    return ConfigurationBlock(ids, q, _in_limits(q, spec["limits"]))
-
-
-def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:
-    low = np.array([lo for lo, _ in spec["bounds"]])
-    high = np.array([hi for _, hi in spec["bounds"]])
-    parts = []
-    for block in range(
-        start // RANDOM_BLOCK, (stop - 1) // RANDOM_BLOCK + 1 if stop > start else 0
-    ):
-        rng = np.random.default_rng([spec["seed"], block])
-        unit = rng.random((RANDOM_BLOCK, len(low)))
-        first = block * RANDOM_BLOCK
-        lo, hi = max(start, first) - first, min(stop, first + RANDOM_BLOCK) - first
-        parts.append(low + (high - low) * unit[lo:hi])
-    return np.concatenate(parts) if parts else np.zeros((0, len(low)))
-
-
-def _in_limits(q: FloatArray, limits: list[list[float] | None]) -> BoolArray:
-    inside = np.ones(q.shape[0], dtype=bool)
-    for j, bound in enumerate(limits):
-        if bound is not None:
-            inside &= (q[:, j] >= bound[0] - LIMIT_TOLERANCE) & (
-                q[:, j] <= bound[1] + LIMIT_TOLERANCE
-            )
-    return inside
 
 
 def build_configurations(

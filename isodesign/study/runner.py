@@ -178,22 +178,23 @@ def run_study(
         (study.study_hash + "".join(d.fingerprint for d in designs)).encode()
     ).hexdigest()[:16]
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    store = ChunkStore(out, run_key)
-    finished = store.prepare(resume=resume)
-    tasks = plan_tasks(study, tuple(designs))
-    todo = [t for t in tasks if t.index not in finished]
-    resumed = len(tasks) - len(todo)
-
-    stage = time.perf_counter()
+    # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
+    # the output directory is touched
     runner = make_backend(backend, workers, scheduler)
     workers_used, address = runner.workers, runner.address
-    done = resumed
-    compute = 0.0
-    if progress is not None:
-        progress(done, len(tasks))
+    stage = time.perf_counter()
     try:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        store = ChunkStore(out, run_key)
+        finished = store.prepare(resume=resume)
+        tasks = plan_tasks(study, tuple(designs))
+        todo = [t for t in tasks if t.index not in finished]
+        resumed = len(tasks) - len(todo)
+        done = resumed
+        compute = 0.0
+        if progress is not None:
+            progress(done, len(tasks))
         for result in runner.map_unordered(run_chunk, todo):
             store.write(result)
             compute += result.seconds

@@ -152,3 +152,22 @@ def test_console_script_runs_the_ci_study(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert done.stdout == ""
     assert (out / "isotropy.csv").stat().st_size > 0 and (out / "run.json").stat().st_size > 0
+
+
+def test_unreachable_scheduler_exits_2_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    args = [
+        "run",
+        str(write(tmp_path)),
+        "--out",
+        str(out),
+        "--backend",
+        "dask",
+        "--scheduler",
+        "tcp://127.0.0.1:9",
+    ]
+    assert main(args) == 2
+    assert "--scheduler: cannot connect to the Dask scheduler" in capsys.readouterr().err
+    assert not out.exists()

@@ -9,7 +9,7 @@ import pytest
 from study_support import GRID_STUDY, write_study
 
 from isodesign.errors import ConfigError
-from isodesign.study.backends import SerialBackend, check_backend_options, make_backend
+from isodesign.study.backends import SerialBackend, check_backend_options
 from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
 
@@ -51,8 +51,6 @@ def test_backend_options_are_checked() -> None:
         check_backend_options("process", 0, None)
     with pytest.raises(ConfigError, match=r"--scheduler: a scheduler address needs --backend dask"):
         check_backend_options("process", 2, "tcp://127.0.0.1:8786")
-    with pytest.raises(ConfigError, match=r"--scheduler: cannot connect to the Dask scheduler"):
-        make_backend("dask", 1, "tcp://127.0.0.1:9")
 
 
 def test_serial_backend_keeps_order() -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
-from isodesign.study.configurations import RANDOM_BLOCK, make_block
+from isodesign.study.blocks import RANDOM_BLOCK, make_block
 from isodesign.study.loader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
