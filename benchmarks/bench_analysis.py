@@ -28,7 +28,7 @@ import numpy as np
 from isodesign.description import load_robot
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics import compiled
-from isodesign.dynamics.compiled import compiled_model, evaluate_operational
+from isodesign.dynamics.compiled import compiled_model, eigenvalue_range, evaluate_operational
 from isodesign.dynamics.operational import operational_terms
 
 SEED = 560
@@ -157,6 +157,13 @@ def main() -> None:
         print(
             f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
         )
+
+    op = evaluate_operational(robot, q)
+    forms = np.where(op.singular[:, None, None, None], 0.0, op.velocity_forms)
+    elapsed, _ = _best(lambda: np.linalg.eigvalsh(forms))
+    print(f"    velocity-form eigenvalues, np.linalg.eigvalsh: {elapsed / count * 1e6:.2f} us")
+    elapsed, _ = _best(lambda: eigenvalue_range(forms))
+    print(f"    velocity-form eigenvalues, eigenvalue_range:   {elapsed / count * 1e6:.2f} us")
 
     from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 

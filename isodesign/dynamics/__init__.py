@@ -3,7 +3,12 @@
 The one call most users need is :func:`evaluate_operational`.
 """
 
-from isodesign.dynamics.compiled import CompiledModel, compiled_model, evaluate_operational
+from isodesign.dynamics.compiled import (
+    CompiledModel,
+    compiled_model,
+    eigenvalue_range,
+    evaluate_operational,
+)
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.symbolic import SymbolicModel, build_symbolic_model
@@ -17,6 +22,7 @@ __all__ = [
     "SymbolicModel",
     "build_symbolic_model",
     "compiled_model",
+    "eigenvalue_range",
     "evaluate_operational",
     "nominal_parameters",
     "operational_terms",

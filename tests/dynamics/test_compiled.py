@@ -206,9 +206,7 @@ def test_eigenvalue_range_matches_lapack() -> None:
             1e-12 * (x[:3] + np.swapaxes(x[:3], -1, -2)),
         ]
     )
-    lowest, highest = eigenvalue_range(
-        matrices.reshape(-1, 3, 6, 6)[:, :, :, :].reshape(matrices.shape)
-    )
+    lowest, highest = eigenvalue_range(matrices)
     expected = np.linalg.eigvalsh(matrices)
     scale = np.maximum(np.abs(expected).max(axis=1), 1e-300)
     assert (np.abs(lowest - expected[:, 0]) / scale).max() < EIGEN_TOLERANCE
