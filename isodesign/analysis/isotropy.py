@@ -143,15 +143,15 @@ def velocity_extremes(
 
 
 def condition_numbers(matrices: FloatArray) -> FloatArray:
-    """(N,) ``sigma_max / sigma_min`` of (N, n, 3) matrices via the eigenvalues of ``E^T E``.
+    """(N,) ``sigma_max / sigma_min`` of (N, n, 3) matrices (``inf`` if rank-deficient).
 
-    Squaring the matrix halves the usable precision: fine up to kappa ~ 1e7.
+    Batched SVD rather than the eigenvalues of ``E^T E``: about 1.7x the cost, but squaring
+    would make the relative error of kappa grow like ``eps * kappa^2`` near singularities.
     """
-    gram = np.einsum("nki,nkj->nij", matrices, matrices)
-    eigenvalues = np.linalg.eigvalsh(gram)
-    smallest, largest = eigenvalues[:, 0], eigenvalues[:, -1]
+    singular_values = np.linalg.svd(matrices, compute_uv=False)
+    smallest, largest = singular_values[:, -1], singular_values[:, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
-        kappa = np.sqrt(largest / smallest)
+        kappa = largest / smallest
     return np.where(smallest > 0.0, kappa, np.inf)
 
 
