@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.comparison import achievable_scale
@@ -22,6 +24,8 @@ VERIFY_TOLERANCE = 1e-6
 """Relative tolerance of the re-analysis (issue 5)."""
 BINDING_TOLERANCE = 1e-6
 """Relative margin under which a configuration counts as binding."""
+ZERO_TORQUE = 1e-9
+"""Absolute tolerance [N*m] for bounds whose requirement is zero (no gravity, no demand)."""
 LEVELS = RequirementLevels(a=5.0, b=20.0, e=0.5)
 
 
@@ -39,7 +43,9 @@ def test_min_cost_equals_closed_form(sizing, coefficients):
     solution = sizing.min_cost(LEVELS)
     assert solution.status == "optimal"
     expected = np.max(coefficients.required_symmetric(LEVELS), axis=0)
-    np.testing.assert_allclose(solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
+    np.testing.assert_allclose(
+        solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE, atol=ZERO_TORQUE
+    )
     np.testing.assert_allclose(sizing.closed_form(LEVELS), expected, rtol=1e-15)
     assert solution.objective == pytest.approx(expected.sum(), rel=CLOSED_FORM_TOLERANCE)
 
@@ -191,3 +197,24 @@ def test_pareto_sweep_is_dpp_and_monotone(sizing, coefficients):
     for _, row in table.iterrows():
         expected = np.max(coefficients.required_symmetric(LEVELS.scaled(row["scale [-]"])), axis=0)
         assert row["cost"] == pytest.approx(expected.sum(), rel=CLOSED_FORM_TOLERANCE)
+
+
+@settings(max_examples=12, derandomize=True, deadline=None)
+@given(
+    a=st.floats(0.0, 20.0),
+    b=st.floats(0.0, 80.0),
+    e=st.floats(0.0, 3.0),
+    cost=st.lists(st.floats(0.1, 10.0), min_size=6, max_size=6),
+)
+def test_min_cost_is_the_closed_form_for_any_levels_and_costs(puma, coefficients, a, b, e, cost):
+    """Without coupling, every positive cost gives the per-joint maximum requirement."""
+    levels = RequirementLevels(a=a, b=b, e=e)
+    sizing = ConvexSizing(
+        coefficients, gear_ratios=puma.gear_ratios, cost=np.array(cost), baseline=puma.torque_upper
+    )
+    solution = sizing.min_cost(levels)
+    assert solution.status == "optimal"
+    expected = np.max(coefficients.required_symmetric(levels), axis=0)
+    np.testing.assert_allclose(
+        solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE, atol=ZERO_TORQUE
+    )
