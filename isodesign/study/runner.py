@@ -19,10 +19,11 @@ import numpy as np
 import yaml
 
 from isodesign.description.robot import RobotDescription
-from isodesign.study.backends import check_backend_options, make_backend
+from isodesign.study.backends import Backend, check_backend_options, make_backend
 from isodesign.study.chunks import STATUSES, ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import SIZED_VARIANT, Study
 from isodesign.study.manifest import write_manifest
+from isodesign.study.report import write_report
 from isodesign.study.requirements import RequirementReport, check_requirements
 from isodesign.study.tables import (
     AB_CURVE_COLUMNS,
@@ -35,6 +36,8 @@ from isodesign.study.tables import (
 
 ProgressCallback = Callable[[int, int], None]
 """Called with (chunks done, chunks in total) after every chunk."""
+
+SIZING_FLOAT_FORMAT = "%.10g"
 
 
 @dataclass(frozen=True)
@@ -136,6 +139,60 @@ def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]
     return tasks
 
 
+def _run_chunks(
+    runner: Backend,
+    store: ChunkStore,
+    tasks: list[ChunkTask],
+    finished: set[int],
+    progress: ProgressCallback | None,
+    after_chunk: Callable[[int], None] | None,
+) -> tuple[int, float]:
+    """Compute and store the chunks not yet finished; (chunks resumed, summed compute [s])."""
+    todo = [t for t in tasks if t.index not in finished]
+    done = resumed = len(tasks) - len(todo)
+    compute = 0.0
+    if progress is not None:
+        progress(done, len(tasks))
+    for result in runner.map_unordered(run_chunk, todo):
+        store.write(result)
+        compute += result.seconds
+        done += 1
+        if progress is not None:
+            progress(done, len(tasks))
+        if after_chunk is not None:
+            after_chunk(result.index)
+    return resumed, compute
+
+
+def _merge_tables(
+    study: Study, store: ChunkStore, variants: list[str], indices: list[int], out: Path
+) -> dict[str, Path]:
+    files = {"isotropy": out / "isotropy.csv"}
+    header = isotropy_columns(study.robot.dof)
+    merge_table(files["isotropy"], header, store, "iso", variants, indices)
+    if "ab_curve" in study.spec.analyses:
+        files["ab_curve"] = out / "ab_curve.csv"
+        merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
+    return files
+
+
+def _write_sizing_tables(sizing: SizingOutcome, out: Path) -> dict[str, Path]:
+    tables = {} if sizing.table is None else {"sizing": sizing.table}
+    files = {}
+    for name, table in {**tables, **sizing.extra_tables}.items():
+        files[name] = out / f"{name}.csv"
+        with atomic_file(files[name]) as stream:
+            stream.write(table.to_csv(index=False, float_format=SIZING_FLOAT_FORMAT).encode())
+    return files
+
+
+def _status_counts(summaries: dict[str, dict[str, Any]]) -> dict[str, dict[str, int]]:
+    return {
+        name: {s: int((columns["status"] == i).sum()) for i, s in enumerate(STATUSES)}
+        for name, columns in summaries.items()
+    }
+
+
 def run_study(
     study: Study,
     out_dir: str | Path,
@@ -181,28 +238,15 @@ def run_study(
     # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
     # the output directory is touched
     runner = make_backend(backend, workers, scheduler)
-    workers_used, address = runner.workers, runner.address
+    out = Path(out_dir)
     stage = time.perf_counter()
     try:
-        out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         store = ChunkStore(out, run_key)
-        finished = store.prepare(resume=resume)
         tasks = plan_tasks(study, tuple(designs))
-        todo = [t for t in tasks if t.index not in finished]
-        resumed = len(tasks) - len(todo)
-        done = resumed
-        compute = 0.0
-        if progress is not None:
-            progress(done, len(tasks))
-        for result in runner.map_unordered(run_chunk, todo):
-            store.write(result)
-            compute += result.seconds
-            done += 1
-            if progress is not None:
-                progress(done, len(tasks))
-            if after_chunk is not None:
-                after_chunk(result.index)
+        resumed, compute = _run_chunks(
+            runner, store, tasks, store.prepare(resume=resume), progress, after_chunk
+        )
     finally:
         runner.close()
     timings["evaluate"] = time.perf_counter() - stage
@@ -210,25 +254,11 @@ def run_study(
 
     stage = time.perf_counter()
     indices = [t.index for t in tasks]
-    files = {"isotropy": out / "isotropy.csv"}
-    merge_table(
-        files["isotropy"], isotropy_columns(study.robot.dof), store, "iso", variants, indices
-    )
-    if "ab_curve" in study.spec.analyses:
-        files["ab_curve"] = out / "ab_curve.csv"
-        merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
+    files = _merge_tables(study, store, variants, indices, out)
     summaries = {name: store.summary(indices, name) for name in variants}
     timings["merge"] = time.perf_counter() - stage
-
-    if sizing is not None and sizing.table is not None:
-        files["sizing"] = out / "sizing.csv"
-        with atomic_file(files["sizing"]) as stream:
-            stream.write(sizing.table.to_csv(index=False, float_format="%.10g").encode())
-        for name, table in sizing.extra_tables.items():
-            files[name] = out / f"{name}.csv"
-            with atomic_file(files[name]) as stream:
-                stream.write(table.to_csv(index=False, float_format="%.10g").encode())
-
+    if sizing is not None:
+        files.update(_write_sizing_tables(sizing, out))
     requirements = None
     if study.spec.requirements is not None:
         requirements = check_requirements(study.spec.requirements, summaries)
@@ -241,10 +271,6 @@ def run_study(
         plots = write_plots(study, designs, summaries, out / "plots")
     timings["plots"] = time.perf_counter() - stage
 
-    counts = {
-        name: {s: int((summaries[name]["status"] == i).sum()) for i, s in enumerate(STATUSES)}
-        for name in variants
-    }
     files["normalised_study"] = out / "study.normalised.yaml"
     atomic_write_text(files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True))
     files["report"] = out / "report.md"
@@ -259,19 +285,17 @@ def run_study(
         sizing=sizing,
         chunks=len(tasks),
         chunks_resumed=resumed,
-        status_counts=counts,
+        status_counts=_status_counts(summaries),
         timings=timings,
     )
-    from isodesign.study.report import write_report
-
     write_report(files["report"], study, result, summaries)
     write_manifest(
         files["manifest"],
         study,
         result,
         backend=backend,
-        workers=workers_used,
-        scheduler=address,
+        workers=runner.workers,
+        scheduler=runner.address,
         command=command,
     )
     store.discard()
