@@ -126,7 +126,7 @@ class NlpSizing:
         regular = ~affine.base.singular
         forms_w = np.sqrt(np.asarray(weights, float)) if weights is not None else np.ones(6)
         self.q_base = weighted_velocity_forms(affine.base, weights)
-        self.q_basis = affine.velocity_forms / np.sqrt(np.outer(forms_w, forms_w))
+        self.q_basis = affine.velocity_forms / np.outer(forms_w, forms_w)
         lo, hi = spec.nlp.gear_ratio_range
         self.gear_lo = lo * np.ones(n)
         self.gear_hi = hi * np.ones(n)

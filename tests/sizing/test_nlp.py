@@ -115,3 +115,34 @@ def test_unreachable_requirement_is_infeasible_with_joint_and_configuration(puma
     assert 0 <= result.limiting_config < len(q)
     assert f"joint {result.limiting_joint}" in result.message
     assert f"configuration {result.limiting_config}" in result.message
+
+
+def test_shared_motor_and_weights_in_the_nlp(puma, q):
+    weights = [1.0, 1.0, 1.0, 0.25, 0.25, 0.25]
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": REQUIREMENTS,
+            "method": "nlp",
+            "objective": "min_mass",
+            "shared_motors": [[4, 5, 6]],
+            "velocity_weights": weights,
+            "nlp": {"gear_ratio_range": [0.2, 5.0], "motor_speed_max": MOTOR_SPEED},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "optimal", result.message
+    motor = result.torque_bound / np.abs(result.gear_ratio)
+    np.testing.assert_allclose(motor[3:], motor[3], rtol=1e-6)
+    np.testing.assert_allclose(result.motor_mass[3:], result.motor_mass[3], rtol=1e-6)
+    assert result.verification.met
+
+
+def test_nlp_singular_configuration_is_infeasible(puma, q):
+    singular = np.vstack([q[:4], [0.0, -0.3, 0.5, 0.0, 0.0, 0.0]])
+    spec = SizingSpec.model_validate(
+        {"requirements": REQUIREMENTS, "method": "nlp", "objective": "min_mass"}
+    )
+    result = size_design(spec, puma, singular)
+    assert result.status == "infeasible"
+    assert result.limiting_config == 4
+    assert "singular" in result.message
