@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import SEED
+from dynamics_support import SEED
 
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.dynamics import compiled

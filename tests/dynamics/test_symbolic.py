@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import SEED
+from dynamics_support import SEED
 
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.parameters import GROUPS
@@ -83,7 +83,7 @@ def test_terms_agree_with_pinocchio(robot_name: str, request: pytest.FixtureRequ
 
 
 def test_ur5_agrees_with_pinocchio_urdf_model(ur5: RobotDescription) -> None:
-    from conftest import ur5_urdf_path
+    from dynamics_support import ur5_urdf_path
 
     model = pin.buildModelFromUrdf(str(ur5_urdf_path()))
     model.armature = np.array([j.actuator.reflected_inertia for j in ur5.joints])
@@ -91,7 +91,7 @@ def test_ur5_agrees_with_pinocchio_urdf_model(ur5: RobotDescription) -> None:
 
 
 def test_puma_payload_agrees_with_pinocchio(puma: RobotDescription) -> None:
-    from conftest import with_payload
+    from dynamics_support import with_payload
 
     robot = with_payload(puma.with_tool(np.array([0.0, 0.0, 0.1524])))
     reference = build_pinocchio_model(robot)
