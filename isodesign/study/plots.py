@@ -3,7 +3,9 @@
 A grid usually sweeps more than two joints; a map over ``(qi, qj)`` then shows, at each
 cell, the *worst* (smallest) value over the other swept joints, so a designer reads the
 guaranteed level. Singular and out-of-limits cells are blank. Curves of the first few
-configurations of list and random studies use :mod:`isodesign.analysis.plots`.
+configurations of list and random studies use :mod:`isodesign.analysis.plots`; a
+configuration whose full analysis fails its solver check gets no curve figure (the tables
+do not depend on it).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.errors import SolverError
 from isodesign.study.chunks import STATUSES, DesignTask
 from isodesign.study.loader import Study
 from isodesign.study.tables import atomic_file
@@ -124,10 +127,44 @@ def plot_curves(study: Study, designs: Sequence[DesignTask], directory: Path) ->
     for index, labelled in curves.items():
         if not labelled:
             continue
-        path = directory / f"ab_curve_config{int(block.config_id[index])}.png"
+        cid = int(block.config_id[index])
+        path = directory / f"ab_curve_config{cid}.png"
         path.parent.mkdir(parents=True, exist_ok=True)
-        plot_ab_curves(sorted(labelled, key=lambda item: item[0]), path)
+        degrees = ", ".join(f"{v:.4g}" for v in np.rad2deg(block.q[index]))
+        plot_ab_curves(
+            sorted(labelled, key=lambda item: item[0]),
+            path,
+            title=f"config_id {cid}: q = [{degrees}] deg",
+        )
         paths.append(path)
+        paths += _isotropy_curves(study, designs, block.q[index], cid, directory)
+    return paths
+
+
+def _isotropy_curves(
+    study: Study, designs: Sequence[DesignTask], q: NDArray[np.float64], cid: int, directory: Path
+) -> list[Path]:
+    """a-b, a-e and b-e curves of one configuration, one figure per variant."""
+    from isodesign.analysis.configuration import analyse_configuration
+    from isodesign.analysis.plots import plot_isotropy_curves
+    from isodesign.description.robot import RobotDescription
+
+    paths = []
+    for design in designs:
+        robot = RobotDescription.from_dict(design.robot)
+        for name, _, upper in design.variants:
+            scale = np.asarray(upper) / robot.torque_upper
+            try:
+                analysis = analyse_configuration(robot, q, weights=study.weights, scale=scale)
+            except SolverError:  # the analysis' independent polytope check; tables are unaffected
+                continue
+            if analysis.status != "ok":
+                continue
+            path = directory / f"isotropy_curves_config{cid}_{name}.png"
+            plot_isotropy_curves(
+                analysis, path, title=f"{study.name}: config_id {cid}, variant {name}"
+            )
+            paths.append(path)
     return paths
 
 
