@@ -1,28 +1,34 @@
 """Actuator sizing: convex (cvxpy + Clarabel) and nonlinear (CasADi + IPOPT) optimisation of
-torque bounds, motors and gear ratios against isotropic-acceleration requirements."""
+torque bounds, motors and gear ratios against isotropic-acceleration requirements.
 
-from isodesign.sizing.convex import ConvexSizing, ConvexSolution
-from isodesign.sizing.requirements import (
-    RequirementCoefficients,
-    RequirementLevels,
-    requirement_coefficients,
-)
-from isodesign.sizing.result import SizingResult, write_sizing_table, write_sizing_tables
-from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
-from isodesign.sizing.verify import Verification, verify_design
+Names are imported lazily, so validating a study's ``sizing:`` block (``isodesign.sizing.spec``)
+does not pay for importing cvxpy and CasADi.
+"""
 
-__all__ = [
-    "ConvexSizing",
-    "ConvexSolution",
-    "RequirementCoefficients",
-    "RequirementLevels",
-    "SizingResult",
-    "SizingSpec",
-    "Verification",
-    "requirement_coefficients",
-    "size_design",
-    "verify_design",
-    "write_sizing_table",
-    "write_sizing_tables",
-]
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+_EXPORTS = {
+    "ConvexSizing": "isodesign.sizing.convex",
+    "ConvexSolution": "isodesign.sizing.convex",
+    "RequirementCoefficients": "isodesign.sizing.requirements",
+    "RequirementLevels": "isodesign.sizing.requirements",
+    "requirement_coefficients": "isodesign.sizing.requirements",
+    "SizingResult": "isodesign.sizing.result",
+    "write_sizing_table": "isodesign.sizing.result",
+    "write_sizing_tables": "isodesign.sizing.result",
+    "size_design": "isodesign.sizing.run",
+    "SizingSpec": "isodesign.sizing.spec",
+    "Verification": "isodesign.sizing.verify",
+    "verify_design": "isodesign.sizing.verify",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'isodesign.sizing' has no attribute {name!r}")
+    return getattr(import_module(_EXPORTS[name]), name)

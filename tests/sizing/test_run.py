@@ -90,6 +90,8 @@ def test_paper_budget_spent_optimally(puma, puma_q):
     budget = 0.15 * (puma.torque_upper[1] + puma.torque_upper[2])
     assert result.manifest["budget"] == pytest.approx(budget, rel=1e-12)
     assert np.sum(result.torque_bound - puma.torque_upper) == pytest.approx(budget, rel=1e-7)
+    at_baseline = result.table["at_lower_bound"].to_numpy()
+    assert np.all(result.binding_configs[~at_baseline] >= 1)
     table = result.tables["comparison"].set_index("design")
     assert list(table.index) == ["base", "scaled", "optimal"]
     assert table.loc["optimal", "scale [-]"] == pytest.approx(result.scale, rel=VERIFY_TOLERANCE)
