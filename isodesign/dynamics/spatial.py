@@ -136,3 +136,13 @@ class RigidInertia:
 def joint_motion(axis: ca.SX, origin: ca.SX) -> tuple[ca.SX, ca.SX]:
     """The Plücker motion axis ``(z, o x z)`` of a revolute joint through ``origin``."""
     return axis, ca.cross(origin, axis)
+
+
+def motion_cross(a: tuple[ca.SX, ca.SX], b: tuple[ca.SX, ca.SX]) -> tuple[ca.SX, ca.SX]:
+    """The spatial motion cross product ``a x b`` of Plücker motions ``(w, v)``."""
+    return ca.cross(a[0], b[0]), ca.cross(a[0], b[1]) + ca.cross(a[1], b[0])
+
+
+def motion_dot(a: tuple[ca.SX, ca.SX], b: tuple[ca.SX, ca.SX]) -> ca.SX:
+    """The pairing ``a . b`` of a motion and a force (or momentum), both ``(angular, linear)``."""
+    return ca.dot(a[0], b[0]) + ca.dot(a[1], b[1])

@@ -20,21 +20,42 @@ is a constant of the graph and is named by :func:`structure_key`.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
-from isodesign.dynamics.spatial import Frame, RigidInertia, axis_rotation, constant, joint_motion
+from isodesign.dynamics.spatial import (
+    Frame,
+    RigidInertia,
+    axis_rotation,
+    constant,
+    joint_motion,
+    motion_cross,
+    motion_dot,
+)
 from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.errors import ModelError
 
-MODEL_FORMAT = "isodesign-dynamics-1"
-"""Bumped whenever the generated graph changes meaning (part of the compiled-code cache key)."""
+MODEL_FORMAT = "isodesign-dynamics-2"
+"""Names the graph layout (part of the compiled-code cache key, with the builders' source)."""
+
+
+@functools.cache
+def _builder_source_hash() -> str:
+    """Hash of the modules that build the graph, so editing them invalidates compiled code."""
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        if path.name in ("symbolic.py", "spatial.py", "parameters.py"):
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
 
 OPERATIONAL_DOF = 6
 
@@ -51,6 +72,7 @@ def structure_key(robot: RobotDescription) -> str:
     """A hash of everything the symbolic graph holds as constants (not ``p``, not the bounds)."""
     data = {
         "format": MODEL_FORMAT,
+        "builders": _builder_source_hash(),
         "casadi": ca.__version__,
         "gravity": robot.gravity.tolist(),
         "tool": robot.tool_in_joint_frame.tolist(),
@@ -78,6 +100,7 @@ class _Graph:
     q: ca.SX
     p: ca.SX
     mass_matrix: ca.SX
+    christoffel: ca.SX
     jacobian: ca.SX
     gravity: ca.SX
     tool_position: ca.SX
@@ -145,10 +168,57 @@ def _build_graph(robot: RobotDescription) -> _Graph:
     for j in range(n):
         jac[0:3, j] = ca.cross(axes[j], tool - frames[j].origin)
         jac[3:6, j] = axes[j]
-    return _Graph(q, p, a, jac, gravity, tool)
+    gamma = _christoffel_from_derivatives(_mass_matrix_derivatives(motions, composites))
+    return _Graph(q, p, a, gamma, jac, gravity, tool)
 
 
-def _christoffel(a: ca.SX, q: ca.SX) -> ca.SX:
+def _mass_matrix_derivatives(
+    motions: list[tuple[ca.SX, ca.SX]], composites: list[RigidInertia]
+) -> dict[tuple[int, int, int], ca.SX]:
+    """``dA_jm/dq_k`` for ``j <= m`` of the composite-rigid-body ``A_jm = s_j . C_m s_m``.
+
+    Joint k turns the axes and bodies beyond it about ``s_k`` (``ds/dq_k = s_k x s``), so
+
+    * ``k < j``: 0 (the whole of both terms turns rigidly);
+    * ``j <= k <= m``: ``(s_j x s_k) . (C_m s_m)``;
+    * ``k > m``: ``-(s_k x s_j) . (C_k s_m) - s_j . C_k (s_k x s_m)`` (only subtree k turns).
+
+    The reflected rotor inertia does not depend on q.
+    """
+    n = len(motions)
+    momenta = [composites[m].apply(*motions[m]) for m in range(n)]
+    derivatives: dict[tuple[int, int, int], ca.SX] = {}
+    for j in range(n):
+        for m in range(j, n):
+            for k in range(n):
+                if k < j:
+                    value = ca.SX(0)
+                elif k <= m:
+                    value = motion_dot(motion_cross(motions[j], motions[k]), momenta[m])
+                else:
+                    turned = motion_cross(motions[k], motions[m])
+                    value = -motion_dot(
+                        motion_cross(motions[k], motions[j]), composites[k].apply(*motions[m])
+                    ) - motion_dot(motions[j], composites[k].apply(*turned))
+                derivatives[j, m, k] = value
+                derivatives[m, j, k] = value
+    return derivatives
+
+
+def _christoffel_from_derivatives(d: dict[tuple[int, int, int], ca.SX]) -> ca.SX:
+    n = max(key[0] for key in d) + 1
+    gamma = ca.SX(n, n * n)
+    for i in range(n):
+        for j in range(n):
+            for k in range(j, n):
+                value = 0.5 * (d[i, j, k] + d[i, k, j] - d[j, k, i])
+                gamma[i, j * n + k] = value
+                gamma[i, k * n + j] = value
+    return gamma
+
+
+def christoffel_by_differentiation(a: ca.SX, q: ca.SX) -> ca.SX:
+    """Christoffel symbols by automatic differentiation of ``A`` (a check of the closed form)."""
     n = q.shape[0]
     d = ca.jacobian(ca.vec(a), q)  # row i + j n holds dA_ij/dq
     gamma = ca.SX(n, n * n)
@@ -310,7 +380,7 @@ def _functions(robot: RobotDescription, key: str) -> dict[str, ca.Function]:
     graph = _build_graph(robot)
     q, p = graph.q, graph.p
     qd = ca.SX.sym("qd", robot.dof)
-    gamma = _christoffel(graph.mass_matrix, q)
+    gamma = graph.christoffel
     hessian = _jacobian_hessian(graph.jacobian, q)
     flat = ca.vertcat(
         _row_major(graph.mass_matrix),

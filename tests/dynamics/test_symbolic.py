@@ -287,3 +287,19 @@ def test_rejects_an_arm_without_joints() -> None:
 
     with pytest.raises(ModelError, match="has no joints"):
         build_symbolic_model(RobotDescription(name="empty", joints=()))
+
+
+def test_closed_form_christoffel_equals_differentiated_mass_matrix(
+    payload_arm: RobotDescription,
+) -> None:
+    from isodesign.dynamics.symbolic import christoffel_by_differentiation
+
+    model = build_symbolic_model(payload_arm)
+    q = ca.SX.sym("q", payload_arm.dof)
+    p = ca.SX.sym("p", model.parameters.size)
+    by_ad = ca.Function(
+        "by_ad", [q, p], [christoffel_by_differentiation(model.mass_matrix(q, p), q)]
+    )
+    for sample in _samples(payload_arm.dof)[0][:10]:
+        expected = _value(by_ad, sample, model.nominal)
+        _close(_value(model.christoffel, sample, model.nominal), expected)
