@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from isodesign.sizing.requirements import (
     requirement_coefficients,
 )
 from isodesign.sizing.result import SizingResult
+from isodesign.sizing.singular import singular_joint
 from isodesign.sizing.spec import SizingSpec
 from isodesign.sizing.verify import verify_design
 
@@ -169,6 +171,14 @@ def finish(
     rotors = robot.rotor_inertias if rotor_inertia is None else np.asarray(rotor_inertia, float)
     masses = np.full(n, np.nan) if motor_mass is None else np.asarray(motor_mass, float)
     limited = np.zeros(n, bool) if at_variable_limit is None else np.asarray(at_variable_limit)
+    if not solution.found and solution.limiting_joint is None and "singular" in solution.message:
+        joint = singular_joint(robot, q[solution.limiting_config])
+        solution = replace(
+            solution,
+            limiting_joint=joint,
+            message=f"{solution.message}; joint {joint} would need unbounded torque first",
+        )
+        manifest.update(limiting_joint=joint, message=solution.message)
     if not solution.found:
         manifest["total_time_s"] = time.perf_counter() - started
         table = _table(

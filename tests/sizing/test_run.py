@@ -18,6 +18,8 @@ from isodesign.sizing.spec import SizingSpec
 REQUIREMENTS = {"a_iso": 5.0, "b_iso": 20.0, "e_max": 0.5}
 VERIFY_TOLERANCE = 1e-6
 PAPER_SCALE = [1, 1.15, 1.15, 1, 1, 1]
+NEAR_SINGULAR = 1e-5
+"""Wrist angle q5 [rad] close enough to the singularity for the divergence to dominate."""
 STUDY = Path(__file__).resolve().parents[2] / "studies" / "puma560_plus15.yaml"
 
 
@@ -74,6 +76,13 @@ def test_singular_configuration_reported(puma, puma_q):
     assert result.status == "infeasible"
     assert result.limiting_config == 3
     assert "singular" in result.message
+    # The joint named is the one whose normalised requirement diverges first on approach.
+    near = q[3].copy()
+    near[4] = NEAR_SINGULAR
+    op = operational_terms(puma, near[None])
+    growth = np.linalg.norm(op.reflected[0], axis=1) / puma.torque_upper
+    assert result.limiting_joint == int(np.argmax(growth)) + 1
+    assert f"joint {result.limiting_joint}" in result.message
 
 
 def test_paper_budget_spent_optimally(puma, puma_q):
