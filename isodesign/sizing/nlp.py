@@ -24,7 +24,8 @@ eigenvectors and tightens each round (Kelley's cutting planes). Each outer round
 configurations that are near-active or violated (an active set), so large studies stay small
 NLPs. The loop ends when the exact eigenvalue check over *every* configuration holds to
 :data:`CONVERGED`; the result is then re-verified by re-analysis of the sized robot.
-Warm start: the convex (fixed-inertia) optimum.
+Warm start: the convex (fixed-inertia) optimum; when caps make that infeasible, the robot's own
+motors and gears.
 """
 
 from __future__ import annotations
@@ -410,11 +411,17 @@ def size_nlp(
         "caps": convex.caps,
         "lower_bounds": convex.lower_bounds,
     }
-    if not warm.found:
+    if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
         return finish(spec, robot, q, warm, manifest=manifest, **common)
     nlp = NlpSizing(robot, affine, levels, spec, weights)
     n = robot.dof
-    x0 = np.concatenate([warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)])
+    if warm.found:
+        x0 = np.concatenate(
+            [warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)]
+        )
+    else:
+        # Infeasible with the present motors and gears (caps): other gears may still work.
+        x0 = np.ones(2 * n)
     wall = time.perf_counter()
     status, x, info = nlp.solve(x0)
     wall = time.perf_counter() - wall

@@ -146,3 +146,23 @@ def test_nlp_singular_configuration_is_infeasible(puma, q):
     assert result.status == "infeasible"
     assert result.limiting_config == 4
     assert "singular" in result.message
+
+
+def test_nlp_finds_a_design_where_present_gears_exceed_a_cap(puma, q):
+    """A cap that makes the fixed-inertia LP infeasible can be met with other motors and gears."""
+    convex = size_design(SizingSpec.model_validate({"requirements": REQUIREMENTS}), puma, q)
+    caps = [float(0.8 * convex.torque_bound[0])] + [None] * 5
+    capped = {"requirements": REQUIREMENTS, "caps": caps}
+    assert size_design(SizingSpec.model_validate(capped), puma, q).status == "infeasible"
+    spec = SizingSpec.model_validate(
+        {
+            **capped,
+            "method": "nlp",
+            "objective": "min_mass",
+            "nlp": {"gear_ratio_range": [0.2, 5.0], "motor_speed_max": MOTOR_SPEED},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "optimal", result.message
+    assert result.torque_bound[0] <= caps[0] * (1 + 1e-9)
+    assert result.verification.met
