@@ -11,13 +11,12 @@ import warnings
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
-from isodesign.study.loader import Study, load_study
-from isodesign.study.requirements import UNITS
+from isodesign.study.loader import Study, load_study, study_configuration
+from isodesign.study.requirements import format_violations
 from isodesign.study.runner import StudyResult, run_study
 
 EXIT_REQUIREMENT_VIOLATED = 1
@@ -45,24 +44,8 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
     lines = []
     if result.sizing is not None and result.sizing.robot is None:
         lines.append(f"sizing found no design: status {result.sizing.status}")
-    if result.requirements is None:
-        return lines
-    for verdict in result.requirements.verdicts:
-        if verdict.passed:
-            continue
-        lines.append(
-            f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} "
-            "configurations; worst:"
-        )
-        for v in verdict.worst:
-            q = study.configurations.block(v.config_id, v.config_id + 1).q[0]
-            degrees = ", ".join(f"{x:.4g}" for x in np.rad2deg(q))
-            value = "singular" if v.value != v.value else f"{v.value:.6g} {UNITS[verdict.metric]}"
-            joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
-            lines.append(
-                f"  variant {v.variant}, config_id {v.config_id}, q = [{degrees}] deg: "
-                f"{verdict.metric} = {value}{joint}"
-            )
+    if result.requirements is not None:
+        lines += format_violations(result.requirements, study_configuration(study))
     return lines
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,6 +57,11 @@ class Study:
     @property
     def variant_names(self) -> tuple[str, ...]:
         return tuple(name for name, _ in self.variants)
+
+
+def study_configuration(study: Study) -> Callable[[int], np.ndarray]:
+    """A function giving the joint values [rad] of one config_id of ``study``."""
+    return lambda config_id: study.configurations.block(config_id, config_id + 1).q[0]
 
 
 def read_yaml(path: str | Path) -> object:

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.study.chunks import STATUSES
-from isodesign.study.loader import Study
+from isodesign.study.loader import Study, study_configuration
 from isodesign.study.requirements import UNITS, format_violations
 from isodesign.study.tables import atomic_write_text
 
@@ -111,7 +111,7 @@ def render_report(
             lines.append(
                 f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
             )
-        failures = format_violations(result.requirements)
+        failures = format_violations(result.requirements, study_configuration(study))
         if failures:
             lines += ["", "```", *failures, "```"]
     if result.sizing is not None:

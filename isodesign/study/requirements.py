@@ -7,7 +7,7 @@ every bound under ``singular: fail`` (nothing is guaranteed there) and is skippe
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -161,19 +161,39 @@ def check_requirements(
     return RequirementReport(tuple(verdicts))
 
 
-def format_violations(report: RequirementReport) -> list[str]:
-    """Plain-text lines naming every failed bound and its worst configurations."""
+def format_violations(
+    report: RequirementReport, q_of: Callable[[int], NDArray[np.float64]] | None = None
+) -> list[str]:
+    """Plain-text lines naming every failed bound and its worst configurations.
+
+    Args:
+        report: The verdicts.
+        q_of: Joint values [rad] of a config_id, to print the configuration in degrees.
+    """
     lines = []
     for verdict in report.verdicts:
         if verdict.passed:
             continue
         lines.append(
-            f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} configurations; worst:"
+            f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} "
+            "configurations; worst:"
         )
         for v in verdict.worst:
-            value = "singular" if np.isnan(v.value) else f"{v.value:.6g} {UNITS[verdict.metric]}"
+            unit = UNITS[verdict.metric]
+            value = (
+                "singular"
+                if np.isnan(v.value)
+                else f"{v.value:.6g}" + ("" if unit == "-" else f" {unit}")
+            )
             joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
+            where = ""
+            if q_of is not None:
+                where = (
+                    ", q = ["
+                    + ", ".join(f"{x:.4g}" for x in np.rad2deg(q_of(v.config_id)))
+                    + "] deg"
+                )
             lines.append(
-                f"  variant {v.variant}, config_id {v.config_id}: {verdict.metric} = {value}{joint}"
+                f"  variant {v.variant}, config_id {v.config_id}{where}: {verdict.metric} = {value}{joint}"
             )
     return lines

@@ -1,5 +1,7 @@
 # 2,000 random PUMA 560 configurations within the joint limits, carrying a 2 kg payload at a
-# point 0.1524 m out from the wrist, with a CI gate that ignores singular configurations.
+# point 0.1524 m out from the wrist. The gate ignores exactly singular configurations but
+# FAILS (exit 1) at a few near-singular wrist poses (q5 close to 0): run it to see what a
+# violated requirement looks like in the terminal and in report.md.
 name: puma560_random_payload
 description: Random workspace sample with a 2 kg payload; a gate on a_iso and e_max.
 robot: puma560
