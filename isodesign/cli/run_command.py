@@ -12,12 +12,13 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.progress import Progress
 
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
 from isodesign.study.loader import Study, load_study, study_configuration
 from isodesign.study.requirements import format_violations
-from isodesign.study.runner import StudyResult, run_study
+from isodesign.study.runner import ProgressCallback, StudyResult, run_study
 
 EXIT_REQUIREMENT_VIOLATED = 1
 
@@ -49,11 +50,12 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
     return lines
 
 
-def _progress_bar(quiet: bool):  # type: ignore[no-untyped-def]
+def _progress_bar(quiet: bool) -> tuple[Progress | None, ProgressCallback | None]:
+    """A rich progress bar on stderr when it is a terminal, else nothing."""
     if quiet or not sys.stderr.isatty():
         return None, None
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TimeRemainingColumn
 
     bar = Progress(
         "[progress.description]{task.description}",

@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import io
 import types
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +16,8 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
-from isodesign.study.loader import load_study
-from isodesign.study.runner import run_study
+from isodesign.study.loader import Study, load_study
+from isodesign.study.runner import StudyResult, run_study
 from isodesign.study.tables import CHUNK_DIR, isotropy_columns
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
@@ -29,21 +30,29 @@ class Interrupted(Exception):
     pass
 
 
+@dataclass(frozen=True)
+class GridRun:
+    study: Study
+    out: Path
+    tables: dict[str, bytes]
+    result: StudyResult
+
+
 def table_bytes(out: Path) -> dict[str, bytes]:
     return {name: (out / name).read_bytes() for name in ("isotropy.csv", "ab_curve.csv")}
 
 
 @pytest.fixture(scope="module")
-def grid_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[object, Path, dict[str, bytes]]:
+def grid_run(tmp_path_factory: pytest.TempPathFactory) -> GridRun:
     folder = tmp_path_factory.mktemp("grid")
     study = load_study(write_study(folder, GRID_STUDY))
     out = folder / "serial"
     result = run_study(study, out)
-    return study, out, table_bytes(out), result
+    return GridRun(study, out, table_bytes(out), result)
 
 
-def test_tables_columns_order_and_status(grid_run) -> None:  # type: ignore[no-untyped-def]
-    _study, out, _, result = grid_run
+def test_tables_columns_order_and_status(grid_run: GridRun) -> None:
+    out, result = grid_run.out, grid_run.result
     frame = pd.read_csv(out / "isotropy.csv", keep_default_na=False)
     assert tuple(frame.columns) == isotropy_columns(6)
     assert list(zip(frame["variant"], frame["config_id"], strict=True)) == [
@@ -61,8 +70,8 @@ def test_tables_columns_order_and_status(grid_run) -> None:  # type: ignore[no-u
     assert "| base | a_iso [m/s^2] |" in report and "maps_plus15.png" in report
 
 
-def test_values_match_a_direct_computation(grid_run) -> None:  # type: ignore[no-untyped-def]
-    study, out, _, _ = grid_run
+def test_values_match_a_direct_computation(grid_run: GridRun) -> None:
+    study, out = grid_run.study, grid_run.out
     frame = pd.read_csv(out / "isotropy.csv")
     q = study.configurations.block(0, study.configurations.count).q
     op = evaluate_operational(study.robot, q)
@@ -83,8 +92,8 @@ def test_values_match_a_direct_computation(grid_run) -> None:  # type: ignore[no
         np.testing.assert_allclose(rows["q3 [rad]"].to_numpy(), q[:, 2], rtol=TABLE_PRECISION)
 
 
-def test_ab_curve_ends_at_a_iso_and_b_iso(grid_run) -> None:  # type: ignore[no-untyped-def]
-    _, out, _, _ = grid_run
+def test_ab_curve_ends_at_a_iso_and_b_iso(grid_run: GridRun) -> None:
+    out = grid_run.out
     iso = pd.read_csv(out / "isotropy.csv").set_index(["variant", "config_id"])
     curve = pd.read_csv(out / "ab_curve.csv")
     assert tuple(curve.columns) == (
@@ -108,14 +117,14 @@ def test_ab_curve_ends_at_a_iso_and_b_iso(grid_run) -> None:  # type: ignore[no-
         )
 
 
-def test_process_backend_is_byte_identical(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    study, _, expected, _ = grid_run
+def test_process_backend_is_byte_identical(grid_run: GridRun, tmp_path: Path) -> None:
+    study, expected = grid_run.study, grid_run.tables
     run_study(study, tmp_path / "process", backend="process", workers=2)
     assert table_bytes(tmp_path / "process") == expected
 
 
-def test_resume_after_interruption_is_byte_identical(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    study, _, expected, _ = grid_run
+def test_resume_after_interruption_is_byte_identical(grid_run: GridRun, tmp_path: Path) -> None:
+    study, expected = grid_run.study, grid_run.tables
     out = tmp_path / "resumed"
     seen: list[int] = []
 
@@ -133,8 +142,8 @@ def test_resume_after_interruption_is_byte_identical(grid_run, tmp_path: Path) -
     assert table_bytes(out) == expected
 
 
-def test_without_resume_chunks_are_discarded(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    study, _, expected, _ = grid_run
+def test_without_resume_chunks_are_discarded(grid_run: GridRun, tmp_path: Path) -> None:
+    study, expected = grid_run.study, grid_run.tables
     out = tmp_path / "fresh"
 
     def stop(index: int) -> None:
@@ -147,8 +156,8 @@ def test_without_resume_chunks_are_discarded(grid_run, tmp_path: Path) -> None: 
     assert table_bytes(out) == expected
 
 
-def test_deleted_chunks_are_recomputed_on_resume(grid_run, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
-    study, _, expected, _ = grid_run
+def test_deleted_chunks_are_recomputed_on_resume(grid_run: GridRun, tmp_path: Path) -> None:
+    study, expected = grid_run.study, grid_run.tables
     out = tmp_path / "holes"
     calls: list[int] = []
 
