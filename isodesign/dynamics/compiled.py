@@ -6,14 +6,25 @@ generated as C, compiled with ``gcc -O2 -shared`` into a cache directory
 The file name is a hash of what the code depends on — the robot's geometry and inertia
 constants, the casadi version, the compiler flags — and *not* of the torque bounds or of any
 value that is an entry of ``p`` (rotor inertias, gear ratios, masses), so design variants
-share one binary. Files are written to a temporary name and renamed, so concurrent workers
-never load a half-written library. Evaluation maps the function over a chunk of
-configurations on threads and exchanges NumPy buffers with CasADi without copies.
+share one binary. Files are written to a temporary name and renamed, and a lock file keeps
+concurrent workers from compiling the same library twice, so no worker ever loads a
+half-written library.
+
+Appended to the generated code, a small C driver (:data:`KERNEL_SOURCE`) loops over the
+configurations on POSIX threads (called through ``ctypes``, which releases the GIL) and, for
+6-joint arms, turns each configuration's joint-space terms into the operational terms at once
+(Gauss-Jordan inverse with partial pivoting, one-sided Jacobi singular values of ``J``, the
+velocity forms), so no (N, K) intermediate array is formed. Without a compiler, the
+interpreted function is ``map``-ped over chunks on threads with NumPy buffers handed to CasADi
+without copies, and the operational terms come from NumPy. :func:`eigenvalue_range` is the
+same idea for the eigenvalue extremes of stacks of small symmetric matrices.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
+import fcntl
 import hashlib
 import os
 import platform
@@ -22,6 +33,7 @@ import subprocess
 import tempfile
 import threading
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -433,6 +445,18 @@ def library_key(robot: RobotDescription, compiler: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+@contextlib.contextmanager
+def _compile_lock(target: Path) -> Iterator[None]:
+    """An exclusive lock on ``target``'s lock file (other processes wait, then reuse it)."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with open(target.with_suffix(".lock"), "w") as stream:
+        fcntl.flock(stream, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(stream, fcntl.LOCK_UN)
+
+
 def _compile_source(source: str, compiler: str, target: Path) -> None:
     """Compile C ``source`` into the shared library ``target`` (atomically: temp + rename)."""
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -486,7 +510,9 @@ def load_joint_space(robot: RobotDescription) -> tuple[ca.Function, Path | None]
     library = cache_directory() / f"joint_space_{library_key(robot, compiler)}.so"
     if not library.exists():
         try:
-            _compile(robot, compiler, library)
+            with _compile_lock(library):
+                if not library.exists():
+                    _compile(robot, compiler, library)
         except (ModelError, OSError) as error:
             _warn_fallback(str(error))
             return build_symbolic_model(robot).joint_space, None
@@ -723,7 +749,9 @@ def _range_function() -> object | None:
         library = cache_directory() / f"linalg_{key}.so"
         try:
             if not library.exists():
-                _compile_source(LINALG_SOURCE, compiler, library)
+                with _compile_lock(library):
+                    if not library.exists():
+                        _compile_source(LINALG_SOURCE, compiler, library)
             function = ctypes.CDLL(str(library)).isodesign_eigenvalue_range
             pointer = ctypes.c_void_p
             function.restype = ctypes.c_int

@@ -115,6 +115,11 @@ def test_evaluate_operational_uses_the_robots_own_parameters(arm: RobotDescripti
     )
 
 
+def test_empty_batch(arm: RobotDescription) -> None:
+    op = evaluate_operational(arm, np.zeros((0, arm.dof)))
+    assert op.count == 0 and op.velocity_forms.shape == (0, 6, 6, 6)
+
+
 def test_single_configuration_is_accepted(arm: RobotDescription) -> None:
     q = _configurations(arm, 1)
     assert evaluate_operational(arm, q[0]).count == 1
@@ -155,7 +160,11 @@ def test_second_load_reuses_the_library(
     compiled._LIBRARIES.clear()
     _, again = load_joint_space(arm.with_torque_scale(np.full(arm.dof, 2.0)))
     assert again == library and library.stat().st_mtime_ns == stamp
-    assert [p.name for p in tmp_path.iterdir()] == [library.name]  # no temporary left behind
+    leftovers = {p.name for p in tmp_path.iterdir()} - {
+        library.name,
+        library.with_suffix(".lock").name,
+    }
+    assert not leftovers  # no temporary build left behind
 
 
 def test_falls_back_to_interpreted_without_a_compiler(
@@ -225,3 +234,30 @@ def test_eigenvalue_range_rejects_non_square() -> None:
 
     with pytest.raises(ModelError, match="needs"):
         eigenvalue_range(np.zeros((3, 4)))
+
+
+CONCURRENT_SNIPPET = """
+import sys, warnings
+warnings.simplefilter("error")
+sys.path.insert(0, {support!r})
+from dynamics_support import random_arm
+from isodesign.dynamics.compiled import load_joint_space
+print(load_joint_space(random_arm({seed}))[1])
+"""
+
+
+def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, **{compiled.CACHE_ENV: str(tmp_path)})
+    code = CONCURRENT_SNIPPET.format(support=str(Path(__file__).parent), seed=SEED + 99)
+    workers = [
+        subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
+    outputs = [worker.communicate(timeout=120)[0].strip() for worker in workers]
+    assert all(worker.returncode == 0 for worker in workers)
+    assert outputs[0] == outputs[1] and outputs[0].endswith(".so")
+    assert len(list(tmp_path.glob("*.so"))) == 1
