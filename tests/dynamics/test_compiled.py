@@ -261,3 +261,36 @@ def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
     assert all(worker.returncode == 0 for worker in workers)
     assert outputs[0] == outputs[1] and outputs[0].endswith(".so")
     assert len(list(tmp_path.glob("*.so"))) == 1
+
+
+def test_other_joint_counts_evaluate_but_have_no_operational_terms() -> None:
+    from dynamics_support import random_arm
+
+    from isodesign.errors import ModelError
+
+    five = random_arm(SEED + 5, dof=5)
+    q = _configurations(five, 11)
+    model = compiled_model(five)
+    _close(model.evaluate_flat(q), _symbolic_flat(five, q, build_symbolic_model(five).nominal))
+    with pytest.raises(ModelError, match="non-redundant"):
+        evaluate_operational(five, q)
+
+
+LEAK_ALLOWANCE_MIB = 64.0
+
+
+@pytest.mark.slow
+def test_a_million_configurations_in_chunks_keep_memory_bounded(puma: RobotDescription) -> None:
+    import resource
+
+    def peak_mib() -> float:
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+    q = _configurations(puma, 50_000)
+    evaluate_operational(puma, q)
+    after_first = peak_mib()
+    singular = 0
+    for _ in range(19):
+        singular += int(evaluate_operational(puma, q).singular.sum())
+    assert peak_mib() - after_first < LEAK_ALLOWANCE_MIB
+    assert singular < 19 * len(q)
