@@ -7,10 +7,12 @@ Order does not matter: the merge sorts by chunk index, so every backend writes t
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from multiprocessing import forkserver
 from typing import Any, Protocol
 
 from isodesign.errors import ConfigError
@@ -82,12 +84,31 @@ WORKER_PRELOAD = (
 """Modules the fork server imports once, so every worker starts with them loaded."""
 
 
+WORKER_THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+"""One BLAS thread per worker process: the workers already fill the cores (as Dask does)."""
+
+
+@contextlib.contextmanager
+def _environment(values: dict[str, str]) -> Iterator[None]:
+    saved = {key: os.environ.get(key) for key in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
 class ProcessBackend:
     """Local worker processes forked from a clean ``forkserver`` process.
 
     The fork server is a fresh, single-threaded interpreter (no inherited threads, CasADi or
-    BLAS state of the caller) that has imported :data:`WORKER_PRELOAD`; forking workers from
-    it avoids paying the imports once per worker as ``spawn`` would.
+    BLAS state of the caller) that has imported :data:`WORKER_PRELOAD` with
+    :data:`WORKER_THREADS` set; forking workers from it avoids paying the imports once per
+    worker as ``spawn`` would. (A fork server already running in this process is reused.)
 
     Args:
         workers: Number of processes.
@@ -99,7 +120,9 @@ class ProcessBackend:
         self.workers = workers
         self.address: str | None = None
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(list(WORKER_PRELOAD))
+        with _environment(WORKER_THREADS):
+            context.set_forkserver_preload(list(WORKER_PRELOAD))
+            forkserver.ensure_running()
         self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
 
     def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
