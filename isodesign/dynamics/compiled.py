@@ -33,6 +33,7 @@ import subprocess
 import tempfile
 import threading
 import warnings
+import weakref
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -571,9 +572,12 @@ class CompiledModel:
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _batch: object | None = field(default=None, repr=False)
 
+    _nominal: FloatArray = field(init=False, repr=False)
+
     def __post_init__(self) -> None:
         if self.library is not None and self._batch is None:
             self._batch = _batch_function(self.library)
+        self._nominal = nominal_parameters(self.robot)
 
     @property
     def compiled(self) -> bool:
@@ -585,8 +589,7 @@ class CompiledModel:
         return int(self.function.sparsity_out(0).nnz())
 
     def _parameters(self, p: FloatArray | None) -> FloatArray:
-        layout = DesignParameters(self.robot.dof)
-        return nominal_parameters(self.robot) if p is None else layout.check(p)
+        return self._nominal if p is None else DesignParameters(self.robot.dof).check(p)
 
     def _mapped(self, size: int) -> tuple[object, object, FloatArray]:
         if size not in self._maps:
@@ -707,13 +710,25 @@ def _check_configurations(q: FloatArray, dof: int) -> FloatArray:
 _COMPILED: dict[str, CompiledModel] = {}
 
 
+_BY_IDENTITY: weakref.WeakKeyDictionary[RobotDescription, CompiledModel] = (
+    weakref.WeakKeyDictionary()
+)
+
+
 def compiled_model(robot: RobotDescription) -> CompiledModel:
-    """The process-wide :class:`CompiledModel` of ``robot`` (compiled or loaded once)."""
-    key = robot.fingerprint()
-    if key not in _COMPILED:
-        function, library = load_joint_space(robot)
-        _COMPILED[key] = CompiledModel(robot, function, library)
-    return _COMPILED[key]
+    """The process-wide :class:`CompiledModel` of ``robot`` (compiled or loaded once).
+
+    Cached by ``robot.fingerprint()``, and by identity first so that repeated calls with the
+    same description object skip hashing it.
+    """
+    model = _BY_IDENTITY.get(robot)
+    if model is None:
+        key = robot.fingerprint()
+        if key not in _COMPILED:
+            function, library = load_joint_space(robot)
+            _COMPILED[key] = CompiledModel(robot, function, library)
+        model = _BY_IDENTITY[robot] = _COMPILED[key]
+    return model
 
 
 def evaluate_operational(

@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -372,6 +373,9 @@ def split_joint_space(q: FloatArray, flat: FloatArray) -> JointSpaceTerms:
 
 _FUNCTIONS: dict[str, dict[str, ca.Function]] = {}
 _MODELS: dict[str, SymbolicModel] = {}
+_BY_IDENTITY: weakref.WeakKeyDictionary[RobotDescription, SymbolicModel] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 def _functions(robot: RobotDescription, key: str) -> dict[str, ca.Function]:
@@ -428,8 +432,11 @@ def build_symbolic_model(robot: RobotDescription) -> SymbolicModel:
     """
     if robot.dof == 0:
         raise ModelError(f"robot {robot.name!r} has no joints")
+    if robot in _BY_IDENTITY:
+        return _BY_IDENTITY[robot]
     fingerprint = robot.fingerprint()
     if fingerprint in _MODELS:
+        _BY_IDENTITY[robot] = _MODELS[fingerprint]
         return _MODELS[fingerprint]
     key = structure_key(robot)
     model = SymbolicModel(
@@ -440,4 +447,5 @@ def build_symbolic_model(robot: RobotDescription) -> SymbolicModel:
         **_functions(robot, key),
     )
     _MODELS[fingerprint] = model
+    _BY_IDENTITY[robot] = model
     return model
