@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description import Payload, RobotDescription, load_robot
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
@@ -93,6 +94,13 @@ def load_study(path: str | Path) -> Study:
     spec = parse_study_data(read_yaml(file), file=file)
     robot = _load_study_robot(spec, file)
     n = robot.dof
+    if n != OPERATIONAL_DIMENSION:
+        raise ConfigError(
+            f"the analysis needs a non-redundant arm of {OPERATIONAL_DIMENSION} joints "
+            f"(a square Jacobian); {robot.name!r} has {n}",
+            file=file,
+            key="robot",
+        )
 
     variants_spec = spec.variants or {"base": [1.0] * n}
     for name, scale in variants_spec.items():

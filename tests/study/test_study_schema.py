@@ -33,6 +33,10 @@ CASES = [
     ({"variants": {"base": [1, 1, 1, 1, 1, 0]}}, r"variants: base: every scale factor must be > 0"),
     ({"variants": {}}, r"variants: give at least one variant"),
     ({"robot": "no_such_robot"}, r"study\.yaml: robot: .*not a built-in robot name"),
+    (
+        {"robot": "planar3"},
+        r"study\.yaml: robot: the analysis needs a non-redundant arm of 6 joints",
+    ),
     ({"robot": "robots/missing.yaml"}, r"study\.yaml: robot: robot file .*missing\.yaml not found"),
     (
         {"configurations": {"kind": "sweep"}},
