@@ -294,3 +294,19 @@ def test_a_million_configurations_in_chunks_keep_memory_bounded(puma: RobotDescr
         singular += int(evaluate_operational(puma, q).singular.sum())
     assert peak_mib() - after_first < LEAK_ALLOWANCE_MIB
     assert singular < 19 * len(q)
+
+
+def test_evaluate_operational_agrees_with_the_pinocchio_reference(puma: RobotDescription) -> None:
+    """The independent per-configuration pinocchio path (rnea-polarised velocity forms)."""
+    from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+    robot = puma.with_tool(np.array([0.0, 0.0, 0.1524])).with_payload(Payload(1.0))
+    q = _configurations(robot, 25)
+    fast = evaluate_operational(robot, q)
+    reference = operational_terms_pinocchio(robot, q)
+    np.testing.assert_array_equal(fast.singular, reference.singular)
+    for name in ("reflected", "gravity", "velocity_forms"):
+        _close_per_configuration(getattr(fast, name), getattr(reference, name))
+    np.testing.assert_allclose(
+        fast.jacobian_conditioning, reference.jacobian_conditioning, rtol=1e-9, atol=0
+    )
