@@ -81,7 +81,7 @@ class DesignParameters:
 
     def check(self, p: FloatArray) -> FloatArray:
         """``p`` as a float vector of the right length, else a ConfigError."""
-        array = np.asarray(p, dtype=float).reshape(-1)
+        array = np.ascontiguousarray(p, dtype=float).reshape(-1)
         if array.shape != (self.size,):
             raise ConfigError(
                 f"design parameters have {np.shape(p)=} but {self.size} entries are needed "

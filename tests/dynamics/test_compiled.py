@@ -310,3 +310,12 @@ def test_evaluate_operational_agrees_with_the_pinocchio_reference(puma: RobotDes
     np.testing.assert_allclose(
         fast.jacobian_conditioning, reference.jacobian_conditioning, rtol=1e-9, atol=0
     )
+
+
+def test_strided_inputs_are_read_correctly(arm: RobotDescription) -> None:
+    model = compiled_model(arm)
+    nominal = build_symbolic_model(arm).nominal
+    wide_q = np.repeat(_configurations(arm, 7), 2, axis=1)
+    wide_p = np.repeat(nominal * 1.1, 2)
+    q, p = wide_q[:, ::2], wide_p[::2]
+    _close(model.evaluate_flat(q, p), _symbolic_flat(arm, np.ascontiguousarray(q), p.copy()))
