@@ -117,6 +117,53 @@ def _csv(columns: list[list[str]]) -> bytes:
     return ("\n".join(",".join(row) for row in zip(*columns, strict=True)) + "\n").encode()
 
 
+def _analyse_variant(
+    op: Any,
+    inside: NDArray[np.intp],
+    count: int,
+    lower: NDArray[np.float64],
+    upper: NDArray[np.float64],
+    weights: NDArray[np.float64],
+) -> dict[str, NDArray[Any]]:
+    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed)."""
+    from isodesign.analysis.isotropy import isotropy
+
+    columns: dict[str, NDArray[Any]] = {k: np.full(count, np.nan) for k in SUMMARY_FLOATS}
+    columns.update({k: np.zeros(count, dtype=np.int16) for k in SUMMARY_JOINTS})
+    status = np.full(count, STATUSES.index("out_of_limits"), dtype=np.int8)
+    if op is not None:
+        result = isotropy(op, lower, upper, weights=weights)
+        for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
+            columns[k][inside] = getattr(result, k)
+        status[inside] = [STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()]
+    for k in SUMMARY_JOINTS:
+        columns[k][~_defined(status)] = 0
+    columns["status"] = status
+    return columns
+
+
+def _defined(status: NDArray[np.int8]) -> NDArray[np.bool_]:
+    """Rows whose values are defined: ``ok`` and ``gravity_overload`` (a = b = e = 0)."""
+    return (status == STATUSES.index("ok")) | (status == STATUSES.index("gravity_overload"))
+
+
+def _isotropy_rows(
+    name: str,
+    ids: list[str],
+    q_columns: list[list[str]],
+    columns: dict[str, NDArray[Any]],
+    fmt: str,
+) -> bytes:
+    """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``."""
+    defined = _defined(columns["status"])
+    table = [[name] * len(ids), ids, *q_columns]
+    for value, joint in zip(SUMMARY_FLOATS[:3], SUMMARY_JOINTS, strict=True):
+        table += [_floats(columns[value], defined, fmt), _ints(columns[joint], defined)]
+    table += [_floats(columns[k], defined, fmt) for k in SUMMARY_FLOATS[3:]]
+    table.append([STATUSES[s] for s in columns["status"].tolist()])
+    return _csv(table)
+
+
 def run_chunk(task: ChunkTask) -> ChunkResult:
     """Compute one chunk (runs in a worker process; imports the dynamics lazily).
 
@@ -126,15 +173,14 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.analysis.isotropy import isotropy
     from isodesign.dynamics.compiled import evaluate_operational
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
-    m, n = block.q.shape
+    count, dof = block.q.shape
     fmt = task.float_format
     inside = np.flatnonzero(block.in_limits)
-    q_columns = [[fmt % v for v in block.q[:, j].tolist()] for j in range(n)]
+    q_columns = [[fmt % v for v in block.q[:, j].tolist()] for j in range(dof)]
     ids = [str(i) for i in block.config_id.tolist()]
     weights = np.asarray(task.weights, dtype=float)
 
@@ -144,32 +190,11 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     for design in task.designs:
         op = evaluate_operational(_robot(design), block.q[inside]) if inside.size else None
         for name, lower, upper in design.variants:
-            columns = {k: np.full(m, np.nan) for k in SUMMARY_FLOATS}
-            joints = {k: np.zeros(m, dtype=np.int16) for k in SUMMARY_JOINTS}
-            status = np.full(m, STATUSES.index("out_of_limits"), dtype=np.int8)
             lo, hi = np.asarray(lower), np.asarray(upper)
-            if op is not None:
-                result = isotropy(op, lo, hi, weights=weights)
-                for k in SUMMARY_FLOATS:
-                    columns[k][inside] = getattr(result, k)
-                for k in SUMMARY_JOINTS:
-                    joints[k][inside] = getattr(result, k)
-                status[inside] = [
-                    STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()
-                ]
-            defined = (status == STATUSES.index("ok")) | (
-                status == STATUSES.index("gravity_overload")
-            )
-            for k in SUMMARY_JOINTS:
-                joints[k][~defined] = 0
-            table = [[name] * m, ids, *q_columns]
-            for value, joint in zip(SUMMARY_FLOATS[:3], SUMMARY_JOINTS, strict=True):
-                table += [_floats(columns[value], defined, fmt), _ints(joints[joint], defined)]
-            table += [_floats(columns[k], defined, fmt) for k in SUMMARY_FLOATS[3:]]
-            table.append([STATUSES[s] for s in status.tolist()])
-            isotropy_rows[name] = _csv(table)
-            summary[name] = {**columns, **joints, "status": status}
+            summary[name] = _analyse_variant(op, inside, count, lo, hi, weights)
+            isotropy_rows[name] = _isotropy_rows(name, ids, q_columns, summary[name], fmt)
             if task.ab_curve:
+                status = summary[name]["status"]
                 ab_rows[name] = _ab_curve_rows(
                     task, op, inside, status, block.config_id, name, lo, hi
                 )
