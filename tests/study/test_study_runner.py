@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import types
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.analysis.isotropy import isotropy
@@ -238,3 +240,20 @@ def test_sizing_block_adds_the_sized_variant(
     assert (tmp_path / "out" / "sizing.csv").read_text().startswith("joint,torque_bound [N*m]")
     assert calls["study_dir"] == tmp_path and np.asarray(calls["q"]).shape == (3, 6)
     assert result.sizing is not None and result.sizing.status == "optimal"
+
+
+def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
+    manifest = json.loads((grid_run.out / "run.json").read_text())
+    assert manifest["study"]["hash"] == grid_run.study.study_hash
+    assert manifest["backend"] == "serial" and manifest["workers"] == 1
+    assert {"isodesign", "numpy", "casadi", "pin", "dask", "distributed"} <= set(
+        manifest["versions"]
+    )
+    assert all(manifest["versions"][k] for k in ("isodesign", "numpy", "casadi"))
+    assert {"evaluate", "merge", "total"} <= set(manifest["timings_s"])
+    assert manifest["configurations"] == 126 and manifest["chunks"] == 7
+    assert manifest["outputs"]["isotropy"] == "isotropy.csv"
+    assert isinstance(manifest["command"], list)
+    copy = yaml.safe_load((grid_run.out / "study.normalised.yaml").read_text())
+    assert copy == grid_run.study.normalised
+    assert copy["output"]["chunk_size"] == 20 and copy["robot_model"]["fingerprint"]
