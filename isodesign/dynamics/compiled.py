@@ -1,7 +1,7 @@
 """Compiled, cached, batched evaluation of the joint-space terms, and the one-call fast path.
 
 The ``joint_space`` CasADi function (A, J, g, Gamma, H; METHOD.md "Evaluating it fast") is
-generated as C, compiled with ``gcc -O2 -shared`` into a cache directory
+generated as C, compiled with ``gcc -O3 -shared`` into a cache directory
 (``$ISODESIGN_CACHE_DIR``, else ``~/.cache/isodesign``) and loaded with ``casadi.external``.
 The file name is a hash of what the code depends on — the robot's geometry and inertia
 constants, the casadi version, the compiler flags — and *not* of the torque bounds or of any
@@ -54,7 +54,7 @@ from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, Ope
 from isodesign.errors import ConfigError, ModelError
 
 CACHE_ENV = "ISODESIGN_CACHE_DIR"
-COMPILER_FLAGS = ("-O2", "-shared", "-fPIC", "-pthread")
+COMPILER_FLAGS = ("-O3", "-fno-math-errno", "-shared", "-fPIC", "-pthread")
 CHUNK = 4096
 """Configurations per mapped call: bounds the working memory (about 17 MB for 6 joints)."""
 THREADS = 2
