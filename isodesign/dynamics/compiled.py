@@ -57,7 +57,18 @@ CACHE_ENV = "ISODESIGN_CACHE_DIR"
 COMPILER_FLAGS = ("-O3", "-fno-math-errno", "-shared", "-fPIC", "-pthread")
 CHUNK = 4096
 """Configurations per mapped call: bounds the working memory (about 17 MB for 6 joints)."""
-THREADS = 2
+THREADS_ENV = "ISODESIGN_THREADS"
+
+
+def default_threads() -> int:
+    """Threads per batched call: ``$ISODESIGN_THREADS``, else ``$OMP_NUM_THREADS`` (so worker
+    processes started with one BLAS thread also run the dynamics on one), else up to 2 CPUs."""
+    for name in (THREADS_ENV, "OMP_NUM_THREADS"):
+        value = os.environ.get(name, "")
+        if value.strip().isdigit() and int(value) > 0:
+            return int(value)
+    return max(1, min(2, os.cpu_count() or 1))
+
 
 KERNEL_SOURCE = r"""
 /* isodesign batch driver, appended to the CasADi-generated joint_space. */
@@ -567,7 +578,7 @@ class CompiledModel:
     function: ca.Function
     library: Path | None
     chunk: int = CHUNK
-    threads: int = THREADS
+    threads: int = field(default_factory=default_threads)
     _maps: dict[int, tuple[object, object, FloatArray]] = field(default_factory=dict, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _batch: object | None = field(default=None, repr=False)
@@ -785,7 +796,7 @@ def _range_function() -> object | None:
 
 
 def eigenvalue_range(
-    matrices: FloatArray, *, threads: int = THREADS
+    matrices: FloatArray, *, threads: int | None = None
 ) -> tuple[FloatArray, FloatArray]:
     """Smallest and largest eigenvalues of a stack of symmetric matrices.
 
@@ -795,7 +806,7 @@ def eigenvalue_range(
 
     Args:
         matrices: (..., m, m) symmetric matrices, finite.
-        threads: Threads to use.
+        threads: Threads to use (default :func:`default_threads`).
 
     Returns:
         ``(lowest, highest)``, each of shape ``matrices.shape[:-2]``.
@@ -816,6 +827,6 @@ def eigenvalue_range(
         size,
         lowest.ctypes.data,
         highest.ctypes.data,
-        threads,
+        default_threads() if threads is None else threads,
     )
     return lowest, highest

@@ -319,3 +319,17 @@ def test_strided_inputs_are_read_correctly(arm: RobotDescription) -> None:
     wide_p = np.repeat(nominal * 1.1, 2)
     q, p = wide_q[:, ::2], wide_p[::2]
     _close(model.evaluate_flat(q, p), _symbolic_flat(arm, np.ascontiguousarray(q), p.copy()))
+
+
+@pytest.mark.parametrize(
+    ("environment", "expected"),
+    [({"ISODESIGN_THREADS": "3", "OMP_NUM_THREADS": "1"}, 3), ({"OMP_NUM_THREADS": "1"}, 1)],
+)
+def test_thread_count_follows_the_environment(
+    environment: dict[str, str], expected: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.delenv("ISODESIGN_THREADS", raising=False)
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    for name, value in environment.items():
+        monkeypatch.setenv(name, value)
+    assert compiled.default_threads() == expected
