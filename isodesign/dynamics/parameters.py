@@ -88,6 +88,9 @@ class DesignParameters:
                 f"(4 n + 1 with n = {self.dof}: {', '.join(GROUPS)})",
                 key="p",
             )
+        if not np.all(np.isfinite(array)):
+            bad = [name for name, v in zip(self.names, array, strict=True) if not np.isfinite(v)]
+            raise ConfigError(f"design parameters must be finite: {', '.join(bad)}", key="p")
         return array
 
 

@@ -37,3 +37,10 @@ def test_check_rejects_a_wrong_length() -> None:
 def test_unknown_group() -> None:
     with pytest.raises(ConfigError, match="unknown design-parameter group"):
         DesignParameters(3).group("motor_mass")
+
+
+def test_check_rejects_non_finite_values() -> None:
+    p = np.ones(13)
+    p[5] = np.nan
+    with pytest.raises(ConfigError, match=r"must be finite: gear_ratio\[3\]"):
+        DesignParameters(3).check(p)
