@@ -28,6 +28,9 @@ from isodesign.errors import ConfigError, SolverError
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-12}
 """Clarabel tolerances: tight, so the check resolves 1e-6 agreement with margin."""
 
+FACE_NORMAL_TOLERANCE = 1e-12
+"""Faces whose normal is below this times the largest entry of E_v are treated as absent."""
+
 
 @dataclass(frozen=True)
 class PolytopeCheck:
@@ -96,6 +99,9 @@ def polytope_check(norm: NormalisedTerms, index: int) -> PolytopeCheck:
     if np.any(np.minimum(upper, lower) < 0.0):
         raise ConfigError(f"configuration {index}: gravity alone exceeds a torque bound", key="q")
     problem, normal, offset = _distance_problem(rows.shape[1])
+    # NOTE: a face whose normal is round-off (an actuator that cannot act on vdot here) lies at
+    # infinity; posing it would make Clarabel report the problem infeasible.
+    negligible = FACE_NORMAL_TOLERANCE * np.max(np.abs(rows))
     best = (np.inf, 0, "")
     statuses: list[str] = []
     for joint, row in enumerate(rows, start=1):
@@ -103,7 +109,7 @@ def polytope_check(norm: NormalisedTerms, index: int) -> PolytopeCheck:
             ("upper", 1.0, upper[joint - 1]),
             ("lower", -1.0, lower[joint - 1]),
         ):
-            if not np.any(row):
+            if np.max(np.abs(row)) <= negligible:
                 continue
             normal.value, offset.value = sign * row, float(slack)
             distance = _solve(problem, statuses)

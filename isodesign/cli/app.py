@@ -35,7 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     _register()
     try:
-        app(args=argv, standalone_mode=False)
+        # NOTE: with standalone_mode=False click returns a typer.Exit code instead of raising it.
+        code = app(args=argv, standalone_mode=False)
     except IsodesignError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -51,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"error: {error.format_message()}", file=sys.stderr)
             return EXIT_BAD_INPUT
         raise
-    return 0
+    return code if isinstance(code, int) else 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -33,6 +33,15 @@ def test_optimised_a_agrees_with_the_closed_form(robot_name, request):
     )
 
 
+def test_a_face_that_cannot_act_on_vdot_is_skipped(puma):
+    # At the ready pose with the wrist bent, joints 4 and 6 rows of E_v are round-off only.
+    robot = puma.with_tool([0.0, 0.0, 0.1524])
+    q = np.radians([[0.0, -90.0, 90.0, 0.0, 30.0, 0.0]])
+    norm = normalise(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
+    check = polytope_check(norm, 0)
+    assert check.a_iso == pytest.approx(isotropy_from_normalised(norm).a_iso[0], rel=POLYTOPE_AGREEMENT)
+
+
 def test_chebyshev_ball_is_larger_when_gravity_shifts_the_polytope(puma):
     q = np.random.default_rng(52).uniform(-np.pi, np.pi, (10, 6))
     norm = normalise(operational_terms_pinocchio(puma, q), puma.torque_lower, puma.torque_upper)

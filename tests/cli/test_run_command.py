@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import copy
-import inspect
 import re
 import subprocess
 import sys
@@ -12,7 +11,6 @@ from pathlib import Path
 import pytest
 import yaml
 
-from isodesign.cli import app as cli_app
 from isodesign.cli.app import main
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
@@ -38,12 +36,6 @@ STUDY = {
     "analyses": ["isotropy", "ab_curve"],
     "requirements": {"a_iso": {"min": 1.0}},
 }
-
-APP_RETURNS_EXIT_CODES = "return app(" in inspect.getsource(
-    cli_app.main
-) or "= app(" in inspect.getsource(cli_app.main)
-"""``typer.Exit`` codes reach the caller only if app.main returns what the click app returns
-in non-standalone mode (click returns, it does not raise, ``Exit`` there)."""
 
 
 def write(folder: Path, **changes: object) -> Path:
@@ -73,9 +65,6 @@ def test_quiet_prints_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert captured.out == "" and captured.err == ""
 
 
-@pytest.mark.xfail(
-    not APP_RETURNS_EXIT_CODES, reason="isodesign.cli.app.main drops typer.Exit codes (lead's file)"
-)
 def test_violated_requirement_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = write(tmp_path, requirements={"a_iso": {"min": 8.0}, "e_max": {"min": 0.1}})
     code = main(["run", str(path), "--out", str(tmp_path / "out")])
