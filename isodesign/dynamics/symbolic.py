@@ -11,7 +11,9 @@ and the velocity terms from Christoffel symbols and the kinematic Hessian (METHO
     b_i = \\dot q^T \\Gamma_i \\dot q,\\quad
     H_l[j,k] = \\partial_k J_{lj},\\quad (\\dot J \\dot q)_l = \\dot q^T H_l \\dot q.
 
-Flattened matrices are row-major: ``christoffel`` is ``(n, n*n)`` with entry ``(i, j*n + k)``,
+``dA/dq`` comes in closed form from the composite inertias (each joint turns everything beyond
+it, see :func:`_mass_matrix_derivatives`), which halves the graph against differentiating
+``A``; ``H`` comes from CasADi's differentiation of ``J``. Flattened matrices are row-major: ``christoffel`` is ``(n, n*n)`` with entry ``(i, j*n + k)``,
 ``jacobian_hessian`` is ``(6, n*n)`` with entry ``(l, j*n + k)``. The design parameters ``p``
 are laid out by :class:`~isodesign.dynamics.parameters.DesignParameters`; everything that is
 not in ``p`` (geometry, centres of mass, inertias about them, tool, gravity, payload inertia)
