@@ -178,6 +178,10 @@ def test_falls_back_to_interpreted_without_a_compiler(
     q = _configurations(arm, 9)
     fallback = CompiledModel(arm, function, None, chunk=4)
     _close(fallback.evaluate_flat(q), compiled_model(arm).evaluate_flat(q))
+    slow, fast = fallback.operational(q), compiled_model(arm).operational(q)
+    np.testing.assert_array_equal(slow.singular, fast.singular)
+    for name in ("reflected", "gravity", "velocity_forms"):
+        _close_per_configuration(getattr(slow, name), getattr(fast, name))
 
 
 @pytest.mark.parametrize(
