@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +21,7 @@ from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description import Payload, RobotDescription, load_robot
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
-from isodesign.study.schema import StudyFile, parse_study_data
+from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
 """Name of the extra variant holding the design found by the study's ``sizing`` block."""
@@ -40,6 +40,8 @@ class Study:
         weights: (6,) velocity weights, the diagonal of W.
         normalised: The study as plain data with defaults filled in and the robot resolved.
         study_hash: SHA-256 (hex, 16 chars) of :attr:`normalised`; keys chunks for resume.
+        variant_robots: The robot of each variant whose tool or payload differs from
+            :attr:`robot` (bounds not yet scaled); the others use :attr:`robot`.
     """
 
     path: Path
@@ -50,10 +52,15 @@ class Study:
     weights: np.ndarray
     normalised: dict[str, Any]
     study_hash: str
+    variant_robots: dict[str, RobotDescription] = field(default_factory=dict)
 
     @property
     def name(self) -> str:
         return self.spec.name
+
+    def variant_robot(self, name: str) -> RobotDescription:
+        """The robot a variant is analysed on (its own tool and payload, unscaled bounds)."""
+        return self.variant_robots.get(name, self.robot)
 
     @property
     def variant_names(self) -> tuple[str, ...]:
@@ -102,8 +109,19 @@ def load_study(path: str | Path) -> Study:
             key="robot",
         )
 
-    variants_spec = spec.variants or {"base": [1.0] * n}
-    for name, scale in variants_spec.items():
+    variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * n}
+    scales: dict[str, list[float]] = {}
+    variant_robots: dict[str, RobotDescription] = {}
+    for name, variant in variants_spec.items():
+        scale = variant.scale if isinstance(variant, VariantSpec) else variant
+        scales[name] = scale = [1.0] * n if scale is None else scale
+        if isinstance(variant, VariantSpec) and (variant.tool or variant.payload):
+            variant_robot = robot
+            if variant.tool is not None:
+                variant_robot = variant_robot.with_tool(np.array(variant.tool))
+            if variant.payload is not None:
+                variant_robot = variant_robot.with_payload(_payload(variant.payload))
+            variant_robots[name] = variant_robot
         if len(scale) != n:
             raise ConfigError(
                 f"has {len(scale)} scale factors, the robot {robot.name!r} has {n} joints",
@@ -121,9 +139,7 @@ def load_study(path: str | Path) -> Study:
             spec.sizing.check_dof(n)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
-    variants = tuple(
-        (name, np.array(variants_spec[name], dtype=float)) for name in sorted(variants_spec)
-    )
+    variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
     configurations = build_configurations(spec.configurations, robot, file=file)
     names = set(variants_spec) | ({SIZED_VARIANT} if spec.sizing is not None else set())
     if spec.requirements is not None and spec.requirements.variants is not None:
@@ -136,9 +152,11 @@ def load_study(path: str | Path) -> Study:
                 )
     _check_map_axes(spec, configurations, file)
     weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
-    normalised = _normalised(spec, robot, variants)
+    normalised = _normalised(spec, robot, variants, variant_robots)
     digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
-    return Study(file, spec, robot, variants, configurations, weights, normalised, digest)
+    return Study(
+        file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
+    )
 
 
 def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
@@ -146,12 +164,7 @@ def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
     looks_like_path = "/" in spec.robot or spec.robot.endswith((".yaml", ".yml"))
     if looks_like_path and not candidate.is_file():
         raise ConfigError(f"robot file {candidate} not found", file=file, key="robot")
-    payload = None
-    if spec.payload is not None:
-        inertia = (
-            np.zeros((3, 3)) if spec.payload.inertia is None else np.array(spec.payload.inertia)
-        )
-        payload = Payload(spec.payload.mass, np.diag(inertia) if inertia.ndim == 1 else inertia)
+    payload = None if spec.payload is None else _payload(spec.payload)
     try:
         robot = load_robot(
             candidate if candidate.is_file() else spec.robot,
@@ -164,6 +177,11 @@ def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
             raise ConfigError(error.detail, file=file, key="robot") from None
         raise
     return robot
+
+
+def _payload(spec: PayloadSpec) -> Payload:
+    inertia = np.zeros((3, 3)) if spec.inertia is None else np.array(spec.inertia)
+    return Payload(spec.mass, np.diag(inertia) if inertia.ndim == 1 else inertia)
 
 
 def _check_map_axes(spec: StudyFile, configurations: ConfigurationSet, file: Path) -> None:
@@ -182,10 +200,22 @@ def _check_map_axes(spec: StudyFile, configurations: ConfigurationSet, file: Pat
 
 
 def _normalised(
-    spec: StudyFile, robot: RobotDescription, variants: tuple[tuple[str, np.ndarray], ...]
+    spec: StudyFile,
+    robot: RobotDescription,
+    variants: tuple[tuple[str, np.ndarray], ...],
+    variant_robots: dict[str, RobotDescription],
 ) -> dict[str, Any]:
     data = spec.model_dump(mode="json")
     data["output"].pop("dir", None)  # where results go does not change them
-    data["variants"] = {name: scale.tolist() for name, scale in variants}
+    data["variants"] = {
+        name: {
+            "scale": scale.tolist(),
+            "tool": variant_robots[name].tool.tolist(),
+            "robot_fingerprint": variant_robots[name].fingerprint(),
+        }
+        if name in variant_robots
+        else scale.tolist()
+        for name, scale in variants
+    }
     data["robot_model"] = {"name": robot.name, "fingerprint": robot.fingerprint()}
     return data

@@ -52,6 +52,14 @@ def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[d
     return rows
 
 
+def _overrides(study: Study, name: str) -> str:
+    if name not in study.variant_robots:
+        return ""
+    robot = study.variant_robot(name)
+    payload = "" if robot.payload is None else f", payload {robot.payload.mass:g} kg"
+    return f" (tool {robot.tool.tolist()} m{payload})"
+
+
 def render_report(
     study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
 ) -> str:
@@ -72,7 +80,9 @@ def render_report(
             f", grid shape {list(configurations.shape)}" if configurations.shape is not None else ""
         ),
         "- Variants (torque-bound scale factors per joint): "
-        + "; ".join(f"`{name}` {scale.tolist()}" for name, scale in study.variants)
+        + "; ".join(
+            f"`{name}` {scale.tolist()}{_overrides(study, name)}" for name, scale in study.variants
+        )
         + ("; `sized` (the sizing result)" if "sized" in summaries else ""),
         f"- Velocity weights W: {study.weights.tolist()}",
         f"- Analyses: {', '.join(spec.analyses)}; study hash `{study.study_hash}`",

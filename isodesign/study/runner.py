@@ -97,6 +97,15 @@ def _design(robot: RobotDescription, variants: list[tuple[str, np.ndarray]]) -> 
     )
 
 
+def _designs(study: Study) -> list[DesignTask]:
+    """One design per distinct robot (tool, payload) with the variants analysed on it."""
+    groups: dict[str, tuple[RobotDescription, list[tuple[str, np.ndarray]]]] = {}
+    for name, scale in study.variants:
+        robot = study.variant_robot(name)
+        groups.setdefault(robot.fingerprint(), (robot, []))[1].append((name, scale))
+    return [_design(robot, variants) for robot, variants in groups.values()]
+
+
 def _size(study: Study) -> SizingOutcome | None:
     if study.spec.sizing is None:
         return None
@@ -227,7 +236,7 @@ def run_study(
     sizing = _size(study)
     timings["sizing"] = time.perf_counter() - began
 
-    designs = [_design(study.robot, list(study.variants))]
+    designs = _designs(study)
     if sizing is not None and sizing.robot is not None:
         designs.append(_design(sizing.robot, [(SIZED_VARIANT, np.ones(study.robot.dof))]))
     variants = sorted(name for d in designs for name, _, _ in d.variants)

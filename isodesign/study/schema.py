@@ -127,6 +127,30 @@ class PayloadSpec(_Strict):
         return value
 
 
+class VariantSpec(_Strict):
+    """A named design case: torque-bound scale factors and, optionally, its own operational
+    point and payload (so one study can compare the wrist point with a tool point, or payloads).
+
+    Args:
+        scale: Torque-bound scale factors per joint (default all 1).
+        tool: Operational point [m] in the last link frame (default the study's).
+        payload: Payload at the tool point (default the study's).
+    """
+
+    scale: list[float] | None = None
+    tool: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
+    payload: PayloadSpec | None = None
+
+
+VariantEntry = Annotated[
+    Annotated[list[float], Tag("scale_factors")] | Annotated[VariantSpec, Tag("design_case")],
+    Discriminator(
+        lambda v: "design_case" if isinstance(v, dict | VariantSpec) else "scale_factors"
+    ),
+]
+"""A variant: a list of scale factors, or a :class:`VariantSpec` mapping."""
+
+
 class Bound(_Strict):
     """A requirement on one quantity: ``min`` and/or ``max`` at every configuration."""
 
@@ -220,7 +244,8 @@ class StudyFile(_Strict):
         gravity: Gravity override [m/s^2] in the base frame.
         payload: Payload override at the tool point.
         velocity_weights: Diagonal of W for ``[v; w]`` (6 positive values).
-        variants: Named torque-bound scale factors per joint; ``{base: ones}`` when absent.
+        variants: Named design cases: torque-bound scale factors per joint, or a
+            :class:`VariantSpec` with its own tool and payload; ``{base: ones}`` when absent.
         configurations: The configurations to analyse.
         analyses: Tables to write: ``isotropy`` (always computed) and ``ab_curve``.
         requirements: Optional CI gate.
@@ -235,7 +260,7 @@ class StudyFile(_Strict):
     gravity: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
     payload: PayloadSpec | None = None
     velocity_weights: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
-    variants: dict[str, list[float]] | None = None
+    variants: dict[str, VariantEntry] | None = None
     configurations: Configurations
     analyses: Annotated[list[Literal["isotropy", "ab_curve"]], Field(min_length=1)] = ["isotropy"]
     requirements: Requirements | None = None
@@ -258,15 +283,18 @@ class StudyFile(_Strict):
 
     @field_validator("variants")
     @classmethod
-    def _variants(cls, value: dict[str, list[float]] | None) -> dict[str, list[float]] | None:
+    def _variants(
+        cls, value: dict[str, list[float] | VariantSpec] | None
+    ) -> dict[str, list[float] | VariantSpec] | None:
         if value is None:
             return value
         if not value:
             raise ValueError("give at least one variant or leave the key out")
-        for name, scale in value.items():
+        for name, variant in value.items():
             if not _NAME.match(name):
                 raise ValueError(f"variant name {name!r} must be letters, digits and _.-")
-            if any(not s > 0 for s in scale):
+            scale = variant.scale if isinstance(variant, VariantSpec) else variant
+            if any(not s > 0 for s in scale or ()):
                 raise ValueError(f"{name}: every scale factor must be > 0")
         return value
 
@@ -282,9 +310,14 @@ def _location(loc: tuple[int | str, ...]) -> str:
 
 
 def _is_type_tag(part: str) -> bool:
-    return part in ("axis", "value", "list[float]", "list[list[float]]") or part.startswith(
-        ("function-", "constrained-")
-    )
+    return part in (
+        "axis",
+        "value",
+        "list[float]",
+        "list[list[float]]",
+        "scale_factors",
+        "design_case",
+    ) or part.startswith(("function-", "constrained-"))
 
 
 def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
