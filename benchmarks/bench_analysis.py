@@ -16,13 +16,12 @@ Run: ``python benchmarks/bench_analysis.py [--configs 100000] [--reference 2000]
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
 import resource
 import tempfile
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 
 import numpy as np
 
@@ -59,26 +58,6 @@ def _analysis() -> Callable[..., object] | None:
     except ImportError:
         return None
     return isotropy
-
-
-@contextlib.contextmanager
-def _extremes_only_eigvalsh() -> Iterator[None]:
-    """Temporarily answer ``np.linalg.eigvalsh`` with ``[lowest, highest]`` only.
-
-    A what-if for the analysis, whose callers read only ``[..., 0]`` and ``[..., -1]``; the
-    benchmark checks that the results do not change.
-    """
-    original = np.linalg.eigvalsh
-
-    def extremes(matrices: np.ndarray) -> np.ndarray:
-        lowest, highest = eigenvalue_range(matrices)
-        return np.stack([lowest, highest], axis=-1)
-
-    np.linalg.eigvalsh = extremes
-    try:
-        yield
-    finally:
-        np.linalg.eigvalsh = original
 
 
 def _peak_rss_mib() -> float:
@@ -179,21 +158,6 @@ def main() -> None:
             f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
         )
 
-    if analyse is not None:
-        reference = end_to_end(q[:20_000])
-        with _extremes_only_eigvalsh():
-            elapsed, _ = _best(lambda: end_to_end(q))
-            patched = end_to_end(q[:20_000])
-        worst = max(
-            _relative_difference(getattr(patched, n), getattr(reference, n))
-            for n in ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
-        )
-        print(
-            f"(c') what-if, isotropy with eigenvalue_range for its eigenvalue extremes: "
-            f"{count / elapsed:,.0f} configs/s ({elapsed / count * 1e6:.2f} us), "
-            f"max relative change {worst:.1e}"
-        )
-        what_if_rate = count / elapsed
     op = evaluate_operational(robot, q)
     forms = np.where(op.singular[:, None, None, None], 0.0, op.velocity_forms)
     elapsed, _ = _best(lambda: np.linalg.eigvalsh(forms))
@@ -214,8 +178,6 @@ def main() -> None:
         f"(d) pinocchio loop:       {slow_rate:,.0f} configs/s ({elapsed / len(qr) * 1e6:.1f} us)"
     )
     print(f"    ratio fast / pinocchio: {fast_rate / slow_rate:.1f}x")
-    if analyse is not None:
-        print(f"    ratio (c') / pinocchio: {what_if_rate / slow_rate:.1f}x")
     fast_op = evaluate_operational(robot, qr)
     slow_op = operational_terms_pinocchio(robot, qr)
     worst = max(

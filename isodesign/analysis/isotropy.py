@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.normalise import NormalisedTerms, normalise
+from isodesign.dynamics.compiled import eigenvalue_range
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
@@ -133,10 +134,11 @@ def velocity_extremes(
         forms[norm.singular] = 0.0
     if np.any(scale != 1.0):
         forms = forms * (scale[:, None] * scale[None, :])
-    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0
-    eigenvalues = np.linalg.eigvalsh(forms)
-    upper = np.maximum(eigenvalues[..., -1], 0.0) / norm.half_width
-    lower = -np.minimum(eigenvalues[..., 0], 0.0) / norm.half_width
+    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0; only the extremes
+    # are needed, which the compiled kernel gives several times faster than eigvalsh
+    lowest, highest = eigenvalue_range(forms)
+    upper = np.maximum(highest, 0.0) / norm.half_width
+    lower = -np.minimum(lowest, 0.0) / norm.half_width
     upper[norm.singular] = np.nan
     lower[norm.singular] = np.nan
     return upper, lower
