@@ -8,14 +8,12 @@
 # sizing_comparison.csv (and run.json "sizing.comparison") gives a, b, e_max, the condition
 # numbers and the limiting joints of the base design, the paper's choice and the optimal one.
 #
-# Configuration: a PLACEHOLDER well-conditioned configuration with kappa(E_v) = 2.78 and
-# kappa(E_w) = 2.09 at the tool (1.10 at the wrist point), joint 2 limiting a and b, as the
-# paper's Fig. 11; the paper does not state its configuration. Replace it with the one the
-# analysis study (studies/paper_puma560.yaml) settles on, and update requirements to that
-# configuration's base a_iso, b_iso, e_max (isodesign analyse puma560 --q=... --deg
-# --tool 0,0,0.1524 --json).
+# Configuration: the well-conditioned configuration of studies/paper_puma560.yaml (figures 11
+# and 13: kappa(E_v) = 2.85, kappa(E_w) = 2.09 at the tool, joint 2 limiting a, b and e_max);
+# requirements are its base a_iso, b_iso and e_max (isodesign analyse puma560
+# --q=0,33,-24,0,87,0 --deg --tool 0,0,0.1524 --json).
 #
-# Workspace version: replace `configurations` by a grid that avoids singular configurations
+# Workspace version: studies/puma560_plus15_workspace.yaml, the same question over a grid that avoids singular configurations
 # (sizing for isotropy at a singular configuration is infeasible and reported so), e.g.
 #   configurations:
 #     kind: grid
@@ -35,11 +33,11 @@ configurations:
   kind: list
   units: deg
   values:
-    - [0, 15.2, 161.3, 94.4, -88.2, 0]
+    - [0, 33, -24, 0, 87, 0]
 analyses: [isotropy, ab_curve]
 sizing:
   method: convex
   objective: max_scale
-  requirements: {a_iso: 9.160, b_iso: 60.157, e_max: 2.114}
+  requirements: {a_iso: 9.1655, b_iso: 60.193, e_max: 1.7825}
   budget: {kind: torque, match_scale: [1, 1.15, 1.15, 1, 1, 1]}
   compare_with_scale: [1, 1.15, 1.15, 1, 1, 1]
