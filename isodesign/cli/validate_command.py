@@ -1,6 +1,7 @@
 """``isodesign validate FILE...``: check robot and study files without running anything.
 
-A robot file has a ``joints`` key, a study file ``configurations`` or ``analyses``. Each bad
+A robot file has a ``joints`` key, a study file ``configurations`` or ``analyses``; a
+built-in robot name (``puma560``) is checked too. Each bad
 file gives one line ``error: FILE: key.path: what is wrong`` on stderr; exit 2 if any is bad
 (the last error is raised, so the command line prints it and sets the code).
 """
@@ -14,7 +15,7 @@ from typing import Annotated
 
 import typer
 
-from isodesign.description import validate_robot_file
+from isodesign.description import builtin_robot_names, validate_robot_file
 from isodesign.errors import ConfigError
 from isodesign.study.loader import load_study, read_yaml
 
@@ -25,6 +26,9 @@ def validate_file(path: Path) -> str:
     Raises:
         ConfigError: The file is invalid or of neither kind.
     """
+    if not path.exists() and str(path) in builtin_robot_names():
+        robot = validate_robot_file(str(path))
+        return f"built-in robot {robot.name!r}, {robot.dof} joints"
     data = read_yaml(path)
     if isinstance(data, dict) and "joints" in data:
         robot = validate_robot_file(path)

@@ -60,3 +60,13 @@ def test_example_studies_are_valid(capsys: pytest.CaptureFixture[str]) -> None:
     assert examples
     assert main(["validate", *map(str, examples)]) == 0
     assert capsys.readouterr().out.count(": ok (study ") == len(examples)
+
+
+def test_a_built_in_robot_name_is_validated(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", "puma560"]) == 0
+    assert "puma560: ok (built-in robot" in capsys.readouterr().out
+
+
+def test_an_unknown_name_is_a_missing_file(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", "puma999"]) == 2
+    assert "puma999: file not found" in capsys.readouterr().err
