@@ -50,6 +50,53 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
     return lines
 
 
+def headline_table(result: StudyResult) -> str:
+    """Worst (smallest) a_iso, b_iso and e_max per variant, with the limiting joint and where."""
+    cells: dict[str, dict[str, str]] = {}
+    for row in result.headline:
+        text = "n/a"
+        if row["count"]:
+            text = f"{row['min']:.4g} (j{row['worst_joint']} @ {row['worst_config']})"
+        cells.setdefault(row["variant"], {})[row["metric"]] = text
+    header = ("variant", "a_iso [m/s^2]", "b_iso [rad/s^2]", "e_max [-]")
+    body = [
+        (v, c.get("a_iso", ""), c.get("b_iso", ""), c.get("e_max", "")) for v, c in cells.items()
+    ]
+    widths = [max(len(r[i]) for r in (header, *body)) for i in range(len(header))]
+    lines = [
+        "  ".join(text.ljust(w) for text, w in zip(r, widths, strict=True)) for r in (header, *body)
+    ]
+    return "worst over the configurations (limiting joint @ config_id):\n  " + "\n  ".join(lines)
+
+
+SHOWN_ROWS = 12
+"""Studies with at most this many rows per variant print every row, larger ones the worst."""
+
+
+def rows_table(isotropy_csv: Path) -> str:
+    """Every row of a small isotropy.csv: a, b, e_max with their limiting joints, kappas."""
+    import pandas as pd
+
+    table = pd.read_csv(isotropy_csv, keep_default_na=False, dtype=str)
+    columns = {
+        "variant": "variant",
+        "config_id": "config",
+        "a_iso [m/s^2]": "a_iso [m/s^2]",
+        "a_limit_joint": "j",
+        "b_iso [rad/s^2]": "b_iso [rad/s^2]",
+        "b_limit_joint": "j ",
+        "e_max [-]": "e_max [-]",
+        "e_limit_joint": " j",
+        "kappa_Ev [-]": "kappa_Ev",
+        "kappa_Ew [-]": "kappa_Ew",
+        "status": "status",
+    }
+    shown = table[list(columns)].rename(columns=columns)
+    for name in ("a_iso [m/s^2]", "b_iso [rad/s^2]", "e_max [-]", "kappa_Ev", "kappa_Ew"):
+        shown[name] = [f"{float(v):.4g}" if v else "" for v in shown[name]]
+    return shown.to_string(index=False)
+
+
 def _progress_bar(quiet: bool) -> tuple[Progress | None, ProgressCallback | None]:
     """A rich progress bar on stderr when it is a terminal, else nothing."""
     if quiet or not sys.stderr.isatty():
@@ -125,6 +172,10 @@ def run(
             f"{len(result.status_counts)} variants in {result.chunks} chunks{resumed}, "
             f"{result.timings['total']:.2f} s -> {target}"
         )
+        if loaded.configurations.count <= SHOWN_ROWS:
+            print(rows_table(result.files["isotropy"]))
+        else:
+            print(headline_table(result))
         if result.requirements is not None and result.requirements.passed:
             print(
                 "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)

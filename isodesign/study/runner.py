@@ -23,7 +23,7 @@ from isodesign.study.backends import Backend, check_backend_options, make_backen
 from isodesign.study.chunks import STATUSES, ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import SIZED_VARIANT, Study
 from isodesign.study.manifest import write_manifest
-from isodesign.study.report import write_report
+from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import RequirementReport, check_requirements
 from isodesign.study.tables import (
     AB_CURVE_COLUMNS,
@@ -66,6 +66,8 @@ class StudyResult:
         chunks_resumed: Chunks taken from a previous, interrupted run.
         status_counts: Per variant, rows per status.
         timings: Wall times [s] of the stages.
+        headline: Per variant and quantity, min/median/max and the worst configuration
+            (:func:`isodesign.study.report.headline_rows`).
     """
 
     out_dir: Path
@@ -78,6 +80,7 @@ class StudyResult:
     chunks_resumed: int
     status_counts: dict[str, dict[str, int]]
     timings: dict[str, float] = field(default_factory=dict)
+    headline: tuple[dict[str, Any], ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -296,6 +299,7 @@ def run_study(
         chunks_resumed=resumed,
         status_counts=_status_counts(summaries),
         timings=timings,
+        headline=tuple(headline_rows(summaries)),
     )
     write_report(files["report"], study, result, summaries)
     write_manifest(

@@ -160,3 +160,22 @@ def test_unreachable_scheduler_exits_2_and_writes_nothing(
     assert main(args) == 2
     assert "--scheduler: cannot connect to the Dask scheduler" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_small_study_prints_every_row(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", str(write(tmp_path)), "--out", str(tmp_path / "out")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    header = next(i for i, line in enumerate(lines) if "a_iso [m/s^2]" in line)
+    rows = [line for line in lines[header + 1 :] if line.split()[0] == "base"]
+    assert [int(line.split()[1]) for line in rows] == list(range(9))
+
+
+def test_a_large_study_prints_the_worst_case(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    values = [[0, -45 + k, 150, 0, 45, 0] for k in range(20)]
+    path = write(tmp_path, configurations={"kind": "list", "units": "deg", "values": values})
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    stdout = capsys.readouterr().out
+    assert "worst over the configurations (limiting joint @ config_id)" in stdout
+    assert re.search(r"base\s+\d[\d.e+-]* \(j\d @ \d+\)", stdout)
