@@ -176,7 +176,7 @@ class SizingSpec(_Strict):
             if max(group) > dof:
                 raise ConfigError(
                     f"joint {max(group)} does not exist (the robot has {dof} joints)",
-                    key=f"sizing.shared_motors.{index}",
+                    key=f"sizing.shared_motors.{index + 1}",
                 )
         speed = self.nlp.motor_speed_max
         if isinstance(speed, list) and len(speed) != dof:

@@ -100,7 +100,8 @@ def check_requirements(
     Returns:
         One verdict per stated bound.
     """
-    names = requirements.variants or list(summaries)
+    # a `sized` variant is absent when the sizing found no design; that failure is its own verdict
+    names = [name for name in requirements.variants or summaries if name in summaries]
     ok_codes = [STATUSES.index("ok"), STATUSES.index("gravity_overload")]
     singular = STATUSES.index("singular")
     verdicts = []

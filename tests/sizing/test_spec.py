@@ -89,7 +89,7 @@ def test_invalid_blocks_are_rejected(changes, match):
             "sizing.budget.match_scale",
             "has 5 entries",
         ),
-        ({"shared_motors": [[5, 7]]}, "sizing.shared_motors.0", "joint 7 does not exist"),
+        ({"shared_motors": [[5, 7]]}, "sizing.shared_motors.1", "joint 7 does not exist"),
         ({"nlp": {"motor_speed_max": [100.0, 100.0]}}, "sizing.nlp.motor_speed_max", "has 2"),
         (
             {"caps": [10.0] * 6, "lower_bounds": [20.0, None, None, None, None, None]},

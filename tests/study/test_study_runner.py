@@ -257,3 +257,26 @@ def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
     copy = yaml.safe_load((grid_run.out / "study.normalised.yaml").read_text())
     assert copy == grid_run.study.normalised
     assert copy["output"]["chunk_size"] == 20 and copy["robot_model"]["fingerprint"]
+
+
+def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def infeasible(spec, robot, q, study_dir, *, weights=None):  # type: ignore[no-untyped-def]
+        return types.SimpleNamespace(
+            status="infeasible", robot=None, table=pd.DataFrame({"joint": [1, 2, 3, 4, 5, 6]}),
+            manifest={"status": "infeasible"}, tables={},
+        )  # fmt: skip
+
+    monkeypatch.setattr("isodesign.sizing.run.size_design", infeasible)
+    path = write_study(
+        tmp_path,
+        LIST_STUDY,
+        sizing={"requirements": {"a_iso": 1.0}},
+        requirements={"a_iso": {"min": 1.0}, "variants": ["sized"]},
+    )
+    result = run_study(load_study(path), tmp_path / "out")
+    frame = pd.read_csv(tmp_path / "out" / "isotropy.csv")
+    assert set(frame["variant"]) == {"base"}
+    assert result.sizing is not None and result.sizing.status == "infeasible"
+    assert not result.passed
