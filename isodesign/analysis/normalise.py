@@ -19,12 +19,12 @@ from functools import cached_property
 
 import numpy as np
 
-from isodesign.dynamics.terms import BoolArray, FloatArray, OperationalTerms
+from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
 
 @dataclass(frozen=True, eq=False)
-class NormalisedTerms:
+class NormalisedTerms(ConfigurationBatch):
     """Operational terms divided by the torque half-widths, batched over N configurations.
 
     Attributes:
@@ -54,14 +54,6 @@ class NormalisedTerms:
     slack_lower: FloatArray
     jacobian_conditioning: FloatArray
     singular: BoolArray
-
-    @property
-    def count(self) -> int:
-        return int(self.q.shape[0])
-
-    @property
-    def dof(self) -> int:
-        return int(self.q.shape[1])
 
     @cached_property
     def velocity_forms(self) -> FloatArray:

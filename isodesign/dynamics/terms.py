@@ -15,6 +15,22 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 
+class ConfigurationBatch:
+    """Shape helpers of every batched result that carries its (N, n) configurations ``q``."""
+
+    q: FloatArray
+
+    @property
+    def count(self) -> int:
+        """N, the number of configurations."""
+        return int(self.q.shape[0])
+
+    @property
+    def dof(self) -> int:
+        """n, the number of joints."""
+        return int(self.q.shape[1])
+
+
 @dataclass(frozen=True, eq=False)
 class JointSpaceTerms:
     """Joint-space terms at N configurations of an n-joint arm.
@@ -37,7 +53,7 @@ class JointSpaceTerms:
 
 
 @dataclass(frozen=True, eq=False)
-class OperationalTerms:
+class OperationalTerms(ConfigurationBatch):
     """Un-normalised operational-space terms of METHOD.md at N configurations.
 
     With ``R = A J^-1``: ``tau = R @ [vdot; wdot] + theta^T Mhat_i theta + g`` for
@@ -59,14 +75,6 @@ class OperationalTerms:
     velocity_forms: FloatArray
     jacobian_conditioning: FloatArray
     singular: BoolArray
-
-    @property
-    def count(self) -> int:
-        return int(self.q.shape[0])
-
-    @property
-    def dof(self) -> int:
-        return int(self.q.shape[1])
 
     def take(self, index: NDArray[np.intp] | slice) -> OperationalTerms:
         """The subset of configurations selected by ``index``."""

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.dynamics.terms import BoolArray, OperationalTerms
+from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
 
 
@@ -55,7 +55,7 @@ class RequirementLevels:
 
 
 @dataclass(frozen=True, eq=False)
-class RequirementCoefficients:
+class RequirementCoefficients(ConfigurationBatch):
     """Coefficients of the required torque at N configurations of an n-joint arm.
 
     Attributes:
@@ -75,14 +75,6 @@ class RequirementCoefficients:
     velocity_lower: FloatArray
     gravity: FloatArray
     singular: BoolArray
-
-    @property
-    def count(self) -> int:
-        return int(self.q.shape[0])
-
-    @property
-    def dof(self) -> int:
-        return int(self.q.shape[1])
 
     def dynamic_upper(self, levels: RequirementLevels) -> FloatArray:
         """(N, n) acceleration and velocity torque against the upper face [N*m]."""
