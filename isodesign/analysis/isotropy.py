@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.normalise import NormalisedTerms, normalise
-from isodesign.dynamics.compiled import eigenvalue_range
+from isodesign.dynamics.compiled import eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
@@ -147,11 +147,12 @@ def velocity_extremes(
 def condition_numbers(matrices: FloatArray) -> FloatArray:
     """(N,) ``sigma_max / sigma_min`` of (N, n, 3) matrices (``inf`` if rank-deficient).
 
-    Batched SVD rather than the eigenvalues of ``E^T E``: about 1.7x the cost, but squaring
-    would make the relative error of kappa grow like ``eps * kappa^2`` near singularities.
+    The singular values come from the compiled one-sided Jacobi kernel
+    (:func:`~isodesign.dynamics.compiled.singular_value_range`), not from the eigenvalues of
+    ``E^T E``: squaring would make the relative error of kappa grow like ``eps * kappa^2`` near
+    singularities. Rows must be finite (zero those of singular configurations first).
     """
-    singular_values = np.linalg.svd(matrices, compute_uv=False)
-    smallest, largest = singular_values[:, -1], singular_values[:, 0]
+    smallest, largest = singular_value_range(matrices)
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = largest / smallest
     return np.where(smallest > 0.0, kappa, np.inf)

@@ -16,8 +16,9 @@ configurations on POSIX threads (called through ``ctypes``, which releases the G
 (Gauss-Jordan inverse with partial pivoting, one-sided Jacobi singular values of ``J``, the
 velocity forms), so no (N, K) intermediate array is formed. Without a compiler, the
 interpreted function is ``map``-ped over chunks on threads with NumPy buffers handed to CasADi
-without copies, and the operational terms come from NumPy. :func:`eigenvalue_range` is the
-same idea for the eigenvalue extremes of stacks of small symmetric matrices.
+without copies, and the operational terms come from NumPy. :func:`eigenvalue_range` and
+:func:`singular_value_range` are the same idea for the eigenvalue extremes of stacks of small
+symmetric matrices and the singular value extremes of stacks of small tall ones.
 """
 
 from __future__ import annotations
@@ -429,6 +430,126 @@ int isodesign_eigenvalue_range(const double* m, long count, int n, double* lo, d
   }
   return 0;
 }
+
+/* isodesign batched singular value range: one-sided (Hestenes) Jacobi, m x k, m >= k. */
+#define ISO_SV_ROWS 64
+#define ISO_SV_COLUMNS 6
+#define ISO_SV_SWEEPS 60
+
+/* Smallest and largest singular values of the row-major m x k matrix x. Column pairs are
+   rotated until each pair is orthogonal to m * eps relative to its norms; the column norms are
+   then the singular values (no Gram matrix is formed, so small ones keep their accuracy, and
+   are to full relative precision when the ill-conditioning is in the column scaling). The
+   matrix is first scaled by a power of two (exactly) so that no square over- or underflows
+   needlessly. Returns 1, with NaN extremes, if x has a non-finite entry. */
+static int iso_singular(const double* x, int m, int k, double* lo, double* hi) {
+  double a[ISO_SV_COLUMNS][ISO_SV_ROWS], largest = 0.0, unit, tolerance = m * DBL_EPSILON;
+  int i, j, r, sweep, exponent;
+  for (r = 0; r < m; ++r)
+    for (j = 0; j < k; ++j) {
+      double v = fabs(x[r * k + j]);
+      if (!(v <= DBL_MAX)) {
+        *lo = *hi = NAN;
+        return 1;
+      }
+      if (v > largest) largest = v;
+    }
+  if (largest == 0.0) {
+    *lo = *hi = 0.0;
+    return 0;
+  }
+  frexp(largest, &exponent);
+  unit = ldexp(1.0, -exponent);
+  for (r = 0; r < m; ++r)
+    for (j = 0; j < k; ++j) a[j][r] = x[r * k + j] * unit;
+  for (sweep = 0; sweep < ISO_SV_SWEEPS; ++sweep) {
+    int rotated = 0;
+    for (i = 0; i < k - 1; ++i)
+      for (j = i + 1; j < k; ++j) {
+        double alpha = 0.0, beta = 0.0, gamma = 0.0, zeta, t, c, s;
+        for (r = 0; r < m; ++r) {
+          alpha += a[i][r] * a[i][r];
+          beta += a[j][r] * a[j][r];
+          gamma += a[i][r] * a[j][r];
+        }
+        if (fabs(gamma) <= tolerance * sqrt(alpha) * sqrt(beta)) continue;
+        rotated = 1;
+        zeta = (beta - alpha) / (2.0 * gamma);
+        if (fabs(zeta) < 1e150)
+          t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+        else
+          t = 0.5 / zeta;
+        c = 1.0 / sqrt(1.0 + t * t);
+        s = c * t;
+        for (r = 0; r < m; ++r) {
+          double u = a[i][r], w = a[j][r];
+          a[i][r] = c * u - s * w;
+          a[j][r] = s * u + c * w;
+        }
+      }
+    if (!rotated) break;
+  }
+  *lo = INFINITY;
+  *hi = 0.0;
+  for (j = 0; j < k; ++j) {
+    double norm = 0.0;
+    for (r = 0; r < m; ++r) norm += a[j][r] * a[j][r];
+    norm = sqrt(norm);
+    if (norm < *lo) *lo = norm;
+    if (norm > *hi) *hi = norm;
+  }
+  *lo = ldexp(*lo, exponent);
+  *hi = ldexp(*hi, exponent);
+  return 0;
+}
+
+typedef struct {
+  const double* x;
+  long start, stop, bad;
+  int m, k;
+  double *lo, *hi;
+} iso_singular_task;
+
+static void* iso_singular_worker(void* data) {
+  iso_singular_task* t = (iso_singular_task*)data;
+  long i;
+  for (i = t->start; i < t->stop; ++i)
+    t->bad += iso_singular(t->x + i * t->m * t->k, t->m, t->k, t->lo + i, t->hi + i);
+  return 0;
+}
+
+/* Singular value extremes of count row-major m x k matrices (k <= m <= ISO_SV_ROWS,
+   1 <= k <= ISO_SV_COLUMNS) on threads. Returns the number of matrices with a non-finite
+   entry (their extremes are NaN), or -1 for a shape out of range. */
+long isodesign_singular_value_range(const double* x, long count, int m, int k, double* lo,
+                                    double* hi, int threads) {
+  iso_singular_task tasks[64];
+  pthread_t handles[64];
+  int created[64];
+  int i;
+  long bad = 0;
+  if (k < 1 || k > ISO_SV_COLUMNS || m < k || m > ISO_SV_ROWS) return -1;
+  if (threads < 1) threads = 1;
+  if (threads > 64) threads = 64;
+  if (count < 256 * threads) threads = 1;
+  for (i = 0; i < threads; ++i) {
+    tasks[i].x = x; tasks[i].m = m; tasks[i].k = k; tasks[i].lo = lo; tasks[i].hi = hi;
+    tasks[i].bad = 0;
+    tasks[i].start = count * i / threads;
+    tasks[i].stop = count * (i + 1) / threads;
+  }
+  for (i = 1; i < threads; ++i)
+    created[i] = pthread_create(&handles[i], 0, iso_singular_worker, &tasks[i]) == 0;
+  iso_singular_worker(&tasks[0]);
+  for (i = 1; i < threads; ++i) {
+    if (created[i])
+      pthread_join(handles[i], 0);
+    else
+      iso_singular_worker(&tasks[i]);
+  }
+  for (i = 0; i < threads; ++i) bad += tasks[i].bad;
+  return bad;
+}
 """
 
 
@@ -760,15 +881,17 @@ def evaluate_operational(
     return compiled_model(robot).operational(q, p, tolerance=tolerance)
 
 
+_LINALG: list[ctypes.CDLL | None] = []
 _RANGE: list[object] = []
+_SINGULAR: list[object] = []
 
 
-def _range_function() -> object | None:
-    """The compiled eigenvalue-range routine (robot-independent), None without a compiler."""
-    if _RANGE:
-        return _RANGE[0]
+def _linalg_library() -> ctypes.CDLL | None:
+    """The compiled small-matrix routines (robot-independent), None without a compiler."""
+    if _LINALG:
+        return _LINALG[0]
     compiler = _compiler()
-    function = None
+    handle = None
     if compiler is not None:
         text = "|".join((LINALG_SOURCE, Path(compiler).name, " ".join(COMPILER_FLAGS)))
         key = hashlib.sha256(text.encode()).hexdigest()[:20]
@@ -778,20 +901,55 @@ def _range_function() -> object | None:
                 with _compile_lock(library):
                     if not library.exists():
                         _compile_source(LINALG_SOURCE, compiler, library)
-            function = ctypes.CDLL(str(library)).isodesign_eigenvalue_range
-            pointer = ctypes.c_void_p
-            function.restype = ctypes.c_int
-            function.argtypes = [
-                pointer,
-                ctypes.c_long,
-                ctypes.c_int,
-                pointer,
-                pointer,
-                ctypes.c_int,
-            ]
+            handle = ctypes.CDLL(str(library))
         except (ModelError, OSError):
-            function = None
+            handle = None
+    _LINALG.append(handle)
+    return handle
+
+
+def _range_function() -> object | None:
+    """The compiled eigenvalue-range routine, None without a compiler."""
+    if _RANGE:
+        return _RANGE[0]
+    library = _linalg_library()
+    function = None
+    if library is not None:
+        function = library.isodesign_eigenvalue_range
+        pointer = ctypes.c_void_p
+        function.restype = ctypes.c_int
+        function.argtypes = [
+            pointer,
+            ctypes.c_long,
+            ctypes.c_int,
+            pointer,
+            pointer,
+            ctypes.c_int,
+        ]
     _RANGE.append(function)
+    return function
+
+
+def _singular_function() -> object | None:
+    """The compiled singular-value-range routine, None without a compiler."""
+    if _SINGULAR:
+        return _SINGULAR[0]
+    library = _linalg_library()
+    function = None
+    if library is not None:
+        function = library.isodesign_singular_value_range
+        pointer = ctypes.c_void_p
+        function.restype = ctypes.c_long
+        function.argtypes = [
+            pointer,
+            ctypes.c_long,
+            ctypes.c_int,
+            ctypes.c_int,
+            pointer,
+            pointer,
+            ctypes.c_int,
+        ]
+    _SINGULAR.append(function)
     return function
 
 
@@ -830,3 +988,71 @@ def eigenvalue_range(
         default_threads() if threads is None else threads,
     )
     return lowest, highest
+
+
+SINGULAR_MAX_COLUMNS = 6
+"""Largest column count k that :func:`singular_value_range` accepts."""
+SINGULAR_MAX_ROWS = 64
+"""Largest row count m that :func:`singular_value_range` accepts."""
+
+
+def singular_value_range(
+    matrices: FloatArray, *, threads: int | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Smallest and largest singular values of a stack of small tall matrices.
+
+    The same numbers as ``np.linalg.svd(matrices, compute_uv=False)[..., -1]`` and ``[..., 0]``
+    (to rounding: both are backward stable, so the smallest agrees to about
+    ``eps * sigma_max``), several times faster: compiled one-sided (Hestenes) Jacobi on threads,
+    NumPy when no C compiler is available. Jacobi rotates the columns themselves and never
+    forms ``M^T M``, so a small singular value does not lose accuracy like ``eps * kappa^2``
+    (and is to full relative precision for matrices that are ill-conditioned only through
+    the scaling of their columns). It is exactly 0 for a zero column; like LAPACK's, it is
+    about ``eps * sigma_max`` for other rank-deficient matrices.
+
+    Args:
+        matrices: (..., m, k) matrices with ``1 <= k <= 6`` and ``k <= m <= 64``, finite.
+        threads: Threads to use (default :func:`default_threads`).
+
+    Returns:
+        ``(smallest, largest)``, each of shape ``matrices.shape[:-2]``.
+
+    Raises:
+        ModelError: A shape out of range, or a matrix with a NaN or infinite entry.
+    """
+    stack = np.ascontiguousarray(matrices, dtype=float)
+    if stack.ndim < 2 or not (
+        1 <= stack.shape[-1] <= SINGULAR_MAX_COLUMNS
+        and stack.shape[-1] <= stack.shape[-2] <= SINGULAR_MAX_ROWS
+    ):
+        raise ModelError(
+            f"singular_value_range needs (..., m, k) matrices with 1 <= k <= "
+            f"{SINGULAR_MAX_COLUMNS} and k <= m <= {SINGULAR_MAX_ROWS}, got {stack.shape=} "
+            "(pass wide matrices transposed; use np.linalg.svd for larger ones)"
+        )
+    shape, (rows, columns) = stack.shape[:-2], stack.shape[-2:]
+    count = int(np.prod(shape))
+    function = _singular_function()
+    if function is None:
+        bad = count - int(np.isfinite(stack).reshape(count, -1).all(axis=1).sum())
+    else:
+        smallest = np.empty(shape)
+        largest = np.empty(shape)
+        bad = function(
+            stack.ctypes.data,
+            count,
+            rows,
+            columns,
+            smallest.ctypes.data,
+            largest.ctypes.data,
+            default_threads() if threads is None else threads,
+        )
+    if bad:
+        raise ModelError(
+            f"singular_value_range: {bad} of {count} matrices contain NaN or infinite values "
+            "(zero the rows of singular configurations first)"
+        )
+    if function is None:
+        values = np.linalg.svd(stack, compute_uv=False)
+        return values[..., -1], values[..., 0]
+    return smallest, largest
