@@ -192,7 +192,9 @@ class RobotDescription:
     @property
     def joint_limits(self) -> FloatArray:
         """(n, 2) joint limits [rad]; ``[-pi, pi]`` where none is given."""
-        return np.array([j.limits if j.limits is not None else (-np.pi, np.pi) for j in self.joints])
+        return np.array(
+            [j.limits if j.limits is not None else (-np.pi, np.pi) for j in self.joints]
+        )
 
     def with_tool(self, tool: FloatArray) -> RobotDescription:
         return replace(self, tool=np.asarray(tool, dtype=float))
@@ -264,7 +266,9 @@ class RobotDescription:
                     axis=np.array(j["axis"]),
                     link_frame=np.array(j["link_frame"]),
                     limits=None if j["limits"] is None else tuple(j["limits"]),
-                    inertial=Inertial(**{k: np.asarray(v) if k != "mass" else v for k, v in j["inertial"].items()}),
+                    inertial=Inertial(
+                        **{k: np.asarray(v) if k != "mass" else v for k, v in j["inertial"].items()}
+                    ),
                     actuator=Actuator(**j["actuator"]),
                 )
             )
@@ -273,7 +277,9 @@ class RobotDescription:
             joints=tuple(joints),
             tool=np.array(data["tool"]),
             gravity=np.array(data["gravity"]),
-            payload=None if payload is None else Payload(payload["mass"], np.array(payload["inertia"])),  # type: ignore[index]
+            payload=None
+            if payload is None
+            else Payload(payload["mass"], np.array(payload["inertia"])),  # type: ignore[index]
         )
 
     def fingerprint(self) -> str:

@@ -52,7 +52,9 @@ def build_pinocchio_model(robot: RobotDescription) -> PinocchioReference:
         rotation = robot.joints[-1].link_frame[:3, :3]
         payload_inertia = rotation @ robot.payload.inertia @ rotation.T
         model.appendBodyToJoint(
-            parent, pin.Inertia(robot.payload.mass, np.array(tool), payload_inertia), pin.SE3.Identity()
+            parent,
+            pin.Inertia(robot.payload.mass, np.array(tool), payload_inertia),
+            pin.SE3.Identity(),
         )
     frame = pin.Frame(
         TOOL_FRAME, parent, pin.SE3(np.eye(3), np.array(tool)), pin.FrameType.OP_FRAME
