@@ -39,7 +39,9 @@ def test_a_face_that_cannot_act_on_vdot_is_skipped(puma):
     q = np.radians([[0.0, -90.0, 90.0, 0.0, 30.0, 0.0]])
     norm = normalise(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
     check = polytope_check(norm, 0)
-    assert check.a_iso == pytest.approx(isotropy_from_normalised(norm).a_iso[0], rel=POLYTOPE_AGREEMENT)
+    assert check.a_iso == pytest.approx(
+        isotropy_from_normalised(norm).a_iso[0], rel=POLYTOPE_AGREEMENT
+    )
 
 
 def test_chebyshev_ball_is_larger_when_gravity_shifts_the_polytope(puma):
