@@ -112,13 +112,10 @@ class ConfigurationAnalysis:
 
 
 def default_evaluator() -> Evaluator:
-    """The compiled CasADi path if it is available, else the pinocchio reference."""
-    try:
-        from isodesign.dynamics.compiled import evaluate_operational
-    except ImportError:
-        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+    """The compiled CasADi path (which itself falls back to CasADi's interpreter without a
+    C compiler); pass ``operational_terms_pinocchio`` to use the reference instead."""
+    from isodesign.dynamics.compiled import evaluate_operational
 
-        return operational_terms_pinocchio
     return evaluate_operational
 
 

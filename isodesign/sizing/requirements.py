@@ -154,12 +154,7 @@ def requirement_coefficients(
 
 
 def operational_terms(robot: RobotDescription, q: FloatArray) -> OperationalTerms:
-    """Operational terms of ``robot`` at ``q``: the compiled fast path, else the pinocchio loop."""
-    configurations = np.atleast_2d(np.asarray(q, dtype=float))
-    try:
-        from isodesign.dynamics.compiled import evaluate_operational
-    except ImportError:
-        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+    """Operational terms of ``robot`` at ``q`` (one configuration or (N, n)), compiled fast path."""
+    from isodesign.dynamics.compiled import evaluate_operational
 
-        return operational_terms_pinocchio(robot, configurations)
-    return evaluate_operational(robot, configurations)
+    return evaluate_operational(robot, np.atleast_2d(np.asarray(q, dtype=float)))
