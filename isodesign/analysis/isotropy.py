@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.dynamics.compiled import eigenvalue_range, singular_value_range
-from isodesign.dynamics.terms import FloatArray, OperationalTerms
+from isodesign.dynamics.terms import BoolArray, FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
 IntArray = NDArray[np.int64]
@@ -119,6 +119,24 @@ def velocity_weights(weights: FloatArray | None) -> FloatArray:
     return values
 
 
+def form_extremes(forms: FloatArray, singular: BoolArray) -> tuple[FloatArray, FloatArray]:
+    """(N, n) ``max(lambda_max(Q_i), 0)`` and ``-min(lambda_min(Q_i), 0)`` of (N, n, 6, 6)
+    symmetric forms, in their own units; NaN at singular configurations.
+
+    Only the extreme eigenvalues are needed, which the compiled kernel gives several times
+    faster than ``np.linalg.eigvalsh``.
+    """
+    if singular.any():
+        forms = forms.copy()
+        forms[singular] = 0.0
+    lowest, highest = eigenvalue_range(forms)
+    upper = np.maximum(highest, 0.0)
+    lower = -np.minimum(lowest, 0.0)
+    upper[singular] = np.nan
+    lower[singular] = np.nan
+    return upper, lower
+
+
 def velocity_extremes(
     norm: NormalisedTerms, weights: FloatArray | None = None
 ) -> tuple[FloatArray, FloatArray]:
@@ -129,19 +147,11 @@ def velocity_extremes(
     """
     scale = 1.0 / np.sqrt(velocity_weights(weights))
     forms = norm.unscaled_velocity_forms
-    if norm.singular.any():
-        forms = forms.copy()
-        forms[norm.singular] = 0.0
     if np.any(scale != 1.0):
         forms = forms * (scale[:, None] * scale[None, :])
-    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0; only the extremes
-    # are needed, which the compiled kernel gives several times faster than eigvalsh
-    lowest, highest = eigenvalue_range(forms)
-    upper = np.maximum(highest, 0.0) / norm.half_width
-    lower = -np.minimum(lowest, 0.0) / norm.half_width
-    upper[norm.singular] = np.nan
-    lower[norm.singular] = np.nan
-    return upper, lower
+    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0
+    upper, lower = form_extremes(forms, norm.singular)
+    return upper / norm.half_width, lower / norm.half_width
 
 
 def condition_numbers(matrices: FloatArray) -> FloatArray:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from isodesign.analysis.isotropy import form_extremes
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
@@ -132,22 +133,16 @@ def requirement_coefficients(
         weights: The 6 diagonal velocity weights of ``W`` [-]; identity if None.
 
     Returns:
-        The batched coefficients; fully vectorised (batched ``eigvalsh`` of the 6x6 forms).
+        The batched coefficients; fully vectorised (compiled extreme eigenvalues of the forms).
     """
     singular = np.asarray(op.singular, dtype=bool)
-    forms = weighted_velocity_forms(op, weights)
-    count, n = op.gravity.shape
-    eigenvalues = np.full((count, n, 6), np.nan)
-    regular = ~singular
-    if np.any(regular):
-        symmetric = 0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2))
-        eigenvalues[regular] = np.linalg.eigvalsh(symmetric)
+    upper, lower = form_extremes(weighted_velocity_forms(op, weights), singular)
     return RequirementCoefficients(
         q=np.asarray(op.q, dtype=float),
         linear=np.linalg.norm(op.reflected[..., :3], axis=-1),
         angular=np.linalg.norm(op.reflected[..., 3:], axis=-1),
-        velocity_upper=np.maximum(eigenvalues[..., -1], 0.0),
-        velocity_lower=-np.minimum(eigenvalues[..., 0], 0.0),
+        velocity_upper=upper,
+        velocity_lower=lower,
         gravity=np.asarray(op.gravity, dtype=float),
         singular=singular,
     )
