@@ -58,6 +58,20 @@ LIMIT_TOLERANCE = 1e-6
 """Relative distance to a variable bound under which a motor or gear counts as at its limit."""
 GEAR_SPEED_MARGIN = 1.0
 """Factor on the speed-limited gear ratio bound (1: the limit exactly)."""
+PHASE1_MARGIN = 1e-3
+"""The feasibility problem stops improving once every requirement holds with this relative
+reserve (its variable ``s`` is bounded below by ``-PHASE1_MARGIN``) [-]."""
+PHASE1_TIE_BREAK = 1e-6
+"""Weight of the sizing objective in the feasibility problem (breaks ties only) [-]."""
+PHASE1_AGREEMENT = 1e-6
+"""The feasibility rounds end when the exact largest violation is within this of the active
+set's [-]."""
+RESTORE_STEPS = 60
+"""Most torque-raising steps of :meth:`NlpSizing.restore`."""
+RESTORE_OVERSHOOT = 1e-9
+"""Relative excess of each restoring step over the violation it removes [-]."""
+RESTORE_WITHIN = 1e-4
+"""An outer loop that ends this close to feasible is finished by restoration [-]."""
 
 
 def motor_speed_limits(spec: SizingSpec, robot: RobotDescription) -> FloatArray:
@@ -169,9 +183,9 @@ class NlpSizing:
         return (
             int(joint) + 1,
             int(config),
-            f"IPOPT found no feasible design; the requirement of joint {int(joint) + 1} at "
-            f"configuration {int(config)} is the most violated "
-            f"({float(np.max(violation[config, joint])):.3g} relative){hint}",
+            f"IPOPT found no feasible design; at the design of least violation the "
+            f"requirement of joint {int(joint) + 1} at configuration {int(config)} is the most "
+            f"violated ({float(np.max(violation[config, joint])):.3g} relative){hint}",
         )
 
     # ----- the design as a function of the variables (numpy or CasADi) --------------------
@@ -220,9 +234,27 @@ class NlpSizing:
         return violation, upper, lower
 
     # ----- one NLP over the active set -----------------------------------------------------
-    def _solve(self, rows: _Rows, x0: FloatArray) -> tuple[FloatArray, dict[str, object]]:
+    def _solve(
+        self, rows: _Rows, x0: FloatArray, *, phase1: bool = False
+    ) -> tuple[FloatArray, dict[str, object]]:
+        """One IPOPT solve over the active set ``rows`` from ``x0``.
+
+        IPOPT works on ``y = log x``: motor torques may span ``1e-3 .. 1e3`` of the robot's and
+        the log keeps every variable O(1) (and turns ``tau = G m``, ``G^2 J(m)`` into
+        exponentials of affine functions). Requirement rows are *relative*,
+        ``1 - demand / tau >= SAFETY`` — the measure of :meth:`exact`.
+
+        With ``phase1`` the problem is the feasibility problem ``min sum_i s_i`` subject to
+        ``demand / tau_i - 1 <= s_i`` (joint i's largest relative violation),
+        ``s_i >= -PHASE1_MARGIN``: its optimum says how close designs within the ranges come to
+        the requirements, joint by joint, so the joint it leaves most violated is the one no
+        design can satisfy (a single ``max`` would leave the other joints anywhere below it).
+        Returns the ratio variables ``x`` (and, with ``phase1``, ``s`` appended) and IPOPT's stats.
+        """
         n = self.robot.dof
-        x = ca.SX.sym("x", 2 * n)
+        y = ca.SX.sym("y", 2 * n)
+        x = ca.exp(y)
+        s = ca.SX.sym("s", n) if phase1 else ca.DM.ones(n) * -SAFETY
         motor, _, tau, _, _ = self.design(x)
         pi_delta = self.pi(x) - self.affine.nominal
         a, b, e2 = self.levels.a, self.levels.b, self.levels.e2
@@ -250,9 +282,8 @@ class NlpSizing:
                 + ca.DM(basis.gravity[:, k_idx, j_idx].T) @ pi_delta
             )
             demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity
-            slack = tau[j_idx.tolist()] * (1.0 - SAFETY) - demand
-            scale = ca.DM(1.0 / self.baseline[j_idx])
-            g_terms.append(slack * scale)
+            tau_rows = tau[j_idx.tolist()]
+            g_terms.append(s[j_idx.tolist()] - demand / tau_rows + 1.0)
             cut_rows, cut_vectors = [], []
             for r, key in enumerate(keys):
                 for u in rows.cuts[key]:
@@ -265,12 +296,10 @@ class NlpSizing:
                 c0 = np.einsum("rj,rjk,rk->r", u, self.q_base[kk, jj], u)
                 c1 = np.einsum("rj,prjk,rk->rp", u, self.q_basis[:, kk, jj], u)
                 velocity = ca.DM(c0) + ca.DM(c1) @ pi_delta
-                cut_slack = slack[cr.tolist()] - e2 * ca.DM(sign[cr]) * velocity
-                g_terms.append(cut_slack * ca.DM(1.0 / self.baseline[jj]))
-        lbg, ubg = (
-            [np.zeros(sum(t.shape[0] for t in g_terms))],
-            [np.full(sum(t.shape[0] for t in g_terms), np.inf)],
-        )
+                cut_demand = demand[cr.tolist()] + e2 * ca.DM(sign[cr]) * velocity
+                g_terms.append(s[jj.tolist()] - cut_demand / tau_rows[cr.tolist()] + 1.0)
+        count = sum(t.shape[0] for t in g_terms)
+        lbg, ubg = [np.zeros(count)], [np.full(count, np.inf)]
         capped = np.flatnonzero(np.isfinite(self.caps))
         if capped.size:
             g_terms.append(
@@ -287,7 +316,8 @@ class NlpSizing:
             ubg.append(np.full(floored.size, np.inf))
         for group in self.groups:
             for other in group[1:]:
-                g_terms.append((motor[other] - motor[group[0]]) / self.motor0[group[0]])
+                offset = float(np.log(self.motor0[other] / self.motor0[group[0]]))
+                g_terms.append(y[other] - y[group[0]] + offset)  # log of the motor torques
                 lbg.append(np.zeros(1))
                 ubg.append(np.zeros(1))
         if self.spec.objective == "min_mass":
@@ -296,7 +326,19 @@ class NlpSizing:
             )
         else:
             objective = ca.dot(ca.DM(self.cost), tau) / float(self.cost @ self.baseline)
-        problem = {"x": x, "f": objective, "g": ca.vertcat(*g_terms)}
+        lbx, ubx = self.variable_bounds()
+        y_lo, y_hi = np.log(lbx), np.log(ubx)
+        y0 = np.log(np.clip(x0[: 2 * n], lbx, ubx))
+        variables = y
+        if phase1:
+            variables = ca.vertcat(y, s)
+            # The objective only breaks ties among the designs of least violation.
+            objective = ca.sum1(s) + PHASE1_TIE_BREAK * objective
+            y_lo = np.append(y_lo, np.full(n, -PHASE1_MARGIN))
+            y_hi = np.append(y_hi, np.full(n, np.inf))
+            start, _, _ = self.exact(np.exp(y0))
+            y0 = np.append(y0, np.maximum(np.nanmax(start, axis=(0, 2)), 0.0) + 1.0)
+        problem = {"x": variables, "f": objective, "g": ca.vertcat(*g_terms)}
         options = {
             "ipopt.print_level": 0,
             "print_time": False,
@@ -308,53 +350,145 @@ class NlpSizing:
         }
         solver = ca.nlpsol("sizing", "ipopt", problem, options)
         began = time.perf_counter()
-        lbx, ubx = self.variable_bounds()
         solution = solver(
-            x0=np.clip(x0, lbx, ubx),
-            lbx=lbx,
-            ubx=ubx,
+            x0=y0,
+            lbx=y_lo,
+            ubx=y_hi,
             lbg=np.concatenate(lbg),
             ubg=np.concatenate(ubg),
         )
         stats = dict(solver.stats())
         stats["solve_time"] = time.perf_counter() - began
-        return np.asarray(solution["x"], dtype=float).reshape(-1), stats
+        result = np.asarray(solution["x"], dtype=float).reshape(-1)
+        x_out = np.clip(np.exp(result[: 2 * n]), lbx, ubx)
+        if phase1:
+            x_out = np.append(x_out, result[2 * n :])
+        return x_out, stats
 
-    def solve(self, warm: FloatArray) -> tuple[str, FloatArray, dict[str, object]]:
-        """Outer loop from the warm start ``warm`` (variables ``[m/m0, |G|/|G0|]``)."""
-        x = warm.copy()
+    # ----- feasibility restoration ---------------------------------------------------------
+    def restore(self, x: FloatArray) -> FloatArray | None:
+        """Raise motor torques at fixed gears until the exact check holds everywhere.
+
+        Each step multiplies joint ``i``'s motor torque by ``1 + v_i``, ``v_i`` its largest
+        relative violation: exact at fixed inertias, and a fixed point when rotor inertia and
+        carried mass grow with the torque slower than the demand they add. Returns the feasible
+        ``x``, or None when the steps diverge, stall or run into a cap or a range limit.
+        """
+        n = self.robot.dof
+        x = x.copy()
+        _, ubx = self.variable_bounds()
+        for _ in range(RESTORE_STEPS):
+            violation, _, _ = self.exact(x)
+            per_joint = np.nanmax(violation, axis=(0, 2))
+            if not np.all(np.isfinite(per_joint)):
+                return None
+            if np.all(per_joint <= 0.0):
+                _, _, tau, _, _ = self.design(x)
+                return x if np.all(tau <= self.caps * (1 + LIMIT_TOLERANCE)) else None
+            factor = 1.0 + np.maximum(per_joint, 0.0) * (1.0 + RESTORE_OVERSHOOT)
+            factor += RESTORE_OVERSHOOT * (per_joint > 0)
+            for group in self.groups:
+                factor[group] = np.max(factor[group])
+            step = x[:n] * factor
+            if np.any(step > ubx[:n] * (1 + 1e-12)):
+                return None
+            x[:n] = step
+        return None
+
+    def _outer(
+        self, x: FloatArray, *, phase1: bool
+    ) -> tuple[str, FloatArray, float, dict[str, object], list[dict[str, object]]]:
+        """Outer rounds (cuts and active set) of the sizing NLP, or of its feasibility problem.
+
+        Returns (status, x, largest exact relative violation, last IPOPT stats, per-round log).
+        """
         rows = _Rows()
-        self.history: list[tuple[int, float, int]] = []
-        iterations, solve_time = 0, 0.0
-        status, violation_max, rounds = "solver_error", np.inf, 0
-        return_status = ""
-        for index in range(self.spec.nlp.max_rounds):
-            rounds = index + 1
+        log: list[dict[str, object]] = []
+        status, violation_max, stats = "solver_error", np.inf, {}
+        for _ in range(self.spec.nlp.max_rounds):
             violation, upper, lower = self.exact(x)
             self._grow(rows, violation, upper, lower)
-            x, stats = self._solve(rows, x)
-            iterations += int(stats.get("iter_count", 0))
-            solve_time += float(stats["solve_time"])
+            candidate, stats = self._solve(rows, x, phase1=phase1)
             return_status = str(stats.get("return_status", ""))
-            if not stats.get("success", False) and return_status != "Solved_To_Acceptable_Level":
+            solved = stats.get("success", False) or return_status == "Solved_To_Acceptable_Level"
+            log.append(
+                {
+                    "phase": "feasibility" if phase1 else "sizing",
+                    "rows": len(rows),
+                    "iterations": int(stats.get("iter_count", 0)),
+                    "solve_time": float(stats["solve_time"]),
+                    "ipopt_status": return_status,
+                }
+            )
+            if not solved and not phase1:
                 status = "infeasible" if "Infeasible" in return_status else "solver_error"
                 break
-            violation, upper, lower = self.exact(x)
+            x = candidate[: x.size]
+            violation, _, _ = self.exact(x)
             violation_max = float(np.nanmax(violation))
-            self.history.append((len(rows), violation_max, int(stats.get("iter_count", 0))))
+            log[-1]["max_relative_violation"] = violation_max
+            if phase1:
+                # Feasible found, or the active set already holds the least violation.
+                target = float(np.max(candidate[x.size :]))
+                status = "optimal" if solved else "solver_error"
+                if violation_max <= 0.0 or violation_max <= target + PHASE1_AGREEMENT:
+                    break
+                continue
             if violation_max <= CONVERGED:
                 status = "optimal"
                 break
             status = "optimal_inaccurate"
+        return status, x, violation_max, stats, log
+
+    def solve(self, warm: FloatArray) -> tuple[str, FloatArray, dict[str, object]]:
+        """Sizing from the warm start ``warm`` (variables ``[m/m0, |G|/|G0|]``).
+
+        1. The warm start is made feasible if raising torques at fixed gears can do so
+           (:meth:`restore`), since IPOPT reaches an optimum far more reliably from a feasible
+           point than it proves infeasibility from an infeasible one.
+        2. The outer loop of the sizing NLP; a result within the cut approximation's rounding
+           of feasible is finished by :meth:`restore`.
+        3. Should IPOPT fail or declare the problem infeasible, the feasibility problem (least
+           largest relative violation) decides: a feasible design restarts step 2; otherwise the
+           problem is infeasible, and the design of least violation — not IPOPT's last iterate —
+           names the joint and configuration responsible.
+        """
+        restored = self.restore(warm)
+        x = warm.copy() if restored is None else restored
+        status, x_out, violation_max, stats, log = self._outer(x, phase1=False)
+        if status not in ("optimal", "optimal_inaccurate"):
+            phase_status, x_feasible, shortfall, _, phase_log = self._outer(x, phase1=True)
+            log += phase_log
+            if phase_status == "optimal" and shortfall <= 0.0:
+                status, x_out, violation_max, stats, more = self._outer(x_feasible, phase1=False)
+                log += more
+                if status not in ("optimal", "optimal_inaccurate"):
+                    # The feasibility problem's design meets the requirements: keep it.
+                    status, x_out, violation_max = "optimal_inaccurate", x_feasible, shortfall
+            elif phase_status == "optimal":
+                status, x_out, violation_max = "infeasible", x_feasible, shortfall
+            else:
+                x_out = x_feasible if np.isfinite(shortfall) else x_out
+                violation_max = shortfall
+        if status == "optimal_inaccurate" and violation_max <= RESTORE_WITHIN:
+            polished = self.restore(x_out)
+            if polished is not None:
+                x_out, violation_max = polished, float(np.nanmax(self.exact(polished)[0]))
+                status = "optimal"
+        self.history = [
+            (int(r["rows"]), float(r.get("max_relative_violation", np.nan)), int(r["iterations"]))
+            for r in log
+        ]
         info = {
-            "rounds": rounds,
-            "iterations": iterations,
-            "solve_time": solve_time,
-            "active_rows": len(rows),
-            "ipopt_status": return_status,
+            "rounds": len(log),
+            "iterations": sum(int(r["iterations"]) for r in log),
+            "solve_time": sum(float(r["solve_time"]) for r in log),
+            "active_rows": int(log[-1]["rows"]) if log else 0,
+            "ipopt_status": str(stats.get("return_status", "")),
             "max_relative_violation": violation_max,
+            "feasibility_phase": any(r["phase"] == "feasibility" for r in log),
         }
-        return status, x, info
+        return status, x_out[: 2 * self.robot.dof], info
 
     def _grow(
         self, rows: _Rows, violation: FloatArray, upper: FloatArray, lower: FloatArray
