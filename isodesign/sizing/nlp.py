@@ -24,8 +24,16 @@ eigenvectors and tightens each round (Kelley's cutting planes). Each outer round
 configurations that are near-active or violated (an active set), so large studies stay small
 NLPs. The loop ends when the exact eigenvalue check over *every* configuration holds to
 :data:`CONVERGED`; the result is then re-verified by re-analysis of the sized robot.
-Warm start: the convex (fixed-inertia) optimum; when caps make that infeasible, the robot's own
-motors and gears.
+Warm start: the convex (fixed-inertia) optimum, its torques raised at fixed gears until the
+re-analysed design is feasible where that converges (:meth:`NlpSizing.restore`); when caps make
+the LP infeasible, the robot's own motors and gears. IPOPT works on the logarithms of the
+variables, with requirement rows relative to the joint bound. An infeasible verdict is never
+IPOPT's alone: a per-joint feasibility problem (least relative violation of each joint) either
+finds a feasible design, which restarts the sizing, or gives the design of least violation, whose
+most violated joint and configuration the result reports. Note that a fixed-inertia optimum says
+little about feasibility with growing rotors: a joint's demand grows with ``G^2 J(m) ~
+G^2 m^(5/3.5)`` faster than its torque ``G m`` once the rotor dominates, so high requirements
+may need far smaller gear ratios than the robot's, or be unreachable.
 """
 
 from __future__ import annotations
@@ -566,6 +574,7 @@ def size_nlp(
         active_rows=info["active_rows"],
         ipopt_status=info["ipopt_status"],
         max_relative_violation=info["max_relative_violation"],
+        feasibility_phase=info["feasibility_phase"],
         speed_limited_gears=[int(j) + 1 for j in np.flatnonzero(nlp.joint_speed_limited)],
         total_motor_mass_kg=float(np.sum(masses)),
     )

@@ -10,7 +10,8 @@ from isodesign.reference.pinocchio_model import build_pinocchio_model
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.design import sized_robot
-from isodesign.sizing.run import size_design
+from isodesign.sizing.nlp import NlpSizing
+from isodesign.sizing.run import requirement_levels, size_design
 from isodesign.sizing.spec import SizingSpec
 
 AFFINE_TOLERANCE = 1e-9
@@ -166,3 +167,55 @@ def test_nlp_finds_a_design_where_present_gears_exceed_a_cap(puma, q):
     assert result.status == "optimal", result.message
     assert result.torque_bound[0] <= caps[0] * (1 + 1e-9)
     assert result.verification.met
+
+
+JOINT_1_UNREACHABLE = {"a_iso": 5.0, "b_iso": 20.0, "e_max": 0.0}
+"""Requirements joint 1 cannot meet with gears of 0.5x..2x the PUMA's: its demand grows with its
+reflected rotor inertia ``G^2 J(m) ~ m^(5/3.5)`` faster than its torque ``G m``."""
+
+
+def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
+    """Regression: the verdict came from IPOPT's last, degenerate iterate (tiny motors, 'joint 5
+    at configuration 21'); it must come from the design of least violation."""
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": JOINT_1_UNREACHABLE,
+            "method": "nlp",
+            "objective": "min_mass",
+            "nlp": {"gear_ratio_range": [0.5, 2.0]},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "infeasible"
+    assert result.limiting_joint == 1, result.message
+    assert f"configuration {result.limiting_config}" in result.message
+    # Certificate: no joint-1 motor at any gear in the range meets joint 1's requirement (the
+    # other motors at their smallest, which carry the least mass).
+    levels = requirement_levels(spec)
+    nlp = NlpSizing(puma, affine_terms(puma, q), levels, spec, None)
+    lbx, ubx = nlp.variable_bounds()
+    least = np.inf
+    for gear in (0.5, 1.0, 2.0):
+        for motor in np.geomspace(lbx[0], ubx[0], 120):
+            x = np.concatenate([lbx[:6], np.full(6, gear)])
+            x[0] = motor
+            least = min(least, float(np.nanmax(nlp.exact(x)[0][:, 0])))
+    assert least > 0.0
+    assert result.manifest["max_relative_violation"] >= least * (1 - 1e-3)
+
+
+def test_cut_loop_ends_optimal_and_feasible(puma, q):
+    """Regression: eigenvector cuts stalled at ~1e-8 relative violation and the sizing ended
+    'optimal_inaccurate' after every round; the restoring step finishes it feasible."""
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": {"a_iso": 3.0, "b_iso": 15.0, "e_max": 0.25},
+            "method": "nlp",
+            "objective": "min_mass",
+            "nlp": {"gear_ratio_range": [0.5, 2.0]},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "optimal", result.message
+    assert result.manifest["max_relative_violation"] <= 0.0
+    assert result.verification is not None and result.verification.met
