@@ -67,7 +67,9 @@ class Verdict:
 
     @property
     def passed(self) -> bool:
-        return self.violated == 0
+        """No configuration breaks the bound, and at least one was checked (a bound on a
+        variant that does not exist, e.g. ``sized`` after a failed sizing, is not met)."""
+        return self.violated == 0 and self.checked > 0
 
     @property
     def text(self) -> str:

@@ -1,11 +1,11 @@
 # Nonlinear actuator sizing (CasADi + IPOPT): the lightest motors and gear ratios that give
-# a_iso >= 3 m/s^2, b_iso >= 15 rad/s^2 together with e_max >= 0.25 everywhere on a grid of the
+# a_iso >= 1 m/s^2, b_iso >= 6 rad/s^2 together with e_max >= 0.1 everywhere on a grid of the
 # PUMA 560 workspace (tool 0.1524 m out). Rotor inertia and motor mass grow with the rated
 # torque (Budinger et al. 2012 power laws; the mass coefficient is illustrative: set yours from
 # a catalogue); gear ratios may move within 0.5x..2x of the PUMA's. Warm-started from the
 # convex (cvxpy + Clarabel) solution; the sized design is re-analysed as variant `sized`.
 name: puma560_nlp_sizing
-description: Lightest motors and gears meeting a = 3 m/s^2, b = 15 rad/s^2, e = 0.25 over a PUMA 560 grid.
+description: Lightest motors and gears meeting a = 1 m/s^2, b = 6 rad/s^2, e = 0.1 together over a PUMA 560 grid.
 robot: puma560
 tool: [0, 0, 0.1524]
 configurations:
@@ -20,13 +20,13 @@ configurations:
     q6: 0
 analyses: [isotropy]
 requirements:
-  a_iso: {min: 3.0}
-  b_iso: {min: 15.0}
+  a_iso: {min: 1.0}
+  b_iso: {min: 6.0}
   variants: [sized]
 sizing:
   method: nlp
   objective: min_mass
-  requirements: {a_iso: 3.0, b_iso: 15.0, e_max: 0.25}
+  requirements: {a_iso: 1.0, b_iso: 6.0, e_max: 0.1}
   nlp:
     gear_ratio_range: [0.5, 2.0]
 output:

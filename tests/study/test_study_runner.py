@@ -280,3 +280,4 @@ def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
     assert set(frame["variant"]) == {"base"}
     assert result.sizing is not None and result.sizing.status == "infeasible"
     assert not result.passed
+    assert result.requirements is not None and not result.requirements.passed
