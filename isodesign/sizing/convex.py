@@ -24,8 +24,10 @@ import cvxpy as cp
 import numpy as np
 import pandas as pd
 
-from isodesign.description.robot import FloatArray
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.sizing.design import baseline_bounds
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
+from isodesign.sizing.spec import SizingSpec
 
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 """Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""
@@ -124,6 +126,21 @@ class ConvexSizing:
         self.unit = np.maximum(reference, 1e-6 * top) if top > 0 else np.ones(n)
         self._min_cost: tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]] | None = None
         self._max_scale: dict[tuple[float, float, float, bytes], tuple] = {}
+
+    @classmethod
+    def from_spec(
+        cls, spec: SizingSpec, coefficients: RequirementCoefficients, robot: RobotDescription
+    ) -> ConvexSizing:
+        """The problem a study's ``sizing:`` block states, on top of ``robot``'s own bounds."""
+        return cls(
+            coefficients,
+            gear_ratios=robot.gear_ratios,
+            cost=None if spec.cost is None else np.asarray(spec.cost, float),
+            caps=spec.caps,
+            lower_bounds=spec.lower_bounds,
+            shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
+            baseline=baseline_bounds(robot),
+        )
 
     # ----- closed form and diagnosis -------------------------------------------------------
     def closed_form(self, levels: RequirementLevels) -> FloatArray:

@@ -12,6 +12,11 @@ NEGLIGIBLE_MASS = 1e-9
 """Carried masses below this [kg] (solver round-off around zero) are not added."""
 
 
+def baseline_bounds(robot: RobotDescription) -> FloatArray:
+    """The symmetric bounds the robot has now [N*m]: ``min(upper, -lower)`` per joint."""
+    return np.minimum(robot.torque_upper, -robot.torque_lower)
+
+
 def with_point_mass(inertial: Inertial, mass: float, position: FloatArray) -> Inertial:
     """``inertial`` plus a point mass [kg] at ``position`` [m] (same frame); ``mass`` may be
     negative (a lighter motor than the one the link data include) while the total stays positive.

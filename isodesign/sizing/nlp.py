@@ -526,15 +526,7 @@ def size_nlp(
     started = time.perf_counter()
     affine = affine_terms(robot, q)
     coefficients = requirement_coefficients(affine.base, weights)
-    convex = ConvexSizing(
-        coefficients,
-        gear_ratios=robot.gear_ratios,
-        cost=None if spec.cost is None else np.asarray(spec.cost, float),
-        caps=spec.caps,
-        lower_bounds=spec.lower_bounds,
-        shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
-        baseline=np.minimum(robot.torque_upper, -robot.torque_lower),
-    )
+    convex = ConvexSizing.from_spec(spec, coefficients, robot)
     warm = convex.min_cost(levels)
     manifest: dict[str, object] = {
         "method": "nlp",

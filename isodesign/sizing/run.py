@@ -13,7 +13,7 @@ from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.comparison import compare_designs
 from isodesign.sizing.convex import ConvexSizing, ConvexSolution
-from isodesign.sizing.design import sized_robot
+from isodesign.sizing.design import baseline_bounds, sized_robot
 from isodesign.sizing.requirements import (
     RequirementLevels,
     operational_terms,
@@ -29,11 +29,6 @@ def requirement_levels(spec: SizingSpec) -> RequirementLevels:
     """The ``requirements`` of ``spec`` as :class:`RequirementLevels`."""
     r = spec.requirements
     return RequirementLevels(r.a_iso, r.b_iso, r.e_max)
-
-
-def baseline_bounds(robot: RobotDescription) -> FloatArray:
-    """The symmetric bounds the robot has now [N*m]: ``min(upper, -lower)`` per joint."""
-    return np.minimum(robot.torque_upper, -robot.torque_lower)
 
 
 def _budget(spec: SizingSpec, baseline: FloatArray) -> tuple[float, FloatArray]:
@@ -88,15 +83,7 @@ def size_design(
 
     coefficients = requirement_coefficients(operational_terms(robot, configurations), weights)
     baseline = baseline_bounds(robot)
-    sizing = ConvexSizing(
-        coefficients,
-        gear_ratios=robot.gear_ratios,
-        cost=None if spec.cost is None else np.asarray(spec.cost, float),
-        caps=spec.caps,
-        lower_bounds=spec.lower_bounds,
-        shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
-        baseline=baseline,
-    )
+    sizing = ConvexSizing.from_spec(spec, coefficients, robot)
     budget: float | None = None
     if spec.objective == "max_scale":
         budget, budget_cost = _budget(spec, baseline)
