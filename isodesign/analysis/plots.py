@@ -16,6 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
 from isodesign.analysis.ab_curve import ABCurve
 from isodesign.analysis.configuration import ConfigurationAnalysis
@@ -72,6 +73,15 @@ def _finish(axes: Axes, xlabel: str, ylabel: str) -> None:
     axes.grid(True, alpha=0.3)
 
 
+def _save(figure: Figure, path: Path) -> Path:
+    # supxlabel: constrained layout keeps the note clear of the axis labels
+    figure.supxlabel("numbers on the curves: limiting actuator", fontsize=8, color="0.4")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    return path
+
+
 def plot_isotropy_curves(
     analysis: ConfigurationAnalysis, path: str | Path, *, title: str | None = None
 ) -> Path:
@@ -103,11 +113,7 @@ def plot_isotropy_curves(
         q = ", ".join(f"{v:.3g}" for v in analysis.q)
         title = f"{analysis.robot.name}  q = [{q}] rad  ({analysis.status})"
     figure.suptitle(title)
-    figure.text(0.005, 0.005, "numbers on the curves: limiting actuator", fontsize=8, color="0.4")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
-    return path
+    return _save(figure, path)
 
 
 def plot_ab_curves(
@@ -134,8 +140,4 @@ def plot_ab_curves(
         axes.legend()
     if title:
         axes.set_title(title)
-    figure.text(0.005, 0.005, "numbers on the curves: limiting actuator", fontsize=8, color="0.4")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=120)
-    plt.close(figure)
-    return path
+    return _save(figure, path)
