@@ -20,6 +20,10 @@ from isodesign.errors import ConfigError
 
 Evaluator = Callable[[RobotDescription, FloatArray], OperationalTerms]
 
+NORMALISED_LIMIT = 1e100
+"""Largest magnitude accepted in E_v, E_w and g_tilde (physical arms are within ~1e6): beyond
+it, products and squares in the analysis overflow, so such input is rejected as out of range."""
+
 
 @dataclass(frozen=True)
 class Yoshikawa:
@@ -140,6 +144,12 @@ def prepared_robot(
             raise ConfigError(
                 f"scale factors must be positive, got {factors.tolist()}", key="scale"
             )
+        with np.errstate(over="ignore"):
+            scaled = np.concatenate([robot.torque_lower * factors, robot.torque_upper * factors])
+        if not np.all(np.isfinite(scaled)):
+            raise ConfigError(
+                f"scale factors {factors.tolist()} make the torque bounds overflow", key="scale"
+            )
         robot = robot.with_torque_scale(factors)
     if payload is not None:
         if not isinstance(payload, Payload):
@@ -174,7 +184,9 @@ def analyse_configuration(
         The :class:`ConfigurationAnalysis`.
 
     Raises:
-        ConfigError: Bad q, weights, scale or payload.
+        ConfigError: Bad q, weights, scale or payload, or ones so far out of range that the
+            normalised terms overflow.
+        SolverError: The Clarabel cross-check of ``a_iso`` failed.
     """
     config = np.asarray(q, dtype=float).reshape(-1)
     if config.shape != (robot.dof,):
@@ -185,6 +197,13 @@ def analyse_configuration(
     robot = prepared_robot(robot, scale=scale, payload=payload)
     op = (evaluator or default_evaluator())(robot, config[None, :])
     norm = normalise(op, robot.torque_lower, robot.torque_upper)
+    if not norm.singular[0] and not all(
+        np.all(np.abs(x) < NORMALISED_LIMIT) for x in (norm.linear, norm.angular, norm.gravity)
+    ):
+        raise ConfigError(
+            f"the normalised dynamics exceed {NORMALISED_LIMIT:.0e} (they would overflow): the "
+            "payload, tool or torque-bound scale is far out of range"
+        )
     iso = isotropy_from_normalised(norm, w)
     status = str(iso.status[0])
     yoshikawa = None

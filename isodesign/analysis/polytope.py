@@ -61,7 +61,10 @@ def _distance_problem(dimension: int) -> tuple[cp.Problem, cp.Parameter, cp.Para
 
 
 def _solve(problem: cp.Problem, statuses: list[str]) -> float:
-    problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
+    try:
+        problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
+    except cp.error.SolverError as error:  # e.g. data too badly scaled for the solver
+        raise SolverError(f"Clarabel failed on the polytope check: {error}", problem) from None
     if problem.status not in cp.settings.SOLUTION_PRESENT:
         raise SolverError(f"Clarabel returned {problem.status} for the polytope check", problem)
     statuses.append(str(problem.status))

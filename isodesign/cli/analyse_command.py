@@ -15,6 +15,7 @@ import numpy as np
 import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
+from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 
@@ -120,6 +121,12 @@ def analyse(
     """Isotropic accelerations, sustainable speed and a-b curve at one configuration."""
     description, loader_warnings = _load(robot, tool)
     n = description.dof
+    if n != OPERATIONAL_DIMENSION:
+        raise ConfigError(
+            f"the analysis needs a non-redundant arm of {OPERATIONAL_DIMENSION} joints "
+            f"(a square Jacobian); {description.name!r} has {n}",
+            file=robot,
+        )
     config = parse_values(q, "--q", n)
     if deg:
         config = np.deg2rad(config)

@@ -31,6 +31,24 @@ def _register() -> None:
     app.command("validate")(validate_command.validate)
 
 
+def _usage_errors() -> tuple[type[Exception], ...]:
+    """The exception classes of command-line usage errors (unknown option, bad value...).
+
+    Typer >= 0.29 raises its vendored click's exceptions (subclasses of ``TyperException``);
+    older versions raise those of the ``click`` package.
+    """
+    classes: list[type[Exception]] = []
+    if hasattr(typer, "TyperException"):
+        classes.append(typer.TyperException)
+    try:
+        import click
+    except ImportError:  # pragma: no cover - typer >= 0.29 does not need click
+        pass
+    else:
+        classes.append(click.ClickException)
+    return tuple(classes)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     _register()
@@ -42,16 +60,20 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except typer.Exit as done:
         return int(done.exit_code)
-    except (typer.BadParameter, typer.Abort) as error:  # pragma: no cover - click formats these
-        print(f"error: {error}", file=sys.stderr)
+    except typer.Abort:
+        print("error: aborted", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except Exception as error:  # click usage errors
-        import click
-
-        if isinstance(error, click.exceptions.ClickException):
-            print(f"error: {error.format_message()}", file=sys.stderr)
+    except _usage_errors() as error:
+        if type(error).__name__ == "NoArgsIsHelpError":
+            # a bare `isodesign`: the help (typer's rich help prints itself and returns "")
+            text = error.format_message()  # type: ignore[attr-defined]
+            if text.strip():
+                print(text, file=sys.stderr)
             return EXIT_BAD_INPUT
-        raise
+        # format_message names the option: "Invalid value for '--payload': ..."
+        message = error.format_message()  # type: ignore[attr-defined]
+        print(f"error: {' '.join(message.split())}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return code if isinstance(code, int) else 0
 
 
