@@ -38,6 +38,11 @@ def output_directory(study: Study, out: Path | None) -> Path:
         target = Path("results") / study.name
     if target.exists() and not target.is_dir():
         raise ConfigError(f"{target} exists and is not a directory", key="--out")
+    parent = target.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ConfigError(f"{parent} is a file, so {target} cannot be created", key="--out")
     return target
 
 

@@ -1,6 +1,6 @@
 """``isodesign validate FILE...``: check robot and study files without running anything.
 
-A robot file has a ``joints`` key, a study file ``configurations`` or ``analyses``; a
+A robot file has a ``joints``, ``dh`` or ``urdf`` key, a study file ``configurations`` or ``analyses``; a
 built-in robot name (``puma560``) is checked too. Each bad
 file gives one line ``error: FILE: key.path: what is wrong`` on stderr; exit 2 if any is bad
 (the last error is raised, so the command line prints it and sets the code).
@@ -30,7 +30,8 @@ def validate_file(path: Path) -> str:
         robot = validate_robot_file(str(path))
         return f"built-in robot {robot.name!r}, {robot.dof} joints"
     data = read_yaml(path)
-    if isinstance(data, dict) and "joints" in data:
+    # a URDF robot file may leave out `joints` (the actuators then default to the URDF's)
+    if isinstance(data, dict) and ("joints" in data or "dh" in data or "urdf" in data):
         robot = validate_robot_file(path)
         return f"robot {robot.name!r}, {robot.dof} joints"
     if isinstance(data, dict) and ("configurations" in data or "analyses" in data):

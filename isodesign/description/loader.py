@@ -69,6 +69,8 @@ def _resolve_source(source: str | Path) -> Path:
     path = Path(source)
     if path.is_file():
         return path
+    if path.is_dir():
+        raise ConfigError("is a directory, not a robot file", file=source)
     builtin = builtin_robot_path(str(source)) if isinstance(source, str) else None
     if builtin is not None:
         return builtin

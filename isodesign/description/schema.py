@@ -83,6 +83,8 @@ def to_number(value: Any) -> float:
             number = _evaluate(ast.parse(value.strip(), mode="eval").body)
         except (SyntaxError, ValueError, ZeroDivisionError, OverflowError) as error:
             raise ValueError(f"cannot read {value!r} as a number ({error})") from None
+        if isinstance(number, complex):  # (-1)**0.5
+            raise ValueError(f"cannot read {value!r} as a number (it is complex)")
     else:
         raise ValueError(f"expected a number, got {value!r}")
     if not math.isfinite(number):

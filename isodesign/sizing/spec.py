@@ -25,7 +25,8 @@ from isodesign.sizing.motors import MotorFamily
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and infinity (YAML .nan, .inf) are rejected: a missing cap is written null
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class RequirementSpec(_Strict):

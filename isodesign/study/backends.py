@@ -162,7 +162,7 @@ class DaskBackend:
         else:
             try:
                 self._client = Client(scheduler, timeout=CONNECT_TIMEOUT)
-            except (OSError, TimeoutError) as error:
+            except (OSError, TimeoutError, ValueError) as error:  # ValueError: bad address
                 raise ConfigError(
                     f"cannot connect to the Dask scheduler {scheduler!r}: {error}",
                     key="--scheduler",

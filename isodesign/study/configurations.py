@@ -138,7 +138,6 @@ def _grid(
                 file=file,
                 key=f"configurations.joints.{key}",
             )
-    axes = []
     for key in names:
         if key not in spec.joints:
             raise ConfigError(
@@ -146,9 +145,37 @@ def _grid(
                 file=file,
                 key=f"configurations.joints.{key}",
             )
+    # the size is checked before any axis is made: num: 1e20 must not reach np.linspace
+    shape = tuple(
+        entry.num if isinstance(entry, GridAxis) else 1
+        for entry in (spec.joints[key] for key in names)
+    )
+    count = math.prod(shape)
+    if count > DEFAULT_MAX_POINTS and not spec.allow_large:
+        raise ConfigError(
+            f"the grid has {count:.3g} points, above {DEFAULT_MAX_POINTS:.0e}; "
+            "set configurations.allow_large: true to run it anyway",
+            file=file,
+            key="configurations.joints",
+        )
+    if count > np.iinfo(np.int64).max:
+        raise ConfigError(
+            f"the grid has {count:.3g} points, more than can be numbered",
+            file=file,
+            key="configurations.joints",
+        )
+    axes = []
+    for key in names:
         entry = spec.joints[key]
         if isinstance(entry, GridAxis):
-            values = np.linspace(entry.start, entry.stop, entry.num)
+            try:
+                values = np.linspace(entry.start, entry.stop, entry.num)
+            except (ValueError, MemoryError):
+                raise ConfigError(
+                    f"{entry.num:.3g} values do not fit in memory",
+                    file=file,
+                    key=f"configurations.joints.{key}.num",
+                ) from None
         else:
             values = np.array([float(entry)])
         if not np.all(np.isfinite(values)):
@@ -157,15 +184,6 @@ def _grid(
             )
         axes.append(
             tuple(float(v) for v in (np.deg2rad(values) if spec.units == "deg" else values))
-        )
-    shape = tuple(len(a) for a in axes)
-    count = math.prod(shape)
-    if count > DEFAULT_MAX_POINTS and not spec.allow_large:
-        raise ConfigError(
-            f"the grid has {count:.3g} points, above {DEFAULT_MAX_POINTS:.0e}; "
-            "set configurations.allow_large: true to run it anyway",
-            file=file,
-            key="configurations.joints",
         )
     return ConfigurationSet(
         "grid",

@@ -75,6 +75,8 @@ def study_configuration(study: Study) -> Callable[[int], np.ndarray]:
 def read_yaml(path: str | Path) -> object:
     """The parsed YAML document of ``path``; ConfigError if missing or unreadable."""
     file = Path(path)
+    if file.is_dir():
+        raise ConfigError("is a directory, not a file", file=file)
     if not file.is_file():
         raise ConfigError("file not found", file=file)
     try:
@@ -125,6 +127,14 @@ def load_study(path: str | Path) -> Study:
         if len(scale) != n:
             raise ConfigError(
                 f"has {len(scale)} scale factors, the robot {robot.name!r} has {n} joints",
+                file=file,
+                key=f"variants.{name}",
+            )
+        with np.errstate(over="ignore"):
+            scaled = np.abs(np.concatenate([robot.torque_lower, robot.torque_upper]) * (scale * 2))
+        if not np.all(np.isfinite(scaled)):
+            raise ConfigError(
+                "the scale factors make the torque bounds overflow",
                 file=file,
                 key=f"variants.{name}",
             )

@@ -10,9 +10,11 @@ where to write. :func:`parse_study_data` turns the YAML mapping into a frozen
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -24,6 +26,10 @@ from pydantic import (
     model_validator,
 )
 
+from isodesign.description.schema import (
+    INERTIA_EIGENVALUE_TOLERANCE,
+    INERTIA_SYMMETRY_TOLERANCE,
+)
 from isodesign.errors import ConfigError
 
 try:  # the sizing helper's schema, when it is installed
@@ -43,10 +49,17 @@ DEFAULT_MAX_POINTS = 100_000_000
 """Sweeps larger than this need ``allow_large: true`` (a confirmation, not a limit)."""
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+_FLOAT_FORMAT = re.compile(r"^%[-+ #0]*\d*(\.\d+)?[eEfFgG]$")
+"""One printf float conversion and nothing else (``%d`` would silently truncate the values)."""
+
+BOOLEAN_KEYS = frozenset({"allow_large", "plots", "scaling", "motors_in_links"})
+"""The only keys whose value may be true/false; anywhere else a boolean is an error (YAML
+reads yes/no/on/off as booleans, and pydantic would take them as 1 and 0)."""
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+    # NaN and infinity (YAML .nan, .inf) are never meaningful in a study: reject them here
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False, allow_inf_nan=False)
 
 
 class GridAxis(_Strict):
@@ -95,7 +108,7 @@ class RandomConfigurations(_Strict):
 
     kind: Literal["random"]
     count: Annotated[int, Field(ge=1)]
-    seed: int
+    seed: Annotated[int, Field(ge=0)]
     allow_large: bool = False
 
 
@@ -124,6 +137,13 @@ class PayloadSpec(_Strict):
                 raise ValueError("must be a 3x3 list or the diagonal [Ixx, Iyy, Izz]")
         elif len(value) != 3:
             raise ValueError("must be a 3x3 list or the diagonal [Ixx, Iyy, Izz]")
+        matrix = np.array(value, dtype=float)
+        matrix = np.diag(matrix) if matrix.ndim == 1 else matrix
+        scale = max(float(np.abs(matrix).max()), np.finfo(float).tiny)
+        if np.abs(matrix - matrix.T).max() > INERTIA_SYMMETRY_TOLERANCE * scale:
+            raise ValueError(f"inertia matrix is not symmetric: {matrix.tolist()}")
+        if np.linalg.eigvalsh(matrix).min() < -INERTIA_EIGENVALUE_TOLERANCE * scale:
+            raise ValueError("inertia matrix must be positive semi-definite")
         return value
 
 
@@ -230,6 +250,10 @@ class OutputOptions(_Strict):
             raise ValueError(f"{value!r} is not a printf float format like '%.10g'") from error
         if "," in text or "\n" in text:
             raise ValueError(f"{value!r} must not produce commas or newlines")
+        if not _FLOAT_FORMAT.match(value):
+            raise ValueError(
+                f"{value!r} is not a printf float format like '%.10g' (one %e, %f or %g)"
+            )
         return value
 
 
@@ -300,7 +324,12 @@ class StudyFile(_Strict):
 
 
 def _location(loc: tuple[int | str, ...]) -> str:
-    parts = [str(p + 1) if isinstance(p, int) else str(p) for p in loc]
+    # a bad mapping key is reported as (..., key, "[key]"): the key itself, not a list index
+    parts = [
+        str(p + 1) if isinstance(p, int) and loc[i + 1 : i + 2] != ("[key]",) else str(p)
+        for i, p in enumerate(loc)
+        if p != "[key]"
+    ]
     # a discriminated union puts the tag into the path: configurations.grid.joints -> configurations.joints
     if len(parts) >= 2 and parts[0] == "configurations" and parts[1] in ("list", "grid", "random"):
         del parts[1]
@@ -320,6 +349,20 @@ def _is_type_tag(part: str) -> bool:
     ) or part.startswith(("function-", "constrained-"))
 
 
+def _leaves(
+    data: object, key: tuple[int | str, ...]
+) -> Iterator[tuple[tuple[int | str, ...], object]]:
+    """Every scalar of a parsed YAML document with its key path (list entries from 0)."""
+    if isinstance(data, dict):
+        for name, value in data.items():
+            yield from _leaves(value, (*key, str(name)))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            yield from _leaves(value, (*key, index))
+    elif key:
+        yield key, data
+
+
 def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
     """Validate a study file's YAML mapping against :class:`StudyFile`.
 
@@ -332,6 +375,14 @@ def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
     """
     if not isinstance(data, dict):
         raise ConfigError("a study file must be a YAML mapping of keys", file=file)
+    for key, value in _leaves(data, ()):
+        if isinstance(value, bool) and key[-1] not in BOOLEAN_KEYS:
+            raise ConfigError(
+                f"expected a number or text, got the boolean {str(value).lower()} "
+                "(YAML reads true/false, yes/no, on/off as booleans)",
+                file=file,
+                key=".".join(str(p + 1) if isinstance(p, int) else str(p) for p in key),
+            )
     try:
         return StudyFile.model_validate(data)
     except ValidationError as error:
