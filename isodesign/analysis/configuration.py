@@ -14,7 +14,7 @@ from isodesign.analysis.manipulability import dynamic_manipulability
 from isodesign.analysis.normalise import normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
-from isodesign.description.robot import Payload, RobotDescription
+from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
@@ -144,11 +144,11 @@ def prepared_robot(
             raise ConfigError(
                 f"scale factors must be positive, got {factors.tolist()}", key="scale"
             )
-        with np.errstate(over="ignore"):
-            scaled = np.concatenate([robot.torque_lower * factors, robot.torque_upper * factors])
-        if not np.all(np.isfinite(scaled)):
+        low, high = TORQUE_SCALE_RANGE
+        if not np.all((factors >= low) & (factors <= high)):
             raise ConfigError(
-                f"scale factors {factors.tolist()} make the torque bounds overflow", key="scale"
+                f"scale factors must lie in [{low:g}, {high:g}], got {factors.tolist()}",
+                key="scale",
             )
         robot = robot.with_torque_scale(factors)
     if payload is not None:

@@ -28,6 +28,11 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 
+TORQUE_SCALE_RANGE = (1e-6, 1e6)
+"""Torque-bound scale factors outside this range are typos, not designs; they would also make
+the normalised dynamics overflow or vanish, so studies and ``analyse --scale`` reject them."""
+
+
 def _frozen_array(values: object, shape: tuple[int, ...]) -> FloatArray:
     array = np.array(values, dtype=float).reshape(shape)
     array.setflags(write=False)

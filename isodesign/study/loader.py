@@ -19,6 +19,7 @@ import yaml
 
 from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description import Payload, RobotDescription, load_robot
+from isodesign.description.robot import TORQUE_SCALE_RANGE
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
@@ -130,11 +131,10 @@ def load_study(path: str | Path) -> Study:
                 file=file,
                 key=f"variants.{name}",
             )
-        with np.errstate(over="ignore"):
-            scaled = np.abs(np.concatenate([robot.torque_lower, robot.torque_upper]) * (scale * 2))
-        if not np.all(np.isfinite(scaled)):
+        low, high = TORQUE_SCALE_RANGE
+        if not all(low <= factor <= high for factor in scale):
             raise ConfigError(
-                "the scale factors make the torque bounds overflow",
+                f"scale factors must lie in [{low:g}, {high:g}], got {list(scale)}",
                 file=file,
                 key=f"variants.{name}",
             )

@@ -60,9 +60,9 @@ ANALYSE_CASES = [
     ("unknown option", [Q, "--foo"], "No such option: --foo"),
     ("payload not a number", [Q, "--payload", "abc"], "Invalid value for '--payload'"),
     ("scale overflows the bounds", [Q, "--deg", "--scale", ",".join(["1e308"] * 6)], "scale:"),
-    ("tiny scale overflows", [Q, "--deg", "--scale", "1e-300,1,1,1,1,1"], "out of range"),
+    ("tiny scale", [Q, "--deg", "--scale", "1e-300,1,1,1,1,1"], "scale: scale factors must lie in"),
     ("huge payload overflows", [Q, "--deg", "--payload", "1e300"], "out of range"),
-    ("solver fails on the check", [Q, "--deg", "--scale", "1e-30,1,1,1,1,1"], "Clarabel"),
+    ("scale below the range", [Q, "--deg", "--scale", "1e-30,1,1,1,1,1"], "must lie in [1e-06"),
 ]
 
 
@@ -109,7 +109,8 @@ RUN_CASES: list[tuple[str, Any, list[str], dict[str, str], str]] = [
     ("float_format %%", study(output={"float_format": "%.3g%%"}), [], {}, "output.float_format"),
     ("variant scale inf", study(variants={"a": [float("inf"), 1, 1, 1, 1, 1]}), [], {},
      "variants.a.1: Input should be a finite number"),
-    ("variant scale 1e308", study(variants={"a": [1e308] * 6}), [], {}, "variants.a: the scale"),
+    ("variant scale 1e308", study(variants={"a": [1e308] * 6}), [], {}, "variants.a: scale factors must lie in"),
+    ("variant scale 1e-300", study(variants={"a": [1e-300] + [1] * 5}), [], {}, "variants.a: scale factors must lie in"),
     ("variant tool nan", study(variants={"a": {"tool": [float("nan"), 0, 0]}}), [], {},
      "variants.a.tool.1"),
     ("variant payload inf", study(variants={"a": {"payload": {"mass": float("inf")}}}), [], {},
