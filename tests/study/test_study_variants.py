@@ -17,6 +17,8 @@ from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
 from isodesign.study import load_study, run_study
 
+pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
+
 AGREEMENT = 1e-9
 """Relative agreement of the table with a direct analysis (the CSV keeps 10 digits)."""
 
