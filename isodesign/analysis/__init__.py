@@ -1,15 +1,14 @@
 """The ellipsoid-expansion analysis: normalisation, isotropic accelerations, curves, surface, checks.
 
 Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
-workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy`` and ``ab_curve``
-share their module's name, so import them from the module: ``from isodesign.analysis.isotropy
-import isotropy``.
+workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy``, ``ab_curve``
+and ``normalise`` share their module's name, so import them from the module:
+``from isodesign.analysis.isotropy import isotropy``.
 """
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import Any
+from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
     "ABCurve": "ab_curve",
@@ -23,7 +22,6 @@ _EXPORTS = {
     "ManipulabilityBatch": "manipulability",
     "dynamic_manipulability": "manipulability",
     "NormalisedTerms": "normalise",
-    "normalise": "normalise",
     "PolytopeCheck": "polytope",
     "isotropic_acceleration_by_optimisation": "polytope",
     "polytope_check": "polytope",
@@ -36,8 +34,4 @@ _EXPORTS = {
 
 __all__ = sorted(_EXPORTS)
 
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

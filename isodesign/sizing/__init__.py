@@ -7,28 +7,23 @@ does not pay for importing cvxpy and CasADi.
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import Any
+from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
-    "ConvexSizing": "isodesign.sizing.convex",
-    "ConvexSolution": "isodesign.sizing.convex",
-    "RequirementCoefficients": "isodesign.sizing.requirements",
-    "RequirementLevels": "isodesign.sizing.requirements",
-    "requirement_coefficients": "isodesign.sizing.requirements",
-    "SizingResult": "isodesign.sizing.result",
-    "write_sizing_table": "isodesign.sizing.result",
-    "write_sizing_tables": "isodesign.sizing.result",
-    "size_design": "isodesign.sizing.run",
-    "SizingSpec": "isodesign.sizing.spec",
-    "Verification": "isodesign.sizing.verify",
-    "verify_design": "isodesign.sizing.verify",
+    "ConvexSizing": "convex",
+    "ConvexSolution": "convex",
+    "RequirementCoefficients": "requirements",
+    "RequirementLevels": "requirements",
+    "requirement_coefficients": "requirements",
+    "SizingResult": "result",
+    "write_sizing_table": "result",
+    "write_sizing_tables": "result",
+    "size_design": "run",
+    "SizingSpec": "spec",
+    "Verification": "verify",
+    "verify_design": "verify",
 }
 
 __all__ = sorted(_EXPORTS)
 
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module 'isodesign.sizing' has no attribute {name!r}")
-    return getattr(import_module(_EXPORTS[name]), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -14,22 +14,17 @@ Names are imported lazily so that worker processes, which need only
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import Any
+from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
-    "Study": "isodesign.study.loader",
-    "load_study": "isodesign.study.loader",
-    "StudyResult": "isodesign.study.runner",
-    "run_study": "isodesign.study.runner",
-    "RequirementReport": "isodesign.study.requirements",
-    "check_requirements": "isodesign.study.requirements",
+    "Study": "loader",
+    "load_study": "loader",
+    "StudyResult": "runner",
+    "run_study": "runner",
+    "RequirementReport": "requirements",
+    "check_requirements": "requirements",
 }
 
 __all__ = sorted(_EXPORTS)
 
-
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        return getattr(import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = lazy_exports(__name__, _EXPORTS)
