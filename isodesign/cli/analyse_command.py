@@ -57,6 +57,15 @@ def _number(value: float, unit: str = "") -> str:
     return f"{value:.4g}{' ' + unit if unit else ''}"
 
 
+def joints_outside_limits(robot: RobotDescription, q: np.ndarray) -> list[int]:
+    """Joints (from 1) whose value [rad] lies outside the limits stated in the robot file."""
+    return [
+        i
+        for i, (joint, value) in enumerate(zip(robot.joints, q, strict=True), start=1)
+        if joint.limits is not None and not joint.limits[0] <= value <= joint.limits[1]
+    ]
+
+
 def summary(analysis: ConfigurationAnalysis) -> str:
     """The readable report of one analysis."""
     q = ", ".join(f"{v:.4g}" for v in analysis.q)
@@ -137,9 +146,13 @@ def analyse(
         scale=None if scale is None else parse_values(scale, "--scale", n),
         payload=payload,
     )
+    outside = joints_outside_limits(description, config)
     if json_:
-        typer.echo(json.dumps(analysis.to_dict()))
+        typer.echo(json.dumps({**analysis.to_dict(), "joints_outside_limits": outside}))
     else:
         typer.echo(summary(analysis))
+    if outside:
+        joints = ", ".join(str(j) for j in outside)
+        typer.echo(f"warning: joint(s) {joints} outside the robot file's limits", err=True)
     for message in loader_warnings:
         typer.echo(f"warning: {message}", err=True)

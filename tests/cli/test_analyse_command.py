@@ -89,3 +89,16 @@ def test_console_script_prints_json():
     done = subprocess.run(command, capture_output=True, text=True, check=False, timeout=120)
     assert done.returncode == 0, done.stderr
     assert set(json.loads(done.stdout)) >= JSON_KEYS
+
+
+def test_joints_outside_the_robot_limits_are_named(capsys):
+    # PUMA joint 5 is limited to +-100 deg; 120 deg is analysed but flagged
+    assert main(["analyse", "puma560", "--q=0,33,-24,0,120,0", "--deg", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["joints_outside_limits"] == [5]
+    assert "warning: joint(s) 5 outside the robot file's limits" in captured.err
+
+
+def test_joints_within_limits_give_an_empty_list(capsys):
+    assert main(["analyse", "puma560", Q, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["joints_outside_limits"] == []
