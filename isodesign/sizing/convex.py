@@ -71,6 +71,16 @@ class ConvexSolution:
         return self.status in ("optimal", "optimal_inaccurate")
 
 
+def _timed_solve(problem: cp.Problem) -> tuple[float, str | None]:
+    """Solve with Clarabel: the wall time [s] and, if Clarabel raised, why."""
+    start = time.perf_counter()
+    try:
+        problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
+    except cp.SolverError as error:
+        return time.perf_counter() - start, f"Clarabel failed: {error}"
+    return time.perf_counter() - start, None
+
+
 def _status(problem: cp.Problem) -> str:
     if problem.status == cp.OPTIMAL:
         return "optimal"
@@ -265,12 +275,9 @@ class ConvexSizing:
             self._min_cost = self._build_min_cost()
         problem, tau, (a, b, e2) = self._min_cost
         a.value, b.value, e2.value = levels.a, levels.b, levels.e2
-        start = time.perf_counter()
-        try:
-            problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
-        except cp.SolverError as error:
-            return self._failure("solver_error", levels, f"Clarabel failed: {error}", None, None)
-        wall = time.perf_counter() - start
+        wall, error = _timed_solve(problem)
+        if error is not None:
+            return self._failure("solver_error", levels, error, None, None)
         status = _status(problem)
         if status == "infeasible" or status == "solver_error":
             joint, config, message = self.diagnose(levels)
@@ -323,12 +330,9 @@ class ConvexSizing:
             self._max_scale[key] = self._build_max_scale(levels, weights)
         problem, tau, t, budget_parameter = self._max_scale[key]
         budget_parameter.value = float(budget)
-        start = time.perf_counter()
-        try:
-            problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
-        except cp.SolverError as error:
-            return self._failure("solver_error", levels, f"Clarabel failed: {error}", None, None)
-        wall = time.perf_counter() - start
+        wall, error = _timed_solve(problem)
+        if error is not None:
+            return self._failure("solver_error", levels, error, None, None)
         status = _status(problem)
         if problem.status in (cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE):
             return self._failure(
