@@ -1,15 +1,15 @@
-"""The robot files shipped with isodesign under ``configs/robots/``."""
+"""The robot files shipped with isodesign (``configs/robots/`` of the repository)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import isodesign
+from isodesign.shipped import shipped_folder
 
 
 def builtin_robot_dir() -> Path:
-    """The folder of the built-in robot files (``<repository>/configs/robots``)."""
-    return Path(isodesign.__file__).resolve().parents[1] / "configs" / "robots"
+    """The folder of the built-in robot files (``configs/robots``, shipped in the wheel)."""
+    return shipped_folder("robots")
 
 
 def builtin_robot_names() -> list[str]:
