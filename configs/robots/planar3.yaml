@@ -9,6 +9,7 @@ name: planar 3R
 dh: standard
 gravity: [0.0, -9.81, 0.0]
 tool: [0.0, 0.0, 0.0]       # the end of link 3
+task: [vx, vy, wz]          # planar: motion in the base x-y plane, turning about z
 joints:
   - name: joint1
     a: 0.5

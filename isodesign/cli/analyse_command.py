@@ -17,6 +17,7 @@ import typer
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
 from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description.robot import RobotDescription
+from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
 
 
@@ -38,16 +39,23 @@ def parse_values(text: str, option: str, count: int | None = None) -> np.ndarray
     return values
 
 
-def _load(robot: str, tool: str | None) -> tuple[RobotDescription, list[str]]:
+def _load(robot: str, tool: str | None, task: str | None) -> tuple[RobotDescription, list[str]]:
     """The robot and its loader warnings (shown only after a successful analysis, so that bad
     input stays a one-line error)."""
     from isodesign.description import load_robot
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        description = load_robot(
-            robot, tool=None if tool is None else parse_values(tool, "--tool", 3)
-        )
+        try:
+            description = load_robot(
+                robot,
+                tool=None if tool is None else parse_values(tool, "--tool", 3),
+                task=None if task is None else parse_task(task, key="--task"),
+            )
+        except ConfigError as error:
+            if error.file is None and error.key == "task":
+                raise ConfigError(error.detail, key="--task") from None
+            raise
     return description, [str(warning.message) for warning in caught]
 
 
@@ -125,10 +133,17 @@ def analyse(
     payload: Annotated[
         float | None, typer.Option("--payload", help="Point-mass payload at the tool [kg].")
     ] = None,
+    task: Annotated[
+        str | None,
+        typer.Option(
+            "--task",
+            help="Twist components analysed, e.g. 'vx,vy,vz' (default: the robot file's task).",
+        ),
+    ] = None,
     json_: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Isotropic accelerations, sustainable speed and a-b curve at one configuration."""
-    description, loader_warnings = _load(robot, tool)
+    description, loader_warnings = _load(robot, tool, task)
     n = description.dof
     if n != OPERATIONAL_DIMENSION:
         raise ConfigError(

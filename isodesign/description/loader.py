@@ -25,6 +25,7 @@ from isodesign.description.schema import (
     parse_spec,
     violates_triangle_inequality,
 )
+from isodesign.description.task import Task, default_task, parse_task
 from isodesign.description.urdf import urdf_joints
 from isodesign.errors import ConfigError
 
@@ -159,12 +160,45 @@ def _as_vector3(value: Sequence[float], key: str) -> np.ndarray:
     return vector
 
 
+def check_task_fits(
+    task: Task, joint_count: int, *, file: str | Path | None, key: str = "task"
+) -> Task:
+    """``task``, if an arm of ``joint_count`` joints can move in all its components.
+
+    Raises:
+        ConfigError: The task has more components than the arm has joints.
+    """
+    if task.dimension > joint_count:
+        raise ConfigError(
+            f"task {task} has {task.dimension} components but the arm has {joint_count} joints: "
+            f"name at most {joint_count}",
+            file=file,
+            key=key,
+        )
+    return task
+
+
+def resolve_task(
+    value: object, joint_count: int, *, file: str | Path | None, key: str = "task"
+) -> Task:
+    """The task given as ``value`` (a Task, ``"vx,vy,vz"``, a list, or None for the default)."""
+    where = None if file is None else str(file)
+    if value is None:
+        task = default_task(joint_count, file=where, key=key)
+    elif isinstance(value, Task):
+        task = value
+    else:
+        task = parse_task(value, file=where, key=key)
+    return check_task_fits(task, joint_count, file=file, key=key)
+
+
 def load_robot(
     source: str | Path,
     *,
     tool: Sequence[float] | None = None,
     gravity: Sequence[float] | None = None,
     payload: Payload | float | None = None,
+    task: Task | str | Sequence[str] | None = None,
 ) -> RobotDescription:
     """Load a robot file or a built-in robot.
 
@@ -174,6 +208,7 @@ def load_robot(
         tool: Overrides the file's operational point [m] in the last link frame.
         gravity: Overrides the file's gravity [m/s^2] in the base frame.
         payload: A :class:`Payload`, or a point mass [kg] at the tool point.
+        task: Overrides the file's task (a :class:`Task`, ``"vx,vy,vz"`` or a list).
 
     Returns:
         The validated robot, with ``source`` set to the file read.
@@ -187,6 +222,11 @@ def load_robot(
     _check_kinematics_keys(spec, path)
     joints = urdf_joints(spec, path) if spec.urdf is not None else _dh_joints(spec, path)
     _warn_inconsistent_inertia(joints, path)
+    file_task = None if spec.task is None else resolve_task(spec.task, len(joints), file=path)
+    if task is not None:
+        resolved = resolve_task(task, len(joints), file=None, key="task")
+    else:
+        resolved = file_task or resolve_task(None, len(joints), file=path)
     return RobotDescription(
         name=spec.name,
         joints=joints,
@@ -194,6 +234,7 @@ def load_robot(
         gravity=np.array(spec.gravity) if gravity is None else _as_vector3(gravity, "gravity"),
         payload=_as_payload(payload),
         source=path.resolve(),
+        task=resolved,
     )
 
 

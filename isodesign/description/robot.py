@@ -13,6 +13,8 @@ Conventions (all SI, radians):
   expressed in joint ``i``'s frame.
 * The operational point is ``tool`` in the last *link* frame.
 * ``torque_lower``/``torque_upper`` are joint-side bounds in N*m.
+* ``task`` names the components of the operational twist the analysis is about; it does not
+  change the dynamics, so it is not part of :meth:`RobotDescription.fingerprint`.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+
+from isodesign.description.task import Task
 
 FloatArray = NDArray[np.float64]
 
@@ -154,6 +158,8 @@ class RobotDescription:
         gravity: Gravity vector [m/s^2] in the base frame.
         payload: Optional payload at the tool point.
         source: The file it was read from, if any.
+        task: The twist components the analysis is about (all six by default; the robot-file
+            loader resolves it and requires one for arms of fewer than six joints).
     """
 
     name: str
@@ -162,6 +168,7 @@ class RobotDescription:
     gravity: FloatArray = field(default_factory=lambda: np.array([0.0, 0.0, -9.81]))
     payload: Payload | None = None
     source: Path | None = None
+    task: Task = field(default_factory=Task)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "joints", tuple(self.joints))
@@ -210,6 +217,9 @@ class RobotDescription:
     def with_payload(self, payload: Payload | None) -> RobotDescription:
         return replace(self, payload=payload)
 
+    def with_task(self, task: Task) -> RobotDescription:
+        return replace(self, task=task)
+
     def with_torque_scale(self, scale: FloatArray) -> RobotDescription:
         """Every joint's torque bounds multiplied by ``scale[i]`` (> 0)."""
         joints = tuple(
@@ -226,13 +236,14 @@ class RobotDescription:
         return replace(self, joints=joints)
 
     def to_dict(self) -> dict[str, object]:
-        """Plain-data form (JSON-serialisable, no source path): what the model depends on."""
+        """Plain-data form (JSON-serialisable, no source path): the model and the task."""
 
         def inertial(i: Inertial) -> dict[str, object]:
             return {"mass": i.mass, "com": i.com.tolist(), "inertia": i.inertia.tolist()}
 
         return {
             "name": self.name,
+            "task": list(self.task.components),
             "tool": self.tool.tolist(),
             "gravity": self.gravity.tolist(),
             "payload": None
@@ -285,9 +296,15 @@ class RobotDescription:
             payload=None
             if payload is None
             else Payload(payload["mass"], np.array(payload["inertia"])),  # type: ignore[index]
+            task=Task(tuple(data.get("task", Task().components))),  # type: ignore[arg-type]
         )
 
     def fingerprint(self) -> str:
-        """A content hash of everything the dynamics depend on (cache key for compiled code)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        """A content hash of everything the dynamics depend on (cache key for compiled code).
+
+        The task is left out: selecting other twist components changes no dynamics term.
+        """
+        data = self.to_dict()
+        del data["task"]
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -7,6 +7,9 @@ A robot file (SI units, radians) has these top-level keys:
   ``tip: FRAME`` is required with ``urdf`` and not allowed with ``dh``.
 * ``gravity: [gx, gy, gz]`` [m/s^2], default ``[0, 0, -9.81]``.
 * ``tool: [x, y, z]`` [m], the operational point in the last link frame, default ``[0, 0, 0]``.
+* ``task: [vx, vy, vz, wx, wy, wz]`` (or ``"vx,vy,vz"``): the components of the operational
+  twist (base-frame axes at the operational point) that the analysis is about; default all six,
+  required for arms of fewer than six joints (see :mod:`isodesign.description.task`).
 * ``joints:`` one entry per revolute joint, base to tip (see :class:`DHJointSpec` and
   :class:`URDFJointSpec`).
 
@@ -295,6 +298,7 @@ class RobotFileSpec(_Strict):
     tip: str | None = None
     gravity: Vector3 = (0.0, 0.0, -9.81)
     tool: Vector3 = (0.0, 0.0, 0.0)
+    task: Any = None  # checked by parse_task, which names the components
     joints: list[dict[str, Any]] | None = None
 
 

@@ -17,6 +17,8 @@ TWIST_COMPONENTS = ("vx", "vy", "vz", "wx", "wy", "wz")
 """Names of the operational twist's components, in Jacobian row order."""
 
 SUGGESTED_TASKS = {
+    1: "vx (one direction)",
+    2: "vx,vy (planar position)",
     3: "vx,vy,wz (planar) or vx,vy,vz (position)",
     4: "vx,vy,vz,wz (a SCARA)",
     5: "vx,vy,vz,wx,wy",

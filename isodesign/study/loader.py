@@ -19,7 +19,9 @@ import yaml
 
 from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description import Payload, RobotDescription, load_robot
+from isodesign.description.loader import resolve_task
 from isodesign.description.robot import TORQUE_SCALE_RANGE
+from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
@@ -118,12 +120,15 @@ def load_study(path: str | Path) -> Study:
     for name, variant in variants_spec.items():
         scale = variant.scale if isinstance(variant, VariantSpec) else variant
         scales[name] = scale = [1.0] * n if scale is None else scale
-        if isinstance(variant, VariantSpec) and (variant.tool or variant.payload):
+        if isinstance(variant, VariantSpec) and (variant.tool or variant.payload or variant.task):
             variant_robot = robot
             if variant.tool is not None:
                 variant_robot = variant_robot.with_tool(np.array(variant.tool))
             if variant.payload is not None:
                 variant_robot = variant_robot.with_payload(_payload(variant.payload))
+            if variant.task is not None:
+                task = resolve_task(variant.task, n, file=file, key=f"variants.{name}.task")
+                variant_robot = variant_robot.with_task(task)
             variant_robots[name] = variant_robot
         if len(scale) != n:
             raise ConfigError(
@@ -175,14 +180,18 @@ def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:
     if looks_like_path and not candidate.is_file():
         raise ConfigError(f"robot file {candidate} not found", file=file, key="robot")
     payload = None if spec.payload is None else _payload(spec.payload)
+    task = None if spec.task is None else parse_task(spec.task, file=str(file), key="task")
     try:
         robot = load_robot(
             candidate if candidate.is_file() else spec.robot,
             tool=spec.tool,
             gravity=spec.gravity,
             payload=payload,
+            task=task,
         )
     except ConfigError as error:
+        if error.file is None and error.key == "task":
+            raise ConfigError(error.detail, file=file, key="task") from None
         if error.file is None or error.file == spec.robot:
             raise ConfigError(error.detail, file=file, key="robot") from None
         raise
@@ -221,11 +230,16 @@ def _normalised(
         name: {
             "scale": scale.tolist(),
             "tool": variant_robots[name].tool.tolist(),
+            "task": str(variant_robots[name].task),
             "robot_fingerprint": variant_robots[name].fingerprint(),
         }
         if name in variant_robots
         else scale.tolist()
         for name, scale in variants
     }
-    data["robot_model"] = {"name": robot.name, "fingerprint": robot.fingerprint()}
+    data["robot_model"] = {
+        "name": robot.name,
+        "fingerprint": robot.fingerprint(),
+        "task": str(robot.task),
+    }
     return data

@@ -155,11 +155,13 @@ class VariantSpec(_Strict):
         scale: Torque-bound scale factors per joint (default all 1).
         tool: Operational point [m] in the last link frame (default the study's).
         payload: Payload at the tool point (default the study's).
+        task: Twist components analysed, e.g. ``[vx, vy, vz]`` (default the study's).
     """
 
     scale: list[float] | None = None
     tool: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
     payload: PayloadSpec | None = None
+    task: Any = None  # checked by parse_task, which names the components
 
 
 VariantEntry = Annotated[
@@ -267,6 +269,7 @@ class StudyFile(_Strict):
         tool: Operational point override [m] in the last link frame.
         gravity: Gravity override [m/s^2] in the base frame.
         payload: Payload override at the tool point.
+        task: Task override: the twist components analysed (default the robot file's).
         velocity_weights: Diagonal of W for ``[v; w]`` (6 positive values).
         variants: Named design cases: torque-bound scale factors per joint, or a
             :class:`VariantSpec` with its own tool and payload; ``{base: ones}`` when absent.
@@ -283,6 +286,7 @@ class StudyFile(_Strict):
     tool: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
     gravity: Annotated[list[float], Field(min_length=3, max_length=3)] | None = None
     payload: PayloadSpec | None = None
+    task: Any = None  # checked by parse_task, which names the components
     velocity_weights: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
     variants: dict[str, VariantEntry] | None = None
     configurations: Configurations

@@ -175,7 +175,8 @@ def test_validate_urdf_robot_without_joints(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     (tmp_path / "u.urdf").write_text(URDF)
-    (tmp_path / "r.yaml").write_text(yaml.safe_dump({"name": "u", "urdf": "u.urdf", "tip": "l1"}))
+    robot = {"name": "u", "urdf": "u.urdf", "tip": "l1", "task": ["wz"]}
+    (tmp_path / "r.yaml").write_text(yaml.safe_dump(robot))
     assert main(["validate", str(tmp_path / "r.yaml")]) == 0
     assert "r.yaml: ok (robot 'u', 1 joints)" in capsys.readouterr().out
 

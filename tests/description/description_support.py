@@ -28,7 +28,9 @@ def two_link_robot() -> dict[str, Any]:
         "motor_torque_bound": 0.5,
     }
     second = dict(joint, a=0.3, alpha="pi/2", limits=[-1.0, 1.0])
-    return copy.deepcopy({"name": "two link", "dh": "modified", "joints": [joint, second]})
+    return copy.deepcopy(
+        {"name": "two link", "dh": "modified", "task": ["vx", "vy"], "joints": [joint, second]}
+    )
 
 
 def write_yaml(directory: Path, data: Any, name: str = "robot.yaml") -> Path:

@@ -164,7 +164,7 @@ def test_unaligned_and_continuous_axes_match_pinocchio(tmp_path):
     joints[0]["axis"] = "0 0.6 0.8"
     joints[1]["axis"] = "1 1 0"
     urdf = write_urdf(tmp_path, joints)
-    robot = load_robot(write_robot(tmp_path, urdf, "link3"))
+    robot = load_robot(write_robot(tmp_path, urdf, "link3", task="vx,vy,vz"))
     assert robot.joints[1].limits is None
     np.testing.assert_allclose(robot.joints[0].axis, [0.0, 0.6, 0.8], atol=1e-15)
     ours = build_pinocchio_model(robot)
@@ -242,7 +242,11 @@ def test_missing_effort_limit_needs_a_bound(tmp_path):
         "the URDF gives joint 'j1' no effort limit",
     )
     fixed = write_robot(
-        tmp_path, urdf, "link2", [{"joint_torque_bound": 5.0}, {"joint_torque_bound": 2.0}]
+        tmp_path,
+        urdf,
+        "link2",
+        [{"joint_torque_bound": 5.0}, {"joint_torque_bound": 2.0}],
+        task="vx,vy",
     )
     np.testing.assert_array_equal(load_robot(fixed).torque_upper, [5.0, 2.0])
 
