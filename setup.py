@@ -6,5 +6,8 @@ from setuptools import find_packages, setup
 setup(
     packages=[*find_packages(include=["isodesign", "isodesign.*"]), "isodesign.configs"],
     package_dir={"isodesign.configs": "configs"},
-    package_data={"isodesign": ["py.typed"], "isodesign.configs": ["**/*"]},
+    package_data={
+        "isodesign": ["py.typed", "dynamics/csrc/*.c", "dynamics/csrc/*.h"],
+        "isodesign.configs": ["**/*"],
+    },
 )

@@ -27,9 +27,10 @@ import numpy as np
 
 from isodesign.description import load_robot
 from isodesign.description.robot import RobotDescription
-from isodesign.dynamics import compiled
-from isodesign.dynamics.compiled import compiled_model, eigenvalue_range, evaluate_operational
+from isodesign.dynamics import compiled, native
+from isodesign.dynamics.compiled import compiled_model, evaluate_operational
 from isodesign.dynamics.operational import operational_terms
+from isodesign.dynamics.spectra import eigenvalue_range
 
 SEED = 560
 SWEEP = 1_000_000
@@ -80,22 +81,22 @@ def sweep_memory(robot: RobotDescription, analyse: Callable[..., object] | None)
 
 def compile_times(robot: RobotDescription) -> None:
     with tempfile.TemporaryDirectory() as directory:
-        previous = os.environ.get(compiled.CACHE_ENV)
-        os.environ[compiled.CACHE_ENV] = directory
+        previous = os.environ.get(native.CACHE_ENV)
+        os.environ[native.CACHE_ENV] = directory
         try:
-            compiled._LIBRARIES.clear()
+            compiled.external_function.cache_clear()
             start = time.perf_counter()
             compiled.load_joint_space(robot)
             cold = time.perf_counter() - start
-            compiled._LIBRARIES.clear()
+            compiled.external_function.cache_clear()
             start = time.perf_counter()
             compiled.load_joint_space(robot)
             cached = time.perf_counter() - start
         finally:
             if previous is None:
-                os.environ.pop(compiled.CACHE_ENV)
+                os.environ.pop(native.CACHE_ENV)
             else:
-                os.environ[compiled.CACHE_ENV] = previous
+                os.environ[native.CACHE_ENV] = previous
     print(f"(e) compile: cold {cold:.2f} s, cached load {cached * 1e3:.1f} ms")
 
 

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.normalise import NormalisedTerms, normalise
-from isodesign.dynamics.compiled import eigenvalue_range, singular_value_range
+from isodesign.dynamics.spectra import eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import BoolArray, FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
@@ -158,7 +158,7 @@ def condition_numbers(matrices: FloatArray) -> FloatArray:
     """(N,) ``sigma_max / sigma_min`` of (N, n, 3) matrices (``inf`` if rank-deficient).
 
     The singular values come from the compiled one-sided Jacobi kernel
-    (:func:`~isodesign.dynamics.compiled.singular_value_range`), not from the eigenvalues of
+    (:func:`~isodesign.dynamics.spectra.singular_value_range`), not from the eigenvalues of
     ``E^T E``: squaring would make the relative error of kappa grow like ``eps * kappa^2`` near
     singularities. Rows must be finite (zero those of singular configurations first).
     """

@@ -1,29 +1,35 @@
 """dynamics layer: CasADi symbolic model, compiled batched evaluation, operational terms.
 
-The one call most users need is :func:`evaluate_operational`.
+The one call most users need is :func:`evaluate_operational`. Names are re-exported lazily,
+so that importing one module (the small-matrix kernels of :mod:`~isodesign.dynamics.spectra`,
+say) does not import CasADi.
+
+- :mod:`~isodesign.dynamics.symbolic`: the CasADi graph of A, J, g, Gamma, H.
+- :mod:`~isodesign.dynamics.compiled`: that graph compiled to C, cached, evaluated in batches.
+- :mod:`~isodesign.dynamics.native`: building and caching the C kernels under ``csrc/``.
+- :mod:`~isodesign.dynamics.spectra`: eigenvalue / singular-value extremes of small matrices.
+- :mod:`~isodesign.dynamics.operational`: the NumPy operational terms (reference and fallback).
 """
 
-from isodesign.dynamics.compiled import (
-    CompiledModel,
-    compiled_model,
-    eigenvalue_range,
-    evaluate_operational,
-)
-from isodesign.dynamics.operational import operational_terms
-from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
-from isodesign.dynamics.symbolic import SymbolicModel, build_symbolic_model
-from isodesign.dynamics.terms import JointSpaceTerms, OperationalTerms
+from __future__ import annotations
 
-__all__ = [
-    "CompiledModel",
-    "DesignParameters",
-    "JointSpaceTerms",
-    "OperationalTerms",
-    "SymbolicModel",
-    "build_symbolic_model",
-    "compiled_model",
-    "eigenvalue_range",
-    "evaluate_operational",
-    "nominal_parameters",
-    "operational_terms",
-]
+from isodesign._lazy import lazy_exports
+
+_EXPORTS = {
+    "CompiledModel": "compiled",
+    "compiled_model": "compiled",
+    "evaluate_operational": "compiled",
+    "operational_terms": "operational",
+    "DesignParameters": "parameters",
+    "nominal_parameters": "parameters",
+    "eigenvalue_range": "spectra",
+    "singular_value_range": "spectra",
+    "SymbolicModel": "symbolic",
+    "build_symbolic_model": "symbolic",
+    "JointSpaceTerms": "terms",
+    "OperationalTerms": "terms",
+}
+
+__all__ = sorted(_EXPORTS)
+
+__getattr__ = lazy_exports(__name__, _EXPORTS)

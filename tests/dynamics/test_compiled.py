@@ -10,15 +10,13 @@ import pytest
 from dynamics_support import SEED
 
 from isodesign.description.robot import Payload, RobotDescription
-from isodesign.dynamics import compiled
+from isodesign.dynamics import compiled, native
 from isodesign.dynamics.compiled import (
     CompiledModel,
     compiled_model,
-    eigenvalue_range,
     evaluate_operational,
     library_key,
     load_joint_space,
-    singular_value_range,
 )
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
@@ -154,11 +152,11 @@ def test_cache_key_ignores_parameters_and_bounds(arm: RobotDescription) -> None:
 def test_second_load_reuses_the_library(
     arm: RobotDescription, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setenv(compiled.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv(native.CACHE_ENV, str(tmp_path))
     _, library = load_joint_space(arm)
     assert library is not None and library.parent == tmp_path
     stamp = library.stat().st_mtime_ns
-    compiled._LIBRARIES.clear()
+    compiled.external_function.cache_clear()
     _, again = load_joint_space(arm.with_torque_scale(np.full(arm.dof, 2.0)))
     assert again == library and library.stat().st_mtime_ns == stamp
     leftovers = {p.name for p in tmp_path.iterdir()} - {
@@ -172,7 +170,7 @@ def test_falls_back_to_interpreted_without_a_compiler(
     arm: RobotDescription, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("CC", "no-such-compiler-isodesign")
-    monkeypatch.setattr(compiled, "_warned_fallback", False)
+    compiled.warn_fallback.reset()
     with pytest.warns(RuntimeWarning, match="interpreted dynamics"):
         function, library = load_joint_space(arm)
     assert library is None
@@ -204,43 +202,6 @@ def test_rejects_non_finite_configurations(arm: RobotDescription) -> None:
         evaluate_operational(arm, q)
 
 
-EIGEN_TOLERANCE = 1e-12
-
-
-def test_eigenvalue_range_matches_lapack() -> None:
-    rng = np.random.default_rng(SEED)
-    x = rng.normal(size=(500, 6, 6))
-    matrices = np.concatenate(
-        [
-            x + np.swapaxes(x, -1, -2),
-            np.zeros((1, 6, 6)),
-            np.eye(6)[None] * 3.0,
-            np.diag([1.0, 1.0, 2.0, 2.0, -3.0, -3.0])[None],
-            np.outer(np.arange(6.0), np.arange(6.0))[None],
-            1e-12 * (x[:3] + np.swapaxes(x[:3], -1, -2)),
-        ]
-    )
-    lowest, highest = eigenvalue_range(matrices)
-    expected = np.linalg.eigvalsh(matrices)
-    scale = np.maximum(np.abs(expected).max(axis=1), 1e-300)
-    assert (np.abs(lowest - expected[:, 0]) / scale).max() < EIGEN_TOLERANCE
-    assert (np.abs(highest - expected[:, -1]) / scale).max() < EIGEN_TOLERANCE
-
-
-def test_eigenvalue_range_keeps_the_batch_shape() -> None:
-    x = np.random.default_rng(SEED).normal(size=(4, 3, 5, 5))
-    lowest, highest = eigenvalue_range(x + np.swapaxes(x, -1, -2))
-    assert lowest.shape == highest.shape == (4, 3)
-    assert (lowest <= highest).all()
-
-
-def test_eigenvalue_range_rejects_non_square() -> None:
-    from isodesign.errors import ModelError
-
-    with pytest.raises(ModelError, match="needs"):
-        eigenvalue_range(np.zeros((3, 4)))
-
-
 CONCURRENT_SNIPPET = """
 import sys, warnings
 warnings.simplefilter("error")
@@ -256,7 +217,7 @@ def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
     import subprocess
     import sys
 
-    env = dict(os.environ, **{compiled.CACHE_ENV: str(tmp_path)})
+    env = dict(os.environ, **{native.CACHE_ENV: str(tmp_path)})
     code = CONCURRENT_SNIPPET.format(support=str(Path(__file__).parent), seed=SEED + 99)
     workers = [
         subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
@@ -270,8 +231,6 @@ def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
 
 def test_other_joint_counts_evaluate_but_have_no_operational_terms() -> None:
     from dynamics_support import random_arm
-
-    from isodesign.errors import ModelError
 
     five = random_arm(SEED + 5, dof=5)
     q = _configurations(five, 11)
@@ -337,143 +296,17 @@ def test_thread_count_follows_the_environment(
     monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
     for name, value in environment.items():
         monkeypatch.setenv(name, value)
-    assert compiled.default_threads() == expected
+    assert native.default_threads() == expected
 
 
-SINGULAR_TOLERANCE = 1e-12
-ILL_CONDITIONING = 1e8
-
-
-def _orthonormal(rng: np.random.Generator, size: int, columns: int) -> np.ndarray:
-    q, _ = np.linalg.qr(rng.normal(size=(size, size)))
-    return q[:, :columns]
-
-
-def _from_singular_values(
-    rng: np.random.Generator, values: np.ndarray, rows: int = 6
-) -> np.ndarray:
-    """``U diag(values) V^T`` with random orthonormal U (rows x k) and V (k x k)."""
-    k = values.shape[-1]
-    return np.stack([_orthonormal(rng, rows, k) * s @ _orthonormal(rng, k, k).T for s in values])
-
-
-def _singular_test_matrices() -> dict[str, np.ndarray]:
-    rng = np.random.default_rng(SEED)
-    ill = np.geomspace(1.0, 1.0 / ILL_CONDITIONING, 3) * rng.uniform(1e-3, 1e3, (200, 1))
-    deficient = np.column_stack([rng.uniform(0.5, 2.0, (100, 2)), np.zeros(100)])
-    duplicated = rng.normal(size=(50, 6, 3))
-    duplicated[:, :, 2] = duplicated[:, :, 0]
-    zero_column = rng.normal(size=(50, 6, 3))
-    zero_column[:, :, 1] = 0.0
-    return {
-        "random": rng.normal(size=(1000, 6, 3)),
-        "scaled": rng.normal(size=(100, 6, 3)) * 10.0 ** rng.uniform(-250, 250, (100, 1, 1)),
-        "ill-conditioned": _from_singular_values(rng, ill),
-        "rank-deficient": np.concatenate(
-            [_from_singular_values(rng, deficient), duplicated, zero_column, np.zeros((1, 6, 3))]
-        ),
-    }
-
-
-@pytest.mark.parametrize(
-    ("case", "relative_smallest"),
-    [("random", True), ("scaled", True), ("ill-conditioned", False), ("rank-deficient", False)],
-)
-def test_singular_value_range_matches_lapack(case: str, relative_smallest: bool) -> None:
-    """Largest to 1e-12 relative; smallest to 1e-12 relative to the largest (normwise), and
-    to 1e-12 relative to itself for well-conditioned matrices.
-
-    NOTE: the smallest cannot agree relatively when the matrix is ill-conditioned: rounding
-    the entries of ``U diag V^T`` already moves it by about ``eps * sigma_max``, and both
-    algorithms are (only) backward stable, so they agree to that (at kappa = 1e8, ~1e-8
-    relative; against 40-digit arithmetic LAPACK is itself ~5e-9 off there).
-    """
-    matrices = _singular_test_matrices()[case]
-    smallest, largest = singular_value_range(matrices)
-    expected = np.linalg.svd(matrices, compute_uv=False)
-    scale = np.maximum(expected[:, 0], 1e-300)
-    assert (np.abs(largest - expected[:, 0]) / scale).max() < SINGULAR_TOLERANCE
-    assert (np.abs(smallest - expected[:, -1]) / scale).max() < SINGULAR_TOLERANCE
-    if relative_smallest:
-        relative = np.abs(smallest - expected[:, -1]) / expected[:, -1]
-        assert relative.max() < SINGULAR_TOLERANCE
-    assert (smallest <= largest).all()
-
-
-def test_singular_value_range_of_a_zero_column_is_zero() -> None:
-    """So that ``condition_numbers`` gives inf (other rank deficiencies give ~eps * sigma_max)."""
-    matrices = _singular_test_matrices()["rank-deficient"][-51:]  # a zero column, then zeros
-    smallest, largest = singular_value_range(matrices)
-    assert (smallest == 0.0).all()
-    assert (largest[:-1] > 0.0).all() and largest[-1] == 0.0
-
-
-def test_singular_value_range_is_relatively_accurate_for_graded_matrices() -> None:
-    """Columns scaled over 8 decades (kappa ~ 1e8): every singular value to full precision,
-    where LAPACK's bidiagonalisation may lose up to ``eps * kappa`` on the smallest."""
-    mpmath = pytest.importorskip("mpmath")
-    mpmath.mp.dps = 40
-    rng = np.random.default_rng(SEED)
-    for _ in range(50):
-        columns = np.array([1.0, 1e-4, 1e-8])[rng.permutation(3)]
-        matrix = rng.normal(size=(6, 3)) * columns
-        exact = mpmath.svd_r(mpmath.matrix(matrix.tolist()), compute_uv=False)
-        smallest, largest = singular_value_range(matrix)
-        assert abs(smallest / float(min(exact)) - 1.0) < SINGULAR_TOLERANCE
-        assert abs(largest / float(max(exact)) - 1.0) < SINGULAR_TOLERANCE
-
-
-@pytest.mark.parametrize(
-    ("shape", "expected"), [((4, 3, 6, 3), (4, 3)), ((5, 2), ()), ((0, 6, 3), (0,))]
-)
-def test_singular_value_range_keeps_the_batch_shape(
-    shape: tuple[int, ...], expected: tuple[int, ...]
+def test_cache_key_hashes_the_c_sources(
+    arm: RobotDescription, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    matrices = np.random.default_rng(SEED).normal(size=shape)
-    smallest, largest = singular_value_range(matrices)
-    assert smallest.shape == largest.shape == expected
-    reference = np.linalg.svd(matrices, compute_uv=False)
-    np.testing.assert_allclose(smallest, reference[..., -1], rtol=SINGULAR_TOLERANCE)
-    np.testing.assert_allclose(largest, reference[..., 0], rtol=SINGULAR_TOLERANCE)
+    key = library_key(arm, "gcc")
+    original = native.source_text
 
+    def edited(name: str) -> str:
+        return original(name) + ("\n" if name == "iso_parallel.h" else "")
 
-def test_singular_value_range_threads_give_identical_results() -> None:
-    matrices = np.random.default_rng(SEED).normal(size=(3000, 6, 3))
-    one = singular_value_range(matrices, threads=1)
-    four = singular_value_range(matrices, threads=4)
-    np.testing.assert_array_equal(one[0], four[0])
-    np.testing.assert_array_equal(one[1], four[1])
-
-
-def test_singular_value_range_reads_strided_input() -> None:
-    wide = np.random.default_rng(SEED).normal(size=(20, 6, 6))
-    smallest, largest = singular_value_range(wide[:, :, ::2])
-    reference = np.linalg.svd(wide[:, :, ::2], compute_uv=False)
-    np.testing.assert_allclose(smallest, reference[:, -1], rtol=SINGULAR_TOLERANCE)
-    np.testing.assert_allclose(largest, reference[:, 0], rtol=SINGULAR_TOLERANCE)
-
-
-@pytest.mark.parametrize("shape", [(6,), (3, 6), (8, 7), (65, 3), (6, 0)])
-def test_singular_value_range_rejects_bad_shapes(shape: tuple[int, ...]) -> None:
-    with pytest.raises(ModelError, match=r"needs \(\.\.\., m, k\) matrices with 1 <= k <= 6"):
-        singular_value_range(np.zeros(shape))
-
-
-@pytest.mark.parametrize("value", [np.nan, np.inf])
-def test_singular_value_range_rejects_non_finite_matrices(value: float) -> None:
-    matrices = np.random.default_rng(SEED).normal(size=(10, 6, 3))
-    matrices[[2, 7], 1, 1] = value
-    with pytest.raises(ModelError, match="2 of 10 matrices contain NaN or infinite"):
-        singular_value_range(matrices)
-
-
-def test_singular_value_range_falls_back_to_numpy(monkeypatch: pytest.MonkeyPatch) -> None:
-    matrices = _singular_test_matrices()["random"][:50]
-    compiled_values = singular_value_range(matrices)
-    monkeypatch.setattr(compiled, "_SINGULAR", [None])
-    fallback = singular_value_range(matrices)
-    np.testing.assert_allclose(fallback[0], compiled_values[0], rtol=SINGULAR_TOLERANCE)
-    np.testing.assert_allclose(fallback[1], compiled_values[1], rtol=SINGULAR_TOLERANCE)
-    matrices[3, 0, 0] = np.nan
-    with pytest.raises(ModelError, match="1 of 50 matrices contain NaN or infinite"):
-        singular_value_range(matrices)
+    monkeypatch.setattr(native, "source_text", edited)
+    assert library_key(arm, "gcc") != key

@@ -60,7 +60,12 @@ def test_the_wheel_carries_every_shipped_data_file(wheel):
         if path.is_file()
     }
     assert shipped and {"isodesign/configs/robots/puma560.yaml"} <= shipped
+    c_sources = {
+        f"isodesign/{path.relative_to(REPO / 'isodesign').as_posix()}"
+        for path in (REPO / "isodesign" / "dynamics" / "csrc").iterdir()
+    }
     assert shipped <= set(zipfile.ZipFile(wheel).namelist())
+    assert c_sources and c_sources <= set(zipfile.ZipFile(wheel).namelist())
 
 
 def test_installed_wheel_analyses_the_builtin_puma_outside_the_checkout(venv, tmp_path):

@@ -1,0 +1,212 @@
+/* isodesign batch driver of one robot's dynamics.
+
+   Included after the CasADi-generated joint_space and a definition of ISO_N (the joint
+   count), so both are compiled as one translation unit. For each configuration it evaluates
+   joint_space and, for 6-joint arms, turns the flat output into the operational terms at
+   once (R = A J^-1, g, the velocity forms, the conditioning of J), so no (N, K)
+   intermediate is formed. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "iso_parallel.h"
+
+#define ISO_M 6
+#define ISO_P (4 * ISO_N + 1)
+#define ISO_J (ISO_N * ISO_N)
+#define ISO_G (ISO_J + ISO_M * ISO_N)
+#define ISO_GAMMA (ISO_G + ISO_N)
+#define ISO_H (ISO_GAMMA + ISO_N * ISO_N * ISO_N)
+#define ISO_K (ISO_H + ISO_M * ISO_N * ISO_N)
+#define ISO_MAX_ARGS 16
+
+/* One-sided (Hestenes) Jacobi: sigma_min / sigma_max of the 6 x n row-major matrix m.
+   Column norms are updated through each rotation and recomputed at the end. */
+static double iso_conditioning(const double* m) {
+  double a[ISO_N][ISO_M], norm[ISO_N];
+  int i, j, k, sweep;
+  for (j = 0; j < ISO_N; ++j) {
+    norm[j] = 0;
+    for (i = 0; i < ISO_M; ++i) {
+      a[j][i] = m[i * ISO_N + j];
+      norm[j] += a[j][i] * a[j][i];
+    }
+  }
+  for (sweep = 0; sweep < 30; ++sweep) {
+    int rotated = 0;
+    for (i = 0; i < ISO_N - 1; ++i)
+      for (j = i + 1; j < ISO_N; ++j) {
+        double gamma = 0, zeta, t, c, s;
+        for (k = 0; k < ISO_M; ++k) gamma += a[i][k] * a[j][k];
+        if (gamma == 0.0 || fabs(gamma) <= 1e-15 * sqrt(norm[i] * norm[j])) continue;
+        rotated = 1;
+        zeta = (norm[j] - norm[i]) / (2.0 * gamma);
+        t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+        c = 1.0 / sqrt(1.0 + t * t);
+        s = c * t;
+        for (k = 0; k < ISO_M; ++k) {
+          double x = a[i][k], y = a[j][k];
+          a[i][k] = c * x - s * y;
+          a[j][k] = s * x + c * y;
+        }
+        norm[i] -= t * gamma;
+        norm[j] += t * gamma;
+      }
+    if (!rotated) break;
+  }
+  {
+    double smin = INFINITY, smax = 0.0;
+    for (j = 0; j < ISO_N; ++j) {
+      double value = 0;
+      for (k = 0; k < ISO_M; ++k) value += a[j][k] * a[j][k];
+      value = sqrt(value);
+      if (value < smin) smin = value;
+      if (value > smax) smax = value;
+    }
+    return smax > 0.0 ? smin / smax : 0.0;
+  }
+}
+
+/* Gauss-Jordan inverse with partial pivoting of the row-major 6 x 6 m; 1 if singular. */
+static int iso_invert(const double* m, double* inv) {
+  double a[ISO_M][2 * ISO_M];
+  int i, j, c, r;
+  for (i = 0; i < ISO_M; ++i)
+    for (j = 0; j < ISO_M; ++j) {
+      a[i][j] = m[i * ISO_M + j];
+      a[i][ISO_M + j] = i == j;
+    }
+  for (c = 0; c < ISO_M; ++c) {
+    int pivot = c;
+    double d;
+    for (r = c + 1; r < ISO_M; ++r)
+      if (fabs(a[r][c]) > fabs(a[pivot][c])) pivot = r;
+    if (a[pivot][c] == 0.0) return 1;
+    if (pivot != c)
+      for (j = 0; j < 2 * ISO_M; ++j) {
+        double x = a[c][j];
+        a[c][j] = a[pivot][j];
+        a[pivot][j] = x;
+      }
+    d = 1.0 / a[c][c];
+    for (j = 0; j < 2 * ISO_M; ++j) a[c][j] *= d;
+    for (r = 0; r < ISO_M; ++r) {
+      double f = a[r][c];
+      if (r == c || f == 0.0) continue;
+      for (j = 0; j < 2 * ISO_M; ++j) a[r][j] -= f * a[c][j];
+    }
+  }
+  for (i = 0; i < ISO_M; ++i)
+    for (j = 0; j < ISO_M; ++j) inv[i * ISO_M + j] = a[i][ISO_M + j];
+  return 0;
+}
+
+/* R = A J^-1, g, Mhat_i = J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1 from one flat output. */
+static void iso_operational(const double* flat, double tolerance, double* refl, double* grav,
+                            double* forms, double* cond, unsigned char* singular) {
+  double inv[ISO_M * ISO_M], sym[ISO_M][ISO_N][ISO_N], inner[ISO_N][ISO_N], half[ISO_N][ISO_M];
+  int i, j, k, l, a, b;
+  *cond = iso_conditioning(flat + ISO_J);
+  *singular = !(*cond >= tolerance) || iso_invert(flat + ISO_J, inv);
+  if (*singular) {
+    for (i = 0; i < ISO_N * ISO_M; ++i) refl[i] = NAN;
+    for (i = 0; i < ISO_N; ++i) grav[i] = NAN;
+    for (i = 0; i < ISO_N * ISO_M * ISO_M; ++i) forms[i] = NAN;
+    return;
+  }
+  for (i = 0; i < ISO_N; ++i) {
+    grav[i] = flat[ISO_G + i];
+    for (j = 0; j < ISO_M; ++j) {
+      double sum = 0;
+      for (k = 0; k < ISO_N; ++k) sum += flat[i * ISO_N + k] * inv[k * ISO_M + j];
+      refl[i * ISO_M + j] = sum;
+    }
+  }
+  for (l = 0; l < ISO_M; ++l)
+    for (j = 0; j < ISO_N; ++j)
+      for (k = 0; k < ISO_N; ++k)
+        sym[l][j][k] = 0.5 * (flat[ISO_H + (l * ISO_N + j) * ISO_N + k]
+                              + flat[ISO_H + (l * ISO_N + k) * ISO_N + j]);
+  for (i = 0; i < ISO_N; ++i) {
+    double* form = forms + i * ISO_M * ISO_M;
+    for (j = 0; j < ISO_N; ++j)
+      for (k = 0; k < ISO_N; ++k) {
+        double sum = flat[ISO_GAMMA + (i * ISO_N + j) * ISO_N + k];
+        for (l = 0; l < ISO_M; ++l) sum -= refl[i * ISO_M + l] * sym[l][j][k];
+        inner[j][k] = sum;
+      }
+    for (j = 0; j < ISO_N; ++j)
+      for (b = 0; b < ISO_M; ++b) {
+        double sum = 0;
+        for (k = 0; k < ISO_N; ++k) sum += inner[j][k] * inv[k * ISO_M + b];
+        half[j][b] = sum;
+      }
+    for (a = 0; a < ISO_M; ++a)
+      for (b = a; b < ISO_M; ++b) {
+        double x = 0, y = 0;
+        for (j = 0; j < ISO_N; ++j) {
+          x += inv[j * ISO_M + a] * half[j][b];
+          y += inv[j * ISO_M + b] * half[j][a];
+        }
+        form[a * ISO_M + b] = form[b * ISO_M + a] = 0.5 * (x + y);
+      }
+  }
+}
+
+typedef struct {
+  const double* q;
+  const double* p;
+  double tolerance;
+  double *flat, *refl, *grav, *forms, *cond;
+  unsigned char* singular;
+} iso_batch;
+
+/* Configurations [start, stop) of one batch; 0 on success. */
+static long iso_batch_slice(void* context, long start, long stop) {
+  iso_batch* t = (iso_batch*)context;
+  casadi_int n_arg, n_res, n_iw, n_w;
+  const casadi_real* arg[ISO_MAX_ARGS];
+  casadi_real* res[ISO_MAX_ARGS];
+  casadi_int* iw;
+  casadi_real* w;
+  double local[ISO_K];
+  long k, status = 0;
+  joint_space_work(&n_arg, &n_res, &n_iw, &n_w);
+  if (n_arg > ISO_MAX_ARGS || n_res > ISO_MAX_ARGS) return 2;
+  iw = (casadi_int*)malloc(sizeof(casadi_int) * (n_iw + 1));
+  w = (casadi_real*)malloc(sizeof(casadi_real) * (n_w + 1));
+  arg[1] = t->p;
+  for (k = start; k < stop; ++k) {
+    double* out = t->flat ? t->flat + k * ISO_K : local;
+    arg[0] = t->q + k * ISO_N;
+    res[0] = out;
+    if (joint_space(arg, res, iw, w, 0)) {
+      status = 1;
+      break;
+    }
+    if (t->refl)
+      iso_operational(out, t->tolerance, t->refl + k * ISO_N * ISO_M, t->grav + k * ISO_N,
+                      t->forms + k * ISO_N * ISO_M * ISO_M, t->cond + k, t->singular + k);
+  }
+  free(iw);
+  free(w);
+  return status;
+}
+
+/* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
+   with refl/grav/forms/cond/singular (n == 6 only): the operational terms. 0 on success. */
+CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
+                                         double tolerance, double* flat, double* refl,
+                                         double* grav, double* forms, double* cond,
+                                         unsigned char* singular, int threads) {
+  iso_batch batch;
+  batch.q = q;
+  batch.p = p;
+  batch.tolerance = tolerance;
+  batch.flat = flat;
+  batch.refl = refl;
+  batch.grav = grav;
+  batch.forms = forms;
+  batch.cond = cond;
+  batch.singular = singular;
+  return iso_parallel_for(iso_batch_slice, &batch, count, threads, 64) != 0;
+}
