@@ -1,4 +1,4 @@
-"""Analysis speed benchmark (issue 6): compiled batch path against a per-configuration pinocchio loop.
+"""Analysis speed benchmark: compiled batch path against a per-configuration pinocchio loop.
 
 Prints, for the PUMA 560 on this machine:
 

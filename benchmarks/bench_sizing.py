@@ -1,6 +1,6 @@
 """Sizing benchmark: convex sizing over 20,000 PUMA 560 configurations, the NLP over 2,000.
 
-Targets (issue 6, 2 cores): convex < 10 s, NLP < 2 min. Run ``python benchmarks/bench_sizing.py``
+Targets (2 cores): convex < 10 s, NLP < 2 min. Run ``python benchmarks/bench_sizing.py``
 (``--convex N`` and ``--nlp N`` change the counts). Prints the times of each stage.
 """
 

@@ -1,4 +1,4 @@
-# The paper's "+15 %" question, answered optimally (issue 5).
+# The paper's "+15 %" question, answered optimally.
 #
 # Bowling & Khatib (1995, Fig. 13) raise the torque bounds of joints 2 and 3 by 15 %. That adds
 # 0.15 * (183.26 + 87.0102) = 40.54 N*m of joint-side torque. This study spends the same added

@@ -1,4 +1,4 @@
-# The paper's "+15 %" question over a workspace sweep (issue 5): the same added joint-side
+# The paper's "+15 %" question over a workspace sweep: the same added joint-side
 # torque as +15 % on joints 2 and 3 (40.54 N*m), spent optimally over all six joints so that the
 # worst configuration of the grid gains the most. The grid avoids singular configurations
 # (q5 >= 30 deg; sizing for isotropy at a singular configuration is infeasible, and says so).

@@ -5,7 +5,7 @@
 #          of the PUMA 560 Arm", ICRA 1986 - kinematics (modified DH), link masses, centres of mass,
 #          inertias, gear ratios, "motor + drive inertia at the joint" (cross-read from P. Corke's
 #          toolbox models/mdl_puma560akb.m and S. Menon's SCL specs/Puma/Puma-AKB86.xml; see
-#          shared/reference/puma560_akb.md).
+#          the repository's docs/method.md, "The PUMA 560 data").
 #   [BK95] A. Bowling, O. Khatib, "Analysis of the Acceleration Characteristics of Non-Redundant
 #          Manipulators", IROS 1995 - motor-side torque bounds (max minus breakaway, N*m).
 #   [RTB]  P. Corke, Robotics Toolbox for MATLAB, models/mdl_puma560.m, qlim (degrees). Joints 2

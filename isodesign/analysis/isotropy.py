@@ -1,7 +1,7 @@
 """Isotropic accelerations a, b and the sustainable speed e_max, batched over configurations.
 
 For row ``i`` of ``E_v``, ``E_w`` and the slacks ``s+ = 1 - g_tilde``, ``s- = 1 + g_tilde``
-(METHOD.md):
+(docs/method.md, *Isotropic accelerations* and *Velocity terms*):
 
 .. math::
 

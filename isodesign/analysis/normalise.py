@@ -1,4 +1,4 @@
-"""Normalisation of the operational terms by the torque bounds (METHOD.md, eq. 12).
+"""Normalisation of the operational terms by the torque bounds (docs/method.md, *Normalisation by the torque bounds*).
 
 With half-width ``h = (upper - lower) / 2`` and centre ``c = (upper + lower) / 2`` the
 normalised torque ``(tau - c) / h`` lies in ``[-1, 1]^n``; asymmetric bounds therefore shift

@@ -1,6 +1,6 @@
 """The a-b-e isotropic surface: its facets and its a-e and b-e boundary curves.
 
-Every actuator i contributes two planar facets in (a, b, e^2) (METHOD.md):
+Every actuator i contributes two planar facets in (a, b, e^2) (docs/method.md, *Velocity terms*):
 
 .. math::
 

@@ -1,6 +1,6 @@
 """Compiled, cached, batched evaluation of one robot's joint-space terms, and the fast path.
 
-The ``joint_space`` CasADi function (A, J, g, Gamma, H; METHOD.md "Evaluating it fast") is
+The ``joint_space`` CasADi function (A, J, g, Gamma, H; docs/method.md, *Evaluating it fast*) is
 generated as C and compiled together with the batch driver ``csrc/joint_space_driver.c``
 into a cached shared library (:mod:`isodesign.dynamics.native`). The cache key hashes what
 the code depends on — the robot's geometry and inertia constants, the casadi version, the C

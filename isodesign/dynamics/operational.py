@@ -1,4 +1,4 @@
-"""Batched NumPy operational-space terms from joint-space terms (METHOD.md).
+"""Batched NumPy operational-space terms from joint-space terms (docs/method.md, *Velocity terms*).
 
 .. math::
 

@@ -2,8 +2,8 @@
 
 The model is isodesign's own (the ``pin`` wheel has no ``pinocchio.casadi``): base-frame
 forward kinematics, a composite-rigid-body mass matrix, gravity from composite first moments,
-and the velocity terms from Christoffel symbols and the kinematic Hessian (METHOD.md,
-"Evaluating it fast"):
+and the velocity terms from Christoffel symbols and the kinematic Hessian (docs/method.md,
+*Velocity terms*):
 
 .. math::
 
@@ -252,7 +252,7 @@ def _quadratic_forms(flat: ca.SX, x: ca.SX) -> ca.SX:
 
 @dataclass(frozen=True, eq=False)
 class OperationalExpressions:
-    """Normalised operational terms of METHOD.md as CasADi expressions (SX, MX or DM).
+    """Normalised operational terms of docs/method.md as CasADi expressions (SX, MX or DM).
 
     With ``N = diag(2 / (upper - lower))`` and the bound centre ``c = (upper + lower) / 2``
     (so symmetric bounds give ``N = diag(1 / tau_bound)`` and ``c = 0``).

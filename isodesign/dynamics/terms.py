@@ -54,7 +54,7 @@ class JointSpaceTerms:
 
 @dataclass(frozen=True, eq=False)
 class OperationalTerms(ConfigurationBatch):
-    """Un-normalised operational-space terms of METHOD.md at N configurations.
+    """Un-normalised operational-space terms of docs/method.md at N configurations.
 
     With ``R = A J^-1``: ``tau = R @ [vdot; wdot] + theta^T Mhat_i theta + g`` for
     ``theta = [v; w] = J qd``.

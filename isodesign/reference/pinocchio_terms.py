@@ -1,6 +1,6 @@
 """Operational-space terms from pinocchio, one configuration at a time (the independent reference).
 
-This is deliberately the straightforward path of METHOD.md: ``crba``, the frame Jacobian,
+This is deliberately the straightforward path of docs/method.md (*Evaluating it fast*): ``crba``, the frame Jacobian,
 ``computeGeneralizedGravity`` and, for the velocity forms, 21 gravity-free ``rnea`` calls that
 polarise the quadratic form
 

@@ -1,7 +1,7 @@
 """Convex actuator sizing (cvxpy + Clarabel): minimum cost, maximum scale under a budget, Pareto.
 
 The design variable is the symmetric joint-side torque bound ``tau`` (``-tau <= torque <= tau``);
-rotor inertias and gear ratios are fixed, so (METHOD.md, "From analysis to sizing") every
+rotor inertias and gear ratios are fixed, so (docs/method.md, *From analysis to sizing*) every
 requirement is linear in ``tau`` and in ``(a, b, e^2)``:
 
 .. math::

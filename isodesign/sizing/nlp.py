@@ -5,7 +5,7 @@ The joint-side bound is ``tau_i = |G_i| m_i``; the rotor inertia ``J_i(m_i)`` an
 ``M_i(m_i)`` follow the motor family (:mod:`isodesign.sizing.motors`); the reflected inertia
 ``d_i = G_i^2 J_i`` and the mass motor i+1 adds to link i enter the dynamics through the exact
 affine basis of :mod:`isodesign.sizing.affine`. Constraints, for every configuration ``k``,
-joint ``i`` and face (METHOD.md):
+joint ``i`` and face (docs/method.md, *Motors that grow, and gears*):
 
 .. math::
 

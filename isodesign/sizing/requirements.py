@@ -1,6 +1,6 @@
 """Per-configuration required-torque coefficients: the isotropic surface, un-normalised.
 
-METHOD.md, "From analysis to sizing": with ``R = A J^-1`` split into rows ``r_v,i``, ``r_w,i``,
+docs/method.md, *From analysis to sizing*: with ``R = A J^-1`` split into rows ``r_v,i``, ``r_w,i``,
 gravity ``g_i`` and the weighted velocity forms ``Qhat_i = W^-1/2 Mhat_i W^-1/2``, the
 requirement ``(a, b, e)`` is met at a configuration iff, for every joint ``i``,
 

@@ -24,7 +24,7 @@ SIZING_COLUMNS = (
     "rotor_inertia [kg*m^2]",
     "binding_configs",
 )
-"""The leading columns of ``sizing.csv`` (issue 5); more follow."""
+"""The leading columns of ``sizing.csv``; more follow."""
 
 
 @dataclass(frozen=True, eq=False)

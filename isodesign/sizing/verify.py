@@ -20,7 +20,7 @@ from isodesign.sizing.requirements import (
 )
 
 VERIFY_TOLERANCE = 1e-6
-"""Relative tolerance of the re-verification (issue 5)."""
+"""Relative tolerance of the re-verification (docs/method.md, *Re-verification*)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.errors import ConfigError
+
 RANDOM_BLOCK = 65_536
 """Rows drawn per seeded generator of a random set."""
 
@@ -55,8 +57,10 @@ def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBloc
         )
     elif kind == "random":
         q = _random_rows(spec, start, stop)
-    else:  # pragma: no cover - the schema rules it out
-        raise ValueError(f"unknown configuration kind {kind!r}")
+    else:  # the schema rules it out; a hand-made recipe may not
+        raise ConfigError(
+            f"unknown configuration kind {kind!r} (list, grid or random)", key="configurations.kind"
+        )
     q = q.reshape(len(ids), len(spec["limits"]))
     return ConfigurationBlock(ids, q, _in_limits(q, spec["limits"]))
 

@@ -7,7 +7,7 @@ import pinocchio as pin
 
 from isodesign.description.robot import Actuator, Inertial, Joint, RobotDescription
 
-# Modified DH (alpha_{i-1}, a_{i-1}, d_i) and drives of /work/shared/reference/puma560_akb.md.
+# Modified DH (alpha_{i-1}, a_{i-1}, d_i) and drives of the AKB PUMA 560 (docs/method.md, *The PUMA 560 data*).
 _PUMA_DH = [
     (0.0, 0.0, 0.0),
     (-np.pi / 2, 0.0, 0.2435),

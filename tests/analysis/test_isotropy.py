@@ -117,7 +117,7 @@ def test_tool_offset_leaves_a_unchanged_and_shears_E_w(robot_name, request):
     assert np.allclose(iso_far.a_iso, iso_near.a_iso, rtol=SCALE_TOLERANCE)
     assert np.array_equal(iso_far.a_limit_joint, iso_near.a_limit_joint)
     assert np.allclose(iso_far.kappa_Ev, iso_near.kappa_Ev, rtol=1e-8)
-    # E_w -> E_w + E_v [r]x with r the offset in the base frame (METHOD.md); R_v is the same
+    # E_w -> E_w + E_v [r]x with r the offset in the base frame (docs/method.md, *Other characteristics*); R_v is the same
     r_base = _tool_offset_in_base(robot, q[0], offset)
     cross = np.array(
         [[0, -r_base[2], r_base[1]], [r_base[2], 0, -r_base[0]], [-r_base[1], r_base[0], 0]]

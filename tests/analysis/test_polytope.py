@@ -13,7 +13,7 @@ from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 
 POLYTOPE_AGREEMENT = 1e-6
-"""Required relative agreement of the optimised and closed-form a (issue 3) [-]."""
+"""Required relative agreement of the optimised and closed-form a [-]."""
 
 
 @pytest.mark.parametrize("robot_name", ["puma", "arm"])

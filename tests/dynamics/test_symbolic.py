@@ -1,4 +1,4 @@
-"""The CasADi model against pinocchio, finite differences and the physics of METHOD.md."""
+"""The CasADi model against pinocchio, finite differences and the physics of docs/method.md."""
 
 from __future__ import annotations
 

@@ -19,9 +19,9 @@ from isodesign.sizing.requirements import (
 from isodesign.sizing.verify import verify_design
 
 CLOSED_FORM_TOLERANCE = 1e-6
-"""Relative agreement of the LP optimum with the closed form (issue 5)."""
+"""Relative agreement of the LP optimum with the closed form."""
 VERIFY_TOLERANCE = 1e-6
-"""Relative tolerance of the re-analysis (issue 5)."""
+"""Relative tolerance of the re-analysis."""
 BINDING_TOLERANCE = 1e-6
 """Relative margin under which a configuration counts as binding."""
 ZERO_TORQUE = 1e-9

@@ -17,7 +17,7 @@ from isodesign.sizing.spec import SizingSpec
 AFFINE_TOLERANCE = 1e-9
 """Relative agreement of the affine basis with a direct evaluation of the modified robot."""
 NLP_CONVEX_TOLERANCE = 1e-5
-"""The NLP without motor scaling and with fixed gears reproduces the convex optimum (issue 5)."""
+"""The NLP without motor scaling and with fixed gears reproduces the convex optimum."""
 BINDING_TOLERANCE = 1e-6
 REQUIREMENTS = {"a_iso": 2.0, "b_iso": 5.0, "e_max": 0.5}
 MOTOR_SPEED = 300.0

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
+from isodesign.errors import ConfigError
 from isodesign.study.blocks import RANDOM_BLOCK, make_block
 from isodesign.study.loader import load_study
 
@@ -105,3 +106,8 @@ def test_random_does_not_depend_on_chunking(tmp_path: Path) -> None:
     smaller = random_study(tmp_path, 100, 3).block(0, 100).q
     np.testing.assert_array_equal(smaller, whole[:100])
     assert math.isclose(float(np.abs(whole - parts).max()), EXACT)
+
+
+def test_unknown_kind_in_a_block_recipe_is_a_config_error() -> None:
+    with pytest.raises(ConfigError, match=r"configurations\.kind: unknown configuration kind"):
+        make_block({"kind": "spiral", "limits": [(-1.0, 1.0)]}, 0, 1)
