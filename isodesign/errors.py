@@ -34,16 +34,12 @@ class ModelError(IsodesignError):
     """A robot model cannot be built or evaluated (e.g. a chain that is not serial)."""
 
 
-class InfeasibleDesignError(IsodesignError):
-    """No design meets the requirements; carries the result for inspection."""
-
-    def __init__(self, message: str, result: object | None = None):
-        self.result = result
-        super().__init__(message)
-
-
 class SolverError(IsodesignError):
-    """A numerical solver failed for a reason other than infeasibility."""
+    """A numerical solver failed for a reason other than infeasibility.
+
+    A sizing that finds no design is not an error: it returns a result whose status says why
+    (``infeasible`` when proven, ``solver_error`` when the solver failed).
+    """
 
     def __init__(self, message: str, result: object | None = None):
         self.result = result

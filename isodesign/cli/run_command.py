@@ -18,7 +18,8 @@ from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
 from isodesign.study.loader import Study, load_study, study_configuration
 from isodesign.study.requirements import format_violations
-from isodesign.study.runner import ProgressCallback, StudyResult, run_study
+from isodesign.study.result import StudyResult
+from isodesign.study.runner import ProgressCallback, run_study
 
 EXIT_REQUIREMENT_VIOLATED = 1
 

@@ -1,6 +1,12 @@
 """Actuator sizing: convex (cvxpy + Clarabel) and nonlinear (CasADi + IPOPT) optimisation of
 torque bounds, motors and gear ratios against isotropic-acceleration requirements.
 
+Where things are: ``spec`` (the ``sizing:`` block), ``objectives`` (the table of methods and
+objectives: add one there), ``problem`` (the block applied to a robot), ``requirements`` (the
+per-configuration torque rows), ``convex`` / ``convex_method`` and ``nlp`` / ``nlp_method``
+(the methods), ``solution`` (one solve's outcome), ``result`` (re-verified result),
+``table`` (``sizing.csv``), ``run`` (the entry point).
+
 Names are imported lazily, so validating a study's ``sizing:`` block (``isodesign.sizing.spec``)
 does not pay for importing cvxpy and CasADi.
 """
@@ -11,13 +17,15 @@ from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
     "ConvexSizing": "convex",
-    "ConvexSolution": "convex",
+    "ConvexSolution": "solution",
+    "METHODS": "objectives",
+    "OBJECTIVES": "objectives",
     "RequirementCoefficients": "requirements",
     "RequirementLevels": "requirements",
     "requirement_coefficients": "requirements",
+    "SizingProblem": "problem",
     "SizingResult": "result",
-    "write_sizing_table": "result",
-    "write_sizing_tables": "result",
+    "write_sizing_tables": "table",
     "size_design": "run",
     "SizingSpec": "spec",
     "Verification": "verify",

@@ -22,8 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.compiled import evaluate_operational
+from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.terms import OperationalTerms
-from isodesign.sizing.design import sized_robot
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,31 +75,18 @@ def nominal_pi(robot: RobotDescription) -> FloatArray:
 
 
 def _evaluator(robot: RobotDescription, q: FloatArray):
-    """``f(rotor_inertia, carried_mass) -> OperationalTerms``: the compiled path with design
-    parameters ``p`` if available, else pinocchio on the modified description."""
-    try:
-        from isodesign.dynamics.compiled import evaluate_operational
-        from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
-    except ImportError:
-        from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
-
-        def slow(rotor: FloatArray, carried: FloatArray) -> OperationalTerms:
-            variant = sized_robot(
-                robot, torque_bound=robot.torque_upper, rotor_inertia=rotor, carried_mass=carried
-            )
-            return operational_terms_pinocchio(variant, q)
-
-        return slow
+    """``f(rotor_inertia, carried_mass) -> OperationalTerms``: the compiled path with the
+    design parameters ``p`` set."""
     layout = DesignParameters(robot.dof)
     p0 = nominal_parameters(robot)
 
-    def fast(rotor: FloatArray, carried: FloatArray) -> OperationalTerms:
+    def evaluate(rotor: FloatArray, carried: FloatArray) -> OperationalTerms:
         p = p0.copy()
         p[layout.rotor_inertia] = rotor
         p[layout.carried_mass] = carried
         return evaluate_operational(robot, q, p)
 
-    return fast
+    return evaluate
 
 
 def affine_terms(robot: RobotDescription, q: FloatArray) -> AffineTerms:

@@ -18,57 +18,22 @@ from __future__ import annotations
 
 import time
 import warnings
-from dataclasses import dataclass
 
 import cvxpy as cp
 import numpy as np
 import pandas as pd
 
-from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.sizing.design import baseline_bounds
+from isodesign.description.robot import FloatArray
+from isodesign.errors import ConfigError
+from isodesign.sizing.problem import SizingProblem, joint_values
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.solution import ConvexSolution
 
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 """Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""
 
 FEASIBILITY_TOLERANCE = 1e-9
 """Relative slack under which a closed-form requirement counts as exceeding a cap."""
-
-
-@dataclass(frozen=True, eq=False)
-class ConvexSolution:
-    """The outcome of one convex solve.
-
-    Attributes:
-        status: ``optimal``, ``optimal_inaccurate``, ``infeasible`` or ``solver_error``.
-        torque_bound: (n,) symmetric joint-side bounds [N*m]; NaN unless a solution is present.
-        scale: The requirement scale ``t`` of ``max_scale`` (None for ``min_cost``).
-        levels: The requirement levels the bounds meet (scaled for ``max_scale``).
-        objective: Cost of the bounds (``min_cost``) or ``t`` (``max_scale``).
-        iterations: Solver iterations.
-        solve_time: Solver time [s] (cvxpy's ``solver_stats``).
-        wall_time: Time including cvxpy's parameter update [s].
-        message: Human-readable outcome (the responsible joint and configuration if infeasible).
-        limiting_joint: 1-based joint responsible for infeasibility, if known.
-        limiting_config: 0-based configuration responsible for infeasibility, if known.
-    """
-
-    status: str
-    torque_bound: FloatArray
-    scale: float | None
-    levels: RequirementLevels
-    objective: float
-    iterations: int
-    solve_time: float
-    wall_time: float
-    message: str = ""
-    limiting_joint: int | None = None
-    limiting_config: int | None = None
-
-    @property
-    def found(self) -> bool:
-        return self.status in ("optimal", "optimal_inaccurate")
 
 
 def _timed_solve(problem: cp.Problem) -> tuple[float, str | None]:
@@ -122,8 +87,8 @@ class ConvexSizing:
         self.n = n
         self.gear_ratios = np.abs(np.asarray(gear_ratios, dtype=float))
         self.cost = np.ones(n) if cost is None else np.asarray(cost, dtype=float)
-        self.caps = _optional(caps, n, np.inf)
-        self.lower_bounds = _optional(lower_bounds, n, 0.0)
+        self.caps = joint_values(caps, n, np.inf)
+        self.lower_bounds = joint_values(lower_bounds, n, 0.0)
         self.shared_motors = tuple(tuple(g) for g in shared_motors)
         self.baseline = None if baseline is None else np.asarray(baseline, dtype=float)
         # Joint torques differ by orders of magnitude: solve for tau / unit (well scaled).
@@ -138,18 +103,18 @@ class ConvexSizing:
         self._max_scale: dict[tuple[float, float, float, bytes], tuple] = {}
 
     @classmethod
-    def from_spec(
-        cls, spec: SizingSpec, coefficients: RequirementCoefficients, robot: RobotDescription
+    def from_problem(
+        cls, problem: SizingProblem, coefficients: RequirementCoefficients
     ) -> ConvexSizing:
-        """The problem a study's ``sizing:`` block states, on top of ``robot``'s own bounds."""
+        """The LPs of ``problem`` (on top of its robot's own bounds) at ``coefficients``."""
         return cls(
             coefficients,
-            gear_ratios=robot.gear_ratios,
-            cost=None if spec.cost is None else np.asarray(spec.cost, float),
-            caps=spec.caps,
-            lower_bounds=spec.lower_bounds,
-            shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
-            baseline=baseline_bounds(robot),
+            gear_ratios=problem.robot.gear_ratios,
+            cost=problem.cost,
+            caps=problem.caps,
+            lower_bounds=problem.lower_bounds,
+            shared_motors=problem.shared_motors,
+            baseline=problem.baseline,
         )
 
     # ----- closed form and diagnosis -------------------------------------------------------
@@ -212,19 +177,7 @@ class ConvexSizing:
         joint: int | None,
         config: int | None,
     ) -> ConvexSolution:
-        return ConvexSolution(
-            status,
-            np.full(self.n, np.nan),
-            None,
-            levels,
-            np.nan,
-            0,
-            0.0,
-            0.0,
-            message,
-            joint,
-            config,
-        )
+        return ConvexSolution.failure(status, self.n, levels, message, joint=joint, config=config)
 
     # ----- min cost --------------------------------------------------------------------------
     def _build_min_cost(self) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
@@ -284,15 +237,14 @@ class ConvexSizing:
             return self._failure(status, levels, message, joint, config)
         stats = problem.solver_stats
         return ConvexSolution(
-            status,
-            np.asarray(tau.value, dtype=float),
-            None,
-            levels,
-            float(problem.value),
-            int(stats.num_iters or 0),
-            float(stats.solve_time or 0.0),
-            wall,
-            "minimum cost bounds found",
+            status=status,
+            torque_bound=np.asarray(tau.value, dtype=float),
+            levels=levels,
+            objective=float(problem.value),
+            iterations=int(stats.num_iters or 0),
+            solve_time=float(stats.solve_time or 0.0),
+            wall_time=wall,
+            message="minimum cost bounds found",
         )
 
     def pareto(self, levels: RequirementLevels, scales: list[float]) -> pd.DataFrame:
@@ -320,7 +272,7 @@ class ConvexSizing:
         """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere, adding at most
         ``budget`` of ``budget_cost @ (tau - baseline)`` (ones: added joint-side torque [N*m])."""
         if self.baseline is None:
-            raise ValueError("max_scale needs the baseline bounds")
+            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
         singular = self._singular_problem(levels)
         if singular is not None:
             return singular
@@ -348,15 +300,15 @@ class ConvexSizing:
         scale = float(t.value)
         stats = problem.solver_stats
         return ConvexSolution(
-            status,
-            np.asarray(tau.value, dtype=float),
-            scale,
-            levels.scaled(max(scale, 0.0)),
-            scale,
-            int(stats.num_iters or 0),
-            float(stats.solve_time or 0.0),
-            wall,
-            "maximum requirement scale found",
+            status=status,
+            torque_bound=np.asarray(tau.value, dtype=float),
+            levels=levels.scaled(max(scale, 0.0)),
+            scale=scale,
+            objective=scale,
+            iterations=int(stats.num_iters or 0),
+            solve_time=float(stats.solve_time or 0.0),
+            wall_time=wall,
+            message="maximum requirement scale found",
         )
 
     def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
@@ -403,14 +355,6 @@ class ConvexSizing:
             f"(configuration {config}); the budget {budget:.6g} cannot cover {spent:.6g} "
             "or a cap is below it",
         )
-
-
-def _optional(values: FloatArray | None, n: int, default: float) -> FloatArray:
-    if values is None:
-        return np.full(n, default)
-    array = np.array([default if v is None else v for v in values], dtype=float)
-    array[np.isnan(array)] = default
-    return array
 
 
 def _relative_excess(need: FloatArray, caps: FloatArray) -> FloatArray:

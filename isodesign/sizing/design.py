@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from isodesign.description.robot import FloatArray, Inertial, RobotDescription
+from isodesign.errors import ModelError
 
 NEGLIGIBLE_MASS = 1e-9
 """Carried masses below this [kg] (solver round-off around zero) are not added."""
@@ -25,7 +26,7 @@ def with_point_mass(inertial: Inertial, mass: float, position: FloatArray) -> In
         return inertial
     total = inertial.mass + mass
     if total <= 0.0:
-        raise ValueError(f"a carried mass of {mass} kg leaves the link with {total} kg")
+        raise ModelError(f"a carried mass of {mass} kg leaves the link with {total} kg")
     position = np.asarray(position, dtype=float)
     com = (inertial.mass * inertial.com + mass * position) / total
 

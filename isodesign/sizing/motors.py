@@ -90,14 +90,3 @@ class MotorFamily(BaseModel):
         positive = mass > 0
         smallest[positive] = (mass[positive] / self.mass_coefficient) ** (1.0 / self.mass_exponent)
         return smallest
-
-
-def carried_masses(added: FloatArray) -> FloatArray:
-    """Per-link carried mass [kg] from per-joint added motor mass: motor i+1 rides on link i.
-
-    Joint 1's motor sits on the base; the last link carries no motor.
-    """
-    added = np.asarray(added, dtype=float)
-    carried = np.zeros_like(added)
-    carried[:-1] = added[1:]
-    return carried

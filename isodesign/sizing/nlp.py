@@ -44,15 +44,11 @@ import casadi as ca
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.sizing.affine import AffineTerms, affine_terms
-from isodesign.sizing.convex import ConvexSizing, ConvexSolution
+from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.motors import MotorFamily
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    requirement_coefficients,
-    weighted_velocity_forms,
-)
-from isodesign.sizing.result import SizingResult
+from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.requirements import requirement_coefficients, weighted_velocity_forms
 from isodesign.sizing.spec import SizingSpec
 
 CONVERGED = 1e-9
@@ -114,38 +110,26 @@ class NlpSizing:
     """The NLP over a study's configurations (see the module docstring).
 
     Args:
-        robot: The robot (nominal motors, gears, bounds).
-        affine: The affine basis of its operational terms at the configurations.
-        levels: The requirements met together.
-        spec: The sizing block (objective, cost, caps, lower bounds, shared motors, options).
-        weights: Velocity weights ``W`` (identity if None).
+        problem: The sizing problem (robot, requirements, costs, caps, shared motors, options).
+        affine: The affine basis of the robot's operational terms at the configurations.
     """
 
-    def __init__(
-        self,
-        robot: RobotDescription,
-        affine: AffineTerms,
-        levels: RequirementLevels,
-        spec: SizingSpec,
-        weights: FloatArray | None,
-    ):
+    def __init__(self, problem: SizingProblem, affine: AffineTerms):
+        robot, spec, weights = problem.robot, problem.spec, problem.weights
         n = robot.dof
-        self.robot, self.affine, self.levels, self.spec = robot, affine, levels, spec
+        self.robot, self.affine, self.levels, self.spec = robot, affine, problem.levels, spec
+        levels = problem.levels
         self.weights = weights
         self.family: MotorFamily = spec.nlp.motors
         self.gear0 = np.abs(robot.gear_ratios)
-        self.baseline = np.minimum(robot.torque_upper, -robot.torque_lower)
+        self.baseline = problem.baseline
         self.motor0 = self.baseline / self.gear0
         self.rotor0 = robot.rotor_inertias
         # Motor i sits on link i-1 (joint 1's on the base, which carries anything).
         carrier = np.array([np.inf] + [j.inertial.mass for j in robot.joints[:-1]])
         self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
-        self.cost = np.ones(n) if spec.cost is None else np.asarray(spec.cost, float)
-        self.caps = np.array([np.inf if c is None else c for c in (spec.caps or [None] * n)], float)
-        self.lower = np.array(
-            [0.0 if c is None else c for c in (spec.lower_bounds or [None] * n)], float
-        )
-        self.groups = [[j - 1 for j in g] for g in spec.shared_motors]
+        self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
+        self.groups = [list(g) for g in problem.shared_motors]
         regular = ~affine.base.singular
         forms_w = np.sqrt(np.asarray(weights, float)) if weights is not None else np.ones(6)
         self.q_base = weighted_velocity_forms(affine.base, weights)
@@ -328,12 +312,7 @@ class NlpSizing:
                 g_terms.append(y[other] - y[group[0]] + offset)  # log of the motor torques
                 lbg.append(np.zeros(1))
                 ubg.append(np.zeros(1))
-        if self.spec.objective == "min_mass":
-            objective = ca.sum1(self.family.mass(motor, ca.DM(self.motor0))) / float(
-                np.sum(self.family.mass(self.motor0, self.motor0))
-            )
-        else:
-            objective = ca.dot(ca.DM(self.cost), tau) / float(self.cost @ self.baseline)
+        objective = objective_form("nlp", self.spec.objective)(self, motor, tau)
         lbx, ubx = self.variable_bounds()
         y_lo, y_hi = np.log(lbx), np.log(ubx)
         y0 = np.log(np.clip(x0[: 2 * n], lbx, ubx))
@@ -512,98 +491,14 @@ class NlpSizing:
             rows.add((int(k), int(j), int(f)), cut if self.levels.e > 0 else None)
 
 
-def size_nlp(
-    spec: SizingSpec,
-    robot: RobotDescription,
-    q: FloatArray,
-    levels: RequirementLevels,
-    *,
-    weights: FloatArray | None = None,
-) -> SizingResult:
-    """Nonlinear sizing of ``robot`` at ``q`` (see the module docstring)."""
-    from isodesign.sizing.run import finish
+def cost_objective(nlp: NlpSizing, motor, tau):
+    """``min_cost``: cost of the joint-side bounds relative to the robot's own."""
+    del motor
+    return ca.dot(ca.DM(nlp.cost), tau) / float(nlp.cost @ nlp.baseline)
 
-    started = time.perf_counter()
-    affine = affine_terms(robot, q)
-    coefficients = requirement_coefficients(affine.base, weights)
-    convex = ConvexSizing.from_spec(spec, coefficients, robot)
-    warm = convex.min_cost(levels)
-    manifest: dict[str, object] = {
-        "method": "nlp",
-        "objective": spec.objective,
-        "solver": "IPOPT (CasADi, exact derivatives)",
-        "requirements": {"a_iso": levels.a, "b_iso": levels.b, "e_max": levels.e},
-        "configurations": int(np.atleast_2d(q).shape[0]),
-        "warm_start": {"status": warm.status, "objective_value": warm.objective},
-        "motor_family": spec.nlp.motors.model_dump(),
-    }
-    common = {
-        "weights": weights,
-        "tables": {},
-        "started": started,
-        "cost": convex.cost,
-        "caps": convex.caps,
-        "lower_bounds": convex.lower_bounds,
-    }
-    if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
-        return finish(spec, robot, q, warm, manifest=manifest, **common)
-    nlp = NlpSizing(robot, affine, levels, spec, weights)
-    n = robot.dof
-    if warm.found:
-        x0 = np.concatenate(
-            [warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)]
-        )
-    else:
-        # Infeasible with the present motors and gears (caps): other gears may still work.
-        x0 = np.ones(2 * n)
-    wall = time.perf_counter()
-    status, x, info = nlp.solve(x0)
-    wall = time.perf_counter() - wall
-    motor, gear, tau, rotor, added = nlp.design(x)
-    masses = nlp.family.mass(motor, nlp.motor0)
-    manifest.update(
-        rounds=info["rounds"],
-        active_rows=info["active_rows"],
-        ipopt_status=info["ipopt_status"],
-        max_relative_violation=info["max_relative_violation"],
-        feasibility_phase=info["feasibility_phase"],
-        speed_limited_gears=[int(j) + 1 for j in np.flatnonzero(nlp.joint_speed_limited)],
-        total_motor_mass_kg=float(np.sum(masses)),
-    )
-    objective = float(np.sum(masses)) if spec.objective == "min_mass" else float(convex.cost @ tau)
-    found = status in ("optimal", "optimal_inaccurate")
-    joint, config = None, None
-    message = f"IPOPT: {info['ipopt_status']} after {info['rounds']} round(s)"
-    if not found:
-        joint, config, message = nlp.diagnose(x)
-    motor_limit, gear_limit = nlp.at_limits(x)
-    manifest.update(
-        motor_torque_at_range_limit=[int(j) + 1 for j in np.flatnonzero(motor_limit)],
-        gear_ratio_at_range_limit=[int(j) + 1 for j in np.flatnonzero(gear_limit)],
-    )
-    solution = ConvexSolution(
-        status,
-        tau if found else np.full(n, np.nan),
-        None,
-        levels,
-        objective if found else np.nan,
-        int(info["iterations"]),
-        float(info["solve_time"]),
-        wall,
-        message,
-        joint,
-        config,
-    )
-    return finish(
-        spec,
-        robot,
-        q,
-        solution,
-        manifest=manifest,
-        gear_ratio=gear,
-        rotor_inertia=rotor,
-        carried_mass=np.concatenate([added[1:], [0.0]]),
-        motor_mass=masses,
-        at_variable_limit=motor_limit | gear_limit,
-        **common,
-    )
+
+def mass_objective(nlp: NlpSizing, motor, tau):
+    """``min_mass``: total motor mass relative to the robot's own motors."""
+    del tau
+    nominal = float(np.sum(nlp.family.mass(nlp.motor0, nlp.motor0)))
+    return ca.sum1(nlp.family.mass(motor, ca.DM(nlp.motor0))) / nominal

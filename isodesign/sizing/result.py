@@ -1,39 +1,50 @@
-"""The result of a sizing run and its tables (``sizing.csv`` and companions)."""
+"""The result of a sizing run: the solution re-verified by re-analysis, with its tables."""
 
 from __future__ import annotations
 
-import os
-import tempfile
-from dataclasses import dataclass, field
-from pathlib import Path
+import time
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pandas as pd
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.sizing.verify import Verification
-
-FLOAT_FORMAT = "%.10g"
-"""Float format of the written tables (fixed, so reruns are byte-identical)."""
-
-SIZING_COLUMNS = (
-    "joint",
-    "torque_bound [N*m]",
-    "motor_torque_bound [N*m]",
-    "gear_ratio [-]",
-    "rotor_inertia [kg*m^2]",
-    "binding_configs",
-)
-"""The leading columns of ``sizing.csv``; more follow."""
+from isodesign.sizing.comparison import compare_designs
+from isodesign.sizing.design import sized_robot
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.singular import singular_joint
+from isodesign.sizing.solution import FOUND, ConvexSolution
+from isodesign.sizing.table import design_table
+from isodesign.sizing.verify import Verification, verify_design
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
+class MotorChoice:
+    """What the NLP chose besides the bounds (None fields: the robot's own).
+
+    Attributes:
+        gear_ratio: (n,) gear ratios [-] (signs of the robot's applied).
+        rotor_inertia: (n,) motor-side rotor inertias [kg*m^2].
+        carried_mass: (n,) mass added to link i at joint i+1's origin [kg].
+        motor_mass: (n,) motor masses [kg].
+        at_variable_limit: (n,) joints whose motor torque or gear ratio sits at its range limit.
+    """
+
+    gear_ratio: FloatArray | None = None
+    rotor_inertia: FloatArray | None = None
+    carried_mass: FloatArray | None = None
+    motor_mass: FloatArray | None = None
+    at_variable_limit: np.ndarray | None = None
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
 class SizingResult:
     """A sized design, or why there is none.
 
     Attributes:
-        status: ``optimal``, ``optimal_inaccurate``, ``infeasible``, ``solver_error`` or
-            ``not_verified`` (a solution whose re-analysis misses a requirement).
+        status: ``optimal``, ``optimal_inaccurate``, ``infeasible`` (proven), ``solver_error``
+            or ``not_verified`` (a solution whose re-analysis misses a requirement).
         robot: The sized robot (symmetric bounds, new rotors, gears and carried motor masses);
             None without a solution.
         torque_bound: (n,) joint-side symmetric bounds [N*m] (NaN without a solution).
@@ -43,7 +54,7 @@ class SizingResult:
         binding_configs: (n,) configurations at which each joint's requirement is active.
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
-        table: ``sizing.csv`` as a DataFrame (one row per joint).
+        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design.
         manifest: Plain data for run.json (objective, solver, status, iterations, times, ...).
         message: Human-readable outcome.
         limiting_joint: 1-based joint responsible for infeasibility, if known.
@@ -61,7 +72,7 @@ class SizingResult:
     binding_configs: np.ndarray
     objective: float
     scale: float | None
-    table: pd.DataFrame
+    table: pd.DataFrame | None
     manifest: dict[str, object]
     message: str = ""
     limiting_joint: int | None = None
@@ -71,34 +82,149 @@ class SizingResult:
 
     @property
     def found(self) -> bool:
-        return self.status in ("optimal", "optimal_inaccurate")
+        return self.status in FOUND
 
+    @classmethod
+    def from_solution(
+        cls,
+        problem: SizingProblem,
+        solution: ConvexSolution,
+        *,
+        manifest: dict[str, object],
+        started: float,
+        tables: dict[str, pd.DataFrame] | None = None,
+        motors: MotorChoice | None = None,
+        reference_levels: RequirementLevels | None = None,
+    ) -> SizingResult:
+        """Re-verify ``solution`` by re-analysis, count binding configurations, build tables.
 
-def _atomic_csv(frame: pd.DataFrame, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", newline="") as stream:
-            frame.to_csv(stream, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-
-
-def write_sizing_table(result: SizingResult, path: str | Path) -> Path:
-    """Write ``result.table`` to ``path`` (atomically) and return the path."""
-    target = Path(path)
-    _atomic_csv(result.table, target)
-    return target
-
-
-def write_sizing_tables(result: SizingResult, out_dir: str | Path) -> list[Path]:
-    """Write ``sizing.csv`` and ``sizing_<name>.csv`` for every extra table into ``out_dir``."""
-    directory = Path(out_dir)
-    written = [write_sizing_table(result, directory / "sizing.csv")]
-    for name, frame in sorted(result.tables.items()):
-        target = directory / f"sizing_{name}.csv"
-        _atomic_csv(frame, target)
-        written.append(target)
-    return written
+        Args:
+            problem: The problem solved.
+            solution: The method's solution.
+            manifest: The method's entries of run.json.
+            started: ``time.perf_counter()`` when the sizing began.
+            tables: Extra tables (``pareto`` ...), completed here with ``comparison``.
+            motors: The NLP's motors and gears (None: the robot's own).
+            reference_levels: The levels the comparison table scales (default the solution's).
+        """
+        robot, q, n = problem.robot, problem.q, problem.dof
+        motors = MotorChoice() if motors is None else motors
+        tables = {} if tables is None else dict(tables)
+        gear = (
+            robot.gear_ratios
+            if motors.gear_ratio is None
+            else np.sign(robot.gear_ratios) * np.abs(motors.gear_ratio)
+        )
+        rotors = robot.rotor_inertias if motors.rotor_inertia is None else motors.rotor_inertia
+        masses = np.full(n, np.nan) if motors.motor_mass is None else motors.motor_mass
+        limited = (
+            np.zeros(n, bool) if motors.at_variable_limit is None else motors.at_variable_limit
+        )
+        if (
+            not solution.found
+            and solution.limiting_joint is None
+            and "singular" in solution.message
+        ):
+            assert solution.limiting_config is not None
+            joint = singular_joint(robot, q[solution.limiting_config])
+            solution = replace(
+                solution,
+                limiting_joint=joint,
+                message=f"{solution.message}; joint {joint} would need unbounded torque first",
+            )
+        manifest = {
+            **manifest,
+            **solution.details,
+            "status": solution.status,
+            "objective_value": float(solution.objective)
+            if np.isfinite(solution.objective)
+            else None,
+            "scale": solution.scale,
+            "iterations": solution.iterations,
+            "solve_time_s": solution.solve_time,
+            "message": solution.message,
+            "limiting_joint": solution.limiting_joint,
+            "limiting_config": solution.limiting_config,
+        }
+        common = {
+            "torque_bound": solution.torque_bound,
+            "gear_ratio": gear,
+            "rotor_inertia": rotors,
+            "motor_mass": masses,
+            "objective": solution.objective,
+            "scale": solution.scale,
+            "tables": tables,
+        }
+        if not solution.found:
+            manifest["total_time_s"] = time.perf_counter() - started
+            return cls(
+                status=solution.status,
+                robot=None,
+                binding_configs=np.zeros(n, int),
+                table=None,
+                manifest=manifest,
+                message=solution.message,
+                limiting_joint=solution.limiting_joint,
+                limiting_config=solution.limiting_config,
+                **common,
+            )
+        design = sized_robot(
+            robot,
+            torque_bound=solution.torque_bound,
+            gear_ratio=gear,
+            rotor_inertia=rotors,
+            carried_mass=motors.carried_mass,
+        )
+        verification = verify_design(design, q, solution.levels, weights=problem.weights)
+        tolerance = problem.spec.binding_tolerance
+        binding = np.sum(verification.margin <= tolerance, axis=0).astype(int)
+        status, message = solution.status, solution.message
+        if not verification.met:
+            config, joint = verification.worst
+            status = "not_verified"
+            message = (
+                f"re-analysis misses the requirement at configuration {config}, joint {joint} "
+                f"(relative margin {verification.worst_margin:.3g})"
+            )
+        manifest.update(
+            status=status,
+            message=message,
+            verified=bool(verification.met),
+            worst_relative_margin=verification.worst_margin,
+            total_time_s=time.perf_counter() - started,
+        )
+        if problem.spec.compare_with_scale is not None:
+            scale = np.asarray(problem.spec.compare_with_scale, dtype=float)
+            designs = {"base": robot, "scaled": robot.with_torque_scale(scale), "optimal": design}
+            reference = solution.levels if reference_levels is None else reference_levels
+            comparison = compare_designs(designs, q, reference, weights=problem.weights)
+            tables["comparison"] = comparison
+            manifest["comparison"] = comparison.to_dict(orient="records")
+        if "pareto" in tables:
+            manifest["pareto"] = tables["pareto"].to_dict(orient="records")
+        table = design_table(
+            bound=solution.torque_bound,
+            gear=gear,
+            rotors=rotors,
+            binding=binding,
+            cost=problem.cost,
+            caps=problem.caps,
+            lower_bounds=problem.lower_bounds,
+            masses=masses,
+            nominal=problem.baseline,
+            groups=problem.shared_motors,
+            margin=verification.margin,
+            at_variable_limit=limited,
+            above_nominal=problem.spec.budget is not None,
+            tolerance=tolerance,
+        )
+        return cls(
+            status=status,
+            robot=design,
+            binding_configs=binding,
+            table=table,
+            manifest=manifest,
+            message=message,
+            verification=verification,
+            **common,
+        )

@@ -8,21 +8,15 @@ joint with the largest ``|(A v)_i| / tau_i`` needs unbounded torque first.
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.reference.pinocchio_model import build_pinocchio_model
+from isodesign.dynamics.compiled import compiled_model
 
 
 def singular_joint(robot: RobotDescription, q: FloatArray) -> int:
     """The 1-based joint whose required torque diverges first at configuration ``q`` [rad]."""
-    reference = build_pinocchio_model(robot)
-    config = np.asarray(q, dtype=float)
-    mass = np.array(pin.crba(reference.model, reference.data, config))
-    mass = np.triu(mass) + np.triu(mass, 1).T
-    jacobian = pin.computeFrameJacobian(
-        reference.model, reference.data, config, reference.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
-    )
+    terms = compiled_model(robot).evaluate(np.atleast_2d(np.asarray(q, dtype=float)))
+    mass, jacobian = terms.mass_matrix[0], terms.jacobian[0]
     direction = np.linalg.svd(jacobian)[2][-1]
     bounds = np.minimum(robot.torque_upper, -robot.torque_lower)
     return int(np.argmax(np.abs(mass @ direction) / bounds)) + 1

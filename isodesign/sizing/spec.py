@@ -3,8 +3,8 @@
 Example::
 
     sizing:
-      method: convex              # convex | nlp
-      objective: min_cost         # min_cost | max_scale | min_mass (nlp only)
+      method: convex              # convex | nlp (isodesign.sizing.objectives.METHODS)
+      objective: min_cost         # min_cost | max_scale | min_mass (nlp only): OBJECTIVES
       requirements: {a_iso: 5.0, b_iso: 20.0, e_max: 0.5}   # met together, everywhere
       cost: [1, 1, 1, 1, 1, 1]    # per joint, on the joint-side torque bound [1/(N*m)]
       caps: [200, 300, 150, null, null, null]               # joint side [N*m]
@@ -19,9 +19,10 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
 from isodesign.sizing.motors import MotorFamily
+from isodesign.sizing.objectives import check_combination, check_method, check_objective
 
 
 class _Strict(BaseModel):
@@ -118,8 +119,8 @@ class NlpSpec(_Strict):
 class SizingSpec(_Strict):
     """The ``sizing:`` block of a study (see the module docstring)."""
 
-    method: Literal["convex", "nlp"] = "convex"
-    objective: Literal["min_cost", "max_scale", "min_mass"] = "min_cost"
+    method: str = "convex"
+    objective: str = "min_cost"
     requirements: RequirementSpec
     velocity_weights: list[PositiveFloat] | None = Field(default=None, min_length=6, max_length=6)
     cost: list[PositiveFloat] | None = None
@@ -132,18 +133,21 @@ class SizingSpec(_Strict):
     binding_tolerance: float = Field(default=1e-6, gt=0.0, lt=1.0)
     nlp: NlpSpec = NlpSpec()
 
+    @field_validator("method")
+    @classmethod
+    def _known_method(cls, value: str) -> str:
+        return check_method(value)
+
+    @field_validator("objective")
+    @classmethod
+    def _known_objective(cls, value: str) -> str:
+        return check_objective(value)
+
     @model_validator(mode="after")
     def _consistent(self) -> SizingSpec:
-        if self.objective == "max_scale" and self.budget is None:
-            raise ValueError("objective max_scale needs a budget")
-        if self.objective != "max_scale" and self.budget is not None:
-            raise ValueError(f"budget is only used by objective max_scale, not {self.objective}")
-        if self.objective == "min_mass" and self.method != "nlp":
-            raise ValueError("objective min_mass needs method nlp (motor masses are NLP variables)")
-        if self.objective == "min_mass" and not self.nlp.motors.scaling:
+        check_combination(self.method, self.objective, self.budget is not None)
+        if self.method == "nlp" and self.objective == "min_mass" and not self.nlp.motors.scaling:
             raise ValueError("objective min_mass needs motor scaling (nlp.motors.scaling: true)")
-        if self.method == "nlp" and self.objective == "max_scale":
-            raise ValueError("method nlp supports objectives min_cost and min_mass")
         seen: set[int] = set()
         for group in self.shared_motors:
             if len(group) < 2:

@@ -19,7 +19,7 @@ from isodesign._lazy import lazy_exports
 _EXPORTS = {
     "Study": "loader",
     "load_study": "loader",
-    "StudyResult": "runner",
+    "StudyResult": "result",
     "run_study": "runner",
     "RequirementReport": "requirements",
     "check_requirements": "requirements",

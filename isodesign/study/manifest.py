@@ -9,11 +9,11 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from isodesign.atomic import atomic_write_text
 from isodesign.study.loader import Study
-from isodesign.study.tables import atomic_write_text
 
 if TYPE_CHECKING:
-    from isodesign.study.runner import StudyResult
+    from isodesign.study.result import StudyResult
 
 PACKAGES = (
     "isodesign",

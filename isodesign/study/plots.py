@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.atomic import atomic_file
 from isodesign.errors import SolverError
 from isodesign.study.chunks import STATUSES, DesignTask
 from isodesign.study.loader import Study
-from isodesign.study.tables import atomic_file
 
 MAP_METRICS = (("a_iso", "a_iso [m/s^2]"), ("b_iso", "b_iso [rad/s^2]"), ("e_max", "e_max [-]"))
 

@@ -9,13 +9,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import STATUSES
 from isodesign.study.loader import Study, study_configuration
 from isodesign.study.requirements import UNITS, format_violations
-from isodesign.study.tables import atomic_write_text
 
 if TYPE_CHECKING:
-    from isodesign.study.runner import StudyResult
+    from isodesign.study.result import StudyResult
 
 HEADLINE = (("a_iso", "a_limit_joint"), ("b_iso", "b_limit_joint"), ("e_max", "e_limit_joint"))
 

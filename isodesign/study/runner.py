@@ -11,82 +11,28 @@ from __future__ import annotations
 import hashlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
 
+from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
 from isodesign.study.backends import Backend, check_backend_options, make_backend
 from isodesign.study.chunks import STATUSES, ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import SIZED_VARIANT, Study
 from isodesign.study.manifest import write_manifest
 from isodesign.study.report import headline_rows, write_report
-from isodesign.study.requirements import RequirementReport, check_requirements
-from isodesign.study.tables import (
-    AB_CURVE_COLUMNS,
-    ChunkStore,
-    atomic_file,
-    atomic_write_text,
-    isotropy_columns,
-    merge_table,
-)
+from isodesign.study.requirements import check_requirements
+from isodesign.study.result import StudyResult
+from isodesign.study.tables import AB_CURVE_COLUMNS, ChunkStore, isotropy_columns, merge_table
+
+if TYPE_CHECKING:
+    from isodesign.sizing.result import SizingResult
 
 ProgressCallback = Callable[[int, int], None]
 """Called with (chunks done, chunks in total) after every chunk."""
-
-SIZING_FLOAT_FORMAT = "%.10g"
-
-
-@dataclass(frozen=True)
-class SizingOutcome:
-    """What the study's sizing block produced (``None`` fields when there is no design)."""
-
-    status: str
-    robot: RobotDescription | None
-    table: Any
-    manifest: dict[str, Any]
-    extra_tables: dict[str, Any] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class StudyResult:
-    """The outcome of :func:`run_study`.
-
-    Attributes:
-        out_dir: The output directory.
-        study_hash: Hash of the normalised study.
-        files: Output files by role (``isotropy``, ``ab_curve``, ``report``, ``manifest`` ...).
-        plots: PNG files written.
-        requirements: The gate's verdicts, if the study states requirements.
-        sizing: The sizing outcome, if the study has a sizing block.
-        chunks: Chunks in the run.
-        chunks_resumed: Chunks taken from a previous, interrupted run.
-        status_counts: Per variant, rows per status.
-        timings: Wall times [s] of the stages.
-        headline: Per variant and quantity, min/median/max and the worst configuration
-            (:func:`isodesign.study.report.headline_rows`).
-    """
-
-    out_dir: Path
-    study_hash: str
-    files: dict[str, Path]
-    plots: tuple[Path, ...]
-    requirements: RequirementReport | None
-    sizing: SizingOutcome | None
-    chunks: int
-    chunks_resumed: int
-    status_counts: dict[str, dict[str, int]]
-    timings: dict[str, float] = field(default_factory=dict)
-    headline: tuple[dict[str, Any], ...] = ()
-
-    @property
-    def passed(self) -> bool:
-        """True unless a requirement is violated or the sizing found no design."""
-        sizing_ok = self.sizing is None or self.sizing.robot is not None
-        return sizing_ok and (self.requirements is None or self.requirements.passed)
 
 
 def _design(robot: RobotDescription, variants: list[tuple[str, np.ndarray]]) -> DesignTask:
@@ -109,22 +55,18 @@ def _designs(study: Study) -> list[DesignTask]:
     return [_design(robot, variants) for robot, variants in groups.values()]
 
 
-def _size(study: Study) -> SizingOutcome | None:
+def _size(study: Study) -> SizingResult | None:
     if study.spec.sizing is None:
         return None
     from isodesign.sizing.run import size_design
 
     block = study.configurations.block(0, study.configurations.count)
-    result = size_design(
+    return size_design(
         study.spec.sizing,
         study.robot,
         block.q[block.in_limits],
         study.path.parent,
         weights=study.weights,
-    )
-    extra = {f"sizing_{name}": table for name, table in getattr(result, "tables", {}).items()}
-    return SizingOutcome(
-        str(result.status), result.robot, result.table, dict(result.manifest), extra
     )
 
 
@@ -185,16 +127,6 @@ def _merge_tables(
     if "ab_curve" in study.spec.analyses:
         files["ab_curve"] = out / "ab_curve.csv"
         merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
-    return files
-
-
-def _write_sizing_tables(sizing: SizingOutcome, out: Path) -> dict[str, Path]:
-    tables = {} if sizing.table is None else {"sizing": sizing.table}
-    files = {}
-    for name, table in {**tables, **sizing.extra_tables}.items():
-        files[name] = out / f"{name}.csv"
-        with atomic_file(files[name]) as stream:
-            stream.write(table.to_csv(index=False, float_format=SIZING_FLOAT_FORMAT).encode())
     return files
 
 
@@ -270,7 +202,9 @@ def run_study(
     summaries = {name: store.summary(indices, name) for name in variants}
     timings["merge"] = time.perf_counter() - stage
     if sizing is not None:
-        files.update(_write_sizing_tables(sizing, out))
+        from isodesign.sizing.table import write_sizing_tables
+
+        files.update(write_sizing_tables(sizing, out))
     requirements = None
     if study.spec.requirements is not None:
         requirements = check_requirements(study.spec.requirements, summaries)

@@ -1,7 +1,6 @@
-"""Result tables: column names with units, atomic writes, chunk files, the streaming merge.
+"""Result tables: column names with units, chunk files, the streaming merge.
 
-Every file is written to a temporary name in the same directory and renamed over the
-target, so a reader (or an interrupted run) never sees a truncated table. Chunk results live
+Every file is written atomically (:mod:`isodesign.atomic`). Chunk results live
 in ``DIR/.chunks/<run key>/chunk-NNNNNN.npz`` until the merge, which streams them per
 variant in chunk order into the final CSV.
 """
@@ -9,23 +8,21 @@ variant in chunk order into the final CSV.
 from __future__ import annotations
 
 import contextlib
-import os
 import shutil
-import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.atomic import atomic_file
 from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
 
 AB_CURVE_COLUMNS = ("variant", "config_id", "vertex", "b [rad/s^2]", "a [m/s^2]", "limit_joint")
 """Columns of ab_curve.csv (long form: one row per curve vertex, from b = 0 to a = 0)."""
 
 CHUNK_DIR = ".chunks"
-FILE_MODE = 0o644
 
 
 def isotropy_columns(dof: int) -> tuple[str, ...]:
@@ -44,33 +41,6 @@ def isotropy_columns(dof: int) -> tuple[str, ...]:
         "kappa_Ew [-]",
         "status",
     )
-
-
-@contextlib.contextmanager
-def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
-    """Open a temporary file next to ``path``; rename it over ``path`` only on success."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=".tmp", dir=target.parent
-    )
-    try:
-        os.chmod(temporary, FILE_MODE)
-        with os.fdopen(handle, "wb") as stream:
-            yield stream
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temporary)
-        raise
-
-
-def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
-    with atomic_file(path) as stream:
-        stream.write(text.encode())
 
 
 class ChunkStore:

@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from isodesign.dynamics.terms import OperationalTerms
+from isodesign.errors import ConfigError
 from isodesign.sizing.comparison import achievable_scale
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.design import sized_robot
@@ -117,7 +118,7 @@ def test_singular_terms_with_nan_do_not_leak(puma, puma_q):
     )
     coefficients = requirement_coefficients(nan)
     solution = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios).max_scale
-    with pytest.raises(ValueError, match="baseline"):
+    with pytest.raises(ConfigError, match="baseline"):
         solution(LEVELS, 1.0)
 
 

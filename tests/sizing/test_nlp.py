@@ -11,7 +11,8 @@ from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.nlp import NlpSizing
-from isodesign.sizing.run import requirement_levels, size_design
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.run import size_design
 from isodesign.sizing.spec import SizingSpec
 
 AFFINE_TOLERANCE = 1e-9
@@ -191,8 +192,7 @@ def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
     assert f"configuration {result.limiting_config}" in result.message
     # Certificate: no joint-1 motor at any gear in the range meets joint 1's requirement (the
     # other motors at their smallest, which carry the least mass).
-    levels = requirement_levels(spec)
-    nlp = NlpSizing(puma, affine_terms(puma, q), levels, spec, None)
+    nlp = NlpSizing(SizingProblem.from_spec(spec, puma, q), affine_terms(puma, q))
     lbx, ubx = nlp.variable_bounds()
     least = np.inf
     for gear in (0.5, 1.0, 2.0):

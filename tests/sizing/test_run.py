@@ -10,10 +10,11 @@ import pandas as pd
 import pytest
 
 from isodesign.errors import ConfigError
+from isodesign.sizing.problem import requirement_levels
 from isodesign.sizing.requirements import operational_terms, requirement_coefficients
-from isodesign.sizing.result import SIZING_COLUMNS, write_sizing_tables
-from isodesign.sizing.run import requirement_levels, size_design
+from isodesign.sizing.run import size_design
 from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.table import SIZING_COLUMNS, write_sizing_tables
 
 REQUIREMENTS = {"a_iso": 5.0, "b_iso": 20.0, "e_max": 0.5}
 VERIFY_TOLERANCE = 1e-6
@@ -49,7 +50,7 @@ def test_min_cost_result_table_and_reanalysis(puma, puma_q, tmp_path):
     assert result.manifest["solver"].startswith("CLARABEL")
     assert [row["status"] for row in result.manifest["pareto"]] == ["optimal"] * 3
     written = write_sizing_tables(result, tmp_path)
-    assert [p.name for p in written] == ["sizing.csv", "sizing_pareto.csv"]
+    assert [p.name for p in written.values()] == ["sizing.csv", "sizing_pareto.csv"]
     read = pd.read_csv(tmp_path / "sizing.csv")
     np.testing.assert_allclose(read["torque_bound [N*m]"], result.torque_bound, rtol=1e-9)
     assert not list(tmp_path.glob(".*.tmp"))
@@ -67,7 +68,7 @@ def test_infeasible_caps_reported_not_raised(puma, puma_q):
     assert result.robot is None
     assert (result.limiting_joint, result.limiting_config) == (2, int(np.argmax(required[:, 1])))
     assert result.manifest["limiting_joint"] == 2
-    assert len(result.table) == 6
+    assert result.table is None, "no design, no sizing.csv (the reasons are in the manifest)"
 
 
 def test_singular_configuration_reported(puma, puma_q):

@@ -7,15 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from isodesign.atomic import atomic_file, atomic_write_text
 from isodesign.study.chunks import ChunkResult
-from isodesign.study.tables import (
-    CHUNK_DIR,
-    ChunkStore,
-    atomic_file,
-    atomic_write_text,
-    isotropy_columns,
-    merge_table,
-)
+from isodesign.study.tables import CHUNK_DIR, ChunkStore, isotropy_columns, merge_table
 
 
 def test_isotropy_columns_begin_exactly() -> None:

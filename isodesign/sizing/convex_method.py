@@ -1,0 +1,54 @@
+"""The ``convex`` sizing method: fixed inertias, the torque bounds of an LP (cvxpy + Clarabel).
+
+Its objectives (registered in :mod:`isodesign.sizing.objectives`): :func:`min_cost` and
+:func:`max_scale`; ``pareto`` re-solves ``min_cost`` at scaled requirements.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pandas as pd
+
+from isodesign.sizing.convex import ConvexSizing
+from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.requirements import operational_terms, requirement_coefficients
+from isodesign.sizing.result import SizingResult
+from isodesign.sizing.solution import ConvexSolution
+
+SOLVER = "CLARABEL (cvxpy)"
+
+
+def min_cost(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
+    """The cheapest bounds meeting the requirements everywhere."""
+    return sizing.min_cost(problem.levels)
+
+
+def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
+    """The largest requirement scale the budget buys."""
+    budget, weights = problem.budget()
+    return sizing.max_scale(problem.levels, budget, weights)
+
+
+def size_convex(problem: SizingProblem) -> SizingResult:
+    """Size ``problem`` with the convex method (see the module docstring)."""
+    started = time.perf_counter()
+    coefficients = requirement_coefficients(
+        operational_terms(problem.robot, problem.q), problem.weights
+    )
+    sizing = ConvexSizing.from_problem(problem, coefficients)
+    solution = objective_form("convex", problem.spec.objective)(sizing, problem)
+    tables: dict[str, pd.DataFrame] = {}
+    if problem.spec.pareto is not None:
+        tables["pareto"] = sizing.pareto(problem.levels, list(problem.spec.pareto.scales))
+    manifest = problem.manifest("convex", SOLVER)
+    manifest["budget"] = problem.budget()[0] if problem.spec.budget is not None else None
+    return SizingResult.from_solution(
+        problem,
+        solution,
+        manifest=manifest,
+        started=started,
+        tables=tables,
+        reference_levels=problem.levels,
+    )

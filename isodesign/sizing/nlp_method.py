@@ -1,0 +1,93 @@
+"""The ``nlp`` sizing method: motors, gear ratios and carried motor masses under IPOPT.
+
+Warm-started from the convex (fixed-inertia) optimum; :class:`isodesign.sizing.nlp.NlpSizing`
+holds the problem and its solution loop.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from isodesign.sizing.affine import affine_terms
+from isodesign.sizing.convex import ConvexSizing
+from isodesign.sizing.nlp import NlpSizing
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.requirements import requirement_coefficients
+from isodesign.sizing.result import MotorChoice, SizingResult
+from isodesign.sizing.solution import ConvexSolution
+
+SOLVER = "IPOPT (CasADi, exact derivatives)"
+
+
+def size_nlp(problem: SizingProblem) -> SizingResult:
+    """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp`)."""
+    started = time.perf_counter()
+    robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
+    affine = affine_terms(robot, problem.q)
+    coefficients = requirement_coefficients(affine.base, problem.weights)
+    convex = ConvexSizing.from_problem(problem, coefficients)
+    warm = convex.min_cost(levels)
+    manifest = problem.manifest("nlp", SOLVER)
+    manifest.update(
+        warm_start={"status": warm.status, "objective_value": warm.objective},
+        motor_family=spec.nlp.motors.model_dump(),
+    )
+    if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
+        return SizingResult.from_solution(problem, warm, manifest=manifest, started=started)
+    nlp = NlpSizing(problem, affine)
+    if warm.found:
+        x0 = np.concatenate(
+            [warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)]
+        )
+    else:
+        # Infeasible with the present motors and gears (caps): other gears may still work.
+        x0 = np.ones(2 * n)
+    wall = time.perf_counter()
+    status, x, info = nlp.solve(x0)
+    wall = time.perf_counter() - wall
+    motor, gear, tau, rotor, added = nlp.design(x)
+    masses = nlp.family.mass(motor, nlp.motor0)
+    manifest.update(
+        rounds=info["rounds"],
+        active_rows=info["active_rows"],
+        ipopt_status=info["ipopt_status"],
+        max_relative_violation=info["max_relative_violation"],
+        feasibility_phase=info["feasibility_phase"],
+        speed_limited_gears=[int(j) + 1 for j in np.flatnonzero(nlp.joint_speed_limited)],
+        total_motor_mass_kg=float(np.sum(masses)),
+    )
+    objective = float(np.sum(masses)) if spec.objective == "min_mass" else float(convex.cost @ tau)
+    found = status in ("optimal", "optimal_inaccurate")
+    joint, config = None, None
+    message = f"IPOPT: {info['ipopt_status']} after {info['rounds']} round(s)"
+    if not found:
+        joint, config, message = nlp.diagnose(x)
+    motor_limit, gear_limit = nlp.at_limits(x)
+    manifest.update(
+        motor_torque_at_range_limit=[int(j) + 1 for j in np.flatnonzero(motor_limit)],
+        gear_ratio_at_range_limit=[int(j) + 1 for j in np.flatnonzero(gear_limit)],
+    )
+    solution = ConvexSolution(
+        status=status,
+        torque_bound=tau if found else np.full(n, np.nan),
+        levels=levels,
+        objective=objective if found else np.nan,
+        iterations=int(info["iterations"]),
+        solve_time=float(info["solve_time"]),
+        wall_time=wall,
+        message=message,
+        limiting_joint=joint,
+        limiting_config=config,
+    )
+    motors = MotorChoice(
+        gear_ratio=gear,
+        rotor_inertia=rotor,
+        carried_mass=np.concatenate([added[1:], [0.0]]),
+        motor_mass=masses,
+        at_variable_limit=motor_limit | gear_limit,
+    )
+    return SizingResult.from_solution(
+        problem, solution, manifest=manifest, started=started, motors=motors
+    )

@@ -1,0 +1,164 @@
+"""The sizing methods and objectives: one table each, read by validation and by dispatch.
+
+A **method** is a way of solving (``convex``: an LP in the torque bounds; ``nlp``: motors and
+gears under IPOPT); an **objective** is what it optimises. Each objective lists, per method that
+supports it, the function implementing its form in that method, as ``module:function`` so
+validating a study imports no solver. To add an objective, register one :class:`Objective`
+here (or from the module of a new method) and write its forms; the validation messages of
+``sizing.method`` / ``sizing.objective`` and :func:`isodesign.sizing.run.size_design` follow.
+
+The form a method expects:
+
+- ``convex``: ``form(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution``.
+- ``nlp``: ``form(nlp: NlpSizing, motor, tau) -> CasADi expression`` (the objective, about 1 at
+  the robot's own motors).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import import_module
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Method:
+    """A sizing method.
+
+    Attributes:
+        name: The ``sizing.method`` value.
+        entry: ``module:function`` solving a problem: ``(SizingProblem) -> SizingResult``.
+        description: One line for messages and docs.
+    """
+
+    name: str
+    entry: str
+    description: str
+
+
+@dataclass(frozen=True)
+class Objective:
+    """A sizing objective.
+
+    Attributes:
+        name: The ``sizing.objective`` value.
+        forms: Method name -> ``module:function`` implementing the objective in that method.
+        takes_budget: Needs ``sizing.budget`` (and no other objective accepts one).
+        description: One line for messages and docs.
+    """
+
+    name: str
+    forms: dict[str, str] = field(default_factory=dict)
+    takes_budget: bool = False
+    description: str = ""
+
+    @property
+    def methods(self) -> tuple[str, ...]:
+        return tuple(self.forms)
+
+
+METHODS: dict[str, Method] = {}
+"""Every sizing method by name."""
+OBJECTIVES: dict[str, Objective] = {}
+"""Every sizing objective by name."""
+
+
+def register_method(method: Method) -> Method:
+    """Add (or replace) a method."""
+    METHODS[method.name] = method
+    return method
+
+
+def register_objective(objective: Objective) -> Objective:
+    """Add an objective, or add the forms of an existing one (another method supporting it)."""
+    known = OBJECTIVES.get(objective.name)
+    if known is not None:
+        objective = Objective(
+            objective.name,
+            {**known.forms, **objective.forms},
+            known.takes_budget or objective.takes_budget,
+            known.description or objective.description,
+        )
+    OBJECTIVES[objective.name] = objective
+    return objective
+
+
+def resolve(target: str) -> Callable[..., Any]:
+    """The function named by ``module:function``."""
+    module, _, name = target.partition(":")
+    return getattr(import_module(module), name)
+
+
+def _names(names: list[str]) -> str:
+    return ", ".join(names[:-1]) + f" and {names[-1]}" if len(names) > 1 else names[0]
+
+
+def check_method(name: str) -> str:
+    """``name`` if it is a registered method; else ValueError listing the known ones."""
+    if name not in METHODS:
+        known = " or ".join(repr(m) for m in METHODS)
+        raise ValueError(f"unknown method {name!r}: use {known}")
+    return name
+
+
+def check_objective(name: str) -> str:
+    """``name`` if it is a registered objective; else ValueError listing the known ones."""
+    if name not in OBJECTIVES:
+        known = " or ".join(repr(o) for o in OBJECTIVES)
+        raise ValueError(f"unknown objective {name!r}: use {known}")
+    return name
+
+
+def check_combination(method: str, objective: str, has_budget: bool) -> None:
+    """Raise ValueError (a validation message) when ``objective`` does not fit ``method``."""
+    entry = OBJECTIVES[objective]
+    if method not in entry.forms:
+        supported = [o.name for o in OBJECTIVES.values() if method in o.forms]
+        raise ValueError(
+            f"objective {objective} needs method {' or '.join(entry.methods)}; "
+            f"method {method} supports objectives {_names(supported)}"
+        )
+    if entry.takes_budget and not has_budget:
+        raise ValueError(f"objective {objective} needs a budget")
+    if has_budget and not entry.takes_budget:
+        budgeted = [o.name for o in OBJECTIVES.values() if o.takes_budget]
+        raise ValueError(f"budget is only used by objective {_names(budgeted)}, not {objective}")
+
+
+def objective_form(method: str, objective: str) -> Callable[..., Any]:
+    """The function implementing ``objective`` in ``method``."""
+    return resolve(OBJECTIVES[objective].forms[method])
+
+
+register_method(
+    Method("convex", "isodesign.sizing.convex_method:size_convex", "an LP in the torque bounds")
+)
+register_method(
+    Method("nlp", "isodesign.sizing.nlp_method:size_nlp", "motors and gear ratios under IPOPT")
+)
+register_objective(
+    Objective(
+        "min_cost",
+        {
+            "convex": "isodesign.sizing.convex_method:min_cost",
+            "nlp": "isodesign.sizing.nlp:cost_objective",
+        },
+        description="the cheapest bounds (cost per N*m of joint-side bound) meeting the requirements",
+    )
+)
+register_objective(
+    Objective(
+        "max_scale",
+        {"convex": "isodesign.sizing.convex_method:max_scale"},
+        takes_budget=True,
+        description="the largest uniform scale of (a, b, e^2) for a budget of added torque or cost",
+    )
+)
+register_objective(
+    Objective(
+        "min_mass",
+        {"nlp": "isodesign.sizing.nlp:mass_objective"},
+        description="the lightest motors meeting the requirements",
+    )
+)

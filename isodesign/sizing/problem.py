@@ -1,0 +1,124 @@
+"""A sizing problem: the study's ``sizing:`` block applied to a robot and its configurations.
+
+Every method reads the same :class:`SizingProblem`: per-joint costs, caps and lower bounds as
+arrays (no cap: ``inf``; no lower bound: 0), shared-motor groups numbered from 0, the robot's
+own bounds and the requirement levels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.errors import ConfigError
+from isodesign.sizing.design import baseline_bounds
+from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.spec import SizingSpec
+
+
+def requirement_levels(spec: SizingSpec) -> RequirementLevels:
+    """The ``requirements`` of ``spec`` as :class:`RequirementLevels`."""
+    r = spec.requirements
+    return RequirementLevels(r.a_iso, r.b_iso, r.e_max)
+
+
+def joint_values(values: FloatArray | list | None, n: int, default: float) -> FloatArray:
+    """(n,) floats from an optional per-joint list whose None / NaN entries mean ``default``."""
+    if values is None:
+        return np.full(n, default)
+    array = np.array([default if v is None else v for v in values], dtype=float)
+    array[np.isnan(array)] = default
+    return array
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class SizingProblem:
+    """What a sizing method solves.
+
+    Attributes:
+        spec: The validated ``sizing:`` block.
+        robot: The robot as the study sets it up (tool, gravity, payload applied).
+        q: (N, n) configurations [rad].
+        levels: The requirements met together at every configuration.
+        weights: Velocity weights ``W`` (the spec's, else the study's; identity if None).
+        cost: (n,) cost per N*m of joint-side bound.
+        caps: (n,) largest allowed bound [N*m] (``inf``: no cap).
+        lower_bounds: (n,) smallest allowed bound [N*m] (0: none).
+        shared_motors: Groups of 0-based joints that use one motor type.
+        baseline: (n,) the robot's own symmetric bounds [N*m].
+    """
+
+    spec: SizingSpec
+    robot: RobotDescription
+    q: FloatArray
+    levels: RequirementLevels
+    weights: FloatArray | None
+    cost: FloatArray
+    caps: FloatArray
+    lower_bounds: FloatArray
+    shared_motors: tuple[tuple[int, ...], ...]
+    baseline: FloatArray
+
+    @classmethod
+    def from_spec(
+        cls,
+        spec: SizingSpec,
+        robot: RobotDescription,
+        q: FloatArray,
+        *,
+        weights: FloatArray | None = None,
+    ) -> SizingProblem:
+        """Check ``spec`` against ``robot`` and ``q`` and build the problem.
+
+        Raises:
+            ConfigError: A per-joint list of ``spec``, or ``q``, does not fit the robot.
+        """
+        configurations = np.atleast_2d(np.asarray(q, dtype=float))
+        if configurations.shape[1] != robot.dof:
+            raise ConfigError(
+                f"q has {configurations.shape[1]} columns, the robot {robot.dof} joints", key="q"
+            )
+        spec.check_dof(robot.dof)
+        n = robot.dof
+        return cls(
+            spec=spec,
+            robot=robot,
+            q=configurations,
+            levels=requirement_levels(spec),
+            weights=spec.velocity_weights if spec.velocity_weights is not None else weights,
+            cost=joint_values(spec.cost, n, 1.0),
+            caps=joint_values(spec.caps, n, np.inf),
+            lower_bounds=joint_values(spec.lower_bounds, n, 0.0),
+            shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
+            baseline=baseline_bounds(robot),
+        )
+
+    @property
+    def dof(self) -> int:
+        return self.robot.dof
+
+    def budget(self) -> tuple[float, FloatArray]:
+        """The ``max_scale`` budget and the per-joint weights it is spent with (ones: torque)."""
+        budget = self.spec.budget
+        assert budget is not None
+        weights = self.cost if budget.kind == "cost" else np.ones(self.dof)
+        if budget.amount is not None:
+            return float(budget.amount), weights
+        scale = np.asarray(budget.match_scale, dtype=float)
+        return float(weights @ (self.baseline * (scale - 1.0))), weights
+
+    def manifest(self, method: str, solver: str) -> dict[str, object]:
+        """The problem's entries of run.json."""
+        return {
+            "method": method,
+            "objective": self.spec.objective,
+            "solver": solver,
+            "requirements": {
+                "a_iso": self.levels.a,
+                "b_iso": self.levels.b,
+                "e_max": self.levels.e,
+            },
+            "configurations": int(self.q.shape[0]),
+        }

@@ -1,0 +1,101 @@
+"""``sizing.csv`` and its companions: the columns, the table of a design, the one writer.
+
+``sizing.csv`` has one row per joint of the sized design. A sizing that found no design
+writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
+and on the terminal. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from isodesign.atomic import atomic_write_csv
+from isodesign.description.robot import FloatArray
+
+SIZING_COLUMNS = (
+    "joint",
+    "torque_bound [N*m]",
+    "motor_torque_bound [N*m]",
+    "gear_ratio [-]",
+    "rotor_inertia [kg*m^2]",
+    "binding_configs",
+    "cost",
+    "motor_mass [kg]",
+    "cap [N*m]",
+    "lower_bound [N*m]",
+    "at_cap",
+    "at_lower_bound",
+    "at_variable_limit",
+    "shared_motor_group",
+    "nominal_torque_bound [N*m]",
+    "added_torque [N*m]",
+    "worst_margin [-]",
+)
+"""The columns of ``sizing.csv``, in order."""
+SIZING_FILE = "sizing.csv"
+
+
+def design_table(
+    *,
+    bound: FloatArray,
+    gear: FloatArray,
+    rotors: FloatArray,
+    binding: np.ndarray,
+    cost: FloatArray,
+    caps: FloatArray,
+    lower_bounds: FloatArray,
+    masses: FloatArray,
+    nominal: FloatArray,
+    groups: tuple[tuple[int, ...], ...],
+    margin: FloatArray,
+    at_variable_limit: np.ndarray,
+    above_nominal: bool,
+    tolerance: float,
+) -> pd.DataFrame:
+    """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
+    whose bounds never go below the robot's own)."""
+    n = bound.size
+    group = np.zeros(n, dtype=int)
+    for index, joints in enumerate(groups, 1):
+        group[list(joints)] = index
+    columns: dict[str, Any] = {
+        "joint": np.arange(1, n + 1),
+        "torque_bound [N*m]": bound,
+        "motor_torque_bound [N*m]": bound / np.abs(gear),
+        "gear_ratio [-]": gear,
+        "rotor_inertia [kg*m^2]": rotors,
+        "binding_configs": binding,
+        "cost": cost,
+        "motor_mass [kg]": masses,
+        "cap [N*m]": np.where(np.isfinite(caps), caps, np.nan),
+        "lower_bound [N*m]": np.where(lower_bounds > 0, lower_bounds, np.nan),
+        "at_cap": np.isfinite(caps) & (bound >= caps * (1 - tolerance)),
+        "at_lower_bound": ((lower_bounds > 0) & (bound <= lower_bounds * (1 + tolerance)))
+        | (above_nominal & (bound <= nominal * (1 + tolerance))),
+        "at_variable_limit": at_variable_limit,
+        "shared_motor_group": group,
+        "nominal_torque_bound [N*m]": nominal,
+        "added_torque [N*m]": bound - nominal,
+        "worst_margin [-]": np.min(margin, axis=0),
+    }
+    assert tuple(columns) == SIZING_COLUMNS
+    return pd.DataFrame(columns)
+
+
+def write_sizing_tables(result: Any, out_dir: str | Path) -> dict[str, Path]:
+    """Write ``sizing.csv`` (a design only; otherwise an earlier one is removed) and
+    ``sizing_<name>.csv`` for every table in ``result.tables``; paths by name (``sizing``,
+    ``sizing_pareto`` ...)."""
+    directory = Path(out_dir)
+    written: dict[str, Path] = {}
+    if getattr(result, "robot", None) is not None and result.table is not None:
+        written["sizing"] = atomic_write_csv(directory / SIZING_FILE, result.table)
+    else:
+        (directory / SIZING_FILE).unlink(missing_ok=True)
+    for name, frame in sorted(getattr(result, "tables", {}).items()):
+        written[f"sizing_{name}"] = atomic_write_csv(directory / f"sizing_{name}.csv", frame)
+    return written
