@@ -1,6 +1,6 @@
 """The a-b isotropicity curve: every ``|vdot| <= a`` together with every ``|wdot| <= b``.
 
-Feasible iff, for every actuator i,
+Feasible iff, for every face i (actuator i of a non-redundant arm; :mod:`isodesign.analysis.faces`),
 
 .. math::
 
@@ -18,13 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.envelope import lower_envelope
-from isodesign.analysis.isotropy import (
-    STATUS_GRAVITY_OVERLOAD,
-    STATUS_OK,
-    STATUS_SINGULAR,
-    velocity_extremes,
-)
+from isodesign.analysis.faces import joint_value
+from isodesign.analysis.isotropy import velocity_extremes
 from isodesign.analysis.normalise import NormalisedTerms
+from isodesign.analysis.status import Status
 from isodesign.errors import ConfigError
 
 
@@ -37,11 +34,12 @@ class ABVertex:
         a: Linear acceleration [m/s^2].
         limit_joint: Actuator (from 1) of the segment starting at this vertex; for the last
             vertex (``a = 0``) the actuator of the segment ending there, i.e. the one limiting b.
+            A redundant arm's faces saturate several actuators: then text such as ``"2+4"``.
     """
 
     b: float
     a: float
-    limit_joint: int
+    limit_joint: int | str
 
 
 @dataclass(frozen=True)
@@ -52,7 +50,7 @@ class ABSegment:
     b_end: float
     a_start: float
     a_end: float
-    limit_joint: int
+    limit_joint: int | str
 
 
 @dataclass(frozen=True)
@@ -91,7 +89,7 @@ class ABCurve:
         value = np.interp(b, bs, as_, right=0.0)
         return np.where(np.asarray(b) > self.b_iso, np.nan, value)
 
-    def to_dict(self) -> list[dict[str, float | int]]:
+    def to_dict(self) -> list[dict[str, float | int | str]]:
         """The vertices as ``[{"b": ..., "a": ..., "limit_joint": ...}, ...]``."""
         return [{"b": v.b, "a": v.a, "limit_joint": v.limit_joint} for v in self.vertices]
 
@@ -120,7 +118,7 @@ def ab_curve(
     if not (np.isfinite(speed) and speed >= 0.0):
         raise ConfigError(f"speed must be finite and >= 0, got {speed}", key="speed")
     if norm.singular[index]:
-        return ABCurve((), (), STATUS_SINGULAR, speed)
+        return ABCurve((), (), Status.SINGULAR, speed)
     slack = norm.slack[index]
     if speed > 0.0:
         one = norm.take(int(index))
@@ -130,16 +128,16 @@ def ab_curve(
             norm.slack_lower[index] - speed**2 * lower[0],
         )
     if np.any(slack < 0.0):
-        return ABCurve((), (), STATUS_GRAVITY_OVERLOAD, speed)
+        return ABCurve((), (), Status.GRAVITY_OVERLOAD, speed)
     linear = np.linalg.norm(norm.linear[index], axis=1)
     angular = np.linalg.norm(norm.angular[index], axis=1)
     corners = lower_envelope(linear, angular, slack)
-    vertices = tuple(ABVertex(c.x, c.y, c.constraint + 1) for c in corners)
+    vertices = tuple(ABVertex(c.x, c.y, joint_value(norm.joints[c.constraint])) for c in corners)
     segments = tuple(
         ABSegment(start.b, end.b, start.a, end.a, start.limit_joint)
         for start, end in itertools.pairwise(vertices)
     )
-    return ABCurve(vertices, segments, STATUS_OK, speed)
+    return ABCurve(vertices, segments, Status.OK, speed)
 
 
 def ab_curves(

@@ -9,10 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.ab_curve import ABCurve, ab_curve
-from isodesign.analysis.isotropy import STATUS_OK, isotropy_from_normalised, velocity_weights
+from isodesign.analysis.faces import velocity_weights
+from isodesign.analysis.isotropy import isotropy_from_normalised
 from isodesign.analysis.manipulability import dynamic_manipulability
 from isodesign.analysis.normalise import normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
+from isodesign.analysis.status import Status
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
 from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
@@ -227,5 +229,5 @@ def analyse_configuration(
         ab_curve=ab_curve(norm, 0),
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
-        polytope=polytope_check(norm, 0) if status == STATUS_OK else None,
+        polytope=polytope_check(norm, 0) if status == Status.OK else None,
     )

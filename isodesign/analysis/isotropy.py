@@ -1,7 +1,9 @@
 """Isotropic accelerations a, b and the sustainable speed e_max, batched over configurations.
 
-For row ``i`` of ``E_v``, ``E_w`` and the slacks ``s+ = 1 - g_tilde``, ``s- = 1 + g_tilde``
-(docs/method.md, *Isotropic accelerations* and *Velocity terms*):
+For face ``i`` (normalised normal ``e_v,i``, ``e_w,i``; for a non-redundant arm, row i of
+``E_v``, ``E_w``) and the slacks ``s+ = 1 - g_tilde``, ``s- = 1 + g_tilde``
+(:mod:`isodesign.analysis.faces`; docs/method.md, *Isotropic accelerations* and
+*Velocity terms*):
 
 .. math::
 
@@ -21,30 +23,18 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.columns import ISOTROPY_COLUMNS
+from isodesign.analysis.faces import (
+    Faces,
+    form_extremes,
+    joint_label,
+    weighted_forms,
+)
 from isodesign.analysis.normalise import NormalisedTerms, normalise
-from isodesign.dynamics.spectra import eigenvalue_range, singular_value_range
-from isodesign.dynamics.terms import BoolArray, FloatArray, OperationalTerms
-from isodesign.errors import ConfigError
-
-IntArray = NDArray[np.int64]
-
-STATUS_OK = "ok"
-STATUS_SINGULAR = "singular"
-STATUS_GRAVITY_OVERLOAD = "gravity_overload"
-OPERATIONAL_DIMENSION = 6
-
-COLUMN_UNITS = {
-    "a_iso": "a_iso [m/s^2]",
-    "a_limit_joint": "a_limit_joint",
-    "b_iso": "b_iso [rad/s^2]",
-    "b_limit_joint": "b_limit_joint",
-    "e_max": "e_max [-]",
-    "e_limit_joint": "e_limit_joint",
-    "kappa_Ev": "kappa_Ev [-]",
-    "kappa_Ew": "kappa_Ew [-]",
-    "status": "status",
-}
-"""Field name -> table column header (SI units, ASCII)."""
+from isodesign.analysis.status import Status
+from isodesign.arrays import FloatArray, IntArray
+from isodesign.dynamics.spectra import singular_value_range
+from isodesign.dynamics.terms import OperationalTerms
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,13 +43,17 @@ class IsotropyBatch:
 
     Float values are NaN and limiting joints 0 where ``status == "singular"``. With status
     ``"gravity_overload"`` (gravity alone exceeds a bound: a slack is negative) a, b and e_max
-    are 0 and every limiting joint is the most overloaded actuator. ``e_max`` is ``inf`` when
+    are 0 and every limiting joint is the most overloaded face. ``e_max`` is ``inf`` when
     no actuator's torque depends on the speed (all ``Q_i = 0``); ``kappa`` is ``inf`` for a
     rank-deficient ``E``.
 
+    The ``*_limit_joint`` arrays hold the limiting *face*, numbered from 1 (0: none); face i
+    of a non-redundant arm is actuator i, and :meth:`labels` names the actuators of any face
+    (``"2+4"`` for a redundant arm's).
+
     Attributes:
         a_iso: (N,) isotropic linear acceleration [m/s^2].
-        a_limit_joint: (N,) its limiting actuator, numbered from 1.
+        a_limit_joint: (N,) its limiting face (actuator), numbered from 1.
         b_iso: (N,) isotropic angular acceleration [rad/s^2].
         b_limit_joint: (N,) its limiting actuator.
         e_max: (N,) largest weighted operational speed ``sqrt(theta^T W theta)`` at which the
@@ -68,6 +62,7 @@ class IsotropyBatch:
         kappa_Ev: (N,) condition number ``sigma_max / sigma_min`` of ``E_v`` [-].
         kappa_Ew: (N,) condition number of ``E_w`` [-].
         status: (N,) ``"ok"``, ``"singular"`` or ``"gravity_overload"``.
+        joints: Per face, the actuators it saturates.
     """
 
     a_iso: FloatArray
@@ -79,79 +74,47 @@ class IsotropyBatch:
     kappa_Ev: FloatArray
     kappa_Ew: FloatArray
     status: NDArray[np.str_]
+    joints: tuple[tuple[int, ...], ...] = ()
 
     @property
     def count(self) -> int:
         return int(self.a_iso.shape[0])
 
+    def labels(self, faces: IntArray) -> list[str]:
+        """The actuators of each limiting face in ``faces`` (from 1; 0 gives ``""``)."""
+        names = ("", *(joint_label(j) for j in self.joints))
+        return [names[k] for k in np.asarray(faces).tolist()]
+
     def take(self, index: int | slice | np.ndarray) -> IsotropyBatch:
         """The subset selected by ``index`` (an int keeps a batch of one)."""
         select = [index] if isinstance(index, int | np.integer) else index
         return IsotropyBatch(
-            **{name: getattr(self, name)[select] for name in self.__dataclass_fields__}
+            **{
+                name: self.joints if name == "joints" else getattr(self, name)[select]
+                for name in self.__dataclass_fields__
+            }
         )
 
     def to_columns(self, *, units: bool = True) -> dict[str, np.ndarray]:
         """Plain numpy columns in table order, keyed by header (``a_iso [m/s^2]``) or field name."""
         return {
-            (COLUMN_UNITS[name] if units else name): getattr(self, name) for name in COLUMN_UNITS
+            (ISOTROPY_COLUMNS[name] if units else name): getattr(self, name)
+            for name in ISOTROPY_COLUMNS
         }
-
-
-def velocity_weights(weights: FloatArray | None) -> FloatArray:
-    """The validated diagonal of ``W`` (identity by default).
-
-    Raises:
-        ConfigError: Not 6 finite positive numbers.
-    """
-    if weights is None:
-        return np.ones(OPERATIONAL_DIMENSION)
-    values = np.asarray(weights, dtype=float).reshape(-1)
-    if values.shape != (OPERATIONAL_DIMENSION,):
-        raise ConfigError(
-            f"weights needs {OPERATIONAL_DIMENSION} values (vx, vy, vz, wx, wy, wz), got {values.size}",
-            key="weights",
-        )
-    if not np.all(np.isfinite(values) & (values > 0)):
-        raise ConfigError(
-            f"weights must be finite and positive, got {values.tolist()}", key="weights"
-        )
-    return values
-
-
-def form_extremes(forms: FloatArray, singular: BoolArray) -> tuple[FloatArray, FloatArray]:
-    """(N, n) ``max(lambda_max(Q_i), 0)`` and ``-min(lambda_min(Q_i), 0)`` of (N, n, 6, 6)
-    symmetric forms, in their own units; NaN at singular configurations.
-
-    Only the extreme eigenvalues are needed, which the compiled kernel gives several times
-    faster than ``np.linalg.eigvalsh``.
-    """
-    if singular.any():
-        forms = forms.copy()
-        forms[singular] = 0.0
-    lowest, highest = eigenvalue_range(forms)
-    upper = np.maximum(highest, 0.0)
-    lower = -np.minimum(lowest, 0.0)
-    upper[singular] = np.nan
-    lower[singular] = np.nan
-    return upper, lower
 
 
 def velocity_extremes(
     norm: NormalisedTerms, weights: FloatArray | None = None
 ) -> tuple[FloatArray, FloatArray]:
-    """(N, n) ``lambda+ = max(lambda_max(Q_i), 0)`` and ``lambda- = -min(lambda_min(Q_i), 0)``.
+    """(N, F) ``lambda+ = max(lambda_max(Q_i), 0)`` and ``lambda- = -min(lambda_min(Q_i), 0)``.
 
-    ``e^2 lambda+`` is the largest normalised velocity torque of actuator i over speeds
+    ``e^2 lambda+`` is the largest normalised velocity torque against face i over speeds
     ``theta^T W theta <= e^2``, ``-e^2 lambda-`` the smallest. NaN at singular configurations.
     """
-    scale = 1.0 / np.sqrt(velocity_weights(weights))
-    forms = norm.unscaled_velocity_forms
-    if np.any(scale != 1.0):
-        forms = forms * (scale[:, None] * scale[None, :])
-    # eigenvalues of Mhat_i / h_i are those of Mhat_i divided by h_i > 0
+    forms = weighted_forms(norm.unscaled_velocity_forms, weights, norm.task)
+    # eigenvalues of Mhat / sigma are those of Mhat divided by sigma > 0
     upper, lower = form_extremes(forms, norm.singular)
-    return upper / norm.half_width, lower / norm.half_width
+    return upper / norm.support, lower / norm.support
 
 
 def condition_numbers(matrices: FloatArray) -> FloatArray:
@@ -181,6 +144,15 @@ def _ratio(slack: FloatArray, divisor: FloatArray) -> FloatArray:
         return np.where(divisor > 0.0, slack / divisor, np.inf)
 
 
+def _same_or_clean(
+    matrices: FloatArray, rows: FloatArray, clean_rows: FloatArray, clean: np.ndarray
+) -> FloatArray:
+    """``matrices`` with singular configurations zeroed (reusing ``clean_rows`` if the same)."""
+    if matrices is rows:
+        return clean_rows
+    return np.where(clean[:, :, None], matrices, 0.0)
+
+
 def isotropy_from_normalised(
     norm: NormalisedTerms, weights: FloatArray | None = None
 ) -> IsotropyBatch:
@@ -201,8 +173,8 @@ def isotropy_from_normalised(
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))
     e_squared, e_joint = _limited(squared)
     e_max = np.sqrt(np.maximum(e_squared, 0.0))
-    kappa_v = condition_numbers(linear)
-    kappa_w = condition_numbers(angular)
+    kappa_v = condition_numbers(_same_or_clean(norm.torque_linear, norm.linear, linear, clean))
+    kappa_w = condition_numbers(_same_or_clean(norm.torque_angular, norm.angular, angular, clean))
 
     overload = (slack.min(axis=1) < 0.0) & ~singular
     worst = (np.argmin(slack, axis=1) + 1).astype(np.int64)
@@ -214,9 +186,9 @@ def isotropy_from_normalised(
         joint[singular] = 0
     kappa_v[singular] = np.nan
     kappa_w[singular] = np.nan
-    status = np.full(norm.count, STATUS_OK, dtype="<U16")
-    status[overload] = STATUS_GRAVITY_OVERLOAD
-    status[singular] = STATUS_SINGULAR
+    status = np.full(norm.count, Status.OK.value, dtype="<U16")
+    status[overload] = Status.GRAVITY_OVERLOAD.value
+    status[singular] = Status.SINGULAR.value
     return IsotropyBatch(
         a_iso=a_iso,
         a_limit_joint=a_joint,
@@ -227,11 +199,12 @@ def isotropy_from_normalised(
         kappa_Ev=kappa_v,
         kappa_Ew=kappa_w,
         status=status,
+        joints=norm.joints,
     )
 
 
 def isotropy(
-    op: OperationalTerms,
+    op: Faces | OperationalTerms,
     lower: FloatArray,
     upper: FloatArray,
     weights: FloatArray | None = None,
@@ -239,7 +212,7 @@ def isotropy(
     """Isotropic accelerations, sustainable speed and condition numbers at N configurations.
 
     Args:
-        op: Operational terms at N configurations.
+        op: The faces at N configurations (operational terms: a non-redundant arm's).
         lower: Joint-side lower torque bounds [N*m], (n,) or (N, n).
         upper: Joint-side upper torque bounds [N*m], (n,) or (N, n).
         weights: Diagonal of the velocity weight ``W`` over ``[vx, vy, vz, wx, wy, wz]``

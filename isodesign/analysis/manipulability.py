@@ -59,8 +59,8 @@ def _largest_singular_value(matrices: FloatArray) -> FloatArray:
 def dynamic_manipulability(norm: NormalisedTerms) -> ManipulabilityBatch:
     """Yoshikawa's smallest semi-axes, with and without the gravity shift (see the module)."""
     clean = ~norm.singular
-    linear = np.where(clean[:, None, None], norm.linear, 0.0)
-    angular = np.where(clean[:, None, None], norm.angular, 0.0)
+    linear = np.where(clean[:, None, None], norm.torque_linear, 0.0)
+    angular = np.where(clean[:, None, None], norm.torque_angular, 0.0)
     gravity = np.where(clean[:, None], norm.gravity, 0.0)
     shrink = np.maximum(1.0 - np.linalg.norm(gravity, axis=1), 0.0)
     values = {}

@@ -1,15 +1,18 @@
-"""Normalisation of the operational terms by the torque bounds (docs/method.md, *Normalisation by the torque bounds*).
+"""Normalisation of the faces by the torque bounds (the paper's eq. 12, generalised).
 
 With half-width ``h = (upper - lower) / 2`` and centre ``c = (upper + lower) / 2`` the
 normalised torque ``(tau - c) / h`` lies in ``[-1, 1]^n``; asymmetric bounds therefore shift
-the centre exactly as gravity does.
+the centre exactly as gravity does. Each face pair of :class:`~isodesign.analysis.faces.Faces`
+is divided by its support ``sigma = sum_k |c_k| h_k`` (``sigma = h_i`` for face i of a
+non-redundant arm):
 
 .. math::
 
-    E_v = R_{:, 0:3} / h, \\quad E_\\omega = R_{:, 3:6} / h, \\quad
-    \\tilde g = (g - c) / h, \\quad M_i = \\hat M_i / h_i,
+    e_v = h_v / \\sigma, \\quad e_\\omega = h_\\omega / \\sigma, \\quad
+    \\tilde g = (h \\cdot B g - \\textstyle\\sum_k c_k c_{\\tau,k}) / \\sigma, \\quad
+    M = \\hat M / \\sigma, \\qquad s^+ = 1 - \\tilde g, \\quad s^- = 1 + \\tilde g.
 
-    s^+ = 1 - \\tilde g, \\qquad s^- = 1 + \\tilde g.
+For m = n these are the rows of ``E_v = R[:, v] / h``, ``E_w = R[:, w] / h``.
 """
 
 from __future__ import annotations
@@ -19,33 +22,46 @@ from functools import cached_property
 
 import numpy as np
 
-from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, FloatArray, OperationalTerms
+from isodesign.analysis.faces import Faces, as_faces
+from isodesign.arrays import BoolArray, FloatArray
+from isodesign.description.task import Task
+from isodesign.dynamics.terms import ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
 
 
 @dataclass(frozen=True, eq=False)
 class NormalisedTerms(ConfigurationBatch):
-    """Operational terms divided by the torque half-widths, batched over N configurations.
+    """The F face pairs divided by their torque support, batched over N configurations.
+
+    For a non-redundant arm face i is actuator i (F = n) and the rows are those of the paper's
+    ``E_v``, ``E_w``; see :mod:`isodesign.analysis.faces` for the general case.
 
     Attributes:
         q: (N, n) configurations [rad].
         half_width: (N, n) torque half-width ``h`` [N*m].
         centre: (N, n) torque centre ``c`` [N*m].
-        linear: (N, n, 3) ``E_v`` [1/(m/s^2)].
-        angular: (N, n, 3) ``E_w`` [1/(rad/s^2)].
-        gravity: (N, n) ``g_tilde`` [-].
-        unscaled_velocity_forms: (N, n, 6, 6) symmetric ``Mhat_i`` [N*m per unit squared
+        support: (N, F) each face's support ``sigma`` [N*m] (``half_width`` when m = n).
+        linear: (N, F, m_v) face normals ``e_v`` [1/(m/s^2)] (rows of ``E_v`` when m = n).
+        angular: (N, F, m_w) ``e_w`` [1/(rad/s^2)].
+        gravity: (N, F) ``g_tilde`` [-].
+        unscaled_velocity_forms: (N, F, m, m) symmetric ``Mhat`` [N*m per unit squared
             speed], kept un-divided: scaling 10^5 x 216 numbers per variant costs more than the
-            eigenvalues, which scale with ``1/h_i`` anyway. ``velocity_forms`` gives ``M_i``.
-        slack_upper: (N, n) ``1 - g_tilde`` [-].
-        slack_lower: (N, n) ``1 + g_tilde`` [-].
-        jacobian_conditioning: (N,) ``sigma_min(J) / sigma_max(J)``.
+            eigenvalues, which scale with ``1/sigma`` anyway. ``velocity_forms`` gives ``M``.
+        slack_upper: (N, F) ``1 - g_tilde`` [-].
+        slack_lower: (N, F) ``1 + g_tilde`` [-].
+        jacobian_conditioning: (N,) ``sigma_min(J_t) / sigma_max(J_t)``.
         singular: (N,) kinematically singular configurations (their arrays are NaN).
+        torque_linear: (N, n, m_v) ``E_v = N J_t^T Lambda_t`` over the linear components, whose
+            condition number is reported (the same array as ``linear`` when m = n).
+        torque_angular: (N, n, m_w) ``E_w``.
+        joints: Per face, the actuators it saturates (from 1).
+        task: The task.
     """
 
     q: FloatArray
     half_width: FloatArray
     centre: FloatArray
+    support: FloatArray
     linear: FloatArray
     angular: FloatArray
     gravity: FloatArray
@@ -54,22 +70,30 @@ class NormalisedTerms(ConfigurationBatch):
     slack_lower: FloatArray
     jacobian_conditioning: FloatArray
     singular: BoolArray
+    torque_linear: FloatArray
+    torque_angular: FloatArray
+    joints: tuple[tuple[int, ...], ...]
+    task: Task
 
     @cached_property
     def velocity_forms(self) -> FloatArray:
-        """(N, n, 6, 6) symmetric ``M_i = Mhat_i / h_i`` (per unit squared operational speed)."""
-        return self.unscaled_velocity_forms / self.half_width[:, :, None, None]
+        """(N, F, m, m) symmetric ``M = Mhat / sigma`` (per unit squared operational speed)."""
+        return self.unscaled_velocity_forms / self.support[:, :, None, None]
 
     @property
     def slack(self) -> FloatArray:
-        """(N, n) ``min(s+, s-)``: the slack of the nearer face [-]."""
+        """(N, F) ``min(s+, s-)``: the slack of the nearer face [-]."""
         return np.minimum(self.slack_upper, self.slack_lower)
 
     def take(self, index: int | slice | np.ndarray) -> NormalisedTerms:
         """The subset of configurations selected by ``index`` (an int keeps a batch of one)."""
         select = [index] if isinstance(index, int | np.integer) else index
+        shared = ("joints", "task")
         return NormalisedTerms(
-            **{name: getattr(self, name)[select] for name in self.__dataclass_fields__}
+            **{
+                name: getattr(self, name) if name in shared else getattr(self, name)[select]
+                for name in self.__dataclass_fields__
+            }
         )
 
 
@@ -103,11 +127,13 @@ def torque_bounds(
     return low, high
 
 
-def normalise(op: OperationalTerms, lower: FloatArray, upper: FloatArray) -> NormalisedTerms:
-    """Divide the operational terms by the torque bounds.
+def normalise(
+    terms: Faces | OperationalTerms, lower: FloatArray, upper: FloatArray
+) -> NormalisedTerms:
+    """Divide the faces by their support under the torque bounds.
 
     Args:
-        op: Un-normalised operational terms at N configurations.
+        terms: The faces at N configurations (operational terms: those of a non-redundant arm).
         lower: Joint-side lower torque bounds [N*m], shape (n,) or (N, n).
         upper: Joint-side upper torque bounds [N*m], shape (n,) or (N, n).
 
@@ -117,21 +143,36 @@ def normalise(op: OperationalTerms, lower: FloatArray, upper: FloatArray) -> Nor
     Raises:
         ConfigError: Bounds of the wrong shape, not finite or with ``lower >= upper``.
     """
-    low, high = torque_bounds(lower, upper, op.count, op.dof)
+    faces = as_faces(terms)
+    low, high = torque_bounds(lower, upper, faces.count, faces.dof)
     half_width = 0.5 * (high - low)
     centre = 0.5 * (high + low)
-    scale = 1.0 / half_width
-    gravity = (op.gravity - centre) * scale
+    support = faces.support(half_width)
+    scale = 1.0 / support
+    gravity = (faces.gravity - faces.centre_load(centre)) * scale
+    linear = faces.linear * scale[:, :, None]
+    angular = faces.angular * scale[:, :, None]
+    if faces.coupling is None:
+        torque_linear, torque_angular = linear, angular
+    else:
+        per_joint = (1.0 / half_width)[:, :, None]
+        torque_linear = faces.torque_map[:, :, list(faces.task.linear_rows)] * per_joint
+        torque_angular = faces.torque_map[:, :, list(faces.task.angular_rows)] * per_joint
     return NormalisedTerms(
-        q=op.q,
+        q=faces.q,
         half_width=half_width,
         centre=centre,
-        linear=op.reflected[:, :, :3] * scale[:, :, None],
-        angular=op.reflected[:, :, 3:] * scale[:, :, None],
+        support=support,
+        linear=linear,
+        angular=angular,
         gravity=gravity,
-        unscaled_velocity_forms=op.velocity_forms,
+        unscaled_velocity_forms=faces.velocity_forms,
         slack_upper=1.0 - gravity,
         slack_lower=1.0 + gravity,
-        jacobian_conditioning=op.jacobian_conditioning,
-        singular=op.singular,
+        jacobian_conditioning=faces.jacobian_conditioning,
+        singular=faces.singular,
+        torque_linear=torque_linear,
+        torque_angular=torque_angular,
+        joints=faces.joints,
+        task=faces.task,
     )

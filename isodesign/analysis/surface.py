@@ -1,6 +1,7 @@
 """The a-b-e isotropic surface: its facets and its a-e and b-e boundary curves.
 
-Every actuator i contributes two planar facets in (a, b, e^2) (docs/method.md, *Velocity terms*):
+Every face pair i (actuator i of a non-redundant arm; :mod:`isodesign.analysis.faces`)
+contributes two planar facets in (a, b, e^2) (docs/method.md, *Velocity terms*):
 
 .. math::
 
@@ -18,13 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.envelope import lower_envelope
-from isodesign.analysis.isotropy import (
-    STATUS_GRAVITY_OVERLOAD,
-    STATUS_OK,
-    STATUS_SINGULAR,
-    velocity_extremes,
-)
+from isodesign.analysis.faces import joint_value
+from isodesign.analysis.isotropy import velocity_extremes
 from isodesign.analysis.normalise import NormalisedTerms
+from isodesign.analysis.status import Status
 
 UPPER = "upper"
 LOWER = "lower"
@@ -35,7 +33,7 @@ class Facet:
     """One face of the surface: ``linear a + angular b + speed_squared e^2 <= slack``.
 
     Attributes:
-        joint: Actuator, numbered from 1.
+        joint: Actuator, numbered from 1 (a redundant arm's face: its actuators, ``"2+4"``).
         face: ``"upper"`` or ``"lower"`` torque bound.
         linear: ``|e_v,i|`` [1/(m/s^2)].
         angular: ``|e_w,i|`` [1/(rad/s^2)].
@@ -43,7 +41,7 @@ class Facet:
         slack: ``s+`` or ``s-`` [-].
     """
 
-    joint: int
+    joint: int | str
     face: str
     linear: float
     angular: float
@@ -58,7 +56,7 @@ class SpeedVertex:
 
     e: float
     value: float
-    joint: int
+    joint: int | str
     face: str
 
 
@@ -127,7 +125,7 @@ class IsotropicSurface:
     a_e_curve: SpeedCurve
     b_e_curve: SpeedCurve
     e_max: float
-    e_limit_joint: int
+    e_limit_joint: int | str
     e_limit_face: str
     status: str
 
@@ -138,13 +136,20 @@ def _facets(norm: NormalisedTerms, index: int, weights: np.ndarray | None) -> tu
     linear = np.linalg.norm(one.linear[0], axis=1)
     angular = np.linalg.norm(one.angular[0], axis=1)
     facets = []
-    for i in range(one.dof):
+    for i, joints in enumerate(one.joints):
         for face, lam, slack in (
             (UPPER, upper[0, i], one.slack_upper[0, i]),
             (LOWER, lower[0, i], one.slack_lower[0, i]),
         ):
             facets.append(
-                Facet(i + 1, face, float(linear[i]), float(angular[i]), float(lam), float(slack))
+                Facet(
+                    joint_value(joints),
+                    face,
+                    float(linear[i]),
+                    float(angular[i]),
+                    float(lam),
+                    float(slack),
+                )
             )
     return tuple(facets)
 
@@ -176,14 +181,14 @@ def isotropic_surface(
     """
     if norm.singular[index]:
         empty_a, empty_b = SpeedCurve("a", (), ()), SpeedCurve("b", (), ())
-        return IsotropicSurface((), empty_a, empty_b, float("nan"), 0, "", STATUS_SINGULAR)
+        return IsotropicSurface((), empty_a, empty_b, float("nan"), 0, "", Status.SINGULAR)
     facets = _facets(norm, index, weights)
     slack = np.array([f.slack for f in facets])
     if np.any(slack < 0.0):
         worst = facets[int(np.argmin(slack))]
         empty_a, empty_b = SpeedCurve("a", (), facets), SpeedCurve("b", (), facets)
         return IsotropicSurface(
-            facets, empty_a, empty_b, 0.0, worst.joint, worst.face, STATUS_GRAVITY_OVERLOAD
+            facets, empty_a, empty_b, 0.0, worst.joint, worst.face, Status.GRAVITY_OVERLOAD
         )
     lam = np.array([f.speed_squared for f in facets])
     with np.errstate(divide="ignore"):
@@ -197,5 +202,5 @@ def isotropic_surface(
         e_max=float(np.sqrt(squared[limit])),
         e_limit_joint=facets[limit].joint if finite else 0,
         e_limit_face=facets[limit].face if finite else "",
-        status=STATUS_OK,
+        status=Status.OK,
     )

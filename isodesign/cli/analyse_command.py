@@ -15,9 +15,8 @@ import numpy as np
 import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
-from isodesign.analysis.isotropy import OPERATIONAL_DIMENSION
 from isodesign.description.robot import RobotDescription
-from isodesign.description.task import parse_task
+from isodesign.description.task import analysed_task, parse_task
 from isodesign.errors import ConfigError
 
 
@@ -145,12 +144,7 @@ def analyse(
     """Isotropic accelerations, sustainable speed and a-b curve at one configuration."""
     description, loader_warnings = _load(robot, tool, task)
     n = description.dof
-    if n != OPERATIONAL_DIMENSION:
-        raise ConfigError(
-            f"the analysis needs a non-redundant arm of {OPERATIONAL_DIMENSION} joints "
-            f"(a square Jacobian); {description.name!r} has {n}",
-            file=robot,
-        )
+    analysed_task(description.task, n, robot=description.name, file=robot, key=None)
     config = parse_values(q, "--q", n)
     if deg:
         config = np.deg2rad(config)

@@ -25,12 +25,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import NDArray
 
+from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
-
-FloatArray = NDArray[np.float64]
-
 
 TORQUE_SCALE_RANGE = (1e-6, 1e6)
 """Torque-bound scale factors outside this range are typos, not designs; they would also make

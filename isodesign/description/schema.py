@@ -29,13 +29,12 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
 import numpy as np
-from numpy.typing import NDArray
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
 
+from isodesign.arrays import FloatArray
 from isodesign.description.robot import Actuator
 from isodesign.errors import ConfigError
 
-FloatArray = NDArray[np.float64]
 SpecT = TypeVar("SpecT", bound=BaseModel)
 
 INERTIA_SYMMETRY_TOLERANCE = 1e-9

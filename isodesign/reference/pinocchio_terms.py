@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from isodesign.description.robot import RobotDescription
+from isodesign.description.task import analysed_task
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import PinocchioReference, build_pinocchio_model
@@ -83,8 +84,7 @@ def operational_terms_pinocchio(
     """
     configurations = np.atleast_2d(np.asarray(q, dtype=float))
     n = robot.dof
-    if n != 6:
-        raise ConfigError(f"the operational analysis needs a 6-joint arm, {robot.name} has {n}")
+    analysed_task(robot.task, n, robot=robot.name)
     if configurations.ndim != 2 or configurations.shape[1] != n:
         raise ConfigError(f"q has shape {np.shape(q)} but the robot has {n} joints", key="q")
     count = configurations.shape[0]

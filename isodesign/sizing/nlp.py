@@ -43,12 +43,14 @@ import time
 import casadi as ca
 import numpy as np
 
+from isodesign.analysis.faces import as_faces, weighted_forms
 from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.description.task import Task
 from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.motors import MotorFamily
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import requirement_coefficients, weighted_velocity_forms
+from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.spec import SizingSpec
 
 CONVERGED = 1e-9
@@ -132,8 +134,8 @@ class NlpSizing:
         self.groups = [list(g) for g in problem.shared_motors]
         regular = ~affine.base.singular
         forms_w = np.sqrt(np.asarray(weights, float)) if weights is not None else np.ones(6)
-        self.q_base = weighted_velocity_forms(affine.base, weights)
-        self.q_basis = affine.velocity_forms / np.outer(forms_w, forms_w)
+        self.q_base = as_faces(affine.base).weighted_forms(weights)
+        self.q_basis = weighted_forms(affine.velocity_forms, weights, Task())
         lo, hi = spec.nlp.gear_ratio_range
         self.gear_lo = lo * np.ones(n)
         self.gear_hi = hi * np.ones(n)
@@ -206,7 +208,7 @@ class NlpSizing:
         op = self.affine.at(self.pi(x))
         _, _, tau, _, _ = self.design(x)
         coefficients = requirement_coefficients(op, self.weights)
-        forms = weighted_velocity_forms(op, self.weights)
+        forms = as_faces(op).weighted_forms(self.weights)
         regular = ~op.singular
         values, vectors = np.linalg.eigh(
             0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2))

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.analysis.isotropy import form_extremes
+from isodesign.analysis.faces import Faces, as_faces
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
@@ -109,42 +109,28 @@ class RequirementCoefficients(ConfigurationBatch):
         )
 
 
-def weighted_velocity_forms(op: OperationalTerms, weights: FloatArray | None) -> FloatArray:
-    """(N, n, 6, 6) ``Qhat_i = W^-1/2 Mhat_i W^-1/2`` (``W = diag(weights)``, identity if None)."""
-    if weights is None:
-        return op.velocity_forms
-    w = np.asarray(weights, dtype=float).reshape(-1)
-    if w.shape != (6,) or np.any(~np.isfinite(w)) or np.any(w <= 0):
-        raise ConfigError(
-            f"velocity weights must be 6 positive numbers, got {np.asarray(weights).tolist()}",
-            key="velocity_weights",
-        )
-    inv_sqrt = 1.0 / np.sqrt(w)
-    return op.velocity_forms * inv_sqrt[:, None] * inv_sqrt[None, :]
-
-
 def requirement_coefficients(
-    op: OperationalTerms, weights: FloatArray | None = None
+    terms: Faces | OperationalTerms, weights: FloatArray | None = None
 ) -> RequirementCoefficients:
-    """The required-torque coefficients of every configuration in ``op``.
+    """The required-torque coefficients of every configuration in ``terms``.
 
     Args:
-        op: Operational terms (un-normalised, NaN at singular configurations).
+        terms: The faces (operational terms: a non-redundant arm's), NaN where singular.
         weights: The 6 diagonal velocity weights of ``W`` [-]; identity if None.
 
     Returns:
         The batched coefficients; fully vectorised (compiled extreme eigenvalues of the forms).
     """
-    singular = np.asarray(op.singular, dtype=bool)
-    upper, lower = form_extremes(weighted_velocity_forms(op, weights), singular)
+    faces = as_faces(terms)
+    upper, lower = faces.velocity_extremes(weights)
     return RequirementCoefficients(
-        q=np.asarray(op.q, dtype=float),
-        linear=np.linalg.norm(op.reflected[..., :3], axis=-1),
-        angular=np.linalg.norm(op.reflected[..., 3:], axis=-1),
+        q=np.asarray(faces.q, dtype=float),
+        linear=faces.linear_norm,
+        angular=faces.angular_norm,
         velocity_upper=upper,
         velocity_lower=lower,
-        gravity=np.asarray(op.gravity, dtype=float),
-        singular=singular,
+        gravity=np.asarray(faces.gravity, dtype=float),
+        singular=np.asarray(faces.singular, dtype=bool),
     )
 
 

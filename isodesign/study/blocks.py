@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.arrays import BoolArray, FloatArray
 from isodesign.errors import ConfigError
 
 RANDOM_BLOCK = 65_536
@@ -22,9 +23,6 @@ RANDOM_BLOCK = 65_536
 
 LIMIT_TOLERANCE = 1e-12
 """Slack [rad] of the joint-limit check, so a grid end written in degrees stays inside."""
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)

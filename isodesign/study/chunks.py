@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.description.robot import RobotDescription
 from isodesign.study.blocks import make_block
 
-STATUSES = ("ok", "singular", "gravity_overload", "out_of_limits")
-"""Status of a row; the numeric summaries store the index into this tuple."""
+__all__ = ["STATUSES"]  # the numeric summaries store the index into it
 
 SUMMARY_FLOATS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
 SUMMARY_JOINTS = ("a_limit_joint", "b_limit_joint", "e_limit_joint")
@@ -130,21 +130,16 @@ def _analyse_variant(
 
     columns: dict[str, NDArray[Any]] = {k: np.full(count, np.nan) for k in SUMMARY_FLOATS}
     columns.update({k: np.zeros(count, dtype=np.int16) for k in SUMMARY_JOINTS})
-    status = np.full(count, STATUSES.index("out_of_limits"), dtype=np.int8)
+    status = np.full(count, Status.OUT_OF_LIMITS.code, dtype=np.int8)
     if op is not None:
         result = isotropy(op, lower, upper, weights=weights)
         for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
             columns[k][inside] = getattr(result, k)
         status[inside] = [STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()]
     for k in SUMMARY_JOINTS:
-        columns[k][~_defined(status)] = 0
+        columns[k][~defined_codes(status)] = 0
     columns["status"] = status
     return columns
-
-
-def _defined(status: NDArray[np.int8]) -> NDArray[np.bool_]:
-    """Rows whose values are defined: ``ok`` and ``gravity_overload`` (a = b = e = 0)."""
-    return (status == STATUSES.index("ok")) | (status == STATUSES.index("gravity_overload"))
 
 
 def _isotropy_rows(
@@ -155,7 +150,7 @@ def _isotropy_rows(
     fmt: str,
 ) -> bytes:
     """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``."""
-    defined = _defined(columns["status"])
+    defined = defined_codes(columns["status"])
     table = [[name] * len(ids), ids, *q_columns]
     for value, joint in zip(SUMMARY_FLOATS[:3], SUMMARY_JOINTS, strict=True):
         table += [_floats(columns[value], defined, fmt), _ints(columns[joint], defined)]
@@ -216,7 +211,7 @@ def _ab_curve_rows(
 
     if op is None:
         return b""
-    local = np.flatnonzero(status[inside] == STATUSES.index("ok"))
+    local = np.flatnonzero(status[inside] == Status.OK.code)
     if task.ab_curve_limit is not None:
         local = local[config_id[inside][local] < task.ab_curve_limit]
     if local.size == 0:

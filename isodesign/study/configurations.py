@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
@@ -27,8 +26,6 @@ from isodesign.study.schema import (
     ListConfigurations,
     RandomConfigurations,
 )
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

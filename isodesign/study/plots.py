@@ -18,9 +18,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.status import Status, defined_codes
 from isodesign.atomic import atomic_file
 from isodesign.errors import SolverError
-from isodesign.study.chunks import STATUSES, DesignTask
+from isodesign.study.chunks import DesignTask
 from isodesign.study.loader import Study
 
 MAP_METRICS = (("a_iso", "a_iso [m/s^2]"), ("b_iso", "b_iso [rad/s^2]"), ("e_max", "e_max [-]"))
@@ -47,7 +48,7 @@ def worst_case_map(
     """
     axes = map_axes(study)
     assert axes is not None and study.configurations.shape is not None
-    defined = np.isin(status, [STATUSES.index("ok"), STATUSES.index("gravity_overload")])
+    defined = defined_codes(status)
     grid = np.where(defined, values, np.nan).reshape(study.configurations.shape)
     others = tuple(k for k in range(grid.ndim) if k not in axes)
     with warnings.catch_warnings():
@@ -158,7 +159,7 @@ def _isotropy_curves(
                 analysis = analyse_configuration(robot, q, weights=study.weights, scale=scale)
             except SolverError:  # the analysis' independent polytope check; tables are unaffected
                 continue
-            if analysis.status != "ok":
+            if analysis.status != Status.OK:
                 continue
             path = directory / f"isotropy_curves_config{cid}_{name}.png"
             plot_isotropy_curves(

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.status import defined_codes
 from isodesign.atomic import atomic_write_text
-from isodesign.study.chunks import STATUSES
 from isodesign.study.loader import Study, study_configuration
 from isodesign.study.requirements import UNITS, format_violations
 
@@ -26,10 +26,9 @@ def _number(value: float) -> str:
 
 def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[dict[str, Any]]:
     """Per variant and quantity: min, median, max over the analysed configurations and the worst one."""
-    defined_codes = [STATUSES.index("ok"), STATUSES.index("gravity_overload")]
     rows = []
     for variant, columns in summaries.items():
-        defined = np.isin(columns["status"], defined_codes)
+        defined = defined_codes(columns["status"])
         for metric, joint in HEADLINE:
             values = columns[metric][defined]
             ids = np.flatnonzero(defined)

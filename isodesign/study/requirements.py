@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from isodesign.study.chunks import STATUSES
+from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.study.schema import Requirements
 
 WORST_SHOWN = 5
@@ -104,8 +104,7 @@ def check_requirements(
     """
     # a `sized` variant is absent when the sizing found no design; that failure is its own verdict
     names = [name for name in requirements.variants or summaries if name in summaries]
-    ok_codes = [STATUSES.index("ok"), STATUSES.index("gravity_overload")]
-    singular = STATUSES.index("singular")
+    singular = Status.SINGULAR.code
     verdicts = []
     for metric, bound in requirements.bounds().items():
         for side, threshold in (("min", bound.min), ("max", bound.max)):
@@ -118,7 +117,7 @@ def check_requirements(
                 columns = summaries[variant]
                 status = columns["status"]
                 values = columns[metric]
-                defined = np.isin(status, ok_codes)
+                defined = defined_codes(status)
                 considered = (
                     defined | (status == singular) if requirements.singular == "fail" else defined
                 )
@@ -146,7 +145,7 @@ def check_requirements(
                     i = int(index[k])
                     joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
                     violation = Violation(
-                        variant, i, float(values[i]), joint, STATUSES[int(status[i])]
+                        variant, i, float(values[i]), joint, STATUSES[int(status[i])].value
                     )
                     found.append((float(severity[k]), violation))
             found.sort(key=lambda item: -item[0])

@@ -17,16 +17,18 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
+from isodesign.analysis.columns import AB_CURVE_COLUMNS, isotropy_columns
+from isodesign.analysis.status import STATUSES
 from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
 from isodesign.study.backends import Backend, check_backend_options, make_backend
-from isodesign.study.chunks import STATUSES, ChunkTask, DesignTask, run_chunk
+from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import SIZED_VARIANT, Study
 from isodesign.study.manifest import write_manifest
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
-from isodesign.study.tables import AB_CURVE_COLUMNS, ChunkStore, isotropy_columns, merge_table
+from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:
     from isodesign.sizing.result import SizingResult
@@ -132,7 +134,7 @@ def _merge_tables(
 
 def _status_counts(summaries: dict[str, dict[str, Any]]) -> dict[str, dict[str, int]]:
     return {
-        name: {s: int((columns["status"] == i).sum()) for i, s in enumerate(STATUSES)}
+        name: {s.value: int((columns["status"] == i).sum()) for i, s in enumerate(STATUSES)}
         for name, columns in summaries.items()
     }
 

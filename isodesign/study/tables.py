@@ -1,4 +1,4 @@
-"""Result tables: column names with units, chunk files, the streaming merge.
+"""Result tables (columns: :mod:`isodesign.analysis.columns`): chunk files, the streaming merge.
 
 Every file is written atomically (:mod:`isodesign.atomic`). Chunk results live
 in ``DIR/.chunks/<run key>/chunk-NNNNNN.npz`` until the merge, which streams them per
@@ -19,28 +19,7 @@ from numpy.typing import NDArray
 from isodesign.atomic import atomic_file
 from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
 
-AB_CURVE_COLUMNS = ("variant", "config_id", "vertex", "b [rad/s^2]", "a [m/s^2]", "limit_joint")
-"""Columns of ab_curve.csv (long form: one row per curve vertex, from b = 0 to a = 0)."""
-
 CHUNK_DIR = ".chunks"
-
-
-def isotropy_columns(dof: int) -> tuple[str, ...]:
-    """Columns of isotropy.csv for an arm of ``dof`` joints."""
-    return (
-        "variant",
-        "config_id",
-        *(f"q{i + 1} [rad]" for i in range(dof)),
-        "a_iso [m/s^2]",
-        "a_limit_joint",
-        "b_iso [rad/s^2]",
-        "b_limit_joint",
-        "e_max [-]",
-        "e_limit_joint",
-        "kappa_Ev [-]",
-        "kappa_Ew [-]",
-        "status",
-    )
 
 
 class ChunkStore:

@@ -62,7 +62,7 @@ def test_coefficients_are_the_worst_case_torque(puma, puma_q):
 
 def test_bad_weights_and_levels_are_rejected(puma, puma_q):
     op = operational_terms(puma, puma_q[:2])
-    with pytest.raises(ConfigError, match="velocity_weights: velocity weights must be 6 positive"):
+    with pytest.raises(ConfigError, match="weights: weights must be finite and positive"):
         requirement_coefficients(op, np.array([1.0, 1.0, -1.0, 1.0, 1.0, 1.0]))
     with pytest.raises(ConfigError, match="requirement a must be finite and >= 0"):
         RequirementLevels(a=-1.0)

@@ -16,12 +16,13 @@ import pytest
 import yaml
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
+from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.study.loader import Study, load_study
 from isodesign.study.result import StudyResult
 from isodesign.study.runner import run_study
-from isodesign.study.tables import CHUNK_DIR, isotropy_columns
+from isodesign.study.tables import CHUNK_DIR
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

@@ -7,9 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from isodesign.analysis.columns import isotropy_columns
 from isodesign.atomic import atomic_file, atomic_write_text
 from isodesign.study.chunks import ChunkResult
-from isodesign.study.tables import CHUNK_DIR, ChunkStore, isotropy_columns, merge_table
+from isodesign.study.tables import CHUNK_DIR, ChunkStore, merge_table
 
 
 def test_isotropy_columns_begin_exactly() -> None:

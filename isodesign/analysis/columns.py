@@ -1,0 +1,34 @@
+"""Table columns of the analysis results: field names and their headers with SI units."""
+
+from __future__ import annotations
+
+ISOTROPY_COLUMNS = {
+    "a_iso": "a_iso [m/s^2]",
+    "a_limit_joint": "a_limit_joint",
+    "b_iso": "b_iso [rad/s^2]",
+    "b_limit_joint": "b_limit_joint",
+    "e_max": "e_max [-]",
+    "e_limit_joint": "e_limit_joint",
+    "kappa_Ev": "kappa_Ev [-]",
+    "kappa_Ew": "kappa_Ew [-]",
+    "status": "status",
+}
+"""Isotropy field name -> table column header (ASCII), in table order."""
+
+AB_CURVE_COLUMNS = ("variant", "config_id", "vertex", "b [rad/s^2]", "a [m/s^2]", "limit_joint")
+"""Columns of ab_curve.csv (long form: one row per curve vertex, from b = 0 to a = 0)."""
+
+
+def unit_of(field: str) -> str:
+    """The header of an isotropy field (``a_iso`` -> ``a_iso [m/s^2]``)."""
+    return ISOTROPY_COLUMNS[field]
+
+
+def isotropy_columns(dof: int) -> tuple[str, ...]:
+    """Columns of isotropy.csv for an arm of ``dof`` joints."""
+    return (
+        "variant",
+        "config_id",
+        *(f"q{i + 1} [rad]" for i in range(dof)),
+        *ISOTROPY_COLUMNS.values(),
+    )
