@@ -18,13 +18,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
+from typing import TYPE_CHECKING
 
-import cvxpy as cp
 import numpy as np
 
 from isodesign.analysis.normalise import NormalisedTerms
 from isodesign.errors import ConfigError, SolverError
 
+if TYPE_CHECKING:  # cvxpy is imported at the first solve: importing it costs ~1 s
+    import cvxpy as cp
+
+OPTIMAL = "optimal"
+"""cvxpy's status of a solved problem (``cvxpy.OPTIMAL``)."""
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-12}
 """Clarabel tolerances: tight, so the check resolves 1e-6 agreement with margin."""
 
@@ -53,6 +58,8 @@ class PolytopeCheck:
 
 @cache
 def _distance_problem(dimension: int) -> tuple[cp.Problem, cp.Parameter, cp.Parameter]:
+    import cvxpy as cp
+
     point = cp.Variable(dimension)
     normal = cp.Parameter(dimension)
     offset = cp.Parameter()
@@ -61,6 +68,8 @@ def _distance_problem(dimension: int) -> tuple[cp.Problem, cp.Parameter, cp.Para
 
 
 def _solve(problem: cp.Problem, statuses: list[str]) -> float:
+    import cvxpy as cp
+
     try:
         problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
     except cp.error.SolverError as error:  # e.g. data too badly scaled for the solver
@@ -74,6 +83,8 @@ def _solve(problem: cp.Problem, statuses: list[str]) -> float:
 def _chebyshev_radius(
     rows: np.ndarray, upper: np.ndarray, lower: np.ndarray, statuses: list[str]
 ) -> float:
+    import cvxpy as cp
+
     centre, radius = cp.Variable(rows.shape[1]), cp.Variable()
     constraints = [radius >= 0]
     for row, s_up, s_low in zip(rows, upper, lower, strict=True):
@@ -123,5 +134,5 @@ def polytope_check(norm: NormalisedTerms, index: int) -> PolytopeCheck:
         limit_joint=best[1],
         face=best[2],
         chebyshev_radius=_chebyshev_radius(rows, upper, lower, statuses),
-        status=next((s for s in statuses if s != cp.OPTIMAL), cp.OPTIMAL),
+        status=next((s for s in statuses if s != OPTIMAL), OPTIMAL),
     )

@@ -26,7 +26,6 @@ from isodesign.description.schema import (
     violates_triangle_inequality,
 )
 from isodesign.description.task import Task, default_task, parse_task
-from isodesign.description.urdf import urdf_joints
 from isodesign.errors import ConfigError
 
 
@@ -220,7 +219,12 @@ def load_robot(
     data = read_robot_yaml(path)
     spec = parse_spec(RobotFileSpec, data, file=path)
     _check_kinematics_keys(spec, path)
-    joints = urdf_joints(spec, path) if spec.urdf is not None else _dh_joints(spec, path)
+    if spec.urdf is not None:
+        from isodesign.description.urdf import urdf_joints  # imports pinocchio
+
+        joints = urdf_joints(spec, path)
+    else:
+        joints = _dh_joints(spec, path)
     _warn_inconsistent_inertia(joints, path)
     file_task = None if spec.task is None else resolve_task(spec.task, len(joints), file=path)
     if task is not None:

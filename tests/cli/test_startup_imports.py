@@ -1,0 +1,69 @@
+"""Commands that need no solver import none: ``--help``, ``validate``, and a study run without
+sizing or plots import neither cvxpy (nor Clarabel) nor, for a DH robot, pinocchio.
+
+Each command runs in a fresh interpreter, which then reports the heavy packages it has loaded.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+SOLVERS = ("cvxpy", "clarabel", "pinocchio")
+
+PROBE = """
+import contextlib, io, sys
+from isodesign.cli.app import main
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    code = main({argv!r})
+print(code)
+print(" ".join(name for name in {solvers!r} if name in sys.modules))
+"""
+
+
+def _loaded_after(argv: list[str], cwd: Path) -> tuple[int, set[str]]:
+    environment = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
+    completed = subprocess.run(
+        [sys.executable, "-c", PROBE.format(argv=argv, solvers=SOLVERS)],
+        cwd=cwd,
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
+    code, *names = completed.stdout.splitlines()
+    return int(code), set(" ".join(names).split())
+
+
+def test_the_probe_sees_a_solver_when_one_is_imported(tmp_path: Path) -> None:
+    """The check itself can fail: ``analyse`` runs a Clarabel check and loads cvxpy."""
+    argv = ["analyse", "puma560", "--q=0,33,-24,0,87,0", "--deg"]
+    code, loaded = _loaded_after(argv, tmp_path)
+    assert code == 0 and "cvxpy" in loaded
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [["--help"], ["validate", str(REPO / "studies" / "ci_smoke.yaml")], ["validate", "puma560"]],
+)
+def test_help_and_validate_import_no_solver(argv: list[str], tmp_path: Path) -> None:
+    code, loaded = _loaded_after(argv, tmp_path)
+    assert code == 0
+    assert not loaded
+
+
+def test_a_study_without_sizing_or_plots_imports_no_solver(tmp_path: Path) -> None:
+    study = yaml.safe_load((REPO / "studies" / "ci_smoke.yaml").read_text())
+    study["output"] = {"plots": False}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(study))
+    code, loaded = _loaded_after(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
+    assert code == 0 and (tmp_path / "out" / "isotropy.csv").exists()
+    assert not loaded
