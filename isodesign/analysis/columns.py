@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 ISOTROPY_COLUMNS = {
     "a_iso": "a_iso [m/s^2]",
     "a_limit_joint": "a_limit_joint",
@@ -24,11 +26,12 @@ def unit_of(field: str) -> str:
     return ISOTROPY_COLUMNS[field]
 
 
-def isotropy_columns(dof: int) -> tuple[str, ...]:
-    """Columns of isotropy.csv for an arm of ``dof`` joints."""
+def isotropy_columns(dof: int, prismatic: Sequence[bool] = ()) -> tuple[str, ...]:
+    """Columns of isotropy.csv for an arm of ``dof`` joints (``prismatic[i]``: joint i+1 in m)."""
+    sliding = list(prismatic) or [False] * dof
     return (
         "variant",
         "config_id",
-        *(f"q{i + 1} [rad]" for i in range(dof)),
+        *(f"q{i + 1} [{'m' if sliding[i] else 'rad'}]" for i in range(dof)),
         *ISOTROPY_COLUMNS.values(),
     )

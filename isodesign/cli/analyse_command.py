@@ -15,6 +15,7 @@ import numpy as np
 import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
+from isodesign.cli.notices import warning_line
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import analysed_task, parse_task
 from isodesign.errors import ConfigError
@@ -55,7 +56,7 @@ def _load(robot: str, tool: str | None, task: str | None) -> tuple[RobotDescript
             if error.file is None and error.key == "task":
                 raise ConfigError(error.detail, key="--task") from None
             raise
-    return description, [str(warning.message) for warning in caught]
+    return description, [warning_line(warning) for warning in caught]
 
 
 def _number(value: float, unit: str = "") -> str:
@@ -117,7 +118,9 @@ def analyse(
     q: Annotated[
         str, typer.Option("--q", help="Joint values 'q1,...,qn' [rad], e.g. --q=-0.5,1.2,...")
     ],
-    deg: Annotated[bool, typer.Option("--deg", help="Read --q in degrees.")] = False,
+    deg: Annotated[
+        bool, typer.Option("--deg", help="Read --q in degrees (prismatic joints stay in metres).")
+    ] = False,
     tool: Annotated[
         str | None,
         typer.Option("--tool", help="Operational point 'x,y,z' [m] in the last link frame."),
@@ -147,7 +150,7 @@ def analyse(
     analysed_task(description.task, n, robot=description.name, file=robot, key=None)
     config = parse_values(q, "--q", n)
     if deg:
-        config = np.deg2rad(config)
+        config = description.from_degrees(config)
     analysis = analyse_configuration(
         description,
         config,
@@ -163,5 +166,5 @@ def analyse(
     if outside:
         joints = ", ".join(str(j) for j in outside)
         typer.echo(f"warning: joint(s) {joints} outside the robot file's limits", err=True)
-    for message in loader_warnings:
-        typer.echo(f"warning: {message}", err=True)
+    for line in loader_warnings:
+        typer.echo(line, err=True)

@@ -14,6 +14,7 @@ from typing import Annotated
 import typer
 from rich.progress import Progress
 
+from isodesign.cli.notices import warning_line
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
 from isodesign.study.loader import Study, load_study, study_configuration
@@ -26,7 +27,7 @@ EXIT_REQUIREMENT_VIOLATED = 1
 
 def _print_warnings(caught: list[warnings.WarningMessage]) -> None:
     for warning in caught:
-        print(f"warning: {warning.message}", file=sys.stderr)
+        print(warning_line(warning), file=sys.stderr)
 
 
 def output_directory(study: Study, out: Path | None) -> Path:

@@ -15,6 +15,7 @@ from typing import Annotated
 
 import typer
 
+from isodesign.cli.notices import warning_line
 from isodesign.description import builtin_robot_names, validate_robot_file
 from isodesign.errors import ConfigError
 from isodesign.study.loader import load_study, read_yaml
@@ -61,7 +62,7 @@ def validate(
                     print(f"error: {failures[-2]}", file=sys.stderr)
                 continue
         for warning in caught:
-            print(f"warning: {warning.message}", file=sys.stderr)
+            print(warning_line(warning), file=sys.stderr)
         print(f"{path}: ok ({text})")
     if failures:
         # the command line prints the last one and exits with code 2

@@ -1,7 +1,10 @@
 """Denavit-Hartenberg parameters -> joint placements, link frames and inertials.
 
-Frames follow :mod:`isodesign.description.robot`: every joint turns about the z axis of its
-joint frame.
+Frames follow :mod:`isodesign.description.robot`: every joint moves along the z axis of its
+joint frame. A revolute joint's variable is the angle, ``theta_i = q_i + offset_i``; a
+prismatic joint's is the link offset, ``d_i = d + q_i`` with the constant angle
+``theta_i = offset_i``. Since ``T_z`` commutes with ``R_z``, both move the joint frame by
+``R_z(q)`` or ``T_z(q)`` after the placements below.
 
 * Modified (Craig) DH: row ``i`` holds ``a_{i-1}, alpha_{i-1}, d_i, offset_i`` and
 
@@ -22,7 +25,8 @@ from typing import Literal
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, Inertial
+from isodesign.description.robot import FloatArray, Inertial, JointKind
+from isodesign.errors import ModelError
 
 Z_AXIS = np.array([0.0, 0.0, 1.0])
 
@@ -61,8 +65,9 @@ class DHRow:
         a: Link length [m].
         alpha: Link twist [rad].
         d: Link offset [m].
-        offset: Joint angle at ``q = 0`` [rad].
+        offset: Joint angle at ``q = 0`` [rad] (the constant joint angle if prismatic).
         inertial: Link inertial in the DH link frame.
+        kind: ``revolute`` (the variable is the angle) or ``prismatic`` (the variable is d).
     """
 
     a: float
@@ -70,6 +75,13 @@ class DHRow:
     d: float
     offset: float
     inertial: Inertial
+    kind: JointKind = "revolute"
+
+    def angle_and_offset(self, q: float) -> tuple[float, float]:
+        """``(theta, d)`` at joint value ``q`` [rad or m]."""
+        if self.kind == "prismatic":
+            return self.offset, self.d + q
+        return q + self.offset, self.d
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,13 +95,15 @@ class DHJointFrames:
 
 
 def standard_link_transform(row: DHRow, q: float = 0.0) -> FloatArray:
-    """Standard DH ``T_{i-1,i}(q) = R_z(q + offset) T_z(d) T_x(a) R_x(alpha)``."""
-    return rot_z(q + row.offset) @ trans_z(row.d) @ trans_x(row.a) @ rot_x(row.alpha)
+    """Standard DH ``T_{i-1,i}(q) = R_z(theta) T_z(d) T_x(a) R_x(alpha)``."""
+    theta, d = row.angle_and_offset(q)
+    return rot_z(theta) @ trans_z(d) @ trans_x(row.a) @ rot_x(row.alpha)
 
 
 def modified_link_transform(row: DHRow, q: float = 0.0) -> FloatArray:
-    """Modified DH ``T_{i-1,i}(q) = R_x(alpha_{i-1}) T_x(a_{i-1}) R_z(q + offset) T_z(d)``."""
-    return rot_x(row.alpha) @ trans_x(row.a) @ rot_z(q + row.offset) @ trans_z(row.d)
+    """Modified DH ``T_{i-1,i}(q) = R_x(alpha_{i-1}) T_x(a_{i-1}) R_z(theta) T_z(d)``."""
+    theta, d = row.angle_and_offset(q)
+    return rot_x(row.alpha) @ trans_x(row.a) @ rot_z(theta) @ trans_z(d)
 
 
 def dh_joint_frames(
@@ -102,7 +116,7 @@ def dh_joint_frames(
             for row in rows
         ]
     if convention != "standard":
-        raise ValueError(f"unknown DH convention {convention!r}; use 'standard' or 'modified'")
+        raise ModelError(f"unknown DH convention {convention!r}; use 'standard' or 'modified'")
     frames = []
     previous = np.eye(4)
     for row in rows:

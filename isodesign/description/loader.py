@@ -93,6 +93,7 @@ def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
             d=e.d,
             offset=e.offset,
             inertial=Inertial(e.mass, np.array(e.com), np.array(e.inertia)),
+            kind=e.type,
         )
         for e in entries
     ]
@@ -106,6 +107,7 @@ def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
             actuator=e.to_actuator(),
             link_frame=f.link_frame,
             limits=e.limits,
+            kind=e.type,
         )
         for i, (e, f) in enumerate(zip(entries, frames, strict=True), start=1)
     )
@@ -126,6 +128,8 @@ def _check_kinematics_keys(spec: RobotFileSpec, file: Path) -> None:
         )
     if spec.dh is not None and spec.tip is not None:
         raise ConfigError("tip: is only used with urdf:", file=file, key="tip")
+    if spec.dh is not None and spec.locked_joints is not None:
+        raise ConfigError("locked_joints: is only used with urdf:", file=file, key="locked_joints")
     if spec.dh is not None and not spec.joints:
         raise ConfigError("dh: needs a non-empty list of joints", file=file, key="joints")
 

@@ -5,14 +5,18 @@ pinocchio reference and the analysis never see the file format.
 
 Conventions (all SI, radians):
 
-* Joint ``i`` rotates its *joint frame* about ``axis`` (a unit vector in that frame) by
-  ``q_i``; ``placement`` is the 4x4 pose of joint ``i``'s frame, at ``q_i = 0``, in joint
-  ``i-1``'s frame (joint 0 is the base). For modified (Craig) DH the joint frame is the link
+* Joint ``i`` moves its *joint frame* along ``axis`` (a unit vector in that frame): a
+  revolute joint turns it about the axis by ``q_i`` [rad], a prismatic one slides it along the
+  axis by ``q_i`` [m]; ``placement`` is the 4x4 pose of joint ``i``'s frame, at ``q_i = 0``, in
+  joint ``i-1``'s frame (joint 0 is the base). For modified (Craig) DH the joint frame is the link
   frame; for standard DH the link frame is ``link_frame`` inside the joint frame.
 * The body moved by joint ``i`` (link ``i``, plus any lumped masses) is ``inertial``,
   expressed in joint ``i``'s frame.
 * The operational point is ``tool`` in the last *link* frame.
-* ``torque_lower``/``torque_upper`` are joint-side bounds in N*m.
+* ``torque_lower``/``torque_upper`` are joint-side bounds in N*m (in N for a prismatic joint).
+* A prismatic joint's ``gear_ratio`` is motor radians per joint metre (a ball screw of lead
+  ``l`` [m/turn] has ``2 pi / l``), so the reflected rotor inertia ``G^2 J_m`` is in kg and the
+  joint force bound is ``|G|`` times the motor torque bound.
 * ``task`` names the components of the operational twist the analysis is about; it does not
   change the dynamics, so it is not part of :meth:`RobotDescription.fingerprint`.
 """
@@ -23,11 +27,17 @@ import hashlib
 import json
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
-from isodesign.arrays import FloatArray
+from isodesign.arrays import BoolArray, FloatArray
 from isodesign.description.task import Task
+from isodesign.errors import ModelError
+
+JointKind = Literal["revolute", "prismatic"]
+JOINT_KINDS: tuple[JointKind, ...] = ("revolute", "prismatic")
+
 
 TORQUE_SCALE_RANGE = (1e-6, 1e6)
 """Torque-bound scale factors outside this range are typos, not designs; they would also make
@@ -81,10 +91,11 @@ class Actuator:
     """The drive of one joint.
 
     Args:
-        gear_ratio: Motor angle over joint angle [-], non-zero, sign kept.
+        gear_ratio: Motor angle over joint angle [-] (over joint travel [rad/m] for a prismatic
+            joint), non-zero, sign kept.
         rotor_inertia: Motor-side rotor inertia [kg*m^2]; the joint sees ``gear_ratio**2`` times it.
-        torque_lower: Joint-side lower torque bound [N*m], < ``torque_upper``.
-        torque_upper: Joint-side upper torque bound [N*m].
+        torque_lower: Joint-side lower torque bound [N*m] (force [N] if prismatic), < ``torque_upper``.
+        torque_upper: Joint-side upper torque bound [N*m] (force [N] if prismatic).
         motor_speed_max: Motor speed limit [rad/s], if known.
     """
 
@@ -96,7 +107,7 @@ class Actuator:
 
     @property
     def reflected_inertia(self) -> float:
-        """Rotor inertia seen at the joint, ``G^2 J_m`` [kg*m^2]."""
+        """Rotor inertia seen at the joint, ``G^2 J_m`` [kg*m^2] (a mass [kg] if prismatic)."""
         return self.gear_ratio**2 * self.rotor_inertia
 
     @property
@@ -110,7 +121,10 @@ class Actuator:
 
 @dataclass(frozen=True, eq=False)
 class Joint:
-    """One revolute joint and the link it moves (see the module docstring for frames)."""
+    """One joint and the link it moves (see the module docstring for frames).
+
+    ``limits`` are in rad for a revolute joint, in m for a prismatic one.
+    """
 
     name: str
     placement: FloatArray
@@ -119,12 +133,19 @@ class Joint:
     actuator: Actuator
     link_frame: FloatArray = field(default_factory=lambda: np.eye(4))
     limits: tuple[float, float] | None = None
+    kind: JointKind = "revolute"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "placement", _frozen_array(self.placement, (4, 4)))
         axis = np.array(self.axis, dtype=float).reshape(3)
         object.__setattr__(self, "axis", _frozen_array(axis / np.linalg.norm(axis), (3,)))
         object.__setattr__(self, "link_frame", _frozen_array(self.link_frame, (4, 4)))
+        if self.kind not in JOINT_KINDS:
+            raise ModelError(f"joint {self.name!r}: kind must be one of {JOINT_KINDS}")
+
+    @property
+    def is_prismatic(self) -> bool:
+        return self.kind == "prismatic"
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,7 +167,7 @@ class Payload:
 
 @dataclass(frozen=True, eq=False)
 class RobotDescription:
-    """A serial arm of revolute joints, ready for modelling.
+    """A serial arm of revolute and prismatic joints, ready for modelling.
 
     Args:
         name: Display name.
@@ -199,8 +220,18 @@ class RobotDescription:
         return np.array([j.actuator.rotor_inertia for j in self.joints])
 
     @property
+    def prismatic(self) -> BoolArray:
+        """(n,) True for the prismatic joints."""
+        return np.array([j.is_prismatic for j in self.joints], dtype=bool)
+
+    def from_degrees(self, q: FloatArray) -> FloatArray:
+        """Joint values written in degrees (revolute) and metres (prismatic) -> rad and m."""
+        values = np.asarray(q, dtype=float)
+        return np.where(self.prismatic, values, np.deg2rad(values))
+
+    @property
     def joint_limits(self) -> FloatArray:
-        """(n, 2) joint limits [rad]; ``[-pi, pi]`` where none is given."""
+        """(n, 2) joint limits [rad, or m if prismatic]; ``[-pi, pi]`` where none is given."""
         return np.array(
             [j.limits if j.limits is not None else (-np.pi, np.pi) for j in self.joints]
         )
@@ -249,6 +280,7 @@ class RobotDescription:
             "joints": [
                 {
                     "name": j.name,
+                    "kind": j.kind,
                     "placement": j.placement.tolist(),
                     "axis": j.axis.tolist(),
                     "link_frame": j.link_frame.tolist(),
@@ -275,6 +307,7 @@ class RobotDescription:
             joints.append(
                 Joint(
                     name=j["name"],
+                    kind=j.get("kind", "revolute"),
                     placement=np.array(j["placement"]),
                     axis=np.array(j["axis"]),
                     link_frame=np.array(j["link_frame"]),

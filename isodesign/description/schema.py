@@ -10,7 +10,9 @@ A robot file (SI units, radians) has these top-level keys:
 * ``task: [vx, vy, vz, wx, wy, wz]`` (or ``"vx,vy,vz"``): the components of the operational
   twist (base-frame axes at the operational point) that the analysis is about; default all six,
   required for arms of fewer than six joints (see :mod:`isodesign.description.task`).
-* ``joints:`` one entry per revolute joint, base to tip (see :class:`DHJointSpec` and
+* ``locked_joints: {name: value}`` (``urdf`` only): URDF joints held at a value [rad or m];
+  joints off the path to ``tip`` are locked at 0 unless named here.
+* ``joints:`` one entry per moving joint, base to tip (see :class:`DHJointSpec` and
   :class:`URDFJointSpec`).
 
 Every number may be written as arithmetic on numbers and the names ``pi`` and ``deg``
@@ -33,7 +35,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, mo
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import Actuator
-from isodesign.errors import ConfigError
+from isodesign.errors import ConfigError, ModelError
 
 SpecT = TypeVar("SpecT", bound=BaseModel)
 
@@ -47,6 +49,10 @@ TRIANGLE_TOLERANCE = 1e-6
 
 class InertiaWarning(UserWarning):
     """An inertia is positive semi-definite but not physically consistent (triangle inequality)."""
+
+
+class RobotFileNotice(UserWarning):
+    """A default or a simplification that changes the answers, stated once (not a mistake)."""
 
 
 _NAMES = {"pi": math.pi, "deg": math.pi / 180.0}
@@ -240,7 +246,7 @@ class ActuatorSpec(_Strict):
         elif effort_limit is not None:
             lower, upper = -effort_limit, effort_limit
         else:
-            raise ValueError("no torque bound given and no effort limit to default to")
+            raise ModelError("no torque bound given and no effort limit to default to")
         return Actuator(
             gear_ratio=self.gear_ratio,
             rotor_inertia=self.rotor_inertia,
@@ -258,9 +264,13 @@ class DHJointSpec(ActuatorSpec):
     """A joint of a ``dh:`` file: the DH row, the link's inertia and the actuator keys.
 
     Args:
+        type: ``revolute`` (default; ``theta_i = q_i + offset``) or ``prismatic`` (the joint
+            variable is d: ``d_i = d + q_i`` [m], ``theta_i = offset``). A prismatic joint
+            needs ``limits`` [m], its bounds are forces [N] and its ``gear_ratio`` is motor
+            radians per joint metre (``2 pi / lead`` for a screw of ``lead`` m per turn).
         a: DH link length [m] (``a_{i-1}`` for modified, ``a_i`` for standard DH).
         alpha: DH link twist [rad] (``alpha_{i-1}`` for modified, ``alpha_i`` for standard).
-        d: DH link offset [m] (``d_i``).
+        d: DH link offset [m] (``d_i``; its value at ``q_i = 0`` if prismatic).
         offset: Joint angle at ``q_i = 0`` [rad] (``theta_i = q_i + offset``); default 0.
         mass: Link mass [kg] >= 0 (0 is a massless link).
         com: Centre of mass [m] in the link frame.
@@ -269,6 +279,7 @@ class DHJointSpec(ActuatorSpec):
             convention); symmetric and positive semi-definite.
     """
 
+    type: Literal["revolute", "prismatic"] = "revolute"
     a: Number
     alpha: Number
     d: Number
@@ -281,6 +292,8 @@ class DHJointSpec(ActuatorSpec):
     def _exactly_one_bound(self) -> DHJointSpec:
         if self.motor_torque_bound is None and self.joint_torque_bound is None:
             raise ValueError("give exactly one of motor_torque_bound and joint_torque_bound")
+        if self.type == "prismatic" and self.limits is None:
+            raise ValueError("a prismatic joint needs limits: [lower, upper] [m], its stroke")
         return self
 
 
@@ -298,6 +311,7 @@ class RobotFileSpec(_Strict):
     gravity: Vector3 = (0.0, 0.0, -9.81)
     tool: Vector3 = (0.0, 0.0, 0.0)
     task: Any = None  # checked by parse_task, which names the components
+    locked_joints: dict[str, Number] | None = None
     joints: list[dict[str, Any]] | None = None
 
 

@@ -88,6 +88,10 @@ class Frame:
             r = ca.mtimes(r, rotation)
         return Frame(r, self.point(placement[:3, 3]))
 
+    def slid(self, axis: FloatArray, distance: ca.SX) -> Frame:
+        """This frame translated by ``distance`` [m] along its own unit ``axis``."""
+        return Frame(self.rotation, self.origin + self.direction(axis) * distance)
+
 
 @dataclass(frozen=True)
 class RigidInertia:
@@ -133,8 +137,11 @@ class RigidInertia:
         )
 
 
-def joint_motion(axis: ca.SX, origin: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """The Plücker motion axis ``(z, o x z)`` of a revolute joint through ``origin``."""
+def joint_motion(axis: ca.SX, origin: ca.SX, *, prismatic: bool = False) -> tuple[ca.SX, ca.SX]:
+    """The Plücker motion axis of a joint: ``(z, o x z)`` revolute through ``origin``, ``(0, z)``
+    prismatic along ``z``."""
+    if prismatic:
+        return ca.SX.zeros(3), axis
     return axis, ca.cross(origin, axis)
 
 

@@ -1,7 +1,7 @@
 """CasADi symbolic dynamics of a serial arm as functions of ``q``, ``qd`` and the design parameters.
 
-The model is isodesign's own (the ``pin`` wheel has no ``pinocchio.casadi``): base-frame
-forward kinematics, a composite-rigid-body mass matrix, gravity from composite first moments,
+The model is isodesign's own (the ``pin`` wheel has no ``pinocchio.casadi``), for revolute
+and prismatic joints: base-frame forward kinematics, a composite-rigid-body mass matrix, gravity from composite first moments,
 and the velocity terms from Christoffel symbols and the kinematic Hessian (docs/method.md,
 *Velocity terms*):
 
@@ -82,6 +82,7 @@ def structure_key(robot: RobotDescription) -> str:
         "payload_inertia": _payload_inertia(robot).tolist(),
         "joints": [
             {
+                "kind": j.kind,
                 "placement": j.placement.tolist(),
                 "axis": j.axis.tolist(),
                 "com": j.inertial.com.tolist(),
@@ -121,7 +122,10 @@ def _build_graph(robot: RobotDescription) -> _Graph:
     frame = Frame(ca.SX.eye(3), ca.SX.zeros(3))
     frames: list[Frame] = []
     for i, joint in enumerate(robot.joints):
-        frame = frame.child(joint.placement, axis_rotation(joint.axis, q[i]))
+        if joint.is_prismatic:
+            frame = frame.child(joint.placement).slid(joint.axis, q[i])
+        else:
+            frame = frame.child(joint.placement, axis_rotation(joint.axis, q[i]))
         frames.append(frame)
     tool_local = robot.tool_in_joint_frame
     tool = frames[-1].point(tool_local)
@@ -147,7 +151,10 @@ def _build_graph(robot: RobotDescription) -> _Graph:
         composites.insert(0, composites[0] + body)
 
     axes = [f.direction(j.axis) for f, j in zip(frames, robot.joints, strict=True)]
-    motions = [joint_motion(z, f.origin) for z, f in zip(axes, frames, strict=True)]
+    motions = [
+        joint_motion(z, f.origin, prismatic=j.is_prismatic)
+        for z, f, j in zip(axes, frames, robot.joints, strict=True)
+    ]
     a = ca.SX(n, n)
     for k in range(n):
         moment, force = composites[k].apply(*motions[k])
@@ -169,8 +176,11 @@ def _build_graph(robot: RobotDescription) -> _Graph:
 
     jac = ca.SX(OPERATIONAL_DOF, n)
     for j in range(n):
-        jac[0:3, j] = ca.cross(axes[j], tool - frames[j].origin)
-        jac[3:6, j] = axes[j]
+        if robot.joints[j].is_prismatic:
+            jac[0:3, j] = axes[j]
+        else:
+            jac[0:3, j] = ca.cross(axes[j], tool - frames[j].origin)
+            jac[3:6, j] = axes[j]
     gamma = _christoffel_from_derivatives(_mass_matrix_derivatives(motions, composites))
     return _Graph(q, p, a, gamma, jac, gravity, tool)
 
@@ -180,7 +190,8 @@ def _mass_matrix_derivatives(
 ) -> dict[tuple[int, int, int], ca.SX]:
     """``dA_jm/dq_k`` for ``j <= m`` of the composite-rigid-body ``A_jm = s_j . C_m s_m``.
 
-    Joint k turns the axes and bodies beyond it about ``s_k`` (``ds/dq_k = s_k x s``), so
+    Joint k moves the axes and bodies beyond it along ``s_k`` (``ds/dq_k = s_k x s``, a turn
+    or a slide alike), so
 
     * ``k < j``: 0 (the whole of both terms turns rigidly);
     * ``j <= k <= m``: ``(s_j x s_k) . (C_m s_m)``;
@@ -251,28 +262,6 @@ def _quadratic_forms(flat: ca.SX, x: ca.SX) -> ca.SX:
 
 
 @dataclass(frozen=True, eq=False)
-class OperationalExpressions:
-    """Normalised operational terms of docs/method.md as CasADi expressions (SX, MX or DM).
-
-    With ``N = diag(2 / (upper - lower))`` and the bound centre ``c = (upper + lower) / 2``
-    (so symmetric bounds give ``N = diag(1 / tau_bound)`` and ``c = 0``).
-
-    Attributes:
-        reflected: n x 6 ``R = A J^-1`` [N*m per (m/s^2) / (rad/s^2)].
-        e_v: n x 3 ``N R[:, 0:3]``.
-        e_w: n x 3 ``N R[:, 3:6]``.
-        gravity: n x 1 normalised gravity ``N (g - c)`` [-].
-        velocity_forms: n symmetric 6 x 6 ``M_i = N_ii J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1``.
-    """
-
-    reflected: object
-    e_v: object
-    e_w: object
-    gravity: object
-    velocity_forms: tuple[object, ...]
-
-
-@dataclass(frozen=True, eq=False)
 class SymbolicModel:
     """CasADi functions of one robot (see the module docstring for the flattened layouts).
 
@@ -310,46 +299,6 @@ class SymbolicModel:
     @property
     def dof(self) -> int:
         return self.robot.dof
-
-    def operational(
-        self, q: object, p: object, *, lower: object, upper: object
-    ) -> OperationalExpressions:
-        """The normalised operational terms at one configuration, differentiable in p and bounds.
-
-        Args:
-            q: Configuration [rad] (numeric or CasADi).
-            p: Design parameters (numeric, SX or MX).
-            lower: Joint-side lower torque bounds [N*m] (numeric or CasADi).
-            upper: Joint-side upper torque bounds [N*m].
-
-        Returns:
-            The expressions; their type follows the inputs (MX in, MX out).
-        """
-        n = self.dof
-        a = self.mass_matrix(q, p)
-        jac = self.jacobian(q)
-        gamma = self.christoffel(q, p)
-        hessian = self.jacobian_hessian(q)
-        inverse = ca.solve(jac, ca.DM.eye(n))
-        reflected = ca.mtimes(a, inverse)
-        scale = 2 / (upper - lower)
-        centre = (upper + lower) / 2
-        normalised = reflected * ca.repmat(scale, 1, OPERATIONAL_DOF)
-        forms = []
-        for i in range(n):
-            inner = ca.reshape(gamma[i, :], n, n).T
-            for row in range(OPERATIONAL_DOF):
-                h = ca.reshape(hessian[row, :], n, n).T
-                inner = inner - reflected[i, row] * (h + h.T) / 2
-            form = scale[i] * ca.mtimes([inverse.T, inner, inverse])
-            forms.append((form + form.T) / 2)
-        return OperationalExpressions(
-            reflected=reflected,
-            e_v=normalised[:, 0:3],
-            e_w=normalised[:, 3:6],
-            gravity=scale * (self.gravity(q, p) - centre),
-            velocity_forms=tuple(forms),
-        )
 
 
 def joint_space_sizes(n: int) -> tuple[int, int, int, int, int]:

@@ -1,6 +1,6 @@
 """Build a pinocchio model from a :class:`RobotDescription` (the independent reference).
 
-The model has one revolute joint per description joint, the link inertias (plus payload on
+The model has one revolute or prismatic joint per description joint, the link inertias (plus payload on
 the last body), ``model.armature`` set to the reflected rotor inertias ``G^2 J_m`` and an
 operational frame named :data:`TOOL_FRAME` at the tool point.
 """
@@ -26,11 +26,21 @@ class PinocchioReference:
     tool_frame_id: int
 
 
-def _joint_model(axis: FloatArray) -> pin.JointModel:
-    for unit, joint_type in ((0, pin.JointModelRX), (1, pin.JointModelRY), (2, pin.JointModelRZ)):
+_ALIGNED = {
+    "revolute": (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ),
+    "prismatic": (pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ),
+}
+_UNALIGNED = {
+    "revolute": pin.JointModelRevoluteUnaligned,
+    "prismatic": pin.JointModelPrismaticUnaligned,
+}
+
+
+def _joint_model(axis: FloatArray, kind: str) -> pin.JointModel:
+    for unit, joint_type in enumerate(_ALIGNED[kind]):
         if np.allclose(axis, np.eye(3)[unit], atol=1e-15):
             return joint_type()
-    return pin.JointModelRevoluteUnaligned(np.asarray(axis, dtype=float))
+    return _UNALIGNED[kind](np.asarray(axis, dtype=float))
 
 
 def build_pinocchio_model(robot: RobotDescription) -> PinocchioReference:
@@ -40,7 +50,7 @@ def build_pinocchio_model(robot: RobotDescription) -> PinocchioReference:
     parent = 0
     for joint in robot.joints:
         placement = pin.SE3(np.array(joint.placement[:3, :3]), np.array(joint.placement[:3, 3]))
-        parent = model.addJoint(parent, _joint_model(joint.axis), placement, joint.name)
+        parent = model.addJoint(parent, _joint_model(joint.axis, joint.kind), placement, joint.name)
         inertial = joint.inertial
         model.appendBodyToJoint(
             parent,

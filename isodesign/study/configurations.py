@@ -98,7 +98,7 @@ def build_configurations(
                     "values must be finite", file=file, key=f"configurations.values.{i + 1}"
                 )
         array = np.array(spec.values, dtype=float)
-        values = (np.deg2rad(array) if spec.units == "deg" else array).tolist()
+        values = (robot.from_degrees(array) if spec.units == "deg" else array).tolist()
         return ConfigurationSet(
             "list", len(values), n, {"kind": "list", "values": values, "limits": limits}
         )
@@ -162,7 +162,7 @@ def _grid(
             key="configurations.joints",
         )
     axes = []
-    for key in names:
+    for joint, key in zip(robot.joints, names, strict=True):
         entry = spec.joints[key]
         if isinstance(entry, GridAxis):
             try:
@@ -180,7 +180,12 @@ def _grid(
                 "values must be finite", file=file, key=f"configurations.joints.{key}"
             )
         axes.append(
-            tuple(float(v) for v in (np.deg2rad(values) if spec.units == "deg" else values))
+            tuple(
+                float(v)
+                for v in (
+                    np.deg2rad(values) if spec.units == "deg" and not joint.is_prismatic else values
+                )
+            )
         )
     return ConfigurationSet(
         "grid",

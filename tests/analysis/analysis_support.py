@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from robot_support import random_arm as shared_random_arm
 
 from isodesign.description.robot import Actuator, Inertial, Joint, RobotDescription
 
@@ -64,34 +65,11 @@ def puma_by_hand() -> RobotDescription:
 
 
 def random_arm(seed: int) -> RobotDescription:
-    """A general 6R arm: random placements, axes, inertias and asymmetric torque bounds."""
-    rng = np.random.default_rng(seed)
-    joints = []
-    for i in range(6):
-        placement = np.eye(4)
-        angles = rng.uniform(-np.pi, np.pi, 3)
-        cx, cy, cz = np.cos(angles)
-        sx, sy, sz = np.sin(angles)
-        rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-        ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-        rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-        placement[:3, :3] = rz @ ry @ rx
-        placement[:3, 3] = rng.uniform(-0.3, 0.3, 3) if i else np.zeros(3)
-        basis = np.linalg.qr(rng.normal(size=(3, 3)))[0]
-        inertia = basis @ np.diag(rng.uniform(0.01, 0.2, 3)) @ basis.T
-        upper = rng.uniform(60.0, 150.0)
-        joints.append(
-            Joint(
-                name=f"j{i + 1}",
-                placement=placement,
-                axis=rng.normal(size=3),
-                inertial=Inertial(rng.uniform(0.5, 5.0), rng.uniform(-0.1, 0.1, 3), inertia),
-                actuator=Actuator(
-                    rng.uniform(20, 100), rng.uniform(1e-5, 1e-4), -0.7 * upper, upper
-                ),
-            )
-        )
-    return RobotDescription("random6", tuple(joints), tool=np.array([0.05, 0.02, 0.1]))
+    """A general 6R arm with asymmetric torque bounds (lower = -0.7 upper) and gravity along -z,
+    strong enough to hold itself everywhere."""
+    return shared_random_arm(
+        seed, lower_ratio=0.7, upper_range=(150.0, 300.0), gravity=(0.0, 0.0, -9.81)
+    )
 
 
 WELL_CONDITIONED = np.array([0.3, -0.9, 0.5, 0.4, 0.8, -0.3])

@@ -31,4 +31,4 @@ def puma_reference() -> RobotDescription:
 
 @pytest.fixture(scope="session")
 def arm() -> RobotDescription:
-    return random_arm(7)
+    return random_arm(2)

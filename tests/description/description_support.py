@@ -1,17 +1,13 @@
-"""Shared helpers of the description tests: a valid DH robot as plain data, and the UR5 URDF."""
+"""Shared helpers of the description tests: a valid DH robot as plain data, random configurations."""
 
 from __future__ import annotations
 
 import copy
-import importlib.metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pytest
 import yaml
-
-UR5_URDF_SUFFIX = "ur_description/urdf/ur5_robot.urdf"
 
 
 def two_link_robot() -> dict[str, Any]:
@@ -37,25 +33,6 @@ def write_yaml(directory: Path, data: Any, name: str = "robot.yaml") -> Path:
     path = directory / name
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
-
-
-def ur5_urdf_path() -> Path:
-    """The UR5 URDF shipped by the ``example-robot-data`` test dependency (skip if absent)."""
-    try:
-        import example_robot_data
-
-        directory = Path(example_robot_data.getModelPath(UR5_URDF_SUFFIX))
-        return directory / UR5_URDF_SUFFIX
-    except ImportError:
-        pass
-    try:
-        files = importlib.metadata.files("example-robot-data") or []
-    except importlib.metadata.PackageNotFoundError:
-        files = []
-    for file in files:
-        if str(file).endswith(UR5_URDF_SUFFIX):
-            return Path(file.locate()).resolve()
-    pytest.skip("example-robot-data (UR5 URDF) is not installed")
 
 
 def random_configurations(count: int, dof: int, seed: int) -> np.ndarray:

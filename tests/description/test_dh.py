@@ -10,6 +10,7 @@ from description_support import random_configurations, write_yaml
 from isodesign.description import load_robot
 from isodesign.description.dh import DHRow, dh_joint_frames
 from isodesign.description.robot import Inertial
+from isodesign.errors import ModelError
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 
 POSITION_TOLERANCE = 1e-12
@@ -153,7 +154,7 @@ def test_modified_frames_are_the_link_frames():
 
 
 def test_unknown_convention_is_rejected():
-    with pytest.raises(ValueError, match="unknown DH convention 'craig'"):
+    with pytest.raises(ModelError, match="unknown DH convention 'craig'"):
         dh_joint_frames([], "craig")  # type: ignore[arg-type]
 
 

@@ -9,7 +9,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
-from description_support import random_configurations, ur5_urdf_path
+from description_support import random_configurations
+from robot_support import ur5_urdf_path
 
 from isodesign.description import load_robot
 from isodesign.errors import ConfigError
@@ -200,26 +201,35 @@ def test_urdf_needs_tip(tmp_path):
     expect_error(path, "tip", "missing required key")
 
 
-def test_prismatic_joint_is_rejected(tmp_path):
-    urdf = write_urdf(tmp_path, chain("revolute", "prismatic"))
-    expect_error(write_robot(tmp_path, urdf, "link2"), "urdf", "joint 'j2' is a JointModelP")
-
-
-def test_joints_off_the_tip_path_are_rejected(tmp_path):
-    joints = chain("revolute", "revolute")
-    joints.append({"name": "finger", "kind": "revolute", "parent": "link1", "child": "finger_link"})
+def test_prismatic_joint_slides_along_its_urdf_axis(tmp_path):
+    joints = chain("revolute", "prismatic")
+    joints[1]["axis"] = "0 0.6 0.8"
     urdf = write_urdf(tmp_path, joints)
-    expect_error(
-        write_robot(tmp_path, urdf, "link2"), "tip", r"joints \['finger'\] are not on the path"
-    )
+    robot = load_robot(write_robot(tmp_path, urdf, "link2", task="vx,vy"))
+    assert [j.kind for j in robot.joints] == ["revolute", "prismatic"]
+    assert robot.joints[1].limits == (-2.0, 2.0)  # metres
+    ours = build_pinocchio_model(robot)
+    urdf_model = pin.buildModelFromUrdf(str(urdf))
+    urdf_data = urdf_model.createData()
+    for q in random_configurations(CONFIGURATIONS, 2, seed=24):
+        pin.framesForwardKinematics(ours.model, ours.data, q)
+        pin.framesForwardKinematics(urdf_model, urdf_data, q)
+        np.testing.assert_allclose(
+            ours.data.oMf[ours.tool_frame_id].translation,
+            urdf_data.oMf[urdf_model.getFrameId("link2")].translation,
+            atol=POSITION_TOLERANCE,
+        )
+
+
+def test_other_joint_types_on_the_path_are_rejected(tmp_path):
+    urdf = write_urdf(tmp_path, chain("revolute", "planar"))
+    expect_error(write_robot(tmp_path, urdf, "link2"), "urdf", "joint 'j2' is a JointModelPlanar")
 
 
 def test_joint_count_must_match_the_chain(tmp_path):
     urdf = write_urdf(tmp_path, chain("revolute", "revolute"))
     path = write_robot(tmp_path, urdf, "link2", [{"gear_ratio": 10.0}])
-    expect_error(
-        path, "joints", r"1 entries, but the chain to 'link2' has 2 revolute joints \['j1', 'j2'\]"
-    )
+    expect_error(path, "joints", r"1 entries, but the chain to 'link2' has 2 joints \['j1', 'j2'\]")
 
 
 def test_joint_name_must_match_the_urdf(tmp_path):

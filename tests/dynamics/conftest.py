@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import pytest
-from dynamics_support import SEED, puma_or_skip, random_arm, ur5_robot, with_payload
+from dynamics_support import puma_or_skip, ur5_robot, with_payload
+from robot_support import SEED, random_arm
 
 from isodesign.description.robot import RobotDescription
 

@@ -1,60 +1,78 @@
-"""Robots shared by the dynamics tests: a random general arm, a payload case, the PUMA 560, the UR5."""
+"""Shared by the dynamics tests: the pinocchio comparison, a payload case, the PUMA 560, the UR5
+(the random arm and the example-robot-data URDFs come from ``robot_support``)."""
 
 from __future__ import annotations
 
-import importlib.metadata
 import warnings
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
-import pytest
+import pinocchio as pin
 import yaml
+from robot_support import SEED, random_inertia, ur5_urdf_path
 
-from isodesign.description.robot import Actuator, Inertial, Joint, Payload, RobotDescription
+from isodesign.description.robot import Payload, RobotDescription
+from isodesign.dynamics.symbolic import SymbolicModel
 
-SEED = 20261213
-
-
-def random_rotation(rng: np.random.Generator) -> np.ndarray:
-    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
-    q = q * np.sign(np.diag(r))
-    return q if np.linalg.det(q) > 0 else -q
+RELATIVE_TOLERANCE = 1e-9
+SAMPLES = 50
 
 
-def random_inertia(rng: np.random.Generator, scale: float) -> np.ndarray:
-    rotation = random_rotation(rng)
-    principal = scale * rng.uniform(0.2, 1.0, size=3)
-    return rotation @ np.diag(principal) @ rotation.T
+def close(actual: np.ndarray, expected: np.ndarray, tolerance: float = RELATIVE_TOLERANCE) -> None:
+    scale = max(1.0, float(np.max(np.abs(expected))))
+    np.testing.assert_allclose(actual, expected, rtol=tolerance, atol=tolerance * scale)
 
 
-def random_arm(seed: int = SEED, dof: int = 6) -> RobotDescription:
-    """A general serial arm: random placements, unit axes, inertias, drives and tool."""
+def samples(dof: int, seed: int = SEED) -> tuple[np.ndarray, np.ndarray]:
     rng = np.random.default_rng(seed)
-    joints = []
-    for i in range(dof):
-        placement = np.eye(4)
-        placement[:3, :3] = random_rotation(rng)
-        placement[:3, 3] = rng.uniform(-0.3, 0.3, size=3) if i else np.zeros(3)
-        axis = rng.normal(size=3)
-        gear = rng.choice([-1.0, 1.0]) * rng.uniform(20.0, 100.0)
-        bound = rng.uniform(5.0, 100.0)
-        joints.append(
-            Joint(
-                name=f"j{i + 1}",
-                placement=placement,
-                axis=axis / np.linalg.norm(axis),
-                inertial=Inertial(
-                    rng.uniform(0.5, 5.0), rng.uniform(-0.2, 0.2, size=3), random_inertia(rng, 0.05)
-                ),
-                actuator=Actuator(gear, rng.uniform(1e-5, 1e-4), -bound, bound),
-            )
-        )
-    return RobotDescription(
-        name="random",
-        joints=tuple(joints),
-        tool=rng.uniform(-0.1, 0.1, size=3),
-        gravity=rng.normal(size=3) * 5.0,
-    )
+    return rng.uniform(-np.pi, np.pi, (SAMPLES, dof)), rng.normal(0.0, 2.0, (SAMPLES, dof))
+
+
+def value(function: ca.Function, *args: object) -> np.ndarray:
+    return np.array(function(*args), dtype=float)
+
+
+def pinocchio_terms(
+    model: pin.Model, data: pin.Data, frame: int, q: np.ndarray, qd: np.ndarray
+) -> dict[str, np.ndarray]:
+    a = pin.crba(model, data, q)
+    a = np.triu(a) + np.triu(a, 1).T
+    jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+    gravity = pin.computeGeneralizedGravity(model, data, q)
+    b = pin.nonLinearEffects(model, data, q, qd) - gravity
+    pin.forwardKinematics(model, data, q, qd, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+    return {
+        "A": a,
+        "J": jac,
+        "g": gravity,
+        "b": b,
+        "jdot_qdot": np.concatenate([acc.linear, acc.angular]),
+    }
+
+
+def symbolic_terms(model: SymbolicModel, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
+    p = model.nominal
+    return {
+        "A": value(model.mass_matrix, q, p),
+        "J": value(model.jacobian, q),
+        "g": value(model.gravity, q, p).ravel(),
+        "b": value(model.velocity_torque, q, qd, p).ravel(),
+        "jdot_qdot": value(model.jdot_qdot, q, qd).ravel(),
+    }
+
+
+def agree_with_pinocchio(model: SymbolicModel, pin_model: pin.Model, frame: int) -> None:
+    """A, J, g, b and Jdot qd of ``model`` equal pinocchio's at seeded configurations."""
+    data = pin_model.createData()
+    qs, qds = samples(model.dof)
+    for q, qd in zip(qs, qds, strict=True):
+        expected = pinocchio_terms(pin_model, data, frame, q, qd)
+        actual = symbolic_terms(model, q, qd)
+        for name, term in expected.items():
+            close(actual[name], term)
 
 
 def with_payload(robot: RobotDescription, seed: int = SEED + 1) -> RobotDescription:
@@ -68,21 +86,6 @@ def puma_or_skip() -> RobotDescription:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the AKB link-3 triangle-inequality warning
         return load_robot("puma560")
-
-
-UR5_URDF_SUFFIX = "ur_description/urdf/ur5_robot.urdf"
-
-
-def ur5_urdf_path() -> Path:
-    """The UR5 URDF shipped by the ``example-robot-data`` test dependency (skip if absent)."""
-    try:
-        files = importlib.metadata.files("example-robot-data") or []
-    except importlib.metadata.PackageNotFoundError:
-        files = []
-    for file in files:
-        if str(file).endswith(UR5_URDF_SUFFIX):
-            return Path(file.locate()).resolve()
-    pytest.skip("example-robot-data (UR5 URDF) is not installed")
 
 
 def ur5_robot(directory: Path) -> RobotDescription:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from dynamics_support import SEED
+from robot_support import SEED
 
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.dynamics import compiled, native
@@ -206,7 +206,7 @@ CONCURRENT_SNIPPET = """
 import sys, warnings
 warnings.simplefilter("error")
 sys.path.insert(0, {support!r})
-from dynamics_support import random_arm
+from robot_support import random_arm
 from isodesign.dynamics.compiled import load_joint_space
 print(load_joint_space(random_arm({seed}))[1])
 """
@@ -218,7 +218,7 @@ def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
     import sys
 
     env = dict(os.environ, **{native.CACHE_ENV: str(tmp_path)})
-    code = CONCURRENT_SNIPPET.format(support=str(Path(__file__).parent), seed=SEED + 99)
+    code = CONCURRENT_SNIPPET.format(support=str(Path(__file__).parents[1]), seed=SEED + 99)
     workers = [
         subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)
         for _ in range(2)
@@ -230,7 +230,7 @@ def test_concurrent_workers_share_one_compilation(tmp_path: Path) -> None:
 
 
 def test_other_joint_counts_evaluate_but_have_no_operational_terms() -> None:
-    from dynamics_support import random_arm
+    from robot_support import random_arm
 
     five = random_arm(SEED + 5, dof=5)
     q = _configurations(five, 11)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from dynamics_support import SEED
+from robot_support import SEED
 
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.operational import operational_terms

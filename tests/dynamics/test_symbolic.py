@@ -6,88 +6,38 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 import pytest
-from dynamics_support import SEED
+from dynamics_support import (
+    agree_with_pinocchio,
+    close,
+    pinocchio_terms,
+    samples,
+    value,
+)
+from robot_support import SEED
 
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.parameters import GROUPS
 from isodesign.dynamics.symbolic import SymbolicModel, build_symbolic_model
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 
-RELATIVE_TOLERANCE = 1e-9
 FD_STEP = 1e-6
 FD_TOLERANCE = 1e-6
 SPD_MARGIN = 1e-9
-SAMPLES = 50
-
-
-def _close(actual: np.ndarray, expected: np.ndarray, tolerance: float = RELATIVE_TOLERANCE) -> None:
-    scale = max(1.0, float(np.max(np.abs(expected))))
-    np.testing.assert_allclose(actual, expected, rtol=tolerance, atol=tolerance * scale)
-
-
-def _samples(dof: int, seed: int = SEED) -> tuple[np.ndarray, np.ndarray]:
-    rng = np.random.default_rng(seed)
-    return rng.uniform(-np.pi, np.pi, (SAMPLES, dof)), rng.normal(0.0, 2.0, (SAMPLES, dof))
-
-
-def _value(function: ca.Function, *args: object) -> np.ndarray:
-    return np.array(function(*args), dtype=float)
-
-
-def _pinocchio_terms(
-    model: pin.Model, data: pin.Data, frame: int, q: np.ndarray, qd: np.ndarray
-) -> dict[str, np.ndarray]:
-    a = pin.crba(model, data, q)
-    a = np.triu(a) + np.triu(a, 1).T
-    jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
-    gravity = pin.computeGeneralizedGravity(model, data, q)
-    b = pin.nonLinearEffects(model, data, q, qd) - gravity
-    pin.forwardKinematics(model, data, q, qd, np.zeros(model.nv))
-    pin.updateFramePlacements(model, data)
-    acc = pin.getFrameClassicalAcceleration(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
-    return {
-        "A": a,
-        "J": jac,
-        "g": gravity,
-        "b": b,
-        "jdot_qdot": np.concatenate([acc.linear, acc.angular]),
-    }
-
-
-def _symbolic_terms(model: SymbolicModel, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
-    p = model.nominal
-    return {
-        "A": _value(model.mass_matrix, q, p),
-        "J": _value(model.jacobian, q),
-        "g": _value(model.gravity, q, p).ravel(),
-        "b": _value(model.velocity_torque, q, qd, p).ravel(),
-        "jdot_qdot": _value(model.jdot_qdot, q, qd).ravel(),
-    }
-
-
-def _agree_with(model: SymbolicModel, pin_model: pin.Model, frame: int) -> None:
-    data = pin_model.createData()
-    qs, qds = _samples(model.dof)
-    for q, qd in zip(qs, qds, strict=True):
-        expected = _pinocchio_terms(pin_model, data, frame, q, qd)
-        actual = _symbolic_terms(model, q, qd)
-        for name, value in expected.items():
-            _close(actual[name], value)
 
 
 @pytest.mark.parametrize("robot_name", ["arm", "payload_arm", "puma"])
 def test_terms_agree_with_pinocchio(robot_name: str, request: pytest.FixtureRequest) -> None:
     robot: RobotDescription = request.getfixturevalue(robot_name)
     reference = build_pinocchio_model(robot)
-    _agree_with(build_symbolic_model(robot), reference.model, reference.tool_frame_id)
+    agree_with_pinocchio(build_symbolic_model(robot), reference.model, reference.tool_frame_id)
 
 
 def test_ur5_agrees_with_pinocchio_urdf_model(ur5: RobotDescription) -> None:
-    from dynamics_support import ur5_urdf_path
+    from robot_support import ur5_urdf_path
 
     model = pin.buildModelFromUrdf(str(ur5_urdf_path()))
     model.armature = np.array([j.actuator.reflected_inertia for j in ur5.joints])
-    _agree_with(build_symbolic_model(ur5), model, model.getFrameId("tool0"))
+    agree_with_pinocchio(build_symbolic_model(ur5), model, model.getFrameId("tool0"))
 
 
 def test_puma_payload_agrees_with_pinocchio(puma: RobotDescription) -> None:
@@ -95,13 +45,13 @@ def test_puma_payload_agrees_with_pinocchio(puma: RobotDescription) -> None:
 
     robot = with_payload(puma.with_tool(np.array([0.0, 0.0, 0.1524])))
     reference = build_pinocchio_model(robot)
-    _agree_with(build_symbolic_model(robot), reference.model, reference.tool_frame_id)
+    agree_with_pinocchio(build_symbolic_model(robot), reference.model, reference.tool_frame_id)
 
 
 def test_mass_matrix_is_symmetric_positive_definite(arm: RobotDescription) -> None:
     model = build_symbolic_model(arm)
-    for q in _samples(arm.dof)[0]:
-        a = _value(model.mass_matrix, q, model.nominal)
+    for q in samples(arm.dof)[0]:
+        a = value(model.mass_matrix, q, model.nominal)
         np.testing.assert_array_equal(a, a.T)
         assert np.linalg.eigvalsh(a).min() > SPD_MARGIN
 
@@ -114,7 +64,7 @@ def _central_difference(function: ca.Function, args: list[np.ndarray], index: in
         step[k] = FD_STEP * max(1.0, abs(x[k]))
         plus = [a if i != index else x + step for i, a in enumerate(args)]
         minus = [a if i != index else x - step for i, a in enumerate(args)]
-        diff = _value(function, *plus) - _value(function, *minus)
+        diff = value(function, *plus) - value(function, *minus)
         columns.append(diff.ravel(order="F") / (2 * step[k]))
     return np.stack(columns, axis=1)
 
@@ -123,7 +73,7 @@ def _exact_jacobian(function: ca.Function, args: list[np.ndarray], index: int) -
     symbols = [ca.SX.sym(f"x{i}", a.size) for i, a in enumerate(args)]
     out = function(*symbols)
     jac = ca.Function("derivative", symbols, [ca.jacobian(ca.vec(out), symbols[index])])
-    return _value(jac, *args)
+    return value(jac, *args)
 
 
 @pytest.mark.parametrize(
@@ -151,16 +101,16 @@ def test_derivatives_match_central_differences(
     for index in range(len(args)):
         exact = _exact_jacobian(function, args, index)
         numeric = _central_difference(function, args, index)
-        _close(exact, numeric, FD_TOLERANCE)
+        close(exact, numeric, FD_TOLERANCE)
 
 
 @pytest.mark.parametrize("group", GROUPS)
 def test_every_parameter_group_acts(group: str, payload_arm: RobotDescription) -> None:
     model = build_symbolic_model(payload_arm)
-    q = _samples(payload_arm.dof)[0][0]
+    q = samples(payload_arm.dof)[0][0]
     p = model.nominal.copy()
     p[model.parameters.group(group)] += 0.5
-    changed = _value(model.mass_matrix, q, p) - _value(model.mass_matrix, q, model.nominal)
+    changed = value(model.mass_matrix, q, p) - value(model.mass_matrix, q, model.nominal)
     assert np.abs(changed).max() > 1e-6
 
 
@@ -193,13 +143,13 @@ def test_parameters_reproduce_the_robot_they_stand_for(arm: RobotDescription) ->
         joints[i] = replace(joint, inertial=Inertial(mass, com, inertia))
     lumped = replace(arm, joints=tuple(joints), payload=Payload(1.5))
     reference = build_pinocchio_model(lumped)
-    q, qd = _samples(arm.dof)
+    q, qd = samples(arm.dof)
     for k in range(5):
         data = reference.data
-        expected = _pinocchio_terms(reference.model, data, reference.tool_frame_id, q[k], qd[k])
-        _close(_value(model.mass_matrix, q[k], p), expected["A"])
-        _close(_value(model.gravity, q[k], p).ravel(), expected["g"])
-        _close(_value(model.velocity_torque, q[k], qd[k], p).ravel(), expected["b"])
+        expected = pinocchio_terms(reference.model, data, reference.tool_frame_id, q[k], qd[k])
+        close(value(model.mass_matrix, q[k], p), expected["A"])
+        close(value(model.gravity, q[k], p).ravel(), expected["g"])
+        close(value(model.velocity_torque, q[k], qd[k], p).ravel(), expected["b"])
 
 
 BOUND_SCALE = 50.0
@@ -209,70 +159,21 @@ def _bounds(robot: RobotDescription) -> tuple[np.ndarray, np.ndarray]:
     return robot.torque_lower, robot.torque_upper
 
 
-def test_operational_expressions_match_the_definitions(arm: RobotDescription) -> None:
-    model = build_symbolic_model(arm)
-    lower, upper = _bounds(arm)
-    lower = lower * 0.7  # asymmetric: the centre shifts gravity
-    q = _samples(arm.dof)[0][1]
-    expr = model.operational(q, model.nominal, lower=lower, upper=upper)
-    a = _value(model.mass_matrix, q, model.nominal)
-    jac = _value(model.jacobian, q)
-    r = a @ np.linalg.inv(jac)
-    scale = 2 / (upper - lower)
-    _close(np.array(expr.reflected), r)
-    _close(np.array(expr.e_v), scale[:, None] * r[:, :3])
-    _close(np.array(expr.e_w), scale[:, None] * r[:, 3:])
-    g = _value(model.gravity, q, model.nominal).ravel()
-    _close(np.array(expr.gravity).ravel(), scale * (g - (upper + lower) / 2))
-    rng = np.random.default_rng(SEED)
-    for _ in range(5):
-        theta = rng.normal(size=6)
-        qd = np.linalg.solve(jac, theta)
-        b = _value(model.velocity_torque, q, qd, model.nominal).ravel()
-        jdot = _value(model.jdot_qdot, q, qd).ravel()
-        velocity = scale * (b - r @ jdot)
-        forms = [float(theta @ np.array(m) @ theta) for m in expr.velocity_forms]
-        _close(np.array(forms), velocity)
-
-
-def test_operational_expressions_are_differentiable_in_p_and_bounds(
-    payload_arm: RobotDescription,
-) -> None:
-    model = build_symbolic_model(payload_arm)
-    n = payload_arm.dof
-    q = _samples(n)[0][2]
-    p = ca.MX.sym("p", model.parameters.size)
-    upper = ca.MX.sym("upper", n)
-    expr = model.operational(q, p, lower=-upper, upper=upper)
-    outputs = ca.vertcat(
-        ca.vec(expr.e_v), ca.vec(expr.e_w), expr.gravity, *[ca.vec(m) for m in expr.velocity_forms]
-    )
-    function = ca.Function("op", [p, upper], [outputs])
-    args = [model.nominal + 0.3, payload_arm.torque_upper]
-    for index in range(2):
-        exact = _exact_jacobian_mx(function, args, index)
-        _close(exact, _central_difference(function, args, index), FD_TOLERANCE)
-
-
-def _exact_jacobian_mx(function: ca.Function, args: list[np.ndarray], index: int) -> np.ndarray:
-    symbols = [ca.MX.sym(f"x{i}", a.size) for i, a in enumerate(args)]
-    jac = ca.Function("derivative", symbols, [ca.jacobian(function(*symbols), symbols[index])])
-    return _value(jac, *args)
+def _reflected(model: SymbolicModel, q: np.ndarray) -> np.ndarray:
+    """``R = A J^-1`` of a square arm at ``q``."""
+    return value(model.mass_matrix, q, model.nominal) @ np.linalg.inv(value(model.jacobian, q))
 
 
 def test_moving_the_tool_keeps_e_v_and_shifts_e_w(arm: RobotDescription) -> None:
     offset = np.array([0.05, -0.12, 0.2])
     moved = arm.with_tool(arm.tool + offset)
     base, shifted = build_symbolic_model(arm), build_symbolic_model(moved)
-    lower, upper = _bounds(arm)
-    for q in _samples(arm.dof)[0][:10]:
-        before = base.operational(q, base.nominal, lower=lower, upper=upper)
-        after = shifted.operational(q, shifted.nominal, lower=lower, upper=upper)
-        r = (_value(shifted.tool_position, q) - _value(base.tool_position, q)).ravel()
+    for q in samples(arm.dof)[0][:10]:
+        before, after = _reflected(base, q), _reflected(shifted, q)
+        r = (value(shifted.tool_position, q) - value(base.tool_position, q)).ravel()
         cross = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
-        e_v = np.array(before.e_v)
-        _close(np.array(after.e_v), e_v)
-        _close(np.array(after.e_w), np.array(before.e_w) + e_v @ cross)
+        close(after[:, :3], before[:, :3])
+        close(after[:, 3:], before[:, 3:] + before[:, :3] @ cross)
 
 
 def test_model_is_cached_by_fingerprint(arm: RobotDescription) -> None:
@@ -300,6 +201,6 @@ def test_closed_form_christoffel_equals_differentiated_mass_matrix(
     by_ad = ca.Function(
         "by_ad", [q, p], [christoffel_by_differentiation(model.mass_matrix(q, p), q)]
     )
-    for sample in _samples(payload_arm.dof)[0][:10]:
-        expected = _value(by_ad, sample, model.nominal)
-        _close(_value(model.christoffel, sample, model.nominal), expected)
+    for sample in samples(payload_arm.dof)[0][:10]:
+        expected = value(by_ad, sample, model.nominal)
+        close(value(model.christoffel, sample, model.nominal), expected)

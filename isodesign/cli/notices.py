@@ -1,0 +1,13 @@
+"""How the command line prints the warnings of loading a file: one line each, by kind."""
+
+from __future__ import annotations
+
+import warnings
+
+from isodesign.description.schema import RobotFileNotice
+
+
+def warning_line(warning: warnings.WarningMessage) -> str:
+    """``notice: ...`` for a stated default or simplification, ``warning: ...`` otherwise."""
+    kind = "notice" if issubclass(warning.category, RobotFileNotice) else "warning"
+    return f"{kind}: {warning.message}"
