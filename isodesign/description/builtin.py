@@ -24,3 +24,8 @@ def builtin_robot_path(name: str) -> Path | None:
     """The file of built-in robot ``name``, or None if there is none."""
     path = builtin_robot_dir() / f"{name}.yaml"
     return path if name in builtin_robot_names() else None
+
+
+def is_builtin_file(path: Path) -> bool:
+    """Whether ``path`` is one of the built-in robot files."""
+    return path.resolve().parent == builtin_robot_dir().resolve()

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from isodesign.description.builtin import builtin_robot_names, builtin_robot_path
+from isodesign.description.builtin import builtin_robot_names, builtin_robot_path, is_builtin_file
 from isodesign.description.dh import DHRow, dh_joint_frames
 from isodesign.description.robot import Inertial, Joint, Payload, RobotDescription
 from isodesign.description.schema import (
@@ -26,6 +26,7 @@ from isodesign.description.schema import (
     violates_triangle_inequality,
 )
 from isodesign.description.task import Task, default_task, parse_task
+from isodesign.description.units import warn_unlikely_units
 from isodesign.errors import ConfigError
 
 
@@ -86,6 +87,7 @@ def _dh_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
         parse_spec(DHJointSpec, entry, file=file, prefix=f"joints.{i}")
         for i, entry in enumerate(spec.joints or [], start=1)
     ]
+    warn_unlikely_units(spec, entries, file)
     rows = [
         DHRow(
             a=e.a,
@@ -134,7 +136,8 @@ def _check_kinematics_keys(spec: RobotFileSpec, file: Path) -> None:
         raise ConfigError("dh: needs a non-empty list of joints", file=file, key="joints")
 
 
-def _warn_inconsistent_inertia(joints: Sequence[Joint], file: Path) -> None:
+def warn_inconsistent_inertia(joints: Sequence[Joint], file: Path) -> None:
+    """One :class:`InertiaWarning` per link whose inertia breaks the triangle inequality."""
     for i, joint in enumerate(joints, start=1):
         if violates_triangle_inequality(joint.inertial.inertia):
             moments = np.linalg.eigvalsh(joint.inertial.inertia)
@@ -229,7 +232,8 @@ def load_robot(
         joints = urdf_joints(spec, path)
     else:
         joints = _dh_joints(spec, path)
-    _warn_inconsistent_inertia(joints, path)
+    if not is_builtin_file(path):  # a built-in file states its known data in its comments
+        warn_inconsistent_inertia(joints, path)
     file_task = None if spec.task is None else resolve_task(spec.task, len(joints), file=path)
     if task is not None:
         resolved = resolve_task(task, len(joints), file=None, key="task")
@@ -247,5 +251,12 @@ def load_robot(
 
 
 def validate_robot_file(path: str | Path) -> RobotDescription:
-    """Check a robot file (or built-in name) and return the robot; see :func:`load_robot`."""
-    return load_robot(path)
+    """Check a robot file (or built-in name) and return the robot; see :func:`load_robot`.
+
+    Unlike :func:`load_robot`, this also reports the known, published quirks of a built-in
+    file (an identified inertia that breaks the triangle inequality).
+    """
+    robot = load_robot(path)
+    if robot.source is not None and is_builtin_file(robot.source):
+        warn_inconsistent_inertia(robot.joints, robot.source)
+    return robot

@@ -44,10 +44,12 @@ def modified_dh_matrix(theta: float, d: float, a: float, alpha: float) -> np.nda
     )
 
 
-def random_dh_robot(convention: str, seed: int, dof: int = 6) -> dict:
+def random_dh_robot(
+    convention: str, seed: int, dof: int = 6, prismatic: tuple[int, ...] = ()
+) -> dict:
     rng = np.random.default_rng(seed)
     joints = []
-    for _ in range(dof):
+    for i in range(dof):
         root = rng.normal(size=(3, 3))
         inertia = 0.01 * (root @ root.T + 0.1 * np.eye(3))
         moments = np.linalg.eigvalsh(inertia)
@@ -67,6 +69,8 @@ def random_dh_robot(convention: str, seed: int, dof: int = 6) -> dict:
                 "motor_torque_bound": float(rng.uniform(0.1, 2.0)),
             }
         )
+        if i in prismatic:
+            joints[-1].update(type="prismatic", limits=[-0.5, 0.5])
     return {
         "name": f"random {convention}",
         "dh": convention,
@@ -79,15 +83,20 @@ def explicit_link_poses(data: dict, q: np.ndarray) -> list[np.ndarray]:
     """Base-frame pose of every DH link frame, by the explicit product of DH matrices."""
     matrix = standard_dh_matrix if data["dh"] == "standard" else modified_dh_matrix
     pose, poses = np.eye(4), []
-    for joint, angle in zip(data["joints"], q, strict=True):
-        pose = pose @ matrix(angle + joint["offset"], joint["d"], joint["a"], joint["alpha"])
+    for joint, value in zip(data["joints"], q, strict=True):
+        if joint.get("type") == "prismatic":  # the variable is d, the angle is the offset
+            theta, d = joint["offset"], joint["d"] + value
+        else:
+            theta, d = value + joint["offset"], joint["d"]
+        pose = pose @ matrix(theta, d, joint["a"], joint["alpha"])
         poses.append(pose)
     return poses
 
 
+@pytest.mark.parametrize("prismatic", [(), (1, 4)])
 @pytest.mark.parametrize("convention", ["standard", "modified"])
-def test_tool_position_matches_explicit_dh_product(tmp_path, convention):
-    data = random_dh_robot(convention, seed=11)
+def test_tool_position_matches_explicit_dh_product(tmp_path, convention, prismatic):
+    data = random_dh_robot(convention, seed=11, prismatic=prismatic)
     robot = load_robot(write_yaml(tmp_path, data))
     reference = build_pinocchio_model(robot)
     tool = np.array([*data["tool"], 1.0])
@@ -98,10 +107,11 @@ def test_tool_position_matches_explicit_dh_product(tmp_path, convention):
         np.testing.assert_allclose(actual, expected, rtol=0, atol=POSITION_TOLERANCE)
 
 
+@pytest.mark.parametrize("prismatic", [(), (0, 3)])
 @pytest.mark.parametrize("convention", ["standard", "modified"])
-def test_link_inertias_in_base_frame_match_explicit_dh_product(tmp_path, convention):
+def test_link_inertias_in_base_frame_match_explicit_dh_product(tmp_path, convention, prismatic):
     """Each link's COM and rotational inertia, given in its DH frame, land where the DH product puts them."""
-    data = random_dh_robot(convention, seed=12)
+    data = random_dh_robot(convention, seed=12, prismatic=prismatic)
     robot = load_robot(write_yaml(tmp_path, data))
     reference = build_pinocchio_model(robot)
     for q in random_configurations(5, robot.dof, seed=6):
@@ -166,4 +176,22 @@ def test_planar3_reaches_the_sum_of_link_lengths():
         reference.data.oMf[reference.tool_frame_id].translation,
         [1.1, 0.0, 0.0],
         atol=POSITION_TOLERANCE,
+    )
+
+
+def test_a_prismatic_dh_joint_needs_its_stroke(tmp_path):
+    from isodesign.errors import ConfigError
+
+    data = random_dh_robot("modified", seed=13, prismatic=(2,))
+    del data["joints"][2]["limits"]
+    with pytest.raises(ConfigError, match=r"joints\.3: a prismatic joint needs limits"):
+        load_robot(write_yaml(tmp_path, data))
+
+
+def test_degrees_leave_prismatic_joints_in_metres(tmp_path):
+    robot = load_robot(write_yaml(tmp_path, random_dh_robot("standard", seed=14, prismatic=(1,))))
+    np.testing.assert_allclose(
+        robot.from_degrees(np.array([90.0, 0.25, 180.0, 0.0, 0.0, 0.0])),
+        [np.pi / 2, 0.25, np.pi, 0.0, 0.0, 0.0],
+        rtol=1e-15,
     )

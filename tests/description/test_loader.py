@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 from description_support import two_link_robot, write_yaml
 
 from isodesign.description import (
@@ -66,20 +67,30 @@ def test_puma560_loads_with_akb_drives_and_paper_bounds():
     assert all(np.all(np.isfinite(j.limits)) and j.limits[0] < j.limits[1] for j in robot.joints)
 
 
-def test_puma560_link3_inertia_warns_and_loads_unchanged():
+def test_puma560_link3_inertia_is_reported_by_validate_and_loads_unchanged():
     path = builtin_robot_dir() / "puma560.yaml"
     with pytest.warns(InertiaWarning, match=re.escape(f"{path}: joints.3.inertia") + ".*elbow"):
-        robot = load_robot(path)
+        robot = validate_robot_file("puma560")
     np.testing.assert_array_equal(robot.joints[2].inertial.inertia, np.diag([0.066, 0.0125, 0.086]))
 
 
-def test_puma560_warns_only_for_link3():
+def test_puma560_known_data_is_reported_once_by_validate_and_never_on_load():
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         load_robot("puma560")
-    inertia_warnings = [w for w in caught if issubclass(w.category, InertiaWarning)]
-    assert len(inertia_warnings) == 1
-    assert "joints.3.inertia" in str(inertia_warnings[0].message)
+    assert not caught
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        validate_robot_file("puma560")
+    assert [str(w.message).split(": ")[1] for w in caught] == ["joints.3.inertia"]
+    assert "triangle inequality" in (builtin_robot_dir() / "puma560.yaml").read_text()
+
+
+def test_a_user_file_with_the_same_inertia_warns_on_load(tmp_path):
+    data = yaml.safe_load((builtin_robot_dir() / "puma560.yaml").read_text())
+    path = write_yaml(tmp_path, data)
+    with pytest.warns(InertiaWarning, match=re.escape(f"{path}: joints.3.inertia")):
+        load_robot(path)
 
 
 def test_puma560_wrist_point_at_ready_pose_matches_hand_computation():

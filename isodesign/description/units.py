@@ -1,0 +1,76 @@
+"""Warnings for robot-file values that look like the wrong unit (degrees, millimetres).
+
+Robot files are in SI units and radians. An angle beyond a full turn (``alpha: -90``,
+``limits: [-160, 160]``) was almost surely written in degrees, and a length above
+:data:`LENGTH_LIMIT` (``d: 243.5``) in millimetres. The file still loads as written: the
+warning names the file and the key and says what was probably meant.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from isodesign.description.schema import DHJointSpec, RobotFileSpec
+
+ANGLE_LIMIT = 2.0 * math.pi + 1e-9
+"""Largest angle [rad] not taken as a sign of degrees: one full turn (a joint range of
+``[-2 pi, 2 pi]`` is common)."""
+LENGTH_LIMIT = 10.0
+"""Largest length [m] not taken as a sign of millimetres: longer than any arm's link."""
+
+
+class UnitWarning(UserWarning):
+    """A robot-file value that looks like degrees or millimetres where radians or metres are read."""
+
+
+def _numbers(values: Sequence[float]) -> str:
+    return ", ".join(f"{v:g}" for v in values)
+
+
+def _warn(file: Path, key: str, message: str) -> None:
+    warnings.warn(f"{file}: {key}: {message}", UnitWarning, stacklevel=4)
+
+
+def _check_angles(file: Path, key: str, values: Sequence[float]) -> None:
+    if any(abs(v) > ANGLE_LIMIT for v in values):
+        written = ", ".join(f"{v:g}*deg" for v in values)
+        meant = _numbers([math.radians(v) for v in values])
+        shown = _numbers(values) if len(values) == 1 else f"[{_numbers(values)}]"
+        _warn(
+            file,
+            key,
+            f"{shown} rad is more than a full turn: it looks like degrees; write "
+            f"{written if len(values) == 1 else '[' + written + ']'} ({meant} rad) if degrees "
+            "were meant",
+        )
+
+
+def _check_lengths(file: Path, key: str, values: Sequence[float]) -> None:
+    if any(abs(v) > LENGTH_LIMIT for v in values):
+        shown = _numbers(values) if len(values) == 1 else f"[{_numbers(values)}]"
+        meant = [v / 1000.0 for v in values]
+        written = _numbers(meant) if len(values) == 1 else f"[{_numbers(meant)}]"
+        _warn(
+            file,
+            key,
+            f"{shown} m is longer than an arm: it looks like millimetres; write {written} "
+            "if millimetres were meant",
+        )
+
+
+def warn_unlikely_units(spec: RobotFileSpec, joints: Sequence[DHJointSpec], file: Path) -> None:
+    """One :class:`UnitWarning` per DH-file value that looks like degrees or millimetres."""
+    for i, joint in enumerate(joints, start=1):
+        prefix = f"joints.{i}"
+        _check_angles(file, f"{prefix}.alpha", [joint.alpha])
+        _check_angles(file, f"{prefix}.offset", [joint.offset])
+        _check_lengths(file, f"{prefix}.a", [joint.a])
+        _check_lengths(file, f"{prefix}.d", [joint.d])
+        _check_lengths(file, f"{prefix}.com", list(joint.com))
+        if joint.limits is not None:
+            check = _check_lengths if joint.type == "prismatic" else _check_angles
+            check(file, f"{prefix}.limits", list(joint.limits))
+    _check_lengths(file, "tool", list(spec.tool))

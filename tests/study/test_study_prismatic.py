@@ -1,0 +1,57 @@
+"""A study of an arm with a prismatic joint: degrees convert the revolute joints only, the
+table names the prismatic joint's unit."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from isodesign.study.loader import load_study
+from isodesign.study.runner import run_study
+
+LINK = {"mass": 2.0, "com": [0.0, 0.0, 0.05], "inertia": [0.02, 0.02, 0.01, 0.0, 0.0, 0.0]}
+DRIVE = {"gear_ratio": 100.0, "rotor_inertia": 1e-5, "motor_torque_bound": 2.0}
+
+
+def write_arm(folder: Path) -> Path:
+    """A 6-joint arm whose third joint slides (a stretch of the PUMA-like geometry)."""
+    rows = [
+        {"a": 0.0, "alpha": 0.0, "d": 0.3},
+        {"a": 0.0, "alpha": "-pi/2", "d": 0.1},
+        {"a": 0.4, "alpha": 0.0, "d": 0.0, "type": "prismatic", "limits": [-0.2, 0.2]},
+        {"a": 0.0, "alpha": "pi/2", "d": 0.4},
+        {"a": 0.0, "alpha": "-pi/2", "d": 0.0},
+        {"a": 0.0, "alpha": "pi/2", "d": 0.0},
+    ]
+    joints = [{**row, **LINK, **DRIVE} for row in rows]
+    path = folder / "slider.yaml"
+    path.write_text(yaml.safe_dump({"name": "slider", "dh": "modified", "joints": joints}))
+    return path
+
+
+def test_degrees_leave_the_slider_in_metres_and_the_table_says_so(tmp_path: Path) -> None:
+    robot = write_arm(tmp_path)
+    study_path = tmp_path / "study.yaml"
+    values = [[10, -30, 0.1, 20, 60, 0], [0, -45, -0.15, 0, 30, 10]]
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "slider",
+                "robot": str(robot),
+                "configurations": {"kind": "list", "units": "deg", "values": values},
+                "output": {"plots": False},
+            }
+        )
+    )
+    study = load_study(study_path)
+    q = study.configurations.block(0, 2).q
+    expected = np.array(values, dtype=float)
+    expected[:, [0, 1, 3, 4, 5]] = np.deg2rad(expected[:, [0, 1, 3, 4, 5]])
+    np.testing.assert_allclose(q, expected, rtol=1e-15)
+    run_study(study, tmp_path / "out")
+    with (tmp_path / "out" / "isotropy.csv").open() as table:
+        header = next(csv.reader(table))
+    assert header[2:8] == ["q1 [rad]", "q2 [rad]", "q3 [m]", "q4 [rad]", "q5 [rad]", "q6 [rad]"]
