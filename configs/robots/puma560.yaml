@@ -54,7 +54,8 @@ joints:
     mass: 4.80
     com: [0.0, -0.070, 0.014]
     # As published [AKB]; violates the triangle inequality (0.066 + 0.0125 < 0.086), as identified
-    # data often do: loads unchanged with an InertiaWarning.
+    # data often do: loads unchanged; `isodesign validate puma560` reports it, other commands
+    # stay quiet about this known data.
     inertia: [0.066, 0.0125, 0.086, 0.0, 0.0, 0.0]
     gear_ratio: -53.71
     rotor_inertia: 0.83 / 53.71**2
