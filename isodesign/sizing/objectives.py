@@ -137,12 +137,20 @@ register_method(
 register_method(
     Method("nlp", "isodesign.sizing.nlp_method:size_nlp", "motors and gear ratios under IPOPT")
 )
+register_method(
+    Method(
+        "catalogue",
+        "isodesign.sizing.catalogue.selection:size_catalogue",
+        "one catalogue drive per joint, selected exactly (branch and bound)",
+    )
+)
 register_objective(
     Objective(
         "min_cost",
         {
             "convex": "isodesign.sizing.convex_method:min_cost",
             "nlp": "isodesign.sizing.nlp:cost_objective",
+            "catalogue": "isodesign.sizing.catalogue.selection:part_cost",
         },
         description="the cheapest bounds (cost per N*m of joint-side bound) meeting the requirements",
     )
@@ -158,7 +166,10 @@ register_objective(
 register_objective(
     Objective(
         "min_mass",
-        {"nlp": "isodesign.sizing.nlp:mass_objective"},
+        {
+            "nlp": "isodesign.sizing.nlp:mass_objective",
+            "catalogue": "isodesign.sizing.catalogue.selection:part_mass",
+        },
         description="the lightest motors meeting the requirements",
     )
 )

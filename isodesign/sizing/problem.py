@@ -8,6 +8,7 @@ own bounds and the requirement levels.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -48,6 +49,7 @@ class SizingProblem:
         lower_bounds: (n,) smallest allowed bound [N*m] (0: none).
         shared_motors: Groups of 0-based joints that use one motor type.
         baseline: (n,) the robot's own symmetric bounds [N*m].
+        study_dir: The study's folder (files the spec names are relative to it).
     """
 
     spec: SizingSpec
@@ -60,6 +62,7 @@ class SizingProblem:
     lower_bounds: FloatArray
     shared_motors: tuple[tuple[int, ...], ...]
     baseline: FloatArray
+    study_dir: Path | None = None
 
     @classmethod
     def from_spec(
@@ -69,6 +72,7 @@ class SizingProblem:
         q: FloatArray,
         *,
         weights: FloatArray | None = None,
+        study_dir: str | Path | None = None,
     ) -> SizingProblem:
         """Check ``spec`` against ``robot`` and ``q`` and build the problem.
 
@@ -93,6 +97,7 @@ class SizingProblem:
             lower_bounds=joint_values(spec.lower_bounds, n, 0.0),
             shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
             baseline=baseline_bounds(robot),
+            study_dir=None if study_dir is None else Path(study_dir),
         )
 
     @property

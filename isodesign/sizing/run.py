@@ -28,7 +28,7 @@ def size_design(
         spec: The validated ``sizing:`` block.
         robot: The robot as the study sets it up (tool, gravity, payload applied).
         q: (N, n) configurations [rad].
-        study_dir: The study's folder (for relative paths; unused by the built-in methods).
+        study_dir: The study's folder (a catalogue's path is relative to it).
         weights: The study's velocity weights, used unless ``spec.velocity_weights`` is set.
 
     Returns:
@@ -38,6 +38,5 @@ def size_design(
     Raises:
         ConfigError: A per-joint list of ``spec`` does not match the robot.
     """
-    del study_dir
-    problem = SizingProblem.from_spec(spec, robot, q, weights=weights)
+    problem = SizingProblem.from_spec(spec, robot, q, weights=weights, study_dir=study_dir)
     return resolve(METHODS[spec.method].entry)(problem)

@@ -21,6 +21,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
+from isodesign.sizing.catalogue.spec import CatalogueFiles, check_catalogue_keys
 from isodesign.sizing.motors import MotorFamily
 from isodesign.sizing.objectives import check_combination, check_method, check_objective
 
@@ -132,6 +133,10 @@ class SizingSpec(_Strict):
     compare_with_scale: list[PositiveFloat] | None = None
     binding_tolerance: float = Field(default=1e-6, gt=0.0, lt=1.0)
     nlp: NlpSpec = NlpSpec()
+    catalogue: str | CatalogueFiles | None = None
+    allowed: dict[int, list[str]] | None = None
+    motors_in_links: bool = False
+    max_nodes: int = Field(default=10_000_000, ge=1)
 
     @field_validator("method")
     @classmethod
@@ -146,6 +151,7 @@ class SizingSpec(_Strict):
     @model_validator(mode="after")
     def _consistent(self) -> SizingSpec:
         check_combination(self.method, self.objective, self.budget is not None)
+        check_catalogue_keys(self)
         if self.method == "nlp" and self.objective == "min_mass" and not self.nlp.motors.scaling:
             raise ValueError("objective min_mass needs motor scaling (nlp.motors.scaling: true)")
         seen: set[int] = set()

@@ -1,0 +1,174 @@
+"""The bill of materials of a selection, its comparison with the continuous optimum, and the
+diagnosis of an infeasible catalogue.
+
+The required torques of the BOM come from a fresh analysis of the selected robot (its own
+model evaluation, not the search's affine algebra); the continuous optimum is the convex
+sizing LP (Clarabel) at the selected drives' inertias and masses — the smallest torque bounds
+the same drive train would need if torque came in any size.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.sizing.catalogue.parts import Part
+from isodesign.sizing.catalogue.rows import JointRows
+from isodesign.sizing.catalogue.search import SearchOutcome
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    operational_terms,
+    requirement_coefficients,
+)
+
+BOM_COLUMNS = (
+    "joint",
+    "part",
+    "vendor",
+    "gear_ratio [-]",
+    "torque_bound [N*m]",
+    "required_torque [N*m]",
+    "margin [-]",
+    "binding_config",
+    "max_joint_speed [rad/s]",
+    "required_joint_speed [rad/s]",
+    "mass [kg]",
+    "cost",
+    "source",
+)
+
+
+def bill_of_materials(
+    design: RobotDescription,
+    q: FloatArray,
+    levels: RequirementLevels,
+    weights: FloatArray | None,
+    chosen: list[Part],
+    speeds: FloatArray,
+) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
+    """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals."""
+    from isodesign.sizing.convex import ConvexSizing
+
+    coefficients = requirement_coefficients(operational_terms(design, q), weights)
+    required = coefficients.required_symmetric(levels)
+    worst = np.max(required, axis=0)
+    bound = np.array([p.torque_bound for p in chosen])
+    n = len(chosen)
+    bom = pd.DataFrame(
+        {
+            "joint": np.arange(1, n + 1),
+            "part": [p.name for p in chosen],
+            "vendor": [p.vendor for p in chosen],
+            "gear_ratio [-]": [p.gear_ratio for p in chosen],
+            "torque_bound [N*m]": bound,
+            "required_torque [N*m]": worst,
+            "margin [-]": bound / worst - 1.0,
+            "binding_config": np.argmax(required, axis=0),
+            "max_joint_speed [rad/s]": [p.speed_limit for p in chosen],
+            "required_joint_speed [rad/s]": speeds,
+            "mass [kg]": [p.mass for p in chosen],
+            "cost": [p.cost for p in chosen],
+            "source": [p.source for p in chosen],
+        },
+        columns=list(BOM_COLUMNS),
+    )
+    continuous = ConvexSizing(coefficients, gear_ratios=design.gear_ratios).min_cost(levels)
+    comparison = pd.DataFrame(
+        {
+            "joint": np.arange(1, n + 1),
+            "catalogue_torque [N*m]": bound,
+            "continuous_torque [N*m]": continuous.torque_bound,
+            "excess_torque [N*m]": bound - continuous.torque_bound,
+        }
+    )
+    costs = [p.cost for p in chosen]
+    totals: dict[str, object] = {
+        "total_mass_kg": float(sum(p.mass for p in chosen)),
+        "total_cost": float(sum(costs)) if all(math.isfinite(c) for c in costs) else None,
+        "total_torque_bound_Nm": float(np.sum(bound)),
+        "continuous_status": continuous.status,
+        "continuous_total_torque_Nm": float(np.sum(continuous.torque_bound)),
+    }
+    return {"bom": bom, "comparison": comparison}, totals
+
+
+def bom_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
+    """The BOM as an aligned text table with its totals (terminal and report)."""
+    shown = bom[
+        [
+            "joint",
+            "part",
+            "vendor",
+            "gear_ratio [-]",
+            "torque_bound [N*m]",
+            "required_torque [N*m]",
+            "margin [-]",
+            "binding_config",
+            "mass [kg]",
+        ]
+    ].copy()
+    for column in ("gear_ratio [-]", "torque_bound [N*m]", "required_torque [N*m]", "mass [kg]"):
+        shown[column] = [f"{v:.4g}" for v in shown[column]]
+    shown["margin [-]"] = [f"{100 * v:+.1f} %" for v in shown["margin [-]"]]
+    lines = [shown.to_string(index=False)]
+    total = f"total: {totals['total_mass_kg']:.4g} kg"
+    if totals.get("total_cost") is not None:
+        total += f", cost {totals['total_cost']:.6g}"
+    total += (
+        f"; torque bounds {totals['total_torque_bound_Nm']:.5g} N*m against "
+        f"{totals['continuous_total_torque_Nm']:.5g} N*m for the continuous optimum of the same "
+        "drive train (what the catalogue's steps cost)"
+    )
+    lines.append(total)
+    return "\n".join(lines)
+
+
+def infeasible_message(
+    outcome: SearchOutcome,
+    rows: tuple[JointRows, ...],
+    speeds: FloatArray,
+    allowed: list[np.ndarray],
+    parts: tuple[Part, ...],
+) -> tuple[int, int | None, str]:
+    """(0-based joint, configuration, message) of a proved-infeasible search: at the dead end,
+    the allowed part closest to meeting the requirement and what it lacks."""
+    assert outcome.dead_end is not None
+    joint, beyond = outcome.dead_end
+    candidates = [parts[i] for i in allowed[joint]]
+    row = rows[joint]
+    carried = np.array(beyond, dtype=float) if row.carried else np.zeros(0)
+    if carried.size != row.carried:
+        carried = np.zeros(row.carried)
+    inertia = np.array([p.reflected_inertia for p in candidates])
+    required = row.required(inertia, carried)  # (P, N)
+    torque = np.array([p.torque_bound for p in candidates])
+    relative = np.max(required, axis=1) / torque - 1.0
+    speed_short = speeds[joint] / np.array([p.speed_limit for p in candidates]) - 1.0
+    shortfall = np.maximum(relative, speed_short)
+    best = int(np.argmin(shortfall))
+    part = candidates[best]
+    config = int(np.argmax(required[best]))
+    context = ""
+    if beyond:
+        context = f" with {', '.join(f'{m:g}' for m in beyond)} kg carried beyond it"
+    message = (
+        f"no combination of the allowed parts meets the requirements: joint {joint + 1}"
+        f"{context} fails with every part; the closest, {part.name}, "
+    )
+    if relative[best] >= speed_short[best]:
+        need = float(required[best, config])
+        message += (
+            f"needs {need:.4g} N*m at configuration {config} and gives {part.torque_bound:.4g} "
+            f"N*m (short by {need - part.torque_bound:.4g} N*m, {100 * relative[best]:.1f} %)"
+        )
+    else:
+        message += (
+            f"reaches {part.speed_limit:.4g} rad/s but the operational speed needs "
+            f"{speeds[joint]:.4g} rad/s at joint {joint + 1}"
+        )
+        if relative[best] > 0:
+            message += f", and is short of torque at configuration {config} too"
+    return joint, config, message

@@ -1,0 +1,254 @@
+"""Catalogue files: integrated actuators, or motors and gearheads combined into drives.
+
+One part a row, units in the headers, a ``source`` column citing the datasheet. Rows are
+numbered as a spreadsheet shows them (the header is row 1, the first part row 2), so an error
+``drives.csv: row 4, column 'mass [kg]': ...`` points at the cell to fix.
+
+A motor and a gearhead combine into a drive with the joint-side torque bound
+``min(peak_torque * ratio * efficiency, peak_output_torque)``, the reflected inertia
+``ratio^2 (rotor_inertia + input_inertia)`` and the joint speed limit
+``min(max_speed, max_input_speed) / ratio``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+from isodesign.errors import ConfigError
+
+TEXT_COLUMNS = ("part", "vendor", "source")
+ACTUATOR_NUMBERS = ("peak_torque [N*m]", "max_speed [rad/s]", "gear_ratio [-]", "mass [kg]")
+ACTUATOR_INERTIAS = ("rotor_inertia [kg*m^2]", "output_inertia [kg*m^2]")
+MOTOR_NUMBERS = ("peak_torque [N*m]", "max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
+GEARHEAD_NUMBERS = (
+    "ratio [-]",
+    "peak_output_torque [N*m]",
+    "max_input_speed [rad/s]",
+    "input_inertia [kg*m^2]",
+    "mass [kg]",
+    "efficiency [-]",
+)
+COST = "cost"
+
+LARGE_ROTOR_INERTIA = 1e-2
+"""A motor-side rotor inertia above this [kg*m^2] is probably in another unit (g*cm^2, kg*cm^2)."""
+LARGE_OUTPUT_SPEED = 200.0
+"""An output speed above this [rad/s] (about 1900 rpm) is probably in rpm or motor-side."""
+
+
+@dataclass(frozen=True)
+class Part:
+    """One drive a joint can use, joint-side figures.
+
+    Attributes:
+        name: Part name (``motor + gearhead`` for a combined pair).
+        vendor: Vendor(s).
+        torque_bound: Peak joint-side torque [N*m] (symmetric bound).
+        speed_limit: Largest joint speed [rad/s].
+        gear_ratio: Reduction [-].
+        reflected_inertia: Rotor inertia seen at the joint, ``ratio^2 J`` [kg*m^2].
+        mass: Mass [kg].
+        cost: Cost (the catalogue's unit), NaN when the catalogue gives none.
+        source: Datasheet(s) the figures come from.
+    """
+
+    name: str
+    vendor: str
+    torque_bound: float
+    speed_limit: float
+    gear_ratio: float
+    reflected_inertia: float
+    mass: float
+    cost: float
+    source: str
+
+    @property
+    def rotor_inertia(self) -> float:
+        """Motor-side inertia [kg*m^2] with the same reflected inertia."""
+        return self.reflected_inertia / self.gear_ratio**2
+
+
+@dataclass(frozen=True)
+class Catalogue:
+    """The parts of a catalogue, in file order.
+
+    Attributes:
+        parts: The drives.
+        files: The file(s) read.
+        has_cost: Every part has a cost.
+    """
+
+    parts: tuple[Part, ...]
+    files: tuple[str, ...]
+
+    @property
+    def has_cost(self) -> bool:
+        return all(math.isfinite(p.cost) for p in self.parts)
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.parts)
+
+
+def _rows(path: Path, numbers: tuple[str, ...], optional: tuple[str, ...]) -> list[dict]:
+    """The rows of ``path``, every figure checked; numbers parsed to float (None if empty)."""
+    if not path.is_file():
+        raise ConfigError("catalogue file not found", file=path)
+    with path.open(newline="", encoding="utf-8-sig") as stream:
+        reader = csv.reader(stream)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise ConfigError("the catalogue file is empty", file=path) from None
+        body = list(reader)
+    known = (*TEXT_COLUMNS, *numbers, *optional)
+    for column in header:
+        if column not in known:
+            raise ConfigError(_unknown_column(column, known), file=path, key="row 1")
+    if len(set(header)) != len(header):
+        duplicate = next(c for c in header if header.count(c) > 1)
+        raise ConfigError(f"column {duplicate!r} appears twice", file=path, key="row 1")
+    for column in (*TEXT_COLUMNS, *(c for c in numbers)):
+        if column not in header:
+            raise ConfigError(f"missing column {column!r}", file=path, key="row 1")
+    rows, first_row = [], {}
+    for index, cells in enumerate(body, start=2):
+        if not any(cell.strip() for cell in cells):
+            continue
+        if len(cells) != len(header):
+            raise ConfigError(
+                f"has {len(cells)} cells, the header {len(header)}", file=path, key=f"row {index}"
+            )
+        row: dict = {"row": index}
+        for column, cell in zip(header, cells, strict=True):
+            text = cell.strip()
+            where = f"row {index}, column {column!r}"
+            if column in TEXT_COLUMNS:
+                if not text:
+                    raise ConfigError("is empty", file=path, key=where)
+                row[column] = text
+                continue
+            if not text:
+                if column in numbers:
+                    raise ConfigError("is empty (a figure is required)", file=path, key=where)
+                row[column] = None
+                continue
+            try:
+                value = float(text)
+            except ValueError:
+                raise ConfigError(f"{text!r} is not a number", file=path, key=where) from None
+            if not math.isfinite(value) or value <= 0:
+                raise ConfigError(f"must be a positive number, got {text}", file=path, key=where)
+            row[column] = value
+        name = row["part"]
+        if name in first_row:
+            raise ConfigError(
+                f"duplicate part name {name!r} (first in row {first_row[name]})",
+                file=path,
+                key=f"row {index}, column 'part'",
+            )
+        first_row[name] = index
+        rows.append(row)
+    if not rows:
+        raise ConfigError("the catalogue has no parts", file=path)
+    return rows
+
+
+def _unknown_column(column: str, known: tuple[str, ...]) -> str:
+    base = column.split("[")[0].strip()
+    same = [k for k in known if k.split("[")[0].strip() == base]
+    if same:
+        return f"column {column!r} has the wrong unit: write it as {same[0]!r} (SI units)"
+    return f"unknown column {column!r} (columns: {', '.join(known)})"
+
+
+def _warn_units(path: Path, row: dict, rotor: float | None, speed: float) -> None:
+    if rotor is not None and rotor > LARGE_ROTOR_INERTIA:
+        warnings.warn(
+            f"{path}: row {row['row']}: rotor inertia {rotor:g} kg*m^2 is large for a motor "
+            "rotor; was it given in g*cm^2 or kg*cm^2?",
+            stacklevel=3,
+        )
+    if speed > LARGE_OUTPUT_SPEED:
+        warnings.warn(
+            f"{path}: row {row['row']}: speed {speed:g} rad/s is high for an output shaft; "
+            "was it given in rpm (x 2*pi/60 gives rad/s)?",
+            stacklevel=3,
+        )
+
+
+def load_actuators(path: str | Path) -> Catalogue:
+    """Integrated actuators: one drive per row (see the module docstring for the columns)."""
+    file = Path(path)
+    rows = _rows(file, ACTUATOR_NUMBERS, (*ACTUATOR_INERTIAS, COST))
+    parts = []
+    for row in rows:
+        rotor, output = (row.get(c) for c in ACTUATOR_INERTIAS)
+        if (rotor is None) == (output is None):
+            raise ConfigError(
+                "give exactly one of 'rotor_inertia [kg*m^2]' (motor side) and "
+                "'output_inertia [kg*m^2]' (reflected)",
+                file=file,
+                key=f"row {row['row']}",
+            )
+        ratio = row["gear_ratio [-]"]
+        _warn_units(file, row, rotor, row["max_speed [rad/s]"])
+        parts.append(
+            Part(
+                name=row["part"],
+                vendor=row["vendor"],
+                torque_bound=row["peak_torque [N*m]"],
+                speed_limit=row["max_speed [rad/s]"],
+                gear_ratio=ratio,
+                reflected_inertia=output if rotor is None else ratio**2 * rotor,
+                mass=row["mass [kg]"],
+                cost=math.nan if row.get(COST) is None else row[COST],
+                source=row["source"],
+            )
+        )
+    return Catalogue(tuple(parts), (str(file),))
+
+
+def combine(motor: dict, gearhead: dict) -> Part:
+    """The drive of a motor row and a gearhead row (the module docstring's formulas)."""
+    ratio = gearhead["ratio [-]"]
+    vendor = motor["vendor"]
+    if gearhead["vendor"] != vendor:
+        vendor = f"{vendor} / {gearhead['vendor']}"
+    costs = (motor.get(COST), gearhead.get(COST))
+    return Part(
+        name=f"{motor['part']} + {gearhead['part']}",
+        vendor=vendor,
+        torque_bound=min(
+            motor["peak_torque [N*m]"] * ratio * gearhead["efficiency [-]"],
+            gearhead["peak_output_torque [N*m]"],
+        ),
+        speed_limit=min(motor["max_speed [rad/s]"], gearhead["max_input_speed [rad/s]"]) / ratio,
+        gear_ratio=ratio,
+        reflected_inertia=ratio**2
+        * (motor["rotor_inertia [kg*m^2]"] + gearhead["input_inertia [kg*m^2]"]),
+        mass=motor["mass [kg]"] + gearhead["mass [kg]"],
+        cost=math.nan if None in costs else float(sum(costs)),
+        source=f"{motor['source']}; {gearhead['source']}",
+    )
+
+
+def load_motors_and_gearheads(motors: str | Path, gearheads: str | Path) -> Catalogue:
+    """Every motor paired with every gearhead."""
+    motor_file, gear_file = Path(motors), Path(gearheads)
+    motor_rows = _rows(motor_file, MOTOR_NUMBERS, (COST,))
+    gear_rows = _rows(gear_file, GEARHEAD_NUMBERS, (COST,))
+    for row in motor_rows:
+        _warn_units(motor_file, row, row["rotor_inertia [kg*m^2]"], 0.0)
+    for row in gear_rows:
+        if row["efficiency [-]"] > 1:
+            raise ConfigError(
+                f"must lie in (0, 1], got {row['efficiency [-]']:g}",
+                file=gear_file,
+                key=f"row {row['row']}, column 'efficiency [-]'",
+            )
+    parts = tuple(combine(m, g) for m in motor_rows for g in gear_rows)
+    return Catalogue(parts, (str(motor_file), str(gear_file)))

@@ -1,0 +1,185 @@
+"""``method: catalogue``: choose one catalogue drive per joint, exactly, and re-analyse it.
+
+Steps: the affine basis of the operational terms at the study's configurations; per joint the
+candidate parts (``allowed``, the joint-speed limit at operational speed ``e``, then the
+necessary condition over the box of carried masses, tip to base); the exact branch and bound
+(:mod:`isodesign.sizing.catalogue.search`); the selected robot — torque bounds, gear ratios,
+rotor inertias and, unless ``motors_in_links``, each drive's mass as a point mass at its joint's
+origin on the link before it — re-analysed at every configuration; the bill of materials.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from isodesign.description.robot import FloatArray
+from isodesign.errors import ConfigError
+from isodesign.sizing.affine import affine_terms
+from isodesign.sizing.catalogue.feasibility import JointCheck
+from isodesign.sizing.catalogue.parts import Catalogue, Part
+from isodesign.sizing.catalogue.rows import joint_rows, joint_speeds
+from isodesign.sizing.catalogue.search import JointCandidates, select
+from isodesign.sizing.catalogue.spec import check_catalogue, load_spec_catalogue
+from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.result import MotorChoice, SizingResult
+from isodesign.sizing.solution import ConvexSolution
+from isodesign.sizing.spec import SizingSpec
+
+SELECTED_VARIANT = "selected"
+"""The variant under which the study re-analyses the selected drives."""
+
+
+def catalogue_for(spec: SizingSpec, study_dir: str | Path | None, dof: int) -> Catalogue:
+    """Load and check the spec's catalogue (bad input raises :class:`ConfigError`)."""
+    if dof != 6:
+        raise ConfigError(
+            f"catalogue selection needs a non-redundant 6-joint arm; the robot has {dof} joints",
+            key="sizing.method",
+        )
+    catalogue = load_spec_catalogue(spec, study_dir)
+    check_catalogue(spec, catalogue, dof)
+    return catalogue
+
+
+def allowed_parts(spec: SizingSpec, catalogue: Catalogue, dof: int) -> list[np.ndarray]:
+    """Per joint the catalogue indices it may use."""
+    index = {name: i for i, name in enumerate(catalogue.names())}
+    everything = np.arange(len(catalogue.parts))
+    allowed = spec.allowed or {}
+    return [
+        np.array([index[p] for p in allowed[j + 1]]) if j + 1 in allowed else everything
+        for j in range(dof)
+    ]
+
+
+def part_mass(parts: tuple[Part, ...]) -> FloatArray:
+    """The ``min_mass`` objective of each part [kg]."""
+    return np.array([p.mass for p in parts])
+
+
+def part_cost(parts: tuple[Part, ...]) -> FloatArray:
+    """The ``min_cost`` objective of each part (the catalogue's cost)."""
+    return np.array([p.cost for p in parts])
+
+
+def candidates(
+    rows, parts: tuple[Part, ...], allowed: list[np.ndarray], speeds: FloatArray,
+    objective: FloatArray, carries_masses: bool,
+) -> tuple[JointCandidates, ...]:  # fmt: skip
+    """Per joint, tip to base: speed filter, then the box necessary condition."""
+    n = len(allowed)
+    mass = np.array([p.mass for p in parts])
+    inertia = np.array([p.reflected_inertia for p in parts])
+    torque = np.array([p.torque_bound for p in parts])
+    speed = np.array([p.speed_limit for p in parts])
+    result: list[JointCandidates | None] = [None] * n
+    for j in range(n - 1, -1, -1):
+        keep = allowed[j][speed[allowed[j]] >= speeds[j]]
+        keep = keep[np.lexsort((keep, objective[keep]))]
+        beyond = [result[k] for k in range(j + 1, n)]
+        if carries_masses:
+            low = np.array([np.min(c.mass) if c.parts.size else 0.0 for c in beyond])
+            high = np.array([np.max(c.mass) if c.parts.size else 0.0 for c in beyond])
+        else:
+            low = high = np.zeros(n - 1 - j)
+        check = JointCheck(rows[j], inertia[keep], torque[keep], 0.5 * (low + high))
+        possible = check.possible(low, high) if keep.size else np.zeros(0, bool)
+        keep = keep[possible]
+        check = JointCheck(rows[j], inertia[keep], torque[keep], 0.5 * (low + high))
+        result[j] = JointCandidates(keep, objective[keep], mass[keep], check)
+    return tuple(result)  # type: ignore[arg-type]
+
+
+def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
+    """(n,) mass on each link [kg]: link i carries drive i+1 (the last link nothing)."""
+    n = len(parts)
+    if not carries_masses:
+        return np.zeros(n)
+    return np.array([p.mass for p in parts[1:]] + [0.0])
+
+
+def size_catalogue(problem: SizingProblem) -> SizingResult:
+    """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere."""
+    from isodesign.sizing.catalogue.bom import bill_of_materials, infeasible_message
+
+    started = time.perf_counter()
+    spec, robot, q, levels = problem.spec, problem.robot, problem.q, problem.levels
+    n = robot.dof
+    catalogue = catalogue_for(spec, problem.study_dir, n)
+    parts = catalogue.parts
+    carries = not spec.motors_in_links
+    objective = objective_form("catalogue", spec.objective)(parts)
+    allowed = allowed_parts(spec, catalogue, n)
+    affine = affine_terms(robot, q)
+    manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
+    manifest.update(
+        catalogue=list(catalogue.files),
+        parts=len(parts),
+        motors_in_links=spec.motors_in_links,
+        combinations=float(np.prod([float(a.size) for a in allowed])),
+    )
+    singular = np.flatnonzero(affine.base.singular)
+    if singular.size:
+        solution = ConvexSolution.failure(
+            "infeasible", n, levels,
+            f"configuration {int(singular[0])} is singular: no drive meets a requirement there",
+            config=int(singular[0]),
+        )  # fmt: skip
+        return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
+    stage = time.perf_counter()
+    rows = joint_rows(affine, levels, problem.weights)
+    speeds = joint_speeds(affine, levels, problem.weights)
+    joints = candidates(rows, parts, allowed, speeds, objective, carries)
+    outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)
+    search_time = time.perf_counter() - stage
+    manifest.update(
+        search_status=outcome.status,
+        nodes=outcome.nodes,
+        part_checks=outcome.part_checks,
+        exact_eigenvalues=int(sum(c.check.exact_eigenvalues for c in joints)),
+        candidates_per_joint=[int(c.parts.size) for c in joints],
+        search_time_s=search_time,
+    )
+    if outcome.choice is None:
+        if outcome.status == "infeasible":
+            joint, config, message = infeasible_message(outcome, rows, speeds, allowed, parts)
+            solution = ConvexSolution.failure(
+                "infeasible", n, levels, message, joint=joint + 1, config=config
+            )
+        else:
+            solution = ConvexSolution.failure(
+                outcome.status, n, levels,
+                f"the search stopped after {outcome.nodes} partial selections without a proof "
+                "(raise sizing.max_nodes)",
+            )  # fmt: skip
+        return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
+    chosen = [parts[i] for i in outcome.choice]
+    solution = ConvexSolution(
+        status="optimal",
+        torque_bound=np.array([p.torque_bound for p in chosen]),
+        levels=levels,
+        objective=outcome.objective,
+        iterations=outcome.nodes,
+        solve_time=search_time,
+        wall_time=search_time,
+        message=f"exact selection over {manifest['combinations']:.3g} combinations "
+        f"({outcome.nodes} partial selections expanded)",
+    )
+    motors = MotorChoice(
+        gear_ratio=np.array([p.gear_ratio for p in chosen]),
+        rotor_inertia=np.array([p.rotor_inertia for p in chosen]),
+        carried_mass=carried_masses(chosen, carries),
+        motor_mass=np.array([p.mass for p in chosen]),
+    )
+    result = SizingResult.from_solution(
+        problem, solution, manifest=manifest, started=started, motors=motors
+    )
+    if result.robot is not None:
+        tables, totals = bill_of_materials(result.robot, q, levels, problem.weights, chosen, speeds)
+        result.tables.update(tables)
+        result.manifest.update(totals)
+    return result

@@ -1,0 +1,97 @@
+"""The catalogue keys of a study's ``sizing:`` block (``method: catalogue``).
+
+Example::
+
+    sizing:
+      method: catalogue
+      catalogue: drives.csv            # or {motors: motors.csv, gearheads: gearheads.csv}
+      objective: min_mass              # min_mass | min_cost
+      requirements: {a_iso: 2.0, b_iso: 10.0, e_max: 0.3}
+      allowed: {1: [eRob110H-100, eRob90H-100]}   # optional, joints from 1
+      motors_in_links: false           # the robot's link masses exclude the drives
+
+Paths are relative to the study file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from pydantic import BaseModel, ConfigDict
+
+from isodesign.errors import ConfigError
+
+if TYPE_CHECKING:
+    from isodesign.sizing.catalogue.parts import Catalogue
+    from isodesign.sizing.spec import SizingSpec
+
+FOREIGN_KEYS = (
+    "cost",
+    "caps",
+    "lower_bounds",
+    "shared_motors",
+    "budget",
+    "pareto",
+    "compare_with_scale",
+)
+"""Keys of the continuous methods that a catalogue selection does not use."""
+CATALOGUE_KEYS = ("catalogue", "allowed")
+
+
+class CatalogueFiles(BaseModel):
+    """A motor catalogue and a gearhead catalogue, every pair a candidate drive."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    motors: str
+    gearheads: str
+
+
+def check_catalogue_keys(spec: SizingSpec) -> None:
+    """Raise ``ValueError`` (pydantic turns it into a one-line error) for inconsistent keys."""
+    if spec.method != "catalogue":
+        for key in CATALOGUE_KEYS:
+            if getattr(spec, key) is not None:
+                raise ValueError(f"{key} is only used by method catalogue")
+        return
+    if spec.catalogue is None:
+        raise ValueError("method catalogue needs a catalogue (a CSV file or {motors, gearheads})")
+    for key in FOREIGN_KEYS:
+        value = getattr(spec, key)
+        if value is not None and value != []:
+            raise ValueError(f"{key} is not used by method catalogue (the parts fix the drives)")
+    for joint in spec.allowed or {}:
+        if joint < 1:
+            raise ValueError(f"allowed: joints are numbered from 1, got {joint}")
+
+
+def load_spec_catalogue(spec: SizingSpec, study_dir: str | Path | None) -> Catalogue:
+    """The catalogue the spec names, read relative to the study's folder."""
+    from isodesign.sizing.catalogue.parts import load_actuators, load_motors_and_gearheads
+
+    folder = Path(study_dir) if study_dir is not None else Path()
+    if isinstance(spec.catalogue, CatalogueFiles):
+        return load_motors_and_gearheads(
+            folder / spec.catalogue.motors, folder / spec.catalogue.gearheads
+        )
+    return load_actuators(folder / str(spec.catalogue))
+
+
+def check_catalogue(spec: SizingSpec, catalogue: Catalogue, dof: int) -> None:
+    """Objective and ``allowed`` against the catalogue and a ``dof``-joint robot."""
+    if spec.objective == "min_cost" and not catalogue.has_cost:
+        raise ConfigError(
+            "min_cost needs a cost for every part; the catalogue has none or some are empty",
+            key="sizing.objective",
+        )
+    names = set(catalogue.names())
+    for joint, parts in (spec.allowed or {}).items():
+        key = f"sizing.allowed.{joint}"
+        if joint > dof:
+            raise ConfigError(f"joint {joint} does not exist (the robot has {dof} joints)", key=key)
+        if not parts:
+            raise ConfigError("give at least one part", key=key)
+        for part in parts:
+            if part not in names:
+                raise ConfigError(f"part {part!r} is not in the catalogue", key=key)

@@ -1,0 +1,141 @@
+"""Catalogue tests: seeded catalogues written as real CSV files, and the exhaustive enumeration
+that the exact selection must agree with.
+
+The enumeration shares nothing with the search but the compiled model: every combination of
+parts becomes the model's design parameters (rotor inertias, gear ratios, carried masses), the
+operational terms are evaluated afresh, and the required torques come from the analysis
+layer's coefficients; the joint speeds needed come from pinocchio's Jacobian.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from isodesign.description.robot import RobotDescription
+from isodesign.dynamics.compiled import evaluate_operational
+from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
+from isodesign.reference.pinocchio_model import build_pinocchio_model
+from isodesign.sizing.catalogue.parts import Part, load_actuators
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    operational_terms,
+    requirement_coefficients,
+)
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "dynamics"))
+from dynamics_support import random_arm
+
+__all__ = ["random_arm"]
+
+HEADER = [
+    "part",
+    "vendor",
+    "peak_torque [N*m]",
+    "max_speed [rad/s]",
+    "gear_ratio [-]",
+    "rotor_inertia [kg*m^2]",
+    "mass [kg]",
+    "cost",
+    "source",
+]
+
+
+def write_catalogue(path: Path, rows: list[list[object]], header: list[str] = HEADER) -> Path:
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows(rows)
+    return path
+
+
+def well_conditioned(robot: RobotDescription, count: int, seed: int) -> np.ndarray:
+    """The ``count`` best-conditioned of ``20 count`` seeded configurations within the limits."""
+    rng = np.random.default_rng(seed)
+    limits = robot.joint_limits
+    q = rng.uniform(limits[:, 0], limits[:, 1], size=(20 * count, robot.dof))
+    conditioning = operational_terms(robot, q).jacobian_conditioning
+    return q[np.argsort(-conditioning)[:count]]
+
+
+def nominal_requirement(robot: RobotDescription, q: np.ndarray, levels: RequirementLevels):
+    """(n,) worst required torque of the robot as it is (own inertias, nothing carried)."""
+    coefficients = requirement_coefficients(operational_terms(robot, q))
+    return np.max(coefficients.required_symmetric(levels), axis=0)
+
+
+def joint_speeds_pinocchio(robot: RobotDescription, q: np.ndarray, e: float) -> np.ndarray:
+    """(n,) ``e max_k |row i of J^-1|`` from pinocchio's frame Jacobian."""
+    reference = build_pinocchio_model(robot)
+    worst = np.zeros(robot.dof)
+    for config in q:
+        jacobian = pin.computeFrameJacobian(
+            reference.model, reference.data, config, reference.tool_frame_id,
+            pin.LOCAL_WORLD_ALIGNED,
+        )  # fmt: skip
+        worst = np.maximum(worst, np.linalg.norm(np.linalg.inv(jacobian), axis=1))
+    return e * worst
+
+
+def seeded_catalogue(
+    directory: Path, robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
+    seed: int, per_joint: int,
+) -> tuple[Path, dict[int, list[str]]]:  # fmt: skip
+    """A catalogue with ``per_joint`` parts for each joint around its nominal requirement
+    (some too weak, some too slow), and the ``allowed`` map that gives each joint its own."""
+    rng = np.random.default_rng(seed)
+    need = nominal_requirement(robot, q, levels)
+    speed = joint_speeds_pinocchio(robot, q, levels.e)
+    rows, allowed = [], {}
+    for j in range(robot.dof):
+        names = []
+        for k in range(per_joint):
+            name = f"J{j + 1}-{k}"
+            ratio = float(rng.choice([50, 80, 100, 120]))
+            reflected = rng.uniform(0.02, 0.4) * (1.0 if j < 3 else 0.2)
+            rows.append([
+                name, "test", need[j] * rng.uniform(0.9, 2.5),
+                speed[j] * rng.choice([0.8, 1.5, 3.0]) + 1e-3, ratio, reflected / ratio**2,
+                round(rng.uniform(0.3, 3.0), 3), round(rng.uniform(100, 900), 1), "seeded test part",
+            ])  # fmt: skip
+            names.append(name)
+        allowed[j + 1] = names
+    return write_catalogue(directory / f"seeded_{seed}.csv", rows), allowed
+
+
+def enumerate_selections(
+    robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
+    options: list[list[Part]], *, carries_masses: bool, objective: str,
+) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
+    """The optimum over every combination: (objective, part names, feasible combinations)."""
+    n = robot.dof
+    layout = DesignParameters(n)
+    speeds = joint_speeds_pinocchio(robot, q, levels.e)
+    best, choice, feasible = np.inf, None, 0
+    signs = np.sign(robot.gear_ratios)
+    for combination in itertools.product(*options):
+        if any(p.speed_limit < s for p, s in zip(combination, speeds, strict=True)):
+            continue
+        p = nominal_parameters(robot)
+        p[layout.gear_ratio] = signs * np.array([c.gear_ratio for c in combination])
+        p[layout.rotor_inertia] = [c.rotor_inertia for c in combination]
+        if carries_masses:
+            p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
+        coefficients = requirement_coefficients(evaluate_operational(robot, q, p))
+        required = np.max(coefficients.required_symmetric(levels), axis=0)
+        if np.all(required <= np.array([c.torque_bound for c in combination])):
+            feasible += 1
+            value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)
+            if value < best:
+                best, choice = value, tuple(c.name for c in combination)
+    return best, choice, feasible
+
+
+def options_of(path: Path, allowed: dict[int, list[str]], dof: int) -> list[list[Part]]:
+    parts = {p.name: p for p in load_actuators(path).parts}
+    return [[parts[name] for name in allowed[j + 1]] for j in range(dof)]

@@ -1,0 +1,126 @@
+"""Catalogue files: integrated actuators, motor and gearhead pairs, and every bad row."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from catalogue_support import HEADER, write_catalogue
+
+from isodesign.errors import ConfigError
+from isodesign.sizing.catalogue.parts import load_actuators, load_motors_and_gearheads
+
+SHIPPED = Path(__file__).resolve().parents[2] / "configs" / "catalogues"
+GOOD = ["A-100", "V", 70.0, 3.14, 100.0, 4.7e-5, 0.87, 10.0, "datasheet A"]
+MOTORS = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
+          "rotor_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip
+GEARHEADS = ["part", "vendor", "ratio [-]", "peak_output_torque [N*m]", "max_input_speed [rad/s]",
+             "input_inertia [kg*m^2]", "mass [kg]", "efficiency [-]", "cost", "source"]  # fmt: skip
+
+
+def test_actuator_row_gives_the_joint_side_figures(tmp_path):
+    catalogue = load_actuators(write_catalogue(tmp_path / "a.csv", [GOOD]))
+    (part,) = catalogue.parts
+    assert part.torque_bound == 70.0 and part.speed_limit == 3.14
+    assert part.reflected_inertia == pytest.approx(100.0**2 * 4.7e-5, rel=1e-15)
+    assert part.rotor_inertia == pytest.approx(4.7e-5, rel=1e-15)
+    assert catalogue.has_cost
+
+
+def test_output_inertia_is_taken_as_reflected(tmp_path):
+    header = [h if h != "rotor_inertia [kg*m^2]" else "output_inertia [kg*m^2]" for h in HEADER]
+    (part,) = load_actuators(write_catalogue(tmp_path / "a.csv", [GOOD], header)).parts
+    assert part.reflected_inertia == 4.7e-5
+
+
+def test_motor_and_gearhead_pairs_follow_the_formulas(tmp_path):
+    motors = write_catalogue(
+        tmp_path / "m.csv",
+        [["M1", "Maxon", 0.5, 800.0, 2e-5, 0.4, 100, "m1"],
+         ["M2", "Maxon", 2.0, 500.0, 9e-5, 1.1, 200, "m2"]],
+        MOTORS,
+    )  # fmt: skip
+    gears = write_catalogue(
+        tmp_path / "g.csv", [["G1", "HD", 100, 120.0, 600.0, 1e-5, 0.5, 0.8, 300, "g1"]], GEARHEADS
+    )
+    parts = load_motors_and_gearheads(motors, gears).parts
+    assert [p.name for p in parts] == ["M1 + G1", "M2 + G1"]
+    weak, strong = parts
+    assert weak.torque_bound == pytest.approx(0.5 * 100 * 0.8)  # the motor limits
+    assert strong.torque_bound == 120.0  # the gearhead limits
+    assert weak.speed_limit == pytest.approx(600.0 / 100) and strong.speed_limit == 5.0
+    assert weak.reflected_inertia == pytest.approx(100**2 * (2e-5 + 1e-5))
+    assert weak.mass == pytest.approx(0.9) and weak.cost == 400
+    assert weak.vendor == "Maxon / HD" and weak.source == "m1; g1"
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ({2: -70}, "row 2, column 'peak_torque [N*m]': must be a positive number, got -70"),
+        ({6: ""}, "row 2, column 'mass [kg]': is empty"),
+        ({3: "fast"}, "row 2, column 'max_speed [rad/s]': 'fast' is not a number"),
+        ({8: ""}, "row 2, column 'source': is empty"),
+        ({4: "nan"}, "row 2, column 'gear_ratio [-]': must be a positive number"),
+    ],
+)
+def test_bad_figures_name_file_row_and_column(tmp_path, change, expected):
+    row = list(GOOD)
+    for index, value in change.items():
+        row[index] = value
+    path = write_catalogue(tmp_path / "bad.csv", [row])
+    with pytest.raises(ConfigError) as error:
+        load_actuators(path)
+    assert str(error.value).startswith(f"{path}: {expected}")
+
+
+def test_duplicate_parts_unknown_and_misunited_columns(tmp_path):
+    path = write_catalogue(tmp_path / "dup.csv", [GOOD, GOOD])
+    with pytest.raises(ConfigError, match="row 3, column 'part': duplicate part name 'A-100'"):
+        load_actuators(path)
+    path = write_catalogue(tmp_path / "extra.csv", [[*GOOD, 1]], [*HEADER, "colour"])
+    with pytest.raises(ConfigError, match="row 1: unknown column 'colour'"):
+        load_actuators(path)
+    header = [h if h != "max_speed [rad/s]" else "max_speed [rpm]" for h in HEADER]
+    path = write_catalogue(tmp_path / "rpm.csv", [GOOD], header)
+    with pytest.raises(ConfigError, match="'max_speed \\[rpm\\]' has the wrong unit"):
+        load_actuators(path)
+    with pytest.raises(ConfigError, match="catalogue file not found"):
+        load_actuators(tmp_path / "missing.csv")
+
+
+def test_both_or_neither_inertia_is_an_error(tmp_path):
+    header = [*HEADER, "output_inertia [kg*m^2]"]
+    path = write_catalogue(tmp_path / "both.csv", [[*GOOD, 0.3]], header)
+    with pytest.raises(ConfigError, match="row 2: give exactly one of"):
+        load_actuators(path)
+
+
+def test_likely_unit_mistakes_warn(tmp_path):
+    row = list(GOOD)
+    row[5] = 4.7  # kg*cm^2 written as kg*m^2
+    with pytest.warns(UserWarning, match="rotor inertia 4.7 kg\\*m\\^2 is large"):
+        load_actuators(write_catalogue(tmp_path / "j.csv", [row]))
+    row = list(GOOD)
+    row[3] = 30.0 * 60  # rpm
+    with pytest.warns(UserWarning, match="was it given in rpm"):
+        load_actuators(write_catalogue(tmp_path / "s.csv", [row]))
+
+
+def test_efficiency_above_one_is_an_error(tmp_path):
+    motors = write_catalogue(tmp_path / "m.csv", [["M1", "V", 0.5, 800, 2e-5, 0.4, 1, "m"]], MOTORS)
+    gears = write_catalogue(
+        tmp_path / "g.csv", [["G1", "V", 100, 120, 600, 1e-5, 0.5, 1.2, 1, "g"]], GEARHEADS
+    )
+    with pytest.raises(ConfigError, match="row 2, column 'efficiency \\[-\\]': must lie in"):
+        load_motors_and_gearheads(motors, gears)
+
+
+def test_shipped_catalogue_loads_with_a_source_on_every_row():
+    for path in sorted(SHIPPED.glob("*.csv")):
+        catalogue = load_actuators(path)
+        assert catalogue.parts
+        for part in catalogue.parts:
+            assert "http" in part.source, part.name
+            assert math.isfinite(part.reflected_inertia) and part.reflected_inertia > 0

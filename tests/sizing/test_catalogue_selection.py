@@ -1,0 +1,150 @@
+"""Catalogue selection: the exact search against exhaustive enumeration, the re-analysed
+selection, carried masses that change the choice, and proven infeasibility."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from catalogue_support import (
+    enumerate_selections,
+    nominal_requirement,
+    options_of,
+    random_arm,
+    seeded_catalogue,
+    well_conditioned,
+    write_catalogue,
+)
+from conftest import regular_configurations
+
+from isodesign.sizing.design import sized_robot
+from isodesign.sizing.problem import requirement_levels
+from isodesign.sizing.run import size_design
+from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.verify import verify_design
+
+REQUIREMENTS = {"a_iso": 2.0, "b_iso": 8.0, "e_max": 0.5}
+
+
+def catalogue_spec(path, allowed=None, objective="min_mass", motors_in_links=False, **extra):
+    return SizingSpec.model_validate(
+        {
+            "method": "catalogue",
+            "catalogue": str(path),
+            "objective": objective,
+            "requirements": extra.pop("requirements", REQUIREMENTS),
+            "allowed": allowed,
+            "motors_in_links": motors_in_links,
+            **extra,
+        }
+    )
+
+
+def chosen_parts(result) -> tuple[str, ...]:
+    return tuple(result.tables["bom"]["part"])
+
+
+@pytest.mark.parametrize(
+    ("seed", "objective", "motors_in_links"),
+    [(1, "min_mass", False), (2, "min_cost", False), (3, "min_mass", True), (4, "min_mass", False)],
+)
+def test_selection_equals_exhaustive_enumeration_on_the_puma(
+    puma, tmp_path, seed, objective, motors_in_links
+):
+    q = regular_configurations(puma, 12, seed=seed)
+    spec0 = catalogue_spec("unused.csv")
+    levels = requirement_levels(spec0)
+    path, allowed = seeded_catalogue(tmp_path, puma, q, levels, seed, per_joint=3)
+    spec = catalogue_spec(path, allowed, objective, motors_in_links)
+    result = size_design(spec, puma, q)
+    best, choice, feasible = enumerate_selections(
+        puma, q, levels, options_of(path, allowed, 6),
+        carries_masses=not motors_in_links, objective=objective,
+    )  # fmt: skip
+    if choice is None:
+        assert result.status == "infeasible" and feasible == 0
+        return
+    assert result.status == "optimal", result.message
+    assert chosen_parts(result) == choice
+    assert result.objective == pytest.approx(best, rel=1e-12)
+    assert result.verification is not None and result.verification.met
+
+
+def test_selection_equals_enumeration_on_a_random_arm(tmp_path):
+    robot = random_arm(seed=11)
+    q = well_conditioned(robot, 10, seed=12)
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = seeded_catalogue(tmp_path, robot, q, levels, 13, per_joint=3)
+    result = size_design(catalogue_spec(path, allowed), robot, q)
+    best, choice, _ = enumerate_selections(
+        robot, q, levels, options_of(path, allowed, 6), carries_masses=True, objective="min_mass"
+    )
+    assert choice is not None, "the seeded catalogue should allow a selection"
+    assert result.status == "optimal" and chosen_parts(result) == choice
+    assert result.objective == pytest.approx(best, rel=1e-12)
+
+
+def stepped_catalogue(path, robot, q, levels, factors=(1.01, 1.5, 3.0), masses=(0.5, 1.0, 2.0)):
+    """Per joint three parts with the robot's own gear and rotor, torques just above, well
+    above and far above its requirement with nothing carried."""
+    need = nominal_requirement(robot, q, levels)
+    rows, allowed = [], {}
+    for j in range(robot.dof):
+        ratio = abs(float(robot.gear_ratios[j]))
+        names = [f"J{j + 1}-{k}" for k in range(len(factors))]
+        for name, factor, mass in zip(names, factors, masses, strict=True):
+            rows.append([
+                name, "test", need[j] * factor, 100.0, ratio, robot.rotor_inertias[j], mass, 1.0,
+                "stepped test part",
+            ])  # fmt: skip
+        allowed[j + 1] = names
+    return write_catalogue(path, rows), allowed
+
+
+def test_carried_masses_make_the_lightest_parts_infeasible(puma, puma_q):
+    import tempfile
+    from pathlib import Path
+
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    with tempfile.TemporaryDirectory() as folder:
+        path, allowed = stepped_catalogue(Path(folder) / "stepped.csv", puma, puma_q, levels)
+        ignoring = size_design(catalogue_spec(path, allowed, motors_in_links=True), puma, puma_q)
+        carrying = size_design(catalogue_spec(path, allowed), puma, puma_q)
+    lightest = tuple(f"J{j}-0" for j in range(1, 7))
+    assert ignoring.status == "optimal" and chosen_parts(ignoring) == lightest
+    assert carrying.status == "optimal" and carrying.verification.met
+    assert chosen_parts(carrying) != lightest
+    assert carrying.objective > ignoring.objective
+    # the lightest parts, their masses now carried, miss the requirement (re-analysis)
+    light = [0.5] * 6
+    design = sized_robot(
+        puma,
+        torque_bound=np.array(ignoring.torque_bound),
+        carried_mass=np.array([*light[1:], 0.0]),
+    )
+    check = verify_design(design, puma_q, levels)
+    assert not check.met
+    # only joints whose beyond carries drives can change: the tip joint keeps its lightest part
+    assert chosen_parts(carrying)[5] == "J6-0"
+
+
+def test_no_combination_is_infeasible_naming_joint_configuration_and_shortfall(
+    puma, puma_q, tmp_path
+):
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = stepped_catalogue(
+        tmp_path / "weak.csv", puma, puma_q, levels, factors=(0.5, 0.7, 0.9)
+    )
+    result = size_design(catalogue_spec(path, allowed, motors_in_links=True), puma, puma_q)
+    assert result.status == "infeasible" and result.robot is None
+    assert result.limiting_joint == 6 and result.limiting_config is not None
+    assert "joint 6" in result.message and "J6-2" in result.message
+    assert f"configuration {result.limiting_config}" in result.message
+    assert "short by" in result.message
+
+
+def test_a_search_stopped_by_its_node_limit_is_not_infeasible(puma, puma_q, tmp_path):
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = stepped_catalogue(tmp_path / "stepped.csv", puma, puma_q, levels)
+    result = size_design(catalogue_spec(path, allowed, max_nodes=2), puma, puma_q)
+    assert result.status == "search_limit" and result.robot is None
+    assert "without a proof" in result.message
