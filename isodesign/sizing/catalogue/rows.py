@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.description.robot import FloatArray
-from isodesign.dynamics.compiled import eigenvalue_range
+from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.requirements import RequirementLevels, weighted_velocity_forms
 
