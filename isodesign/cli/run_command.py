@@ -51,7 +51,10 @@ def output_directory(study: Study, out: Path | None) -> Path:
 def _violations(study: Study, result: StudyResult) -> list[str]:
     lines = []
     if result.sizing is not None and result.sizing.robot is None:
-        lines.append(f"sizing found no design: status {result.sizing.status}")
+        lines.append(
+            f"sizing found no design: status {result.sizing.status}: "
+            f"{getattr(result.sizing, 'message', '')}"
+        )
     if result.requirements is not None:
         lines += format_violations(result.requirements, study_configuration(study))
     return lines
@@ -183,6 +186,11 @@ def run(
             print(rows_table(result.files["isotropy"]))
         else:
             print(headline_table(result))
+        if result.sizing is not None and "bom" in getattr(result.sizing, "tables", {}):
+            from isodesign.sizing.catalogue.bom import bom_text
+
+            print("selected drives (bom.csv):")
+            print(bom_text(result.sizing.tables["bom"], result.sizing.manifest))
         if result.requirements is not None and result.requirements.passed:
             print(
                 "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)

@@ -86,6 +86,10 @@ def design_table(
     return pd.DataFrame(columns)
 
 
+OWN_FILES = ("bom",)
+"""Extra tables written under their own name (``bom.csv``), not as ``sizing_<name>.csv``."""
+
+
 def write_sizing_tables(result: Any, out_dir: str | Path) -> dict[str, Path]:
     """Write ``sizing.csv`` (a design only; otherwise an earlier one is removed) and
     ``sizing_<name>.csv`` for every table in ``result.tables``; paths by name (``sizing``,
@@ -97,5 +101,6 @@ def write_sizing_tables(result: Any, out_dir: str | Path) -> dict[str, Path]:
     else:
         (directory / SIZING_FILE).unlink(missing_ok=True)
     for name, frame in sorted(getattr(result, "tables", {}).items()):
-        written[f"sizing_{name}"] = atomic_write_csv(directory / f"sizing_{name}.csv", frame)
+        label = name if name in OWN_FILES else f"sizing_{name}"
+        written[label] = atomic_write_csv(directory / f"{label}.csv", frame)
     return written

@@ -27,6 +27,13 @@ from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_st
 
 SIZED_VARIANT = "sized"
 """Name of the extra variant holding the design found by the study's ``sizing`` block."""
+SELECTED_VARIANT = "selected"
+"""The extra variant's name when the sizing selects catalogue parts (``method: catalogue``)."""
+
+
+def result_variant(sizing: object) -> str:
+    """The variant name under which the study analyses its sizing block's design."""
+    return SELECTED_VARIANT if getattr(sizing, "method", None) == "catalogue" else SIZED_VARIANT
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,9 +143,9 @@ def load_study(path: str | Path) -> Study:
                 file=file,
                 key=f"variants.{name}",
             )
-    if spec.sizing is not None and SIZED_VARIANT in variants_spec:
+    if spec.sizing is not None and result_variant(spec.sizing) in variants_spec:
         raise ConfigError(
-            f"the name {SIZED_VARIANT!r} is reserved for the sizing result",
+            f"the name {result_variant(spec.sizing)!r} is reserved for the sizing result",
             file=file,
             key="variants",
         )
@@ -147,9 +154,13 @@ def load_study(path: str | Path) -> Study:
             spec.sizing.check_dof(n)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
+    if getattr(spec.sizing, "method", None) == "catalogue":
+        _check_catalogue(spec.sizing, file, n)
     variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
     configurations = build_configurations(spec.configurations, robot, file=file)
-    names = set(variants_spec) | ({SIZED_VARIANT} if spec.sizing is not None else set())
+    names = set(variants_spec) | (
+        {result_variant(spec.sizing)} if spec.sizing is not None else set()
+    )
     if spec.requirements is not None and spec.requirements.variants is not None:
         for i, name in enumerate(spec.requirements.variants):
             if name not in names:
@@ -165,6 +176,19 @@ def load_study(path: str | Path) -> Study:
     return Study(
         file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
     )
+
+
+def _check_catalogue(sizing: object, file: Path, dof: int) -> None:
+    """Read the sizing block's catalogue now, so bad parts fail validation (errors in the
+    catalogue file name it, its row and column; the others name the study's key)."""
+    from isodesign.sizing.catalogue.selection import catalogue_for
+
+    try:
+        catalogue_for(sizing, file.parent, dof)  # type: ignore[arg-type]
+    except ConfigError as error:
+        if error.file is not None:
+            raise
+        raise ConfigError(error.detail, file=file, key=error.key) from None
 
 
 def _load_study_robot(spec: StudyFile, file: Path) -> RobotDescription:

@@ -82,7 +82,9 @@ def render_report(
         + "; ".join(
             f"`{name}` {scale.tolist()}{_overrides(study, name)}" for name, scale in study.variants
         )
-        + ("; `sized` (the sizing result)" if "sized" in summaries else ""),
+        + "".join(
+            f"; `{name}` (the sizing result)" for name in ("sized", "selected") if name in summaries
+        ),
         f"- Velocity weights W: {study.weights.tolist()}",
         f"- Analyses: {', '.join(spec.analyses)}; study hash `{study.study_hash}`",
         "- Rows by status: "
@@ -125,7 +127,21 @@ def render_report(
             lines += ["", "```", *failures, "```"]
     if result.sizing is not None:
         lines += ["", "## Sizing", "", f"Status: `{result.sizing.status}`."]
-        if "sizing" in result.files:
+        message = getattr(result.sizing, "message", "")
+        if message:
+            lines += ["", message]
+        if "bom" in getattr(result.sizing, "tables", {}):
+            from isodesign.sizing.catalogue.bom import bom_text
+
+            lines += [
+                "",
+                "The selected drives (`bom.csv`), analysed as variant `selected`:",
+                "",
+                "```",
+                bom_text(result.sizing.tables["bom"], result.sizing.manifest),
+                "```",
+            ]
+        elif "sizing" in result.files:
             lines.append("The sized design is in `sizing.csv` and analysed as variant `sized`.")
     lines += ["", "## Plots", ""]
     if not result.plots:

@@ -23,7 +23,7 @@ from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
 from isodesign.study.backends import Backend, check_backend_options, make_backend
 from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
-from isodesign.study.loader import SIZED_VARIANT, Study
+from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
@@ -175,7 +175,8 @@ def run_study(
 
     designs = _designs(study)
     if sizing is not None and sizing.robot is not None:
-        designs.append(_design(sizing.robot, [(SIZED_VARIANT, np.ones(study.robot.dof))]))
+        variant = result_variant(study.spec.sizing)
+        designs.append(_design(sizing.robot, [(variant, np.ones(study.robot.dof))]))
     variants = sorted(name for d in designs for name, _, _ in d.variants)
     run_key = hashlib.sha256(
         (study.study_hash + "".join(d.fingerprint for d in designs)).encode()

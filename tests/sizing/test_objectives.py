@@ -43,11 +43,11 @@ def test_a_registered_method_and_objective_are_validated_and_dispatched(registry
     assert problem.q.shape == (2, 6) and problem.levels.a == 1.0
     np.testing.assert_array_equal(problem.caps, np.full(6, np.inf))
     # the forms of an existing objective are merged, not replaced
-    assert objectives.OBJECTIVES["min_cost"].methods == ("convex", "nlp", "toy")
+    assert objectives.OBJECTIVES["min_cost"].methods == ("convex", "nlp", "catalogue", "toy")
     with pytest.raises(ValidationError, match="objective min_noise needs method toy; method "
                        "convex supports objectives min_cost and max_scale"):  # fmt: skip
         SizingSpec.model_validate({"objective": "min_noise", "requirements": {"a_iso": 1.0}})
-    with pytest.raises(ValidationError, match="use 'convex' or 'nlp' or 'toy'"):
+    with pytest.raises(ValidationError, match="use 'convex' or 'nlp' or 'catalogue' or 'toy'"):
         SizingSpec.model_validate({"method": "lp", "requirements": {"a_iso": 1.0}})
 
 

@@ -37,7 +37,7 @@ def test_issue_example_block_is_valid():
         ({"requirements": {"a_iso": 1.0, "c_iso": 2.0}}, "Extra inputs are not permitted"),
         ({"requirements": {}}, "give at least one positive requirement"),
         ({"requirements": {"a_iso": -1.0}}, "greater than or equal to 0"),
-        ({"method": "lp"}, "'convex', 'nlp' or 'catalogue'"),
+        ({"method": "lp"}, "unknown method 'lp': use 'convex' or 'nlp' or 'catalogue'"),
         ({"objective": "max_scale"}, "objective max_scale needs a budget"),
         ({"budget": {"amount": 1.0}}, "budget is only used by objective max_scale"),
         ({"objective": "max_scale", "budget": {}}, "exactly one of amount or match_scale"),

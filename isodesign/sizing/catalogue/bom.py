@@ -132,6 +132,7 @@ def infeasible_message(
     speeds: FloatArray,
     allowed: list[np.ndarray],
     parts: tuple[Part, ...],
+    carries_masses: bool,
 ) -> tuple[int, int | None, str]:
     """(0-based joint, configuration, message) of a proved-infeasible search: at the dead end,
     the allowed part closest to meeting the requirement and what it lacks."""
@@ -152,7 +153,7 @@ def infeasible_message(
     part = candidates[best]
     config = int(np.argmax(required[best]))
     context = ""
-    if beyond:
+    if beyond and carries_masses:
         context = f" with {', '.join(f'{m:g}' for m in beyond)} kg carried beyond it"
     message = (
         f"no combination of the allowed parts meets the requirements: joint {joint + 1}"

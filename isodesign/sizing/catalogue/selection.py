@@ -146,7 +146,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     )
     if outcome.choice is None:
         if outcome.status == "infeasible":
-            joint, config, message = infeasible_message(outcome, rows, speeds, allowed, parts)
+            joint, config, message = infeasible_message(
+                outcome, rows, speeds, allowed, parts, carries
+            )
             solution = ConvexSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
             )

@@ -16,7 +16,7 @@ Paths are relative to the study file.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict
 
@@ -24,7 +24,9 @@ from isodesign.errors import ConfigError
 
 if TYPE_CHECKING:
     from isodesign.sizing.catalogue.parts import Catalogue
-    from isodesign.sizing.spec import SizingSpec
+
+SizingSpec = Any
+"""The ``sizing:`` block (:class:`isodesign.sizing.spec.SizingSpec`, which imports this module)."""
 
 FOREIGN_KEYS = (
     "cost",

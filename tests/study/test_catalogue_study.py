@@ -1,0 +1,54 @@
+"""The shipped catalogue example end to end: the selected drives re-analysed by the analysis
+code as variant ``selected`` meet the requirements at every configuration, and the BOM agrees
+with the re-analysis and with the continuous (LP) optimum of the same drive train."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from isodesign.sizing.catalogue.bom import BOM_COLUMNS
+from isodesign.sizing.catalogue.parts import load_actuators
+from isodesign.study.loader import load_study
+from isodesign.study.runner import run_study
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "studies" / "examples" / "ur5_catalogue_drives.yaml"
+CATALOGUE = ROOT / "configs" / "catalogues" / "strain_wave_actuators.csv"
+
+
+def test_example_selection_meets_the_requirements_everywhere(tmp_path):
+    study = load_study(EXAMPLE)
+    result = run_study(study, tmp_path)
+    assert result.passed and result.sizing.status == "optimal"
+    iso = pd.read_csv(tmp_path / "isotropy.csv")
+    selected = iso[iso["variant"] == "selected"]
+    assert len(selected) == study.configurations.count
+    assert (selected["status"] == "ok").all()
+    levels = study.spec.sizing.requirements
+    # each requirement alone, by the analysis layer (the combined one is checked by the sizing)
+    assert (selected["a_iso [m/s^2]"] >= levels.a_iso * (1 - 1e-9)).all()
+    assert (selected["b_iso [rad/s^2]"] >= levels.b_iso * (1 - 1e-9)).all()
+    assert (selected["e_max [-]"] >= levels.e_max * (1 - 1e-9)).all()
+    assert result.sizing.verification.met
+
+    bom = pd.read_csv(tmp_path / "bom.csv", keep_default_na=False)
+    assert tuple(bom.columns) == BOM_COLUMNS
+    parts = {p.name: p for p in load_actuators(CATALOGUE).parts}
+    for row in bom.itertuples(index=False):
+        part = parts[row.part]
+        assert row.vendor == part.vendor and row.source == part.source
+        assert row._4 == part.torque_bound  # torque_bound [N*m]
+    torque, required = bom["torque_bound [N*m]"], bom["required_torque [N*m]"]
+    assert (required <= torque).all()
+    np.testing.assert_allclose(bom["margin [-]"], torque / required - 1, atol=1e-8)
+    assert (bom["required_joint_speed [rad/s]"] <= bom["max_joint_speed [rad/s]"]).all()
+    comparison = pd.read_csv(tmp_path / "sizing_comparison.csv")
+    # the LP's smallest bounds for the same drives are the re-analysed worst requirements
+    np.testing.assert_allclose(comparison["continuous_torque [N*m]"], required, rtol=1e-5)
+    manifest = result.sizing.manifest
+    assert manifest["total_mass_kg"] == np.sum(bom["mass [kg]"])
+    report = (tmp_path / "report.md").read_text()
+    assert "analysed as variant `selected`" in report and "total: " in report
