@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import itertools
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -27,11 +26,6 @@ from isodesign.sizing.requirements import (
     operational_terms,
     requirement_coefficients,
 )
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "dynamics"))
-from dynamics_support import random_arm
-
-__all__ = ["random_arm"]
 
 HEADER = [
     "part",

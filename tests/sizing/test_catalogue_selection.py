@@ -9,12 +9,12 @@ from catalogue_support import (
     enumerate_selections,
     nominal_requirement,
     options_of,
-    random_arm,
     seeded_catalogue,
     well_conditioned,
     write_catalogue,
 )
 from conftest import regular_configurations
+from robot_support import random_arm
 
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.problem import requirement_levels

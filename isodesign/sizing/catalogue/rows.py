@@ -23,10 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from isodesign.analysis.faces import velocity_weights, weighted_forms
 from isodesign.description.robot import FloatArray
+from isodesign.description.task import Task
 from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.affine import AffineTerms
-from isodesign.sizing.requirements import RequirementLevels, weighted_velocity_forms
+from isodesign.sizing.requirements import RequirementLevels
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,9 +107,8 @@ def joint_rows(
     """Every joint's :class:`JointRows` from the affine basis of the operational terms."""
     base = affine.base
     n = base.dof
-    scale = np.ones(6) if weights is None else 1.0 / np.sqrt(np.asarray(weights, float))
-    forms = weighted_velocity_forms(base, weights)
-    basis_forms = affine.velocity_forms * np.outer(scale, scale)
+    forms = weighted_forms(base.velocity_forms, weights, Task())
+    basis_forms = weighted_forms(affine.velocity_forms, weights, Task())
     rows = []
     for i in range(n):
         d0 = affine.nominal[i]
@@ -137,6 +138,5 @@ def joint_rows(
 def joint_speeds(affine: AffineTerms, levels: RequirementLevels, weights: FloatArray | None):
     """(n,) largest joint speed [rad/s] over the configurations at operational speed ``e``:
     ``e max_k |row i of J^-1 W^-1/2|``."""
-    scale = np.ones(6) if weights is None else 1.0 / np.sqrt(np.asarray(weights, float))
-    rows = affine.jacobian_inverse * scale
+    rows = affine.jacobian_inverse / np.sqrt(velocity_weights(weights))
     return levels.e * np.max(np.linalg.norm(rows, axis=-1), axis=0)
