@@ -58,7 +58,8 @@ class ABCurve:
     """The a-b isotropicity curve of one configuration.
 
     Attributes:
-        vertices: From ``b = 0, a = a_iso`` to ``a = 0, b = b_iso``; empty unless status is ok.
+        vertices: From ``b = 0, a = a_iso`` to ``a = 0, b = b_iso``; empty unless status is ok
+            and the task has both linear and angular components.
         segments: ``len(vertices) - 1`` pieces between consecutive vertices.
         status: ``"ok"``, ``"singular"`` or ``"gravity_overload"`` (some slack, after the
             velocity torques at ``speed``, is negative: no acceleration is isotropic).
@@ -119,6 +120,8 @@ def ab_curve(
         raise ConfigError(f"speed must be finite and >= 0, got {speed}", key="speed")
     if norm.singular[index]:
         return ABCurve((), (), Status.SINGULAR, speed)
+    if norm.linear.shape[2] == 0 or norm.angular.shape[2] == 0:
+        return ABCurve((), (), Status.OK, speed)  # the task lacks a linear or angular part
     slack = norm.slack[index]
     if speed > 0.0:
         one = norm.take(int(index))

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from isodesign.analysis.ab_curve import ABCurve, ab_curve
-from isodesign.analysis.faces import velocity_weights
+from isodesign.analysis.faces import Faces, evaluate_faces, joint_value, velocity_weights
 from isodesign.analysis.isotropy import isotropy_from_normalised
 from isodesign.analysis.manipulability import dynamic_manipulability
 from isodesign.analysis.normalise import normalise
@@ -17,10 +17,11 @@ from isodesign.analysis.polytope import PolytopeCheck, polytope_check
 from isodesign.analysis.status import Status
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
 from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
+from isodesign.description.task import Task
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 
-Evaluator = Callable[[RobotDescription, FloatArray], OperationalTerms]
+Evaluator = Callable[[RobotDescription, FloatArray], Faces | OperationalTerms]
 
 NORMALISED_LIMIT = 1e100
 """Largest magnitude accepted in E_v, E_w and g_tilde (physical arms are within ~1e6): beyond
@@ -59,8 +60,9 @@ class ConfigurationAnalysis:
         jacobian_conditioning: ``sigma_min(J)/sigma_max(J)`` [-].
         ab_curve: The a-b isotropicity curve (at e = 0).
         surface: The a-b-e surface (facets, a-e and b-e curves).
-        yoshikawa: Yoshikawa's smallest semi-axes, or None if singular.
+        yoshikawa: Yoshikawa's smallest semi-axes, or None if singular or redundant.
         polytope: The convex-optimisation check of a, or None unless status is ok.
+        task: The analysed task.
     """
 
     robot: RobotDescription
@@ -68,11 +70,11 @@ class ConfigurationAnalysis:
     weights: FloatArray
     status: str
     a_iso: float
-    a_limit_joint: int
+    a_limit_joint: int | str
     b_iso: float
-    b_limit_joint: int
+    b_limit_joint: int | str
     e_max: float
-    e_limit_joint: int
+    e_limit_joint: int | str
     kappa_Ev: float
     kappa_Ew: float
     jacobian_conditioning: float
@@ -80,6 +82,7 @@ class ConfigurationAnalysis:
     surface: IsotropicSurface
     yoshikawa: Yoshikawa | None
     polytope: PolytopeCheck | None
+    task: Task = field(default_factory=Task)
 
     def to_dict(self) -> dict[str, object]:
         """Plain JSON-ready data; every non-finite number (singular values, infinite e_max) is None."""
@@ -95,6 +98,7 @@ class ConfigurationAnalysis:
 
         return {
             "robot": self.robot.name,
+            "task": str(self.task),
             "q": self.q.tolist(),
             "status": self.status,
             "a_iso": number(self.a_iso),
@@ -118,11 +122,10 @@ class ConfigurationAnalysis:
 
 
 def default_evaluator() -> Evaluator:
-    """The compiled CasADi path (which itself falls back to CasADi's interpreter without a
-    C compiler); pass ``operational_terms_pinocchio`` to use the reference instead."""
-    from isodesign.dynamics.compiled import evaluate_operational
-
-    return evaluate_operational
+    """The faces from the compiled CasADi path (which itself falls back to CasADi's interpreter
+    without a C compiler) for the robot's task; pass ``operational_terms_pinocchio`` to use the
+    reference instead (6-joint arms, full task)."""
+    return evaluate_faces
 
 
 def prepared_robot(
@@ -161,6 +164,11 @@ def prepared_robot(
             payload = Payload(mass)
         robot = robot.with_payload(payload)
     return robot
+
+
+def _joint(face: int, joints: tuple[tuple[int, ...], ...]) -> int | str:
+    """The actuators of a limiting face (from 1; 0: none) as :func:`joint_value` gives them."""
+    return 0 if face == 0 else joint_value(joints[int(face) - 1])
 
 
 def analyse_configuration(
@@ -209,7 +217,7 @@ def analyse_configuration(
     iso = isotropy_from_normalised(norm, w)
     status = str(iso.status[0])
     yoshikawa = None
-    if not norm.singular[0]:
+    if not norm.singular[0] and norm.torque_linear is norm.linear:
         batch = dynamic_manipulability(norm)
         yoshikawa = Yoshikawa(**{k: float(getattr(batch, k)[0]) for k in vars(batch)})
     return ConfigurationAnalysis(
@@ -218,16 +226,17 @@ def analyse_configuration(
         weights=w,
         status=status,
         a_iso=float(iso.a_iso[0]),
-        a_limit_joint=int(iso.a_limit_joint[0]),
+        a_limit_joint=_joint(iso.a_limit_joint[0], iso.joints),
         b_iso=float(iso.b_iso[0]),
-        b_limit_joint=int(iso.b_limit_joint[0]),
+        b_limit_joint=_joint(iso.b_limit_joint[0], iso.joints),
         e_max=float(iso.e_max[0]),
-        e_limit_joint=int(iso.e_limit_joint[0]),
+        e_limit_joint=_joint(iso.e_limit_joint[0], iso.joints),
         kappa_Ev=float(iso.kappa_Ev[0]),
         kappa_Ew=float(iso.kappa_Ew[0]),
         jacobian_conditioning=float(norm.jacobian_conditioning[0]),
         ab_curve=ab_curve(norm, 0),
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
-        polytope=polytope_check(norm, 0) if status == Status.OK else None,
+        polytope=polytope_check(norm, 0) if status == Status.OK and norm.linear.shape[2] else None,
+        task=norm.task,
     )

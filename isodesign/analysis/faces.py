@@ -26,21 +26,41 @@ each face by its support ``sum_k |c_k| (tau_hi,k - tau_lo,k) / 2``
 (``c = e_i``), ``h`` is row ``i`` of ``R = A J_t^-1`` and ``M = Mhat_i``
 (:mod:`isodesign.dynamics.operational`); :func:`faces_from_operational` makes them.
 
-**m < n** (redundant arm, or a reduced task): see :mod:`isodesign.analysis.zonotope`, which
-builds the same object from the joint-space terms.
+**Any m <= n** (:func:`task_faces`, from the joint-space terms): the facets of ``Z`` come from
+the (m-1)-subsets ``S`` of B's columns ``b_k``. The normal ``h`` is orthogonal to the columns
+in ``S`` (a generalised cross product; subsets that do not span m-1 dimensions are skipped),
+so ``c_k = 0`` on ``S`` and the face saturates the n-m+1 actuators outside ``S`` (``joints``).
+There are C(n, m-1) pairs: 21 for a 7-joint arm and a 6-D task, 15 for a 6-joint arm and a
+position task. The normal is found in whichever space is smaller: directly, from the m-1
+columns in R^m, or from the n-m null vectors ``V`` of ``B``: ``c`` restricted to the
+complement ``T`` of ``S`` is orthogonal to ``V``'s rows in ``T`` (a cross product in
+R^(n-m+1)), and ``h = Lambda_t J_t c`` (since ``B^T h = c``). With redundancy the joint
+velocity is not fixed by the task velocity; the analysis takes the dynamically consistent
+inverse ``Jbar = A^-1 J_t^T Lambda_t``, ``Lambda_t = (J_t A^-1 J_t^T)^-1``, ``qd = Jbar theta_t``
+(no internal motion). Then the task acceleration is ``B (tau - g) + c(theta)`` with
+``c_l(theta) = theta^T Jbar^T sym(H_l - sum_k B_lk Gamma_k) Jbar theta`` (``H``: Jacobian
+Hessian, ``Gamma``: Christoffel symbols), and ``M = -sum_l h_l C_l``. For m = n this is, face by
+face, the non-redundant case above (``c = e_i``, ``h`` = row i of ``A J_t^-1``).
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from isodesign.arrays import BoolArray, FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.description.task import TWIST_COMPONENTS, Task
-from isodesign.dynamics.spectra import eigenvalue_range
-from isodesign.dynamics.terms import ConfigurationBatch, OperationalTerms
+from isodesign.dynamics.spectra import eigenvalue_range, singular_value_range
+from isodesign.dynamics.terms import (
+    SINGULARITY_TOLERANCE,
+    ConfigurationBatch,
+    JointSpaceTerms,
+    OperationalTerms,
+)
 from isodesign.errors import ConfigError
 
 
@@ -223,6 +243,152 @@ def faces_from_operational(op: OperationalTerms, task: Task | None = None) -> Fa
     )
 
 
+def evaluate_faces(robot: RobotDescription, q: FloatArray, task: Task | None = None) -> Faces:
+    """The faces of ``robot`` at configurations ``q`` (N, n) [rad] for ``task`` (default: the
+    robot's): the compiled non-redundant path for a 6-joint arm and the full task, the
+    zonotope of :func:`task_faces` otherwise."""
+    from isodesign.dynamics.compiled import compiled_model, evaluate_operational
+
+    task = robot.task if task is None else task
+    if task.is_full and robot.dof == task.dimension:
+        return faces_from_operational(evaluate_operational(robot, q), task)
+    return task_faces(compiled_model(robot).evaluate(q), task)
+
+
 def as_faces(terms: Faces | OperationalTerms) -> Faces:
     """``terms`` as faces (operational terms are those of a non-redundant arm, full task)."""
     return terms if isinstance(terms, Faces) else faces_from_operational(terms)
+
+
+DEGENERATE_FACE = 1e-12
+"""A subset of B's columns spans fewer than m-1 dimensions when its generalised cross product
+is below this times the product of the vectors' norms: its face is skipped."""
+
+
+def face_joints(dof: int, dimension: int) -> tuple[tuple[int, ...], ...]:
+    """The actuators (from 1) of every face of an n-joint arm's zonotope in an m-D task, in
+    lexicographic order: the complements of the (m-1)-subsets of the joints."""
+    return tuple(
+        tuple(k + 1 for k in chosen)
+        for chosen in itertools.combinations(range(dof), dof - dimension + 1)
+    )
+
+
+def generalised_cross(vectors: FloatArray) -> FloatArray:
+    """(..., k+1) vector orthogonal to the k columns of (..., k+1, k) ``vectors``.
+
+    Component j is ``(-1)^j det(vectors without row j)`` (k = 2: the cross product); its norm
+    is the k-volume the columns span, zero iff they are linearly dependent.
+    """
+    k = vectors.shape[-1]
+    if k == 0:
+        return np.ones(vectors.shape[:-1])
+    if k == 1:
+        return np.stack([vectors[..., 1, 0], -vectors[..., 0, 0]], axis=-1)
+    if k == 2:
+        return np.cross(vectors[..., 0], vectors[..., 1])
+    rows = np.arange(k + 1)
+    minors = np.stack([vectors[..., rows != j, :] for j in rows], axis=-3)
+    return np.linalg.det(minors) * np.where(rows % 2 == 0, 1.0, -1.0)
+
+
+def task_conditioning(jacobian: FloatArray) -> FloatArray:
+    """(N,) ``sigma_min / sigma_max`` of (N, m, n) task Jacobians, m <= n [-] (0 if zero)."""
+    if jacobian.shape[0] == 0:
+        return np.zeros(0)
+    finite = np.isfinite(jacobian).all(axis=(1, 2))
+    smallest, largest = singular_value_range(
+        np.where(finite[:, None, None], np.swapaxes(jacobian, 1, 2), 0.0)
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = smallest / largest
+    return np.where(finite & np.isfinite(ratio), ratio, 0.0)
+
+
+def _normals(b: FloatArray, lam_jt: FloatArray, subsets: tuple[tuple[int, ...], ...]):
+    """(R, F, m) normals ``h`` and (R, F, n) couplings ``c = B^T h`` with ``max |c| = 1``,
+    zero for degenerate subsets (see the module docstring for the two routes)."""
+    count, m, n = b.shape
+    faces = len(subsets)
+    if m - 1 <= n - m:
+        normal = np.empty((count, faces, m))
+        volume = np.empty((count, faces))
+        column_norm = np.linalg.norm(b, axis=1)
+        for f, outside in enumerate(subsets):
+            inside = [k for k in range(n) if k not in outside]
+            normal[:, f] = generalised_cross(b[:, :, inside])
+            volume[:, f] = np.prod(column_norm[:, inside], axis=1)
+        coupling = np.einsum("rfl,rlk->rfk", normal, b)
+        degenerate = np.linalg.norm(normal, axis=2) <= DEGENERATE_FACE * volume
+    else:
+        # null vectors of B, orthonormal: the last n - m right singular vectors
+        null = np.swapaxes(np.linalg.svd(b)[2][:, m:, :], 1, 2)
+        coupling = np.zeros((count, faces, n))
+        for f, outside in enumerate(subsets):
+            coupling[:, f, list(outside)] = generalised_cross(null[:, list(outside), :])
+        degenerate = np.linalg.norm(coupling, axis=2) <= DEGENERATE_FACE
+        normal = np.einsum("rak,rfk->rfa", lam_jt, coupling)
+    largest = np.max(np.abs(coupling), axis=2)
+    scale = np.where(degenerate, 0.0, 1.0 / np.where(degenerate, 1.0, largest))
+    return normal * scale[:, :, None], coupling * scale[:, :, None]
+
+
+def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_TOLERANCE) -> Faces:
+    """The faces of the zonotope of task accelerations at every configuration of ``js``.
+
+    Args:
+        js: Joint-space terms of an n-joint arm.
+        task: The task (m <= n components).
+        tolerance: Configurations with ``sigma_min(J_t)/sigma_max(J_t)`` below this are
+            singular; their arrays are NaN.
+
+    Raises:
+        ConfigError: The task has more components than the arm has joints.
+    """
+    count, _, n = js.jacobian.shape
+    rows, m = list(task.rows), task.dimension
+    if m > n:
+        raise ConfigError(f"task {task} has {m} components, the arm only {n} joints", key="task")
+    subsets = tuple(tuple(j - 1 for j in joints) for joints in face_joints(n, m))
+    faces, linear, angular = len(subsets), list(task.linear_rows), list(task.angular_rows)
+    jt_all = js.jacobian[:, rows]
+    conditioning = task_conditioning(jt_all)
+    singular = ~(conditioning >= tolerance)
+    regular = np.flatnonzero(~singular)
+
+    normal = np.full((count, faces, m), np.nan)
+    coupling = np.full((count, faces, n), np.nan)
+    gravity = np.full((count, faces), np.nan)
+    forms = np.full((count, faces, m, m), np.nan)
+    torque_map = np.full((count, n, m), np.nan)
+    if regular.size:
+        jt, mass = jt_all[regular], js.mass_matrix[regular]
+        inverse_jt = np.linalg.solve(mass, np.swapaxes(jt, 1, 2))  # A^-1 J_t^T, (R, n, m)
+        b = np.swapaxes(inverse_jt, 1, 2)
+        lam = np.linalg.inv(jt @ inverse_jt)
+        lam = 0.5 * (lam + np.swapaxes(lam, 1, 2))
+        lam_jt = lam @ jt
+        h, c = _normals(b, lam_jt, subsets)
+        jbar = inverse_jt @ lam
+        hessian = js.jacobian_hessian[regular][:, rows]
+        inner = 0.5 * (hessian + np.swapaxes(hessian, -1, -2))
+        inner = inner - np.einsum("rlk,rkij->rlij", b, js.christoffel[regular], optimize=True)
+        shift = np.einsum("ria,rlij,rjb->rlab", jbar, inner, jbar, optimize=True)
+        form = -np.einsum("rfl,rlab->rfab", h, shift, optimize=True)
+        normal[regular], coupling[regular] = h, c
+        gravity[regular] = np.einsum("rfk,rk->rf", c, js.gravity[regular])
+        forms[regular] = 0.5 * (form + np.swapaxes(form, -1, -2))
+        torque_map[regular] = np.swapaxes(lam_jt, 1, 2)
+    return Faces(
+        q=js.q,
+        linear=normal[:, :, linear],
+        angular=normal[:, :, angular],
+        gravity=gravity,
+        velocity_forms=forms,
+        torque_map=torque_map,
+        coupling=coupling,
+        joints=tuple(tuple(k + 1 for k in subset) for subset in subsets),
+        task=task,
+        jacobian_conditioning=conditioning,
+        singular=singular,
+    )

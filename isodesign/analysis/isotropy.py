@@ -41,7 +41,8 @@ from isodesign.dynamics.terms import OperationalTerms
 class IsotropyBatch:
     """Isotropic characteristics at N configurations.
 
-    Float values are NaN and limiting joints 0 where ``status == "singular"``. With status
+    Float values are NaN and limiting joints 0 where ``status == "singular"``, and for a
+    task without linear (angular) components ``a_iso`` (``b_iso``) and its kappa. With status
     ``"gravity_overload"`` (gravity alone exceeds a bound: a slack is negative) a, b and e_max
     are 0 and every limiting joint is the most overloaded face. ``e_max`` is ``inf`` when
     no actuator's torque depends on the speed (all ``Q_i = 0``); ``kappa`` is ``inf`` for a
@@ -144,6 +145,13 @@ def _ratio(slack: FloatArray, divisor: FloatArray) -> FloatArray:
         return np.where(divisor > 0.0, slack / divisor, np.inf)
 
 
+def _kappa(matrices: FloatArray) -> FloatArray:
+    """:func:`condition_numbers`, NaN for matrices without columns (a part the task lacks)."""
+    if matrices.shape[2] == 0:
+        return np.full(matrices.shape[0], np.nan)
+    return condition_numbers(matrices)
+
+
 def _same_or_clean(
     matrices: FloatArray, rows: FloatArray, clean_rows: FloatArray, clean: np.ndarray
 ) -> FloatArray:
@@ -173,8 +181,8 @@ def isotropy_from_normalised(
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))
     e_squared, e_joint = _limited(squared)
     e_max = np.sqrt(np.maximum(e_squared, 0.0))
-    kappa_v = condition_numbers(_same_or_clean(norm.torque_linear, norm.linear, linear, clean))
-    kappa_w = condition_numbers(_same_or_clean(norm.torque_angular, norm.angular, angular, clean))
+    kappa_v = _kappa(_same_or_clean(norm.torque_linear, norm.linear, linear, clean))
+    kappa_w = _kappa(_same_or_clean(norm.torque_angular, norm.angular, angular, clean))
 
     overload = (slack.min(axis=1) < 0.0) & ~singular
     worst = (np.argmin(slack, axis=1) + 1).astype(np.int64)
@@ -186,6 +194,11 @@ def isotropy_from_normalised(
         joint[singular] = 0
     kappa_v[singular] = np.nan
     kappa_w[singular] = np.nan
+    # a task without linear (angular) components has no a_iso (b_iso)
+    for present, value, joint in ((linear, a_iso, a_joint), (angular, b_iso, b_joint)):
+        if present.shape[2] == 0:
+            value[:] = np.nan
+            joint[:] = 0
     status = np.full(norm.count, Status.OK.value, dtype="<U16")
     status[overload] = Status.GRAVITY_OVERLOAD.value
     status[singular] = Status.SINGULAR.value

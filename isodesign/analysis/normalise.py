@@ -148,8 +148,17 @@ def normalise(
     half_width = 0.5 * (high - low)
     centre = 0.5 * (high + low)
     support = faces.support(half_width)
-    scale = 1.0 / support
-    gravity = (faces.gravity - faces.centre_load(centre)) * scale
+    if faces.coupling is None:
+        scale = 1.0 / support
+        gravity = (faces.gravity - faces.centre_load(centre)) * scale
+        slack_upper, slack_lower = 1.0 - gravity, 1.0 + gravity
+    else:
+        # a degenerate subset has no face (zero coupling): it lies at infinity
+        absent = support == 0.0
+        scale = np.where(absent, 0.0, 1.0 / np.where(absent, 1.0, support))
+        gravity = (faces.gravity - faces.centre_load(centre)) * scale
+        slack_upper = np.where(absent, np.inf, 1.0 - gravity)
+        slack_lower = np.where(absent, np.inf, 1.0 + gravity)
     linear = faces.linear * scale[:, :, None]
     angular = faces.angular * scale[:, :, None]
     if faces.coupling is None:
@@ -167,8 +176,8 @@ def normalise(
         angular=angular,
         gravity=gravity,
         unscaled_velocity_forms=faces.velocity_forms,
-        slack_upper=1.0 - gravity,
-        slack_lower=1.0 + gravity,
+        slack_upper=slack_upper,
+        slack_lower=slack_lower,
         jacobian_conditioning=faces.jacobian_conditioning,
         singular=faces.singular,
         torque_linear=torque_linear,

@@ -17,7 +17,7 @@ import typer
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
 from isodesign.cli.notices import warning_line
 from isodesign.description.robot import RobotDescription
-from isodesign.description.task import analysed_task, parse_task
+from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
 
 
@@ -95,7 +95,8 @@ def summary(analysis: ConfigurationAnalysis) -> str:
         ("e_max (sustainable speed)", _number(analysis.e_max), analysis.e_limit_joint, face),
     ]
     for name, value, joint, side in rows:
-        limit = f"limited by joint {joint}" + (f" ({side} bound)" if side else "") if joint else ""
+        which = f"joints {joint}" if isinstance(joint, str) else f"joint {joint}"
+        limit = f"limited by {which}" + (f" ({side} bound)" if side else "") if joint else ""
         lines.append(f"  {name:<28}{value:<18}{limit}")
     lines.append(
         f"  kappa(E_v) = {_number(analysis.kappa_Ev)}   kappa(E_w) = {_number(analysis.kappa_Ew)}"
@@ -147,7 +148,6 @@ def analyse(
     """Isotropic accelerations, sustainable speed and a-b curve at one configuration."""
     description, loader_warnings = _load(robot, tool, task)
     n = description.dof
-    analysed_task(description.task, n, robot=description.name, file=robot, key=None)
     config = parse_values(q, "--q", n)
     if deg:
         config = description.from_degrees(config)

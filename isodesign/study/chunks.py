@@ -17,8 +17,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.columns import ISOTROPY_COLUMNS
+from isodesign.analysis.faces import face_joints, joint_label
 from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.description.robot import RobotDescription
+from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
 
 __all__ = ["STATUSES"]  # the numeric summaries store the index into it
@@ -36,7 +39,7 @@ class DesignTask:
 
     Attributes:
         robot: ``RobotDescription.to_dict()`` of the design.
-        fingerprint: Its ``fingerprint()`` (the cache key).
+        fingerprint: Its ``fingerprint()`` and task (the key of the per-process robot cache).
         variants: ``(name, lower, upper)`` with joint-side bounds [N*m] per joint.
     """
 
@@ -107,8 +110,9 @@ def _floats(values: NDArray[np.float64], valid: NDArray[np.bool_], fmt: str) -> 
     ]
 
 
-def _ints(values: NDArray[Any], valid: NDArray[np.bool_]) -> list[str]:
-    return [str(v) if ok else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)]
+def _labels(values: NDArray[Any], valid: NDArray[np.bool_], labels: tuple[str, ...]) -> list[str]:
+    """Limiting faces (0: none) as their actuators, ``"2"`` or ``"2+4"``."""
+    return [labels[v] if ok else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)]
 
 
 def _csv(columns: list[list[str]]) -> bytes:
@@ -148,14 +152,21 @@ def _isotropy_rows(
     q_columns: list[list[str]],
     columns: dict[str, NDArray[Any]],
     fmt: str,
+    labels: tuple[str, ...],
+    task: Task,
 ) -> bytes:
     """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``."""
     defined = defined_codes(columns["status"])
+    absent = {"a_limit_joint": not task.linear_rows, "b_limit_joint": not task.angular_rows}
     table = [[name] * len(ids), ids, *q_columns]
-    for value, joint in zip(SUMMARY_FLOATS[:3], SUMMARY_JOINTS, strict=True):
-        table += [_floats(columns[value], defined, fmt), _ints(columns[joint], defined)]
-    table += [_floats(columns[k], defined, fmt) for k in SUMMARY_FLOATS[3:]]
-    table.append([STATUSES[s] for s in columns["status"].tolist()])
+    for column in ISOTROPY_COLUMNS:
+        if column == "status":
+            table.append([STATUSES[s].value for s in columns[column].tolist()])
+        elif column in SUMMARY_JOINTS:
+            valid = defined & (not absent.get(column, False))
+            table.append(_labels(columns[column], valid, labels))
+        else:
+            table.append(_floats(columns[column], defined, fmt))
     return _csv(table)
 
 
@@ -168,7 +179,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.dynamics.compiled import evaluate_operational
+    from isodesign.analysis.faces import evaluate_faces
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
@@ -183,11 +194,15 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     ab_rows: dict[str, bytes] = {}
     summary: dict[str, dict[str, NDArray[Any]]] = {}
     for design in task.designs:
-        op = evaluate_operational(_robot(design), block.q[inside]) if inside.size else None
+        robot = _robot(design)
+        op = evaluate_faces(robot, block.q[inside]) if inside.size else None
+        labels = ("0", *(joint_label(j) for j in face_joints(robot.dof, robot.task.dimension)))
         for name, lower, upper in design.variants:
             lo, hi = np.asarray(lower), np.asarray(upper)
             summary[name] = _analyse_variant(op, inside, count, lo, hi, weights)
-            isotropy_rows[name] = _isotropy_rows(name, ids, q_columns, summary[name], fmt)
+            isotropy_rows[name] = _isotropy_rows(
+                name, ids, q_columns, summary[name], fmt, labels, robot.task
+            )
             if task.ab_curve:
                 status = summary[name]["status"]
                 ab_rows[name] = _ab_curve_rows(

@@ -20,7 +20,7 @@ import yaml
 from isodesign.description import Payload, RobotDescription, load_robot
 from isodesign.description.loader import resolve_task
 from isodesign.description.robot import TORQUE_SCALE_RANGE
-from isodesign.description.task import analysed_task, parse_task
+from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
@@ -112,7 +112,6 @@ def load_study(path: str | Path) -> Study:
     spec = parse_study_data(read_yaml(file), file=file)
     robot = _load_study_robot(spec, file)
     n = robot.dof
-    analysed_task(robot.task, n, robot=robot.name, file=file, key="robot")
 
     variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * n}
     scales: dict[str, list[float]] = {}

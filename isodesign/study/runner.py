@@ -41,7 +41,7 @@ def _design(robot: RobotDescription, variants: list[tuple[str, np.ndarray]]) -> 
     lower, upper = robot.torque_lower, robot.torque_upper
     return DesignTask(
         robot=robot.to_dict(),
-        fingerprint=robot.fingerprint(),
+        fingerprint=f"{robot.fingerprint()}:{robot.task}",
         variants=tuple(
             (name, tuple((lower * s).tolist()), tuple((upper * s).tolist())) for name, s in variants
         ),
@@ -49,11 +49,12 @@ def _design(robot: RobotDescription, variants: list[tuple[str, np.ndarray]]) -> 
 
 
 def _designs(study: Study) -> list[DesignTask]:
-    """One design per distinct robot (tool, payload) with the variants analysed on it."""
+    """One design per distinct robot (tool, payload) and task, with the variants analysed on it."""
     groups: dict[str, tuple[RobotDescription, list[tuple[str, np.ndarray]]]] = {}
     for name, scale in study.variants:
         robot = study.variant_robot(name)
-        groups.setdefault(robot.fingerprint(), (robot, []))[1].append((name, scale))
+        key = f"{robot.fingerprint()}:{robot.task}"
+        groups.setdefault(key, (robot, []))[1].append((name, scale))
     return [_design(robot, variants) for robot, variants in groups.values()]
 
 

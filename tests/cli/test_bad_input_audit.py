@@ -76,9 +76,9 @@ def test_analyse_bad_input(
     assert_one_error(code, capsys.readouterr().err, expected)
 
 
-def test_analyse_three_joint_robot_names_it(capsys: pytest.CaptureFixture[str]) -> None:
-    code = main(["analyse", "planar3", "--q=0,0.5,0.5"])
-    assert_one_error(code, capsys.readouterr().err, "planar3: the analysis needs")
+def test_analyse_task_larger_than_the_arm_names_it(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["analyse", "planar3", "--q=0,0.5,0.5", "--task", "vx,vy,vz,wz"])
+    assert_one_error(code, capsys.readouterr().err, "has 4 components but the arm has 3 joints")
 
 
 @pytest.mark.parametrize(

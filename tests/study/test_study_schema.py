@@ -34,8 +34,8 @@ CASES = [
     ({"variants": {}}, r"variants: give at least one variant"),
     ({"robot": "no_such_robot"}, r"study\.yaml: robot: .*not a built-in robot name"),
     (
-        {"robot": "planar3"},
-        r"study\.yaml: robot: the analysis needs a non-redundant arm of 6 joints",
+        {"robot": "planar3", "task": "vx,vy,vz,wz"},
+        r"study\.yaml: task: .*has 4 components but the arm has 3 joints",
     ),
     ({"robot": "robots/missing.yaml"}, r"study\.yaml: robot: robot file .*missing\.yaml not found"),
     (
