@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from isodesign.description.robot import Actuator, Inertial, Joint, RobotDescription
 
@@ -92,3 +93,21 @@ def random_arm(
         tool=rng.uniform(-0.1, 0.1, size=3),
         gravity=rng.normal(size=3) * 5.0 if gravity is None else np.array(gravity),
     )
+
+
+def write_scara(folder: Path) -> Path:
+    """A 4-joint SCARA-like robot file (R, R, P, R; a 20 mm-lead screw) naming its task."""
+    link = {"mass": 2.0, "com": [0.0, 0.0, 0.05], "inertia": [0.02, 0.02, 0.01, 0.0, 0.0, 0.0]}
+    drive = {"gear_ratio": 100.0, "rotor_inertia": 1e-5, "motor_torque_bound": 2.0}
+    screw = {"type": "prismatic", "limits": [0.0, 0.2], "gear_ratio": "2*pi/0.02"}
+    rows = [
+        {"a": 0.35, "alpha": 0.0, "d": 0.4},
+        {"a": 0.30, "alpha": "pi", "d": 0.0},
+        {"a": 0.0, "alpha": 0.0, "d": 0.1, **screw},
+        {"a": 0.0, "alpha": 0.0, "d": 0.05},
+    ]
+    joints = [{**link, **drive, **row} for row in rows]
+    data = {"name": "scara", "dh": "standard", "task": "vx,vy,vz,wz", "joints": joints}
+    path = folder / "scara.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path

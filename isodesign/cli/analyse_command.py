@@ -77,7 +77,9 @@ def joints_outside_limits(robot: RobotDescription, q: np.ndarray) -> list[int]:
 def summary(analysis: ConfigurationAnalysis) -> str:
     """The readable report of one analysis."""
     q = ", ".join(f"{v:.4g}" for v in analysis.q)
-    lines = [f"{analysis.robot.name} at q = [{q}] rad: status {analysis.status}"]
+    sliding = [str(i) for i, p in enumerate(analysis.robot.prismatic, start=1) if p]
+    unit = f"rad (joint {', '.join(sliding)} in m)" if sliding else "rad"
+    lines = [f"{analysis.robot.name} at q = [{q}] {unit}: status {analysis.status}"]
     if analysis.status == "singular":
         lines.append(
             f"  kinematically singular (sigma_min/sigma_max of J = {analysis.jacobian_conditioning:.3g})"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from robot_support import PANDA_URDF_SUFFIX, example_robot_urdf
+from robot_support import PANDA_URDF_SUFFIX, example_robot_urdf, write_scara
 
 from isodesign.cli.app import main
 
@@ -47,3 +47,11 @@ def test_urdf_with_only_urdf_and_tip_states_its_defaults(
         "torque bounds are the URDF effort limits; add joints: entries with gear_ratio, "
         "rotor_inertia and a torque bound to state the drives"
     )
+
+
+def test_analyse_names_the_prismatic_joint_unit(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["analyse", str(write_scara(tmp_path)), "--q=30,60,0.1,20", "--deg"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first == "scara at q = [0.5236, 1.047, 0.1, 0.3491] rad (joint 3 in m): status ok"

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from robot_support import write_scara
 
 from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
@@ -55,3 +56,32 @@ def test_degrees_leave_the_slider_in_metres_and_the_table_says_so(tmp_path: Path
     with (tmp_path / "out" / "isotropy.csv").open() as table:
         header = next(csv.reader(table))
     assert header[2:8] == ["q1 [rad]", "q2 [rad]", "q3 [m]", "q4 [rad]", "q5 [rad]", "q6 [rad]"]
+
+
+def test_a_scara_study_runs_on_its_file_task(tmp_path: Path) -> None:
+    study_path = tmp_path / "scara_study.yaml"
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "scara",
+                "robot": str(write_scara(tmp_path)),
+                "variants": {"base": [1, 1, 1, 1], "planar": {"task": ["vx", "vy"]}},
+                "configurations": {
+                    "kind": "list",
+                    "units": "deg",
+                    "values": [[20, 60, 0.05, 0], [-40, 90, 0.15, 30]],
+                },
+                "output": {"plots": False},
+            }
+        )
+    )
+    study = load_study(study_path)
+    assert str(study.robot.task) == "vx,vy,vz,wz"
+    assert str(study.variant_robot("planar").task) == "vx,vy"
+    run_study(study, tmp_path / "out")
+    with (tmp_path / "out" / "isotropy.csv").open() as table:
+        rows = list(csv.DictReader(table))
+    assert [row["status"] for row in rows] == ["ok"] * 4
+    assert [float(row["q3 [m]"]) for row in rows] == [0.05, 0.15, 0.05, 0.15]
+    planar = [row for row in rows if row["variant"] == "planar"]
+    assert all(row["b_iso [rad/s^2]"] == "" for row in planar)  # no angular component
