@@ -11,6 +11,12 @@ import pandas as pd
 
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
+from isodesign.sizing.convex import ConvexSizing
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    operational_terms,
+    requirement_coefficients,
+)
 from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
 
@@ -46,8 +52,15 @@ def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     np.testing.assert_allclose(bom["margin [-]"], torque / required - 1, atol=1e-8)
     assert (bom["required_joint_speed [rad/s]"] <= bom["max_joint_speed [rad/s]"]).all()
     comparison = pd.read_csv(tmp_path / "sizing_comparison.csv")
-    # the LP's smallest bounds for the same drives are the re-analysed worst requirements
-    np.testing.assert_allclose(comparison["continuous_torque [N*m]"], required, rtol=1e-5)
+    # the convex LP (Clarabel) for the selected drive train gives the continuous optimum
+    coefficients = requirement_coefficients(
+        operational_terms(result.sizing.robot, study.configurations.block(0, 160).q), None
+    )
+    levels_ = RequirementLevels(levels.a_iso, levels.b_iso, levels.e_max)
+    lp = ConvexSizing(coefficients, gear_ratios=result.sizing.robot.gear_ratios).min_cost(levels_)
+    assert lp.status == "optimal"
+    np.testing.assert_allclose(comparison["continuous_torque [N*m]"], lp.torque_bound, rtol=1e-5)
+    np.testing.assert_allclose(comparison["continuous_torque [N*m]"], required, rtol=1e-9)
     manifest = result.sizing.manifest
     assert manifest["total_mass_kg"] == np.sum(bom["mass [kg]"])
     report = (tmp_path / "report.md").read_text()

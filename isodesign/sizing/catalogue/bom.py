@@ -2,9 +2,10 @@
 diagnosis of an infeasible catalogue.
 
 The required torques of the BOM come from a fresh analysis of the selected robot (its own
-model evaluation, not the search's affine algebra); the continuous optimum is the convex
-sizing LP (Clarabel) at the selected drives' inertias and masses — the smallest torque bounds
-the same drive train would need if torque came in any size.
+model evaluation, not the search's affine algebra). The continuous optimum is what the convex
+sizing would give the same drive train (the selected inertias and masses held fixed) if torque
+came in any size: without caps its LP separates by joint, and its optimum is each joint's worst
+required torque (the tests check this against the LP solved by Clarabel).
 """
 
 from __future__ import annotations
@@ -50,8 +51,6 @@ def bill_of_materials(
     speeds: FloatArray,
 ) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
     """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals."""
-    from isodesign.sizing.convex import ConvexSizing
-
     coefficients = requirement_coefficients(operational_terms(design, q), weights)
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
@@ -75,13 +74,12 @@ def bill_of_materials(
         },
         columns=list(BOM_COLUMNS),
     )
-    continuous = ConvexSizing(coefficients, gear_ratios=design.gear_ratios).min_cost(levels)
     comparison = pd.DataFrame(
         {
             "joint": np.arange(1, n + 1),
             "catalogue_torque [N*m]": bound,
-            "continuous_torque [N*m]": continuous.torque_bound,
-            "excess_torque [N*m]": bound - continuous.torque_bound,
+            "continuous_torque [N*m]": worst,
+            "excess_torque [N*m]": bound - worst,
         }
     )
     costs = [p.cost for p in chosen]
@@ -89,8 +87,7 @@ def bill_of_materials(
         "total_mass_kg": float(sum(p.mass for p in chosen)),
         "total_cost": float(sum(costs)) if all(math.isfinite(c) for c in costs) else None,
         "total_torque_bound_Nm": float(np.sum(bound)),
-        "continuous_status": continuous.status,
-        "continuous_total_torque_Nm": float(np.sum(continuous.torque_bound)),
+        "continuous_total_torque_Nm": float(np.sum(worst)),
     }
     return {"bom": bom, "comparison": comparison}, totals
 

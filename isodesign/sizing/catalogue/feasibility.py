@@ -37,16 +37,25 @@ class JointCheck:
         self.reference = np.asarray(reference, float)
         self.exact_eigenvalues = 0
         n = rows.gravity0.shape[0]
-        p = inertia.size
         self.velocity = rows.levels.e > 0
         if self.velocity:
-            parts, configs = np.divmod(np.arange(p * n), n)
-            low, high = eigenvalue_range(rows.forms(inertia[parts], self.reference, configs))
-            self.low_ref, self.high_ref = low.reshape(p, n), high.reshape(p, n)
+            # eigenvalues at the reference, once per distinct inertia
+            distinct, index = np.unique(inertia, return_inverse=True)
+            low, high = eigenvalue_range(rows.all_forms(distinct, self.reference))
+            self.low_ref, self.high_ref = low[index], high[index]
             if rows.carried:
                 self.basis_low, self.basis_high = eigenvalue_range(rows.form_c)  # (N, L)
             else:
                 self.basis_low = self.basis_high = np.zeros((n, 0))
+
+    def subset(self, keep: np.ndarray) -> JointCheck:
+        """The same test for the parts ``keep`` (indices or a mask) only."""
+        other = object.__new__(JointCheck)
+        other.__dict__.update(self.__dict__)
+        other.inertia, other.torque = self.inertia[keep], self.torque[keep]
+        if self.velocity:
+            other.low_ref, other.high_ref = self.low_ref[keep], self.high_ref[keep]
+        return other
 
     def _eigen_bounds(self, carried: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(P, N) upper bounds of ``max(lambda_max, 0)`` and ``max(-lambda_min, 0)``."""

@@ -80,25 +80,24 @@ class JointRows:
             base = base + np.einsum("l,mlij->mij", carried, self.form_c[configs])
         return base
 
+    def all_forms(self, inertia: FloatArray, carried: FloatArray) -> FloatArray:
+        """(P, N, 6, 6) ``Qhat`` for every inertia of ``inertia`` (P,) at every configuration."""
+        base = self.form0
+        if self.carried:
+            base = base + np.einsum("l,nlij->nij", carried, self.form_c)
+        return base[None] + inertia[:, None, None, None] * self.form_d[None]
+
     def required(self, inertia: FloatArray, carried: FloatArray) -> FloatArray:
         """(P, N) exact required symmetric torque [N*m] (every eigenvalue computed)."""
         acceleration, gravity = self.static_terms(inertia, carried)
-        p, n = acceleration.shape
-        parts, configs = np.divmod(np.arange(p * n), n)
-        upper, lower = self._velocity(inertia[parts], carried, configs)
+        if self.levels.e == 0:
+            return np.maximum(acceleration + gravity, acceleration - gravity)
+        lowest, highest = eigenvalue_range(self.all_forms(inertia, carried))
         e2 = self.levels.e2
         return np.maximum(
-            acceleration + gravity + e2 * upper.reshape(p, n),
-            acceleration - gravity + e2 * lower.reshape(p, n),
+            acceleration + gravity + e2 * np.maximum(highest, 0.0),
+            acceleration - gravity + e2 * np.maximum(-lowest, 0.0),
         )
-
-    def _velocity(
-        self, inertia: FloatArray, carried: FloatArray, configs: np.ndarray
-    ) -> tuple[FloatArray, FloatArray]:
-        if self.levels.e == 0 or configs.size == 0:
-            return np.zeros(configs.size), np.zeros(configs.size)
-        lowest, highest = eigenvalue_range(self.forms(inertia, carried, configs))
-        return np.maximum(highest, 0.0), np.maximum(-lowest, 0.0)
 
 
 def joint_rows(

@@ -88,8 +88,7 @@ def candidates(
             low = high = np.zeros(n - 1 - j)
         check = JointCheck(rows[j], inertia[keep], torque[keep], 0.5 * (low + high))
         possible = check.possible(low, high) if keep.size else np.zeros(0, bool)
-        keep = keep[possible]
-        check = JointCheck(rows[j], inertia[keep], torque[keep], 0.5 * (low + high))
+        keep, check = keep[possible], check.subset(possible)
         result[j] = JointCandidates(keep, objective[keep], mass[keep], check)
     return tuple(result)  # type: ignore[arg-type]
 
