@@ -96,6 +96,9 @@ def test_bad_catalogue_exits_2_with_one_line(tmp_path, capsys, text, message, co
         ({"objective": "max_scale"}, r"objective max_scale needs method convex"),
         ({"caps": [1, 1, 1, 1, 1, 1]}, r"caps is not used by method catalogue"),
         ({"catalogue": "missing.csv"}, r"missing\.csv: catalogue file not found"),
+        ({"method": "convex", "objective": "min_cost"}, r"catalogue is only used by method"),
+        ({"allowed": {0: ["eRob70F-50"]}}, r"allowed: joints are numbered from 1"),
+        ({"motors_in_links": "maybe"}, r"sizing\.motors_in_links"),
     ],
 )
 def test_bad_sizing_keys_exit_2(tmp_path, capsys, sizing, message):

@@ -148,3 +148,66 @@ def test_a_search_stopped_by_its_node_limit_is_not_infeasible(puma, puma_q, tmp_
     result = size_design(catalogue_spec(path, allowed, max_nodes=2), puma, puma_q)
     assert result.status == "search_limit" and result.robot is None
     assert "without a proof" in result.message
+
+
+MOTOR_HEADER = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
+                "rotor_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip
+GEAR_HEADER = ["part", "vendor", "ratio [-]", "peak_output_torque [N*m]", "max_input_speed [rad/s]",
+               "input_inertia [kg*m^2]", "mass [kg]", "efficiency [-]", "cost", "source"]  # fmt: skip
+
+
+def test_motor_and_gearhead_pairs_select_like_the_same_integrated_drives(puma, puma_q, tmp_path):
+    motors = write_catalogue(
+        tmp_path / "motors.csv",
+        [["M-small", "maker", 0.6, 600.0, 3e-5, 0.5, 100, "motor datasheet A"],
+         ["M-large", "maker", 2.5, 450.0, 1.5e-4, 1.4, 250, "motor datasheet B"]],
+        MOTOR_HEADER,
+    )  # fmt: skip
+    gears = write_catalogue(
+        tmp_path / "gears.csv",
+        [["G-50", "gears", 50, 200.0, 600.0, 1e-5, 0.4, 0.85, 150, "gear datasheet C"],
+         ["G-100", "gears", 100, 120.0, 600.0, 5e-6, 0.6, 0.75, 200, "gear datasheet D"]],
+        GEAR_HEADER,
+    )  # fmt: skip
+    levels = {"a_iso": 1.0, "b_iso": 4.0, "e_max": 0.3}
+    pairs = SizingSpec.model_validate(
+        {
+            "method": "catalogue",
+            "catalogue": {"motors": str(motors), "gearheads": str(gears)},
+            "objective": "min_cost",
+            "requirements": levels,
+        }
+    )
+    from isodesign.sizing.catalogue.parts import load_motors_and_gearheads
+
+    drives = load_motors_and_gearheads(motors, gears).parts
+    header = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]", "gear_ratio [-]",
+              "output_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip
+    rows = [[d.name, d.vendor, d.torque_bound, d.speed_limit, d.gear_ratio, d.reflected_inertia,
+             d.mass, d.cost, d.source] for d in drives]  # fmt: skip
+    integrated = write_catalogue(tmp_path / "integrated.csv", rows, header)
+    from_pairs = size_design(pairs, puma, puma_q)
+    from_rows = size_design(
+        catalogue_spec(integrated, objective="min_cost", requirements=levels), puma, puma_q
+    )
+    assert from_pairs.status == from_rows.status == "optimal"
+    assert chosen_parts(from_pairs) == chosen_parts(from_rows)
+    assert " + " in chosen_parts(from_pairs)[0]
+    assert from_pairs.objective == pytest.approx(from_rows.objective, rel=1e-12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [5, 6, 7])
+def test_selection_equals_enumeration_of_4096_combinations(puma, tmp_path, seed):
+    q = regular_configurations(puma, 10, seed=seed)
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = seeded_catalogue(tmp_path, puma, q, levels, seed, per_joint=4)
+    result = size_design(catalogue_spec(path, allowed), puma, q)
+    best, choice, feasible = enumerate_selections(
+        puma, q, levels, options_of(path, allowed, 6), carries_masses=True, objective="min_mass"
+    )
+    if choice is None:
+        assert result.status == "infeasible" and feasible == 0
+    else:
+        assert result.status == "optimal" and chosen_parts(result) == choice
+        assert result.objective == pytest.approx(best, rel=1e-12)
