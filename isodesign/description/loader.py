@@ -230,6 +230,7 @@ def load_robot(
         from isodesign.description.urdf import urdf_joints  # imports pinocchio
 
         joints = urdf_joints(spec, path)
+        warn_unlikely_units(spec, [], path)
     else:
         joints = _dh_joints(spec, path)
     if not is_builtin_file(path):  # a built-in file states its known data in its comments

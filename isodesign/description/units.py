@@ -34,7 +34,7 @@ def _warn(file: Path, key: str, message: str) -> None:
     warnings.warn(f"{file}: {key}: {message}", UnitWarning, stacklevel=4)
 
 
-def _check_angles(file: Path, key: str, values: Sequence[float]) -> None:
+def check_angles(file: Path, key: str, values: Sequence[float]) -> None:
     if any(abs(v) > ANGLE_LIMIT for v in values):
         written = ", ".join(f"{v:g}*deg" for v in values)
         meant = _numbers([math.radians(v) for v in values])
@@ -48,7 +48,7 @@ def _check_angles(file: Path, key: str, values: Sequence[float]) -> None:
         )
 
 
-def _check_lengths(file: Path, key: str, values: Sequence[float]) -> None:
+def check_lengths(file: Path, key: str, values: Sequence[float]) -> None:
     if any(abs(v) > LENGTH_LIMIT for v in values):
         shown = _numbers(values) if len(values) == 1 else f"[{_numbers(values)}]"
         meant = [v / 1000.0 for v in values]
@@ -62,15 +62,16 @@ def _check_lengths(file: Path, key: str, values: Sequence[float]) -> None:
 
 
 def warn_unlikely_units(spec: RobotFileSpec, joints: Sequence[DHJointSpec], file: Path) -> None:
-    """One :class:`UnitWarning` per DH-file value that looks like degrees or millimetres."""
+    """One :class:`UnitWarning` per DH-file value that looks like degrees or millimetres (the
+    URDF reader checks ``locked_joints`` the same way)."""
     for i, joint in enumerate(joints, start=1):
         prefix = f"joints.{i}"
-        _check_angles(file, f"{prefix}.alpha", [joint.alpha])
-        _check_angles(file, f"{prefix}.offset", [joint.offset])
-        _check_lengths(file, f"{prefix}.a", [joint.a])
-        _check_lengths(file, f"{prefix}.d", [joint.d])
-        _check_lengths(file, f"{prefix}.com", list(joint.com))
+        check_angles(file, f"{prefix}.alpha", [joint.alpha])
+        check_angles(file, f"{prefix}.offset", [joint.offset])
+        check_lengths(file, f"{prefix}.a", [joint.a])
+        check_lengths(file, f"{prefix}.d", [joint.d])
+        check_lengths(file, f"{prefix}.com", list(joint.com))
         if joint.limits is not None:
-            check = _check_lengths if joint.type == "prismatic" else _check_angles
+            check = check_lengths if joint.type == "prismatic" else check_angles
             check(file, f"{prefix}.limits", list(joint.limits))
-    _check_lengths(file, "tool", list(spec.tool))
+    check_lengths(file, "tool", list(spec.tool))

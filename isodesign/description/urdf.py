@@ -29,6 +29,7 @@ from isodesign.description.schema import (
     URDFJointSpec,
     parse_spec,
 )
+from isodesign.description.units import check_angles, check_lengths
 from isodesign.errors import ConfigError
 
 AXIS_TOLERANCE = 1e-12
@@ -149,7 +150,11 @@ def _locked_joints(
                 file=file,
                 key=f"locked_joints.{name}",
             )
-        locked[model.getJointId(name)] = float(value)
+        joint_id = model.getJointId(name)
+        locked[joint_id] = float(value)
+        kind = (joint_axes(model)[joint_id] or ("revolute",))[0]
+        check = check_lengths if kind == "prismatic" else check_angles
+        check(file, f"locked_joints.{name}", [float(value)])
     for joint_id in range(1, model.njoints):
         if joint_id not in path:
             locked.setdefault(joint_id, 0.0)

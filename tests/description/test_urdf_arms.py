@@ -160,3 +160,21 @@ def test_urdf_defaults_are_stated_in_one_notice(tmp_path, panda):
     )
     _, notices = load_with_notices(stated)
     assert not [n for n in notices if "rotor inertia" in n]
+
+
+def test_urdf_values_that_look_like_degrees_or_millimetres_warn(tmp_path, panda):
+    from isodesign.description.units import UnitWarning
+
+    path = write_robot(
+        tmp_path, panda, "panda_link8", locked_joints={"panda_joint7": 45}, tool=[0, 0, 103.4]
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        load_robot(path)
+    messages = [str(w.message) for w in caught if issubclass(w.category, UnitWarning)]
+    assert messages == [
+        f"{path}: locked_joints.panda_joint7: 45 rad is more than a full turn: it looks like "
+        "degrees; write 45*deg (0.785398 rad) if degrees were meant",
+        f"{path}: tool: [0, 0, 103.4] m is longer than an arm: it looks like millimetres; "
+        "write [0, 0, 0.1034] if millimetres were meant",
+    ]

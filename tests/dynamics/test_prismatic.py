@@ -156,3 +156,25 @@ def test_random_arm_with_prismatic_joints_agrees_with_pinocchio(prismatic: tuple
     assert [i for i, j in enumerate(robot.joints) if j.is_prismatic] == list(prismatic)
     reference = build_pinocchio_model(robot)
     agree_with_pinocchio(build_symbolic_model(robot), reference.model, reference.tool_frame_id)
+
+
+def test_compiled_path_of_a_prismatic_arm_agrees_with_pinocchio() -> None:
+    """The batched C evaluation (operational terms) against the per-configuration pinocchio
+    reference, and the compiled-code key tells a slide from a turn."""
+    from dataclasses import replace
+
+    from isodesign.dynamics.compiled import evaluate_operational, library_key
+    from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+
+    robot = random_arm(SEED + 12, dof=6, prismatic=(2,), lower_ratio=0.8)
+    q = samples(robot.dof, SEED + 13)[0][:20]
+    fast = evaluate_operational(robot, q)
+    reference = operational_terms_pinocchio(robot, q)
+    np.testing.assert_array_equal(fast.singular, reference.singular)
+    for name in ("reflected", "gravity", "velocity_forms"):
+        actual, expected = getattr(fast, name), getattr(reference, name)
+        for k in np.flatnonzero(~reference.singular):
+            scale = np.abs(expected[k]).max()
+            assert np.abs(actual[k] - expected[k]).max() <= 1e-9 * scale
+    turned = replace(robot, joints=tuple(replace(j, kind="revolute") for j in robot.joints))
+    assert library_key(turned, "gcc") != library_key(robot, "gcc")
