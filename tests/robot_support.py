@@ -15,6 +15,7 @@ SEED = 20261213
 UR5_URDF_SUFFIX = "ur_description/urdf/ur5_robot.urdf"
 PANDA_URDF_SUFFIX = "panda_description/urdf/panda.urdf"
 Z1_URDF_SUFFIX = "z1_description/urdf/z1.urdf"
+UR10_URDF_SUFFIX = "ur_description/urdf/ur10_robot.urdf"
 
 
 def example_robot_urdf(suffix: str) -> Path:
@@ -110,4 +111,24 @@ def write_scara(folder: Path) -> Path:
     data = {"name": "scara", "dh": "standard", "task": "vx,vy,vz,wz", "joints": joints}
     path = folder / "scara.yaml"
     path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def ur10_robot_file(directory: Path) -> Path:
+    """A UR10 robot file on the example-robot-data URDF with drives of a UR10-like arm:
+    harmonic gears of 101, rotor inertias 1.3e-4 / 2.0e-5 kg*m^2 and motor bounds
+    3.3, 3.3, 1.5, 0.55, 0.55, 0.55 N*m, tool 0.1 m along the flange axis."""
+    drives = zip([1.3e-4] * 3 + [2.0e-5] * 3, [3.3, 3.3, 1.5, 0.55, 0.55, 0.55], strict=True)
+    data = {
+        "name": "UR10",
+        "urdf": str(example_robot_urdf(UR10_URDF_SUFFIX)),
+        "tip": "tool0",
+        "tool": [0.0, 0.0, 0.1],
+        "joints": [
+            {"gear_ratio": 101, "rotor_inertia": inertia, "motor_torque_bound": bound}
+            for inertia, bound in drives
+        ],
+    }
+    path = directory / "ur10.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path

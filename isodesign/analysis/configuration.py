@@ -12,20 +12,23 @@ from isodesign.analysis.ab_curve import ABCurve, ab_curve
 from isodesign.analysis.faces import Faces, evaluate_faces, joint_value, velocity_weights
 from isodesign.analysis.isotropy import isotropy_from_normalised
 from isodesign.analysis.manipulability import dynamic_manipulability
-from isodesign.analysis.normalise import normalise
+from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
 from isodesign.analysis.status import Status
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
 from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
 from isodesign.description.task import Task
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
-from isodesign.errors import ConfigError
+from isodesign.errors import ConfigError, SolverError
 
 Evaluator = Callable[[RobotDescription, FloatArray], Faces | OperationalTerms]
 
 NORMALISED_LIMIT = 1e100
 """Largest magnitude accepted in E_v, E_w and g_tilde (physical arms are within ~1e6): beyond
 it, products and squares in the analysis overflow, so such input is rejected as out of range."""
+
+CHECK_TOLERANCE = 1e-6
+"""Relative difference between the Clarabel check of a and the closed form that is warned about."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,11 @@ class ConfigurationAnalysis:
         ab_curve: The a-b isotropicity curve (at e = 0).
         surface: The a-b-e surface (facets, a-e and b-e curves).
         yoshikawa: Yoshikawa's smallest semi-axes, or None if singular or redundant.
-        polytope: The convex-optimisation check of a, or None unless status is ok.
+        polytope: The convex-optimisation check of a, or None unless status is ok (or the
+            check was not asked for, or its solver failed).
+        check_warnings: What went wrong with the cross-checks: a solver that failed, or a value
+            that disagrees with the closed form (both values given). Never a reason to doubt
+            the closed-form values, which do not depend on the checks.
         task: The analysed task.
     """
 
@@ -83,6 +90,7 @@ class ConfigurationAnalysis:
     yoshikawa: Yoshikawa | None
     polytope: PolytopeCheck | None
     task: Task = field(default_factory=Task)
+    check_warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         """Plain JSON-ready data; every non-finite number (singular values, infinite e_max) is None."""
@@ -118,6 +126,7 @@ class ConfigurationAnalysis:
             else {k: number(v) for k, v in vars(self.yoshikawa).items()},
             "polytope_a_iso": None if self.polytope is None else self.polytope.a_iso,
             "chebyshev_radius": None if self.polytope is None else self.polytope.chebyshev_radius,
+            "check_warnings": list(self.check_warnings),
         }
 
 
@@ -179,6 +188,7 @@ def analyse_configuration(
     scale: FloatArray | None = None,
     payload: float | Payload | None = None,
     evaluator: Evaluator | None = None,
+    check: bool = True,
 ) -> ConfigurationAnalysis:
     """Analyse one configuration: a, b, e_max, kappas, a-b curve, surface and comparisons.
 
@@ -189,6 +199,7 @@ def analyse_configuration(
         scale: (n,) factors multiplying the torque bounds joint by joint.
         payload: Payload at the tool point: a mass [kg] (point mass) or a :class:`Payload`.
         evaluator: Computes the operational terms (default :func:`default_evaluator`).
+        check: Also compute a by Clarabel (:mod:`isodesign.analysis.polytope`) as a cross-check.
 
     Returns:
         The :class:`ConfigurationAnalysis`.
@@ -196,7 +207,6 @@ def analyse_configuration(
     Raises:
         ConfigError: Bad q, weights, scale or payload, or ones so far out of range that the
             normalised terms overflow.
-        SolverError: The Clarabel cross-check of ``a_iso`` failed.
     """
     config = np.asarray(q, dtype=float).reshape(-1)
     if config.shape != (robot.dof,):
@@ -237,6 +247,33 @@ def analyse_configuration(
         ab_curve=ab_curve(norm, 0),
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
-        polytope=polytope_check(norm, 0) if status == Status.OK and norm.linear.shape[2] else None,
         task=norm.task,
+        **_cross_check(
+            norm, float(iso.a_iso[0]), check and status == Status.OK and norm.linear.shape[2] > 0
+        ),
     )
+
+
+def _cross_check(norm: NormalisedTerms, a_iso: float, wanted: bool) -> dict[str, object]:
+    """The Clarabel check of ``a_iso`` and what to warn about it (it never aborts the analysis)."""
+    if not wanted:
+        return {"polytope": None}
+    try:
+        polytope = polytope_check(norm, 0)
+    except SolverError as error:
+        return {
+            "polytope": None,
+            "check_warnings": (
+                f"the Clarabel check of a failed ({error}); a = {a_iso:.6g} m/s^2 from the "
+                "closed form stands",
+            ),
+        }
+    difference = abs(polytope.a_iso - a_iso) / max(abs(a_iso), np.finfo(float).tiny)
+    if difference <= CHECK_TOLERANCE:
+        return {"polytope": polytope}
+    message = (
+        f"the Clarabel check gives a = {polytope.a_iso:.6g} m/s^2 (solver status "
+        f"{polytope.status}), the closed form a = {a_iso:.6g} m/s^2: relative difference "
+        f"{difference:.2g}"
+    )
+    return {"polytope": polytope, "check_warnings": (message,)}

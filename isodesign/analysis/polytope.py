@@ -11,7 +11,12 @@ per face ``f`` (normal ``c_f``, offset ``s_f``):
 
 the nearest point outside the face's half-space; ``a = min_f d_f``. No row norm of the closed
 form is used. The problem is built once with parameters (DPP) and re-solved for every face.
-The Chebyshev ball (the largest ball centred anywhere, a different quantity) is also given.
+
+Each face is posed scaled (docs/method.md, *Other characteristics*): with ``m = max|c_f|``
+and ``x = (s_f / m) y``, ``d_f = (s_f / m) min |y| s.t. (c_f / m)^T y >= 1``, whose data are all
+of order one whatever the face's magnitude (rows of E_v span many decades on some arms, and a
+face of round-off size sits at an enormous distance). The Chebyshev ball (the largest ball
+centred anywhere, a different quantity) is also given, its rows scaled the same way.
 """
 
 from __future__ import annotations
@@ -35,6 +40,9 @@ SOLVER_SETTINGS = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-12
 
 FACE_NORMAL_TOLERANCE = 1e-12
 """Faces whose normal is below this times the largest entry of E_v are treated as absent."""
+
+FAR_FACE = 1e6
+"""Faces farther than this many times a from the origin are posed only if the ball reaches them."""
 
 
 @dataclass(frozen=True)
@@ -81,16 +89,43 @@ def _solve(problem: cp.Problem, statuses: list[str]) -> float:
 
 
 def _chebyshev_radius(
-    rows: np.ndarray, upper: np.ndarray, lower: np.ndarray, statuses: list[str]
+    rows: np.ndarray, upper: np.ndarray, lower: np.ndarray, unit: float, statuses: list[str]
 ) -> float:
+    """The Chebyshev radius, in a length ``unit`` of the order of the distances to the faces.
+
+    Faces farther than :data:`FAR_FACE` units are left out first (their huge offsets are what
+    makes the solver fail); the ball found is then checked against them, and only if it
+    crosses one is the whole problem solved.
+    """
+    size = np.max(np.abs(rows), axis=1, keepdims=True)
+    scaled = rows / size
+    reach = np.linalg.norm(scaled, axis=1)
+    limit_up, limit_low = upper / (size[:, 0] * unit), lower / (size[:, 0] * unit)
+    near = np.minimum(limit_up, limit_low) / reach <= FAR_FACE
+
     import cvxpy as cp
 
-    centre, radius = cp.Variable(rows.shape[1]), cp.Variable()
-    constraints = [radius >= 0]
-    for row, s_up, s_low in zip(rows, upper, lower, strict=True):
-        reach = radius * np.linalg.norm(row)  # support function of the ball along the face normal
-        constraints += [row @ centre + reach <= s_up, -row @ centre + reach <= s_low]
-    return _solve(cp.Problem(cp.Maximize(radius), constraints), statuses)
+    def solve(faces: np.ndarray) -> tuple[np.ndarray, float]:
+        centre, radius = cp.Variable(rows.shape[1]), cp.Variable()
+        constraints = [
+            radius >= 0,
+            scaled[faces] @ centre + radius * reach[faces] <= limit_up[faces],
+            -scaled[faces] @ centre + radius * reach[faces] <= limit_low[faces],
+        ]
+        value = _solve(cp.Problem(cp.Maximize(radius), constraints), statuses)
+        return np.asarray(centre.value), value
+
+    if np.all(near):
+        return unit * solve(near)[1]
+    try:
+        centre, radius = solve(near)
+    except SolverError:  # the near faces alone may leave the slice unbounded
+        radius = np.inf
+    far = ~near
+    inside = np.isfinite(radius) and np.all(
+        np.abs(scaled[far] @ centre) + radius * reach[far] <= np.minimum(limit_up, limit_low)[far]
+    )
+    return unit * (radius if inside else solve(np.ones_like(near))[1])
 
 
 def isotropic_acceleration_by_optimisation(norm: NormalisedTerms, index: int) -> float:
@@ -116,23 +151,28 @@ def polytope_check(norm: NormalisedTerms, index: int) -> PolytopeCheck:
     # NOTE: a face whose normal is round-off (an actuator that cannot act on vdot here) lies at
     # infinity; posing it would make Clarabel report the problem infeasible.
     negligible = FACE_NORMAL_TOLERANCE * np.max(np.abs(rows))
+    acting = np.max(np.abs(rows), axis=1) > negligible
     best = (np.inf, 0, "")
     statuses: list[str] = []
     for joint, row in enumerate(rows, start=1):
+        if not acting[joint - 1]:
+            continue
+        size = np.max(np.abs(row))
         for face, sign, slack in (
             ("upper", 1.0, upper[joint - 1]),
             ("lower", -1.0, lower[joint - 1]),
         ):
-            if np.max(np.abs(row)) <= negligible:
-                continue
-            normal.value, offset.value = sign * row, float(slack)
-            distance = _solve(problem, statuses)
+            normal.value, offset.value = sign * row / size, 1.0
+            distance = float(slack) / size * _solve(problem, statuses)
             if distance < best[0]:
                 best = (distance, joint, face)
+    unit = best[0] if np.isfinite(best[0]) and best[0] > 0.0 else 1.0
     return PolytopeCheck(
         a_iso=best[0],
         limit_joint=best[1],
         face=best[2],
-        chebyshev_radius=_chebyshev_radius(rows, upper, lower, statuses),
+        chebyshev_radius=_chebyshev_radius(
+            rows[acting], upper[acting], lower[acting], unit, statuses
+        ),
         status=next((s for s in statuses if s != OPTIMAL), OPTIMAL),
     )

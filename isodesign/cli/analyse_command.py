@@ -170,3 +170,5 @@ def analyse(
         typer.echo(f"warning: joint(s) {joints} outside the robot file's limits", err=True)
     for line in loader_warnings:
         typer.echo(line, err=True)
+    for message in analysis.check_warnings:
+        typer.echo(f"warning: {message}", err=True)

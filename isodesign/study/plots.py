@@ -1,17 +1,20 @@
-"""Study plots: maps of a_iso, b_iso and e_max over two swept joints, and a-b curves.
+"""Study plots: maps over two swept joints of a grid, curves of a few configurations.
 
-A grid usually sweeps more than two joints; a map over ``(qi, qj)`` then shows, at each
-cell, the *worst* (smallest) value over the other swept joints, so a designer reads the
-guaranteed level. Singular and out-of-limits cells are blank. Curves of the first few
-configurations of list and random studies use :mod:`isodesign.analysis.plots`; a
-configuration whose full analysis fails its solver check gets no curve figure (the tables
-do not depend on it).
+A map over ``(qi, qj)`` shows a_iso, b_iso and e_max with, under each, the actuator that
+limits it: the answer to "which motor stops the arm here". When the grid sweeps more joints,
+each cell shows the *worst* (smallest) value over the other swept joints, so a designer reads
+the guaranteed level, and its limiting actuator is the one at that worst configuration. A
+required value (the study's ``requirements``) is drawn as a contour. Cells without a value
+are coloured by why: singular, outside the joint limits, or both among the configurations of
+the cell. List and random studies get, for their first few in-limit configurations, one figure
+each with the a-b, a-e and b-e curves of every variant (:mod:`isodesign.analysis.plots`, from
+the closed-form analysis without its solver cross-check).
 """
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,11 +23,14 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import Status, defined_codes
 from isodesign.atomic import atomic_file
-from isodesign.errors import SolverError
 from isodesign.study.chunks import DesignTask
 from isodesign.study.loader import Study
 
-MAP_METRICS = (("a_iso", "a_iso [m/s^2]"), ("b_iso", "b_iso [rad/s^2]"), ("e_max", "e_max [-]"))
+MAP_METRICS = (
+    ("a_iso", "a_limit_joint", "a_iso [m/s^2]"),
+    ("b_iso", "b_limit_joint", "b_iso [rad/s^2]"),
+    ("e_max", "e_limit_joint", "e_max [-]"),
+)
 
 
 def map_axes(study: Study) -> tuple[int, int] | None:
@@ -39,133 +45,155 @@ def map_axes(study: Study) -> tuple[int, int] | None:
     return int(chosen[0][1:]) - 1, int(chosen[1][1:]) - 1
 
 
-def worst_case_map(
-    study: Study, values: NDArray[np.float64], status: NDArray[np.int8]
-) -> NDArray[np.float64]:
-    """(len(axis i), len(axis j)) minimum of ``values`` over every other grid axis.
+@dataclass(frozen=True)
+class WorstCaseMap:
+    """One quantity over the two map joints, worst case over the other swept joints.
 
-    Cells where no configuration is ok (or gravity-overloaded) are NaN; ``inf`` stays ``inf``.
+    Attributes:
+        values: (len(axis i), len(axis j)) minimum over the other joints; NaN where no
+            configuration of the cell has a value; ``inf`` stays ``inf``.
+        joints: Limiting actuator (from 1) at the minimising configuration; 0 without a value.
+        blank: 0 where there is a value, else 1 + the index of why not in
+            :data:`isodesign.study.map_figure.BLANK_KINDS` (singular, out of limits, both).
+        others: The other swept joints (0-based) the minimum runs over; empty if none.
     """
+
+    values: NDArray[np.float64]
+    joints: NDArray[np.int64]
+    blank: NDArray[np.int64]
+    others: tuple[int, ...]
+
+
+def worst_case_map(
+    study: Study,
+    values: NDArray[np.float64],
+    status: NDArray[np.int8],
+    joints: NDArray[Any] | None = None,
+) -> WorstCaseMap:
+    """The worst case of ``values`` (and its limiting ``joints``) over every other grid axis."""
     axes = map_axes(study)
-    assert axes is not None and study.configurations.shape is not None
-    defined = defined_codes(status)
-    grid = np.where(defined, values, np.nan).reshape(study.configurations.shape)
-    others = tuple(k for k in range(grid.ndim) if k not in axes)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN cells stay NaN
-        reduced = np.nanmin(grid, axis=others) if others else grid
-    return reduced if axes[0] < axes[1] else reduced.T
+    configurations = study.configurations
+    assert axes is not None and configurations.shape is not None
+    shape = configurations.shape
+    cells = (shape[axes[0]], shape[axes[1]], -1)
+
+    def by_cell(column: NDArray[Any]) -> NDArray[Any]:
+        return np.moveaxis(np.asarray(column).reshape(shape), axes, (0, 1)).reshape(cells)
+
+    code = by_cell(status)
+    defined = defined_codes(code)
+    grid = np.where(defined, by_cell(values), np.inf)
+    worst = np.argmin(grid, axis=-1)[..., None]
+    has_value = defined.any(axis=-1)
+    reduced = np.where(has_value, np.take_along_axis(grid, worst, axis=-1)[..., 0], np.nan)
+    limiting = np.zeros(reduced.shape, dtype=np.int64)
+    if joints is not None:
+        limiting = np.where(has_value, np.take_along_axis(by_cell(joints), worst, -1)[..., 0], 0)
+    singular = (code == Status.SINGULAR.code).all(axis=-1)
+    outside = (code == Status.OUT_OF_LIMITS.code).all(axis=-1)
+    blank = np.where(has_value, 0, np.where(singular, 1, np.where(outside, 2, 3)))
+    swept = configurations.swept_joints
+    others = tuple(k for k in swept if k not in axes)
+    return WorstCaseMap(reduced, limiting.astype(np.int64), blank.astype(np.int64), others)
 
 
-def _save(figure: Any, path: Path) -> None:
-    with atomic_file(path) as stream:
-        figure.savefig(stream, format="png", dpi=110)
+def requirement_levels(study: Study, variant: str) -> dict[str, list[tuple[str, float]]]:
+    """The required values of the study's requirements per map quantity, as ``(kind, value)``
+    with kind ``min`` or ``max``, for the variants the requirements apply to."""
+    requirements = study.spec.requirements
+    if requirements is None or (
+        requirements.variants is not None and variant not in requirements.variants
+    ):
+        return {}
+    levels: dict[str, list[tuple[str, float]]] = {}
+    for metric, _, _ in MAP_METRICS:
+        bound = getattr(requirements, metric)
+        if bound is not None:
+            levels[metric] = [
+                (kind, float(value))
+                for kind, value in (("min", bound.min), ("max", bound.max))
+                if value is not None
+            ]
+    return levels
 
 
 def plot_maps(
     study: Study, summaries: Mapping[str, Mapping[str, NDArray[Any]]], directory: Path
 ) -> list[Path]:
-    """One PNG per variant with the a_iso, b_iso and e_max maps side by side."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """One PNG per variant: the a_iso, b_iso and e_max maps over their limiting actuators."""
     axes = map_axes(study)
     if axes is None:
         return []
+    from isodesign.study.map_figure import MapFigure
+
     assert study.configurations.axes is not None
-    x = np.rad2deg(study.configurations.axes[axes[1]])
-    y = np.rad2deg(study.configurations.axes[axes[0]])
+    figure = MapFigure(
+        np.rad2deg(study.configurations.axes[axes[1]]),
+        np.rad2deg(study.configurations.axes[axes[0]]),
+        [(metric, label) for metric, _, label in MAP_METRICS],
+        (f"q{axes[0] + 1} [deg]", f"q{axes[1] + 1} [deg]"),
+        study.robot.dof,
+    )
     paths = []
     for variant, columns in summaries.items():
-        figure, panels = plt.subplots(1, 3, figsize=(15, 4.4), constrained_layout=True)
-        for panel, (metric, label) in zip(panels, MAP_METRICS, strict=True):
-            grid = worst_case_map(study, columns[metric], columns["status"])
-            finite = grid[np.isfinite(grid)]
-            shown = np.where(np.isposinf(grid), finite.max() if finite.size else np.nan, grid)
-            mesh = panel.pcolormesh(x, y, shown, shading="nearest", cmap="viridis")
-            figure.colorbar(mesh, ax=panel, label=label)
-            panel.set_xlabel(f"q{axes[1] + 1} [deg]")
-            panel.set_ylabel(f"q{axes[0] + 1} [deg]")
-            panel.set_title(f"{metric} (worst over other joints)")
-        figure.suptitle(f"{study.name}: variant {variant}")
+        maps = [
+            worst_case_map(study, columns[metric], columns["status"], columns[joint])
+            for metric, joint, _ in MAP_METRICS
+        ]
         path = directory / f"maps_{variant}.png"
-        _save(figure, path)
-        plt.close(figure)
+        with atomic_file(path) as stream:
+            figure.write(
+                stream,
+                _map_title(study, variant, maps[0].others),
+                maps,
+                requirement_levels(study, variant),
+            )
         paths.append(path)
     return paths
 
 
+def _map_title(study: Study, variant: str, others: tuple[int, ...]) -> str:
+    title = f"{study.name}: variant {variant}"
+    if others:
+        joints = ", ".join(f"q{k + 1}" for k in others)
+        title += f" - each cell the worst over {joints}"
+    return title
+
+
 def plot_curves(study: Study, designs: Sequence[DesignTask], directory: Path) -> list[Path]:
-    """a-b curves of every variant overlaid, for the first few in-limit configurations."""
-    try:
-        from isodesign.analysis.ab_curve import ab_curves
-        from isodesign.analysis.plots import plot_ab_curves
-    except ImportError:  # the analysis plots are optional for a study
-        return []
-    from isodesign.analysis.normalise import normalise
+    """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations."""
+    from isodesign.analysis.configuration import analyse_configuration
+    from isodesign.analysis.plots import CurveFigure
     from isodesign.description.robot import RobotDescription
-    from isodesign.dynamics.compiled import evaluate_operational
 
     limit = study.spec.output.curve_plots_limit
     count = min(study.configurations.count, 10 * max(limit, 1))
     block = study.configurations.block(0, count)
     chosen = np.flatnonzero(block.in_limits)[:limit]
-    if chosen.size == 0:
-        return []
-    curves: dict[int, list[tuple[str, Any]]] = {int(i): [] for i in chosen}
-    for design in designs:
-        op = evaluate_operational(RobotDescription.from_dict(design.robot), block.q[chosen])
-        ok = np.flatnonzero(~op.singular)
-        for name, lower, upper in design.variants:
-            if ok.size == 0:
-                continue
-            norm = normalise(op.take(ok), np.asarray(lower), np.asarray(upper))
-            for k, curve in zip(ok.tolist(), ab_curves(norm), strict=True):
-                curves[int(chosen[k])].append((name, curve))
+    robots = [RobotDescription.from_dict(design.robot) for design in designs]
+    figure = CurveFigure()
     paths = []
-    for index, labelled in curves.items():
-        if not labelled:
+    for index in chosen:
+        q = block.q[index]
+        analyses = []
+        for robot, design in zip(robots, designs, strict=True):
+            for name, _, upper in design.variants:
+                scale = np.asarray(upper) / robot.torque_upper
+                analysis = analyse_configuration(
+                    robot, q, weights=study.weights, scale=scale, check=False
+                )
+                analyses.append((name, analysis))
+        if not any(analysis.status == Status.OK for _, analysis in analyses):
             continue
         cid = int(block.config_id[index])
-        path = directory / f"ab_curve_config{cid}.png"
-        path.parent.mkdir(parents=True, exist_ok=True)
-        degrees = ", ".join(f"{v:.4g}" for v in np.rad2deg(block.q[index]))
-        plot_ab_curves(
-            sorted(labelled, key=lambda item: item[0]),
+        degrees = ", ".join(f"{v:.4g}" for v in np.rad2deg(q))
+        path = directory / f"curves_config{cid}.png"
+        figure.write(
+            sorted(analyses, key=lambda item: item[0]),
             path,
-            title=f"config_id {cid}: q = [{degrees}] deg",
+            title=f"{study.name}: config_id {cid}, q = [{degrees}] deg",
         )
         paths.append(path)
-        paths += _isotropy_curves(study, designs, block.q[index], cid, directory)
-    return paths
-
-
-def _isotropy_curves(
-    study: Study, designs: Sequence[DesignTask], q: NDArray[np.float64], cid: int, directory: Path
-) -> list[Path]:
-    """a-b, a-e and b-e curves of one configuration, one figure per variant."""
-    from isodesign.analysis.configuration import analyse_configuration
-    from isodesign.analysis.plots import plot_isotropy_curves
-    from isodesign.description.robot import RobotDescription
-
-    paths = []
-    for design in designs:
-        robot = RobotDescription.from_dict(design.robot)
-        for name, _, upper in design.variants:
-            scale = np.asarray(upper) / robot.torque_upper
-            try:
-                analysis = analyse_configuration(robot, q, weights=study.weights, scale=scale)
-            except SolverError:  # the analysis' independent polytope check; tables are unaffected
-                continue
-            if analysis.status != Status.OK:
-                continue
-            path = directory / f"isotropy_curves_config{cid}_{name}.png"
-            plot_isotropy_curves(
-                analysis, path, title=f"{study.name}: config_id {cid}, variant {name}"
-            )
-            paths.append(path)
     return paths
 
 

@@ -3,14 +3,19 @@
 from __future__ import annotations
 
 import json
+import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from analysis_support import WELL_CONDITIONED, WRIST_SINGULAR
 
+from isodesign.analysis import polytope
 from isodesign.analysis.configuration import analyse_configuration, default_evaluator
 from isodesign.analysis.isotropy import isotropy
-from isodesign.errors import ConfigError
+from isodesign.analysis.polytope import polytope_check
+from isodesign.cli.app import main
+from isodesign.errors import ConfigError, SolverError
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 
 REFERENCE_AGREEMENT = 1e-8
@@ -89,3 +94,31 @@ def test_invalid_options_are_rejected(puma, options, message):
     q = arguments.pop("q")
     with pytest.raises(ConfigError, match=message):
         analyse_configuration(puma, q, evaluator=operational_terms_pinocchio, **arguments)
+
+
+def _failing_check(norm, index):
+    raise SolverError("Clarabel returned infeasible for the polytope check")
+
+
+def _disagreeing_check(norm, index):
+    return replace(polytope_check(norm, index), a_iso=1.5 * polytope_check(norm, index).a_iso)
+
+
+@pytest.mark.parametrize(
+    ("check", "expected"),
+    [
+        (_failing_check, r"the Clarabel check of a failed \(Clarabel returned infeasible.*\); "
+         r"a = 9\.16546 m/s\^2 from the closed form stands"),
+        (_disagreeing_check, r"the Clarabel check gives a = 13\.7482 m/s\^2 \(solver status "
+         r"optimal\), the closed form a = 9\.16546 m/s\^2: relative difference 0\.5"),
+    ],
+)  # fmt: skip
+def test_a_failing_or_disagreeing_check_is_a_warning_with_both_values(
+    monkeypatch, capsys, check, expected
+):
+    monkeypatch.setattr(polytope, "polytope_check", check)
+    argv = ["analyse", "puma560", "--q=0,33,-24,0,87,0", "--deg", "--tool", "0,0,0.1524"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "9.165 m/s^2" in captured.out
+    assert re.search(r"^warning: " + expected, captured.err, re.MULTILINE), captured.err

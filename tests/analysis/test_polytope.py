@@ -2,13 +2,18 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from analysis_support import WELL_CONDITIONED, WRIST_SINGULAR
+from robot_support import ur10_robot_file
 
 from isodesign.analysis.isotropy import isotropy_from_normalised
 from isodesign.analysis.normalise import normalise
 from isodesign.analysis.polytope import isotropic_acceleration_by_optimisation, polytope_check
+from isodesign.cli.app import main
+from isodesign.description import load_robot
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 
@@ -69,3 +74,29 @@ def test_gravity_overload_is_rejected(puma):
     )
     with pytest.raises(ConfigError, match="gravity alone exceeds"):
         polytope_check(norm, 0)
+
+
+UR10_Q_DEG = [0.0, -60.0, 90.0, -120.0, -90.0, 0.0]
+"""A UR10 configuration whose joint-5 row of E_v is round-off (1e-14): the face lies 1e13 away."""
+
+
+def test_ur10_check_is_well_scaled_where_a_face_is_round_off(tmp_path):
+    robot = load_robot(ur10_robot_file(tmp_path))
+    q = np.radians([UR10_Q_DEG])
+    norm = normalise(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
+    iso = isotropy_from_normalised(norm)
+    check = polytope_check(norm, 0)
+    assert check.status == "optimal" and iso.status[0] == "ok"
+    assert check.a_iso == pytest.approx(iso.a_iso[0], rel=POLYTOPE_AGREEMENT)
+    assert check.limit_joint == iso.a_limit_joint[0] == 3
+    # the Chebyshev ball is centred anywhere: at least the ball about the origin
+    assert check.chebyshev_radius >= check.a_iso * (1 - POLYTOPE_AGREEMENT)
+
+
+def test_ur10_analyse_prints_the_check_and_exits_0(tmp_path, capsys):
+    path = ur10_robot_file(tmp_path)
+    q = "--q=" + ",".join(str(v) for v in UR10_Q_DEG)
+    assert main(["analyse", str(path), q, "--deg", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == "ok" and data["check_warnings"] == []
+    assert data["polytope_a_iso"] == pytest.approx(data["a_iso"], rel=POLYTOPE_AGREEMENT)

@@ -195,7 +195,7 @@ def test_out_of_limits_and_requirements(tmp_path: Path) -> None:
     assert result.passed and result.requirements is not None
     # curves for the in-limit configurations of a list study; none for the singular one
     names = {p.name for p in result.plots}
-    assert {"ab_curve_config0.png", "isotropy_curves_config0_base.png"} <= names
+    assert names == {"curves_config0.png"}
     assert not any("config1" in n or "config2" in n for n in names)
     assert result.requirements.verdicts[0].checked == 1
     strict = load_study(

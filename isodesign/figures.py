@@ -1,0 +1,37 @@
+"""Figures made quickly: no pyplot, a fixed layout, fast PNG writing.
+
+A study draws its figures on every run, so their cost counts. Matplotlib's automatic layouts
+(constrained or tight) measure every text artist and draw twice; here each figure is laid out
+with fixed margins instead, drawn once on the Agg canvas, and written as a PNG with light zlib
+compression (about four times faster than the default, files about a third larger).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import IO
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+PNG_DPI = 100
+"""Resolution of the written figures: sharp on a screen and in a Markdown report."""
+
+PNG_COMPRESSION = 1
+"""zlib level of the PNG writer (1 fast ... 9 small)."""
+
+
+def new_figure(width: float, height: float) -> Figure:
+    """An empty figure of ``width`` x ``height`` inches on its own Agg canvas."""
+    figure = Figure(figsize=(width, height))
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def save_png(figure: Figure, target: str | Path | IO[bytes]) -> None:
+    """Write ``figure`` as a PNG file (a path, or a binary stream)."""
+    if isinstance(target, str | Path):
+        Path(target).parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(
+        target, format="png", dpi=PNG_DPI, pil_kwargs={"compress_level": PNG_COMPRESSION}
+    )

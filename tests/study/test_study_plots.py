@@ -1,0 +1,189 @@
+"""Study plots: worst-case maps with limiting joints, blank-cell reasons and requirement
+contours, checked against the written tables; curve figures for every variant."""
+
+from __future__ import annotations
+
+import csv
+import io
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.contour import ContourSet
+from robot_support import ur10_robot_file
+from study_support import GRID_STUDY, write_study
+
+from isodesign.study.loader import load_study
+from isodesign.study.map_figure import BLANK_KINDS, MapFigure
+from isodesign.study.plots import MAP_METRICS, requirement_levels, worst_case_map
+from isodesign.study.runner import run_study
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+EDGE_GRID = {
+    "kind": "grid",
+    "units": "deg",
+    "joints": {
+        "q1": 0,
+        "q2": {"start": -250, "stop": 60, "num": 8},  # joint 2's limits are [-225, 45] deg
+        "q3": 30,
+        "q4": 0,
+        "q5": {"start": -60, "stop": 60, "num": 5},  # q5 = 0: the wrist is singular
+        "q6": 0,
+    },
+}
+
+
+def _rows(out: Path) -> list[dict[str, str]]:
+    return list(csv.DictReader(io.StringIO((out / "isotropy.csv").read_text())))
+
+
+def _by_variant(rows: list[dict[str, str]], variant: str) -> list[dict[str, str]]:
+    return sorted((r for r in rows if r["variant"] == variant), key=lambda r: int(r["config_id"]))
+
+
+def _columns(rows: list[dict[str, str]]) -> dict[str, np.ndarray]:
+    statuses = ("ok", "singular", "gravity_overload", "out_of_limits")
+    columns = {"status": np.array([statuses.index(r["status"]) for r in rows], dtype=np.int8)}
+    for metric, joint, label in MAP_METRICS:
+        columns[metric] = np.array([float(r[label]) if r[label] else np.nan for r in rows])
+        columns[joint] = np.array([int(r[joint]) if r[joint] else 0 for r in rows])
+    return columns
+
+
+def test_worst_case_map_is_the_minimum_over_the_other_joints_with_its_joint(tmp_path):
+    # GRID_STUDY sweeps q2, q3 and q5; the maps are over (q2, q3), the worst over q5
+    study = load_study(write_study(tmp_path, GRID_STUDY))
+    run_study(study, tmp_path / "out")
+    rows = _by_variant(_rows(tmp_path / "out"), "base")
+    columns = _columns(rows)
+    worst = worst_case_map(study, columns["a_iso"], columns["status"], columns["a_limit_joint"])
+    assert worst.others == (4,)
+    q = np.array([[float(r[f"q{k} [rad]"]) for k in range(1, 7)] for r in rows])
+    q2, q3 = np.unique(q[:, 1]), np.unique(q[:, 2])
+    for i, j in np.ndindex(len(q2), len(q3)):
+        cell = [r for r, c in zip(rows, q, strict=True) if c[1] == q2[i] and c[2] == q3[j]]
+        valued = [r for r in cell if r["a_iso [m/s^2]"]]
+        if not valued:
+            assert np.isnan(worst.values[i, j]) and worst.joints[i, j] == 0
+            assert worst.blank[i, j] > 0
+            continue
+        lowest = min(valued, key=lambda r: float(r["a_iso [m/s^2]"]))
+        assert worst.values[i, j] == float(lowest["a_iso [m/s^2]"])
+        assert worst.joints[i, j] == int(lowest["a_limit_joint"])
+        assert worst.blank[i, j] == 0
+
+
+def test_blank_cells_say_singular_or_out_of_limits(tmp_path):
+    study = load_study(write_study(tmp_path, GRID_STUDY, configurations=EDGE_GRID))
+    run_study(study, tmp_path / "out")
+    rows = _by_variant(_rows(tmp_path / "out"), "base")
+    columns = _columns(rows)
+    worst = worst_case_map(study, columns["e_max"], columns["status"], columns["e_limit_joint"])
+    assert worst.others == ()  # only the two map joints vary: no "worst over" anything
+    statuses = np.array([r["status"] for r in rows]).reshape(8, 5)
+    expected = np.select(
+        [statuses == "singular", statuses == "out_of_limits"],
+        [BLANK_KINDS.index("singular") + 1, BLANK_KINDS.index("out of limits") + 1],
+        0,
+    )
+    assert np.array_equal(worst.blank, expected)
+    assert {1, 2} <= set(np.unique(worst.blank))  # both kinds occur in this grid
+
+
+def test_map_figure_titles_contours_and_legend(tmp_path):
+    requirements = {"a_iso": {"min": 3.0}, "e_max": {"min": 0.01, "max": 9.0}}
+    study = load_study(
+        write_study(tmp_path, GRID_STUDY, configurations=EDGE_GRID, requirements=requirements)
+    )
+    result = run_study(study, tmp_path / "out")
+    assert {p.name for p in result.plots} == {"maps_base.png", "maps_plus15.png"}
+    assert all(p.read_bytes().startswith(PNG_SIGNATURE) for p in result.plots)
+    assert requirement_levels(study, "base") == {
+        "a_iso": [("min", 3.0)],
+        "e_max": [("min", 0.01), ("max", 9.0)],
+    }
+
+    rows = _by_variant(_rows(tmp_path / "out"), "base")
+    columns = _columns(rows)
+    maps = [
+        worst_case_map(study, columns[metric], columns["status"], columns[joint])
+        for metric, joint, _ in MAP_METRICS
+    ]
+    a_values = maps[0].values[np.isfinite(maps[0].values)]
+    middle = float(np.round(np.median(a_values), 2))  # crossed by the contour
+    labels = [(metric, label) for metric, _, label in MAP_METRICS]
+    figure = MapFigure(np.arange(5.0), np.arange(8.0), labels, ("q2 [deg]", "q5 [deg]"), 6)
+    levels = {"a_iso": [("min", middle)], "e_max": [("min", 0.01)], "b_iso": [("max", 1.0)]}
+    figure.write(tmp_path / "map.png", "title", maps, levels)
+    titles = [panel.get_title() for panel in figure.panels[0]]
+    assert titles == [
+        f"a_iso (required >= {middle:g}: red contour)",
+        "b_iso (required <= 1: met in no cell)",
+        "e_max (required >= 0.01: met in every cell)",
+    ]
+    contours = [
+        [c for c in panel.collections if isinstance(c, ContourSet)] for panel in figure.panels[0]
+    ]
+    assert [len(c) for c in contours] == [1, 0, 0]
+    legend = [text.get_text() for text in figure.figure.legends[0].get_texts()]
+    assert legend == ["singular", "out of limits", "required"]
+    # redrawn for another variant: the old contour and legend are gone
+    figure.write(tmp_path / "map2.png", "title", maps, {})
+    assert not any(isinstance(c, ContourSet) for c in figure.panels[0, 0].collections)
+    assert [t.get_text() for t in figure.figure.legends[-1].get_texts()] == [
+        "singular",
+        "out of limits",
+    ]
+    assert len(figure.figure.legends) == 1
+
+
+def test_grid_title_names_the_joints_the_worst_case_runs_over(tmp_path):
+    study = load_study(write_study(tmp_path, GRID_STUDY))
+    result = run_study(study, tmp_path / "out")
+    assert len(result.plots) == 2
+    from isodesign.study.plots import _map_title
+
+    assert (
+        _map_title(study, "base", (4,)) == "small_grid: variant base - each cell the worst over q5"
+    )
+    assert _map_title(study, "base", ()) == "small_grid: variant base"
+
+
+def test_ur10_list_study_draws_its_curves(tmp_path):
+    robot = ur10_robot_file(tmp_path)
+    study = {
+        "name": "ur10",
+        "robot": robot.name,
+        "variants": {"base": [1, 1, 1, 1, 1, 1], "strong_wrist": [1, 1, 1, 1.5, 1.5, 1.5]},
+        "configurations": {"kind": "list", "units": "deg", "values": [[0, -60, 90, -120, -90, 0]]},
+        "analyses": ["isotropy", "ab_curve"],
+    }
+    result = run_study(load_study(write_study(tmp_path, study)), tmp_path / "out")
+    assert [p.name for p in result.plots] == ["curves_config0.png"]
+    assert result.plots[0].stat().st_size > 20_000
+    assert _rows(tmp_path / "out")[0]["status"] == "ok"
+
+
+@pytest.mark.parametrize("variants", [1, 3])
+def test_curve_figure_legend_lists_every_variant(tmp_path, variants):
+    from isodesign.analysis.configuration import analyse_configuration
+    from isodesign.analysis.plots import CurveFigure
+    from isodesign.description import load_robot
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the published link-3 moments (docs/method.md)
+        puma = load_robot("puma560")
+    q = np.radians([0, 33, -24, 0, 87, 0])
+    analyses = [
+        (f"v{k}", analyse_configuration(puma, q, scale=np.full(6, 1 + 0.1 * k), check=False))
+        for k in range(variants)
+    ]
+    figure = CurveFigure()
+    for name in ("first.png", "second.png"):  # redrawn: the second holds only its own curves
+        figure.write(analyses, tmp_path / name)
+    ab_lines = [line for line in figure.panels[0].get_lines() if len(line.get_xdata())]
+    assert len(ab_lines) == sum(len(a.ab_curve.segments) for _, a in analyses)
+    legend = [t.get_text() for t in figure.figure.legends[0].get_texts()]
+    assert legend == [f"v{k}" for k in range(variants)]
