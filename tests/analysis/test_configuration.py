@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from analysis_support import WELL_CONDITIONED, WRIST_SINGULAR
 
-from isodesign.analysis import polytope
+from isodesign.analysis import configuration
 from isodesign.analysis.configuration import analyse_configuration, default_evaluator
 from isodesign.analysis.isotropy import isotropy
 from isodesign.analysis.polytope import polytope_check
@@ -116,7 +116,7 @@ def _disagreeing_check(norm, index):
 def test_a_failing_or_disagreeing_check_is_a_warning_with_both_values(
     monkeypatch, capsys, check, expected
 ):
-    monkeypatch.setattr(polytope, "polytope_check", check)
+    monkeypatch.setattr(configuration, "polytope_check", check)
     argv = ["analyse", "puma560", "--q=0,33,-24,0,87,0", "--deg", "--tool", "0,0,0.1524"]
     assert main(argv) == 0
     captured = capsys.readouterr()
