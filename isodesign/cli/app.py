@@ -7,6 +7,7 @@ Each sub-command lives in its own module; this one only wires them together and 
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
@@ -18,9 +19,34 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    # help texts carry units in brackets ("[m]", "[v; w]"): plain text, not rich markup
+    rich_markup_mode=None,
 )
 
 EXIT_BAD_INPUT = 2
+
+
+def _print_version(requested: bool) -> None:
+    if requested:
+        from isodesign import __version__
+
+        print(f"isodesign {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _options(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version",
+            help="Print the version and exit.",
+            callback=_print_version,
+            is_eager=True,
+        ),
+    ] = False,
+) -> None:
+    """Isotropic-acceleration analysis and actuator sizing of robot arms."""
 
 
 def _register() -> None:

@@ -149,6 +149,10 @@ def run(
         bool, typer.Option("--resume", help="Continue from the chunks of an interrupted run.")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar and no summary.")] = False,
+    force: Annotated[
+        bool,
+        typer.Option("--force", help="Write into a folder that holds another study's results."),
+    ] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
     check_backend_options(backend, workers, scheduler)
@@ -169,6 +173,7 @@ def run(
             workers=workers,
             scheduler=scheduler,
             resume=resume,
+            force=force,
             progress=update,
             command=list(sys.argv),
         )

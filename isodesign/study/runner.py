@@ -25,6 +25,7 @@ from isodesign.study.backends import Backend, check_backend_options, make_backen
 from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
+from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
@@ -148,6 +149,7 @@ def run_study(
     workers: int | None = None,
     scheduler: str | None = None,
     resume: bool = False,
+    force: bool = False,
     progress: ProgressCallback | None = None,
     command: list[str] | None = None,
     after_chunk: Callable[[int], None] | None = None,
@@ -161,6 +163,7 @@ def run_study(
         workers: Worker count (default: the CPU count).
         scheduler: Dask scheduler address; a LocalCluster is started when absent.
         resume: Keep the chunks of an interrupted run of the same study.
+        force: Write into a folder that holds another study's results (replacing them).
         progress: Called after every chunk with (done, total).
         command: The command line, recorded in run.json.
         after_chunk: Called with each stored chunk's index (tests use it to interrupt).
@@ -169,6 +172,7 @@ def run_study(
         The :class:`StudyResult`; the caller decides the exit code from ``passed``.
     """
     check_backend_options(backend, workers, scheduler)
+    previous = claim_output_folder(study.name, Path(out_dir), force=force)
     timings: dict[str, float] = {}
     began = time.perf_counter()
     sizing = _size(study)
@@ -250,4 +254,5 @@ def run_study(
         command=command,
     )
     store.discard()
+    remove_stale(previous, {*files.values(), *plots})
     return result
