@@ -16,6 +16,7 @@ import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
 from isodesign.cli.notices import warning_line
+from isodesign.description.degrees import degrees_hint
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
@@ -161,6 +162,9 @@ def analyse(
         payload=payload,
     )
     outside = joints_outside_limits(description, config)
+    hint = None if deg else degrees_hint(description, config, "pass --deg")
+    if hint is not None:  # first, so it is read before the numbers
+        typer.echo(f"warning: --q: {hint}", err=True)
     if json_:
         typer.echo(json.dumps({**analysis.to_dict(), "joints_outside_limits": outside}))
     else:

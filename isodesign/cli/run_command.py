@@ -79,6 +79,32 @@ def headline_table(result: StudyResult) -> str:
     return "worst over the configurations (limiting joint @ config_id):\n  " + "\n  ".join(lines)
 
 
+NOT_ANALYSED = {
+    "out_of_limits": "outside the robot file's joint limits (not analysed)",
+    "singular": "singular (values left empty)",
+    "gravity_overload": "where gravity alone exceeds a torque bound (a = b = e_max = 0)",
+}
+"""The statuses the terminal summary counts, and what each means."""
+
+
+def status_lines(status_counts: dict[str, dict[str, int]], configurations: int) -> list[str]:
+    """How many configurations were outside the limits, singular or overloaded (one line per
+    status that occurs; per variant when the variants differ)."""
+    lines = []
+    for status, meaning in NOT_ANALYSED.items():
+        counts = {variant: c.get(status, 0) for variant, c in status_counts.items()}
+        if not any(counts.values()):
+            continue
+        if len(set(counts.values())) == 1:
+            lines.append(
+                f"{next(iter(counts.values()))} of {configurations} configurations {meaning}"
+            )
+        else:
+            each = ", ".join(f"{variant} {n}" for variant, n in counts.items())
+            lines.append(f"configurations {meaning}: {each} of {configurations}")
+    return lines
+
+
 SHOWN_ROWS = 12
 """Studies with at most this many rows per variant print every row, larger ones the worst."""
 
@@ -191,6 +217,8 @@ def run(
             print(rows_table(result.files["isotropy"]))
         else:
             print(headline_table(result))
+        for line in status_lines(result.status_counts, loaded.configurations.count):
+            print(line)
         if result.sizing is not None and "bom" in getattr(result.sizing, "tables", {}):
             from isodesign.sizing.catalogue.bom import bom_text
 

@@ -10,12 +10,14 @@ depend on the chunk size, the backend or the worker count.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from isodesign.description.degrees import UnitWarning, degrees_hint
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.study.blocks import ConfigurationBlock, make_block
@@ -98,6 +100,8 @@ def build_configurations(
                     "values must be finite", file=file, key=f"configurations.values.{i + 1}"
                 )
         array = np.array(spec.values, dtype=float)
+        if spec.units != "deg":
+            _warn_if_degrees(robot, array, file)
         values = (robot.from_degrees(array) if spec.units == "deg" else array).tolist()
         return ConfigurationSet(
             "list", len(values), n, {"kind": "list", "values": values, "limits": limits}
@@ -187,6 +191,8 @@ def _grid(
                 )
             )
         )
+    if spec.units != "deg":
+        _warn_if_degrees(robot, np.array([[max(a, key=abs) for a in axes]]), file)
     return ConfigurationSet(
         "grid",
         count,
@@ -195,3 +201,11 @@ def _grid(
         shape=shape,
         axes=tuple(axes),
     )
+
+
+def _warn_if_degrees(robot: RobotDescription, q: np.ndarray, file: str | Path) -> None:
+    hint = degrees_hint(robot, q, "write `units: deg` under configurations")
+    if hint is not None:
+        warnings.warn(
+            f"{file}: configurations.units: rad (the default); {hint}", UnitWarning, stacklevel=3
+        )

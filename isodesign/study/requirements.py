@@ -43,6 +43,13 @@ class Violation:
     status: str
 
 
+UNCHECKED_REASONS = {
+    Status.OUT_OF_LIMITS.value: "outside the joint limits",
+    Status.SINGULAR.value: "singular (singular: ignore)",
+}
+"""How a configuration that no requirement checks is described."""
+
+
 @dataclass(frozen=True)
 class Verdict:
     """The outcome of one bound (``metric >= threshold`` or ``metric <= threshold``).
@@ -55,6 +62,10 @@ class Verdict:
         violated: Configurations that break it.
         worst: Up to :data:`WORST_SHOWN` violations, worst first.
         extreme: The worst value over the checked configurations (NaN if none).
+        unchecked: ``(status, count)`` of the configurations not checked (summed over
+            variants): outside the joint limits, or singular with ``singular: ignore``.
+        absent_variants: Variants the requirements name that the run does not have (``sized``
+            after a sizing that found no design).
     """
 
     metric: str
@@ -64,6 +75,8 @@ class Verdict:
     violated: int
     worst: tuple[Violation, ...]
     extreme: float
+    unchecked: tuple[tuple[str, int], ...] = ()
+    absent_variants: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -76,6 +89,13 @@ class Verdict:
         sign = ">=" if self.side == "min" else "<="
         unit = UNITS[self.metric]
         return f"{self.metric} {sign} {self.threshold:g}" + ("" if unit == "-" else f" {unit}")
+
+    @property
+    def why_unchecked(self) -> str:
+        """Why configurations were left out, e.g. ``126 outside the joint limits``."""
+        reasons = [f"{count} {UNCHECKED_REASONS[status]}" for status, count in self.unchecked]
+        reasons += [f"variant {name!r} does not exist" for name in self.absent_variants]
+        return ", ".join(reasons) or "no configurations"
 
 
 @dataclass(frozen=True)
@@ -112,6 +132,7 @@ def check_requirements(
                 continue
             found: list[tuple[float, Violation]] = []
             checked = violated = 0
+            unchecked: dict[str, int] = {}
             extreme = np.nan
             for variant in names:
                 columns = summaries[variant]
@@ -122,6 +143,9 @@ def check_requirements(
                     defined | (status == singular) if requirements.singular == "fail" else defined
                 )
                 checked += int(considered.sum())
+                for code in np.unique(status[~considered]).tolist():
+                    name = STATUSES[int(code)].value
+                    unchecked[name] = unchecked.get(name, 0) + int((status == code).sum())
                 bad = defined & ((values < threshold) if side == "min" else (values > threshold))
                 bad |= considered & ~defined
                 violated += int(bad.sum())
@@ -158,6 +182,8 @@ def check_requirements(
                     violated,
                     tuple(v for _, v in found[:WORST_SHOWN]),
                     float(extreme),
+                    tuple(sorted(unchecked.items())),
+                    tuple(v for v in requirements.variants or () if v not in summaries),
                 )
             )
     return RequirementReport(tuple(verdicts))
@@ -175,6 +201,12 @@ def format_violations(
     lines = []
     for verdict in report.verdicts:
         if verdict.passed:
+            continue
+        if verdict.checked == 0:
+            lines.append(
+                f"requirement {verdict.text} not met: no configuration was checked "
+                f"({verdict.why_unchecked})"
+            )
             continue
         lines.append(
             f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} "
