@@ -13,6 +13,8 @@ the closed-form analysis without its solver cross-check).
 
 from __future__ import annotations
 
+import contextlib
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,6 +33,24 @@ MAP_METRICS = (
     ("b_iso", "b_limit_joint", "b_iso [rad/s^2]"),
     ("e_max", "e_limit_joint", "e_max [-]"),
 )
+
+
+def prefetch_plotting() -> threading.Thread:
+    """Import matplotlib and the figure modules on a background thread (a few tenths of a
+    second), so that a study's plots do not wait for them once its sweep is done.
+
+    The import runs while the main thread compiles and evaluates the dynamics (mostly outside
+    the GIL). Join the thread before plotting; an import error surfaces again when plotting.
+    """
+
+    def load() -> None:
+        with contextlib.suppress(Exception):
+            import isodesign.analysis.plots
+            import isodesign.study.map_figure  # noqa: F401
+
+    thread = threading.Thread(target=load, name="isodesign-plot-imports", daemon=True)
+    thread.start()
+    return thread
 
 
 def map_axes(study: Study) -> tuple[int, int] | None:
