@@ -16,9 +16,9 @@ import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
 from isodesign.cli.notices import warning_line
-from isodesign.description.degrees import degrees_hint
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
+from isodesign.description.units import degrees_hint
 from isodesign.errors import ConfigError
 
 

@@ -3,7 +3,9 @@
 Robot files are in SI units and radians. An angle beyond a full turn (``alpha: -90``,
 ``limits: [-160, 160]``) was almost surely written in degrees, and a length above
 :data:`LENGTH_LIMIT` (``d: 243.5``) in millimetres. The file still loads as written: the
-warning names the file and the key and says what was probably meant.
+warning names the file and the key and says what was probably meant. Joint values read as
+radians (a study without ``units: deg``, ``analyse --q`` without ``--deg``) get the same
+test: :func:`degrees_hint`.
 """
 
 from __future__ import annotations
@@ -13,6 +15,10 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+from numpy.typing import ArrayLike
+
+from isodesign.description.robot import RobotDescription
 from isodesign.description.schema import DHJointSpec, RobotFileSpec
 
 ANGLE_LIMIT = 2.0 * math.pi + 1e-9
@@ -75,3 +81,28 @@ def warn_unlikely_units(spec: RobotFileSpec, joints: Sequence[DHJointSpec], file
             check = check_lengths if joint.type == "prismatic" else check_angles
             check(file, f"{prefix}.limits", list(joint.limits))
     check_lengths(file, "tool", list(spec.tool))
+
+
+def joints_beyond_a_turn(robot: RobotDescription, q: ArrayLike) -> list[int]:
+    """Revolute joints (from 1) with a value in ``q`` ((m, n) or (n,), rad) beyond a full turn."""
+    values = np.atleast_2d(np.asarray(q, dtype=float))
+    largest = np.max(np.abs(values), axis=0) if values.size else np.zeros(robot.dof)
+    return [
+        i
+        for i, (joint, value) in enumerate(zip(robot.joints, largest, strict=True), start=1)
+        if not joint.is_prismatic and value > ANGLE_LIMIT
+    ]
+
+
+def degrees_hint(robot: RobotDescription, q: ArrayLike, remedy: str) -> str | None:
+    """A one-line hint if ``q`` [rad] looks like degrees, naming the joints and ``remedy``."""
+    joints = joints_beyond_a_turn(robot, q)
+    if not joints:
+        return None
+    values = np.atleast_2d(np.asarray(q, dtype=float))
+    largest = max(float(np.max(np.abs(values[:, j - 1]))) for j in joints)
+    names = ", ".join(f"q{j}" for j in joints)
+    return (
+        f"{names} reach up to {largest:g} rad, more than a full turn: the values look like degrees; "
+        f"{remedy} if they are"
+    )

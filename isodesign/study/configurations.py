@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from isodesign.description.degrees import UnitWarning, degrees_hint
 from isodesign.description.robot import RobotDescription
+from isodesign.description.units import UnitWarning, degrees_hint
 from isodesign.errors import ConfigError
 from isodesign.study.blocks import ConfigurationBlock, make_block
 from isodesign.study.schema import (

@@ -13,7 +13,7 @@ from robot_support import random_arm
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.cli.app import main
-from isodesign.description.degrees import UnitWarning, degrees_hint, joints_beyond_a_turn
+from isodesign.description.units import UnitWarning, degrees_hint, joints_beyond_a_turn
 from isodesign.study.loader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
