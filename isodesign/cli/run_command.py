@@ -17,7 +17,7 @@ from rich.progress import Progress
 from isodesign.cli.notices import warning_line
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
-from isodesign.study.loader import Study, load_study, study_configuration
+from isodesign.study.loader import Study, load_study, study_configuration_text
 from isodesign.study.requirements import format_violations
 from isodesign.study.result import StudyResult
 from isodesign.study.runner import ProgressCallback, run_study
@@ -56,7 +56,7 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
             f"{getattr(result.sizing, 'message', '')}"
         )
     if result.requirements is not None:
-        lines += format_violations(result.requirements, study_configuration(study))
+        lines += format_violations(result.requirements, study_configuration_text(study))
     return lines
 
 

@@ -229,6 +229,14 @@ class RobotDescription:
         values = np.asarray(q, dtype=float)
         return np.where(self.prismatic, values, np.deg2rad(values))
 
+    def describe_configuration(self, q: FloatArray) -> str:
+        """``[q1, ..., qn] deg`` for messages, a prismatic joint's value in m (``0.1 m``)."""
+        parts = [
+            f"{value:.4g} m" if sliding else f"{np.rad2deg(value):.4g}"
+            for value, sliding in zip(np.asarray(q, dtype=float), self.prismatic, strict=True)
+        ]
+        return "[" + ", ".join(parts) + "] deg"
+
     @property
     def joint_limits(self) -> FloatArray:
         """(n, 2) joint limits [rad, or m if prismatic]; ``[-pi, pi]`` where none is given."""

@@ -81,6 +81,12 @@ def study_configuration(study: Study) -> Callable[[int], np.ndarray]:
     return lambda config_id: study.configurations.block(config_id, config_id + 1).q[0]
 
 
+def study_configuration_text(study: Study) -> Callable[[int], str]:
+    """A function giving one config_id of ``study`` as text, in degrees (prismatic joints in m)."""
+    q_of = study_configuration(study)
+    return lambda config_id: study.robot.describe_configuration(q_of(config_id))
+
+
 def read_yaml(path: str | Path) -> object:
     """The parsed YAML document of ``path``; ConfigError if missing or unreadable."""
     file = Path(path)

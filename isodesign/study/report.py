@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import defined_codes
 from isodesign.atomic import atomic_write_text
-from isodesign.study.loader import Study, study_configuration
+from isodesign.study.loader import Study, study_configuration_text
 from isodesign.study.requirements import UNITS, format_violations
 
 if TYPE_CHECKING:
@@ -122,7 +122,7 @@ def render_report(
             lines.append(
                 f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
             )
-        failures = format_violations(result.requirements, study_configuration(study))
+        failures = format_violations(result.requirements, study_configuration_text(study))
         if failures:
             lines += ["", "```", *failures, "```"]
     if result.sizing is not None:

@@ -190,13 +190,13 @@ def check_requirements(
 
 
 def format_violations(
-    report: RequirementReport, q_of: Callable[[int], NDArray[np.float64]] | None = None
+    report: RequirementReport, describe: Callable[[int], str] | None = None
 ) -> list[str]:
     """Plain-text lines naming every failed bound and its worst configurations.
 
     Args:
         report: The verdicts.
-        q_of: Joint values [rad] of a config_id, to print the configuration in degrees.
+        describe: The joint values of a config_id as text (``[0, 33, -24, ...] deg``).
     """
     lines = []
     for verdict in report.verdicts:
@@ -221,12 +221,8 @@ def format_violations(
             )
             joint = "" if v.limit_joint is None else f", limiting joint {v.limit_joint}"
             where = ""
-            if q_of is not None:
-                where = (
-                    ", q = ["
-                    + ", ".join(f"{x:.4g}" for x in np.rad2deg(q_of(v.config_id)))
-                    + "] deg"
-                )
+            if describe is not None:
+                where = f", q = {describe(v.config_id)}"
             lines.append(
                 f"  variant {v.variant}, config_id {v.config_id}{where}: {verdict.metric} = {value}{joint}"
             )

@@ -85,3 +85,25 @@ def test_a_scara_study_runs_on_its_file_task(tmp_path: Path) -> None:
     assert [float(row["q3 [m]"]) for row in rows] == [0.05, 0.15, 0.05, 0.15]
     planar = [row for row in rows if row["variant"] == "planar"]
     assert all(row["b_iso [rad/s^2]"] == "" for row in planar)  # no angular component
+
+
+def test_a_violated_requirement_prints_the_slider_in_metres(tmp_path: Path) -> None:
+    from isodesign.study.loader import study_configuration_text
+    from isodesign.study.requirements import format_violations
+
+    study_path = tmp_path / "gate.yaml"
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "gate",
+                "robot": str(write_scara(tmp_path)),
+                "configurations": {"kind": "list", "units": "deg", "values": [[20, 60, 0.05, 0]]},
+                "requirements": {"a_iso": {"min": 1.0e6}},
+                "output": {"plots": False},
+            }
+        )
+    )
+    study = load_study(study_path)
+    result = run_study(study, tmp_path / "out")
+    lines = format_violations(result.requirements, study_configuration_text(study))
+    assert ", q = [20, 60, 0.05 m, 0] deg:" in lines[1]
