@@ -43,7 +43,7 @@ def random_study(count: int, *, plots: bool) -> dict[str, object]:
         "tool": [0, 0, 0.1524],
         "configurations": {"kind": "random", "count": count, "seed": 560},
         "analyses": ["isotropy"],
-        "output": {"chunk_size": 50_000, "plots": plots},
+        "output": {"plots": plots},
     }
 
 

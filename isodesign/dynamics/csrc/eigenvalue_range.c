@@ -4,7 +4,10 @@
 
 #include "iso_parallel.h"
 
-static void iso_range(const double* m, int n, double* lo, double* hi) {
+/* Inlined with a constant n below, so the 6 x 6 case gets fixed-size arrays and unrolled
+   loops; the arithmetic, and so every result bit, is the same for any n. */
+static inline __attribute__((always_inline)) void iso_range(const double* m, int n, double* lo,
+                                                             double* hi) {
   double a[n][n], d[n], e[n];
   int i, j, k, l, iter;
   for (i = 0; i < n; ++i)
@@ -106,7 +109,10 @@ typedef struct {
 static long iso_range_slice(void* context, long start, long stop) {
   iso_range_batch* t = (iso_range_batch*)context;
   long k;
-  for (k = start; k < stop; ++k) iso_range(t->m + k * t->n * t->n, t->n, t->lo + k, t->hi + k);
+  if (t->n == 6)
+    for (k = start; k < stop; ++k) iso_range(t->m + k * 36, 6, t->lo + k, t->hi + k);
+  else
+    for (k = start; k < stop; ++k) iso_range(t->m + k * t->n * t->n, t->n, t->lo + k, t->hi + k);
   return 0;
 }
 
