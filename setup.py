@@ -7,7 +7,7 @@ setup(
     packages=[*find_packages(include=["isodesign", "isodesign.*"]), "isodesign.configs"],
     package_dir={"isodesign.configs": "configs"},
     package_data={
-        "isodesign": ["py.typed", "dynamics/csrc/*.c", "dynamics/csrc/*.h"],
+        "isodesign": ["py.typed", "csrc/*.c", "csrc/*.h"],
         "isodesign.configs": ["**/*"],
     },
 )

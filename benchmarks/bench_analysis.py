@@ -25,9 +25,10 @@ from collections.abc import Callable
 
 import numpy as np
 
+from isodesign import native
 from isodesign.description import load_robot
 from isodesign.description.robot import RobotDescription
-from isodesign.dynamics import compiled, native
+from isodesign.dynamics import compiled
 from isodesign.dynamics.compiled import compiled_model, evaluate_operational
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.spectra import eigenvalue_range

@@ -6,7 +6,6 @@ say) does not import CasADi.
 
 - :mod:`~isodesign.dynamics.symbolic`: the CasADi graph of A, J, g, Gamma, H.
 - :mod:`~isodesign.dynamics.compiled`: that graph compiled to C, cached, evaluated in batches.
-- :mod:`~isodesign.dynamics.native`: building and caching the C kernels under ``csrc/``.
 - :mod:`~isodesign.dynamics.spectra`: eigenvalue / singular-value extremes of small matrices.
 - :mod:`~isodesign.dynamics.operational`: the NumPy operational terms (reference and fallback).
 """

@@ -2,7 +2,7 @@
 
 The ``joint_space`` CasADi function (A, J, g, Gamma, H; docs/method.md, *Evaluating it fast*) is
 generated as C and compiled together with the batch driver ``csrc/joint_space_driver.c``
-into a cached shared library (:mod:`isodesign.dynamics.native`). The cache key hashes what
+into a cached shared library (:mod:`isodesign.native`). The cache key hashes what
 the code depends on — the robot's geometry and inertia constants, the casadi version, the C
 sources, the compiler flags — and *not* the torque bounds or any value that is an entry of
 ``p`` (rotor inertias, gear ratios, masses), so design variants share one binary.
@@ -31,13 +31,6 @@ import casadi as ca
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.dynamics.native import (
-    build_key,
-    cache_directory,
-    compiler,
-    default_threads,
-    ensure_library,
-)
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.symbolic import (
@@ -48,6 +41,13 @@ from isodesign.dynamics.symbolic import (
 )
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, OperationalTerms
 from isodesign.errors import ConfigError, ModelError
+from isodesign.native import (
+    build_key,
+    cache_directory,
+    compiler,
+    default_threads,
+    ensure_library,
+)
 
 CHUNK = 4096
 """Configurations per mapped call of the fallback: bounds the working memory (about 17 MB for

@@ -14,7 +14,9 @@ import functools
 
 import numpy as np
 
-from isodesign.dynamics.native import (
+from isodesign.dynamics.terms import FloatArray
+from isodesign.errors import ModelError
+from isodesign.native import (
     build_key,
     cache_directory,
     compiler,
@@ -22,8 +24,6 @@ from isodesign.dynamics.native import (
     ensure_library,
     source_text,
 )
-from isodesign.dynamics.terms import FloatArray
-from isodesign.errors import ModelError
 
 SOURCES = ("eigenvalue_range.c", "singular_value_range.c")
 
@@ -90,7 +90,7 @@ def eigenvalue_range(
 
     Args:
         matrices: (..., m, m) symmetric matrices, finite.
-        threads: Threads to use (default :func:`~isodesign.dynamics.native.default_threads`).
+        threads: Threads to use (default :func:`~isodesign.native.default_threads`).
 
     Returns:
         ``(lowest, highest)``, each of shape ``matrices.shape[:-2]``.
@@ -132,7 +132,7 @@ def singular_value_range(
 
     Args:
         matrices: (..., m, k) matrices with ``1 <= k <= 6`` and ``k <= m <= 64``, finite.
-        threads: Threads to use (default :func:`~isodesign.dynamics.native.default_threads`).
+        threads: Threads to use (default :func:`~isodesign.native.default_threads`).
 
     Returns:
         ``(smallest, largest)``, each of shape ``matrices.shape[:-2]``.

@@ -23,6 +23,7 @@ from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
+from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
 
 __all__ = ["STATUSES"]  # the numeric summaries store the index into it
 
@@ -103,24 +104,6 @@ def _robot(design: DesignTask) -> RobotDescription:
     return robot
 
 
-def _floats(values: NDArray[np.float64], valid: NDArray[np.bool_], fmt: str) -> list[str]:
-    return [
-        fmt % v if ok and v == v else ""
-        for v, ok in zip(values.tolist(), valid.tolist(), strict=True)
-    ]
-
-
-def _labels(values: NDArray[Any], valid: NDArray[np.bool_], labels: tuple[str, ...]) -> list[str]:
-    """Limiting faces (0: none) as their actuators, ``"2"`` or ``"2+4"``."""
-    return [labels[v] if ok else "" for v, ok in zip(values.tolist(), valid.tolist(), strict=True)]
-
-
-def _csv(columns: list[list[str]]) -> bytes:
-    if not columns or not columns[0]:
-        return b""
-    return ("\n".join(",".join(row) for row in zip(*columns, strict=True)) + "\n").encode()
-
-
 def _analyse_variant(
     op: Any,
     inside: NDArray[np.intp],
@@ -139,7 +122,11 @@ def _analyse_variant(
         result = isotropy(op, lower, upper, weights=weights)
         for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
             columns[k][inside] = getattr(result, k)
-        status[inside] = [STATUSES.index(str(s)) for s in np.asarray(result.status).tolist()]
+        labels = np.asarray(result.status)
+        codes = np.zeros(labels.shape[0], dtype=np.int8)
+        for code, label in enumerate(STATUSES):
+            codes[labels == label] = code
+        status[inside] = codes
     for k in SUMMARY_JOINTS:
         columns[k][~defined_codes(status)] = 0
     columns["status"] = status
@@ -148,8 +135,8 @@ def _analyse_variant(
 
 def _isotropy_rows(
     name: str,
-    ids: list[str],
-    q_columns: list[list[str]],
+    ids: NDArray[np.int64],
+    joint_values: TextCells,
     columns: dict[str, NDArray[Any]],
     fmt: str,
     labels: tuple[str, ...],
@@ -158,16 +145,16 @@ def _isotropy_rows(
     """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``."""
     defined = defined_codes(columns["status"])
     absent = {"a_limit_joint": not task.linear_rows, "b_limit_joint": not task.angular_rows}
-    table = [[name] * len(ids), ids, *q_columns]
+    table = [Column.constant(name, ids.shape[0]), Column.ints(ids), Column.text(joint_values)]
     for column in ISOTROPY_COLUMNS:
         if column == "status":
-            table.append([STATUSES[s].value for s in columns[column].tolist()])
+            table.append(Column.label(columns[column], [s.value for s in STATUSES]))
         elif column in SUMMARY_JOINTS:
             valid = defined & (not absent.get(column, False))
-            table.append(_labels(columns[column], valid, labels))
+            table.append(Column.label(columns[column], labels, valid))
         else:
-            table.append(_floats(columns[column], defined, fmt))
-    return _csv(table)
+            table.append(Column.floats(columns[column], defined))
+    return csv_rows(table, fmt)
 
 
 def run_chunk(task: ChunkTask) -> ChunkResult:
@@ -186,8 +173,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     count, dof = block.q.shape
     fmt = task.float_format
     inside = np.flatnonzero(block.in_limits)
-    q_columns = [[fmt % v for v in block.q[:, j].tolist()] for j in range(dof)]
-    ids = [str(i) for i in block.config_id.tolist()]
+    joint_values = csv_cells([Column.floats(block.q[:, j]) for j in range(dof)], fmt)
     weights = np.asarray(task.weights, dtype=float)
 
     isotropy_rows: dict[str, bytes] = {}
@@ -201,7 +187,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
             lo, hi = np.asarray(lower), np.asarray(upper)
             summary[name] = _analyse_variant(op, inside, count, lo, hi, weights)
             isotropy_rows[name] = _isotropy_rows(
-                name, ids, q_columns, summary[name], fmt, labels, robot.task
+                name, block.config_id, joint_values, summary[name], fmt, labels, robot.task
             )
             if task.ab_curve:
                 status = summary[name]["status"]

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 from robot_support import SEED
 
+from isodesign import native
 from isodesign.description.robot import Payload, RobotDescription
-from isodesign.dynamics import compiled, native
+from isodesign.dynamics import compiled
 from isodesign.dynamics.compiled import (
     CompiledModel,
     compiled_model,

@@ -62,7 +62,7 @@ def test_the_wheel_carries_every_shipped_data_file(wheel):
     assert shipped and {"isodesign/configs/robots/puma560.yaml"} <= shipped
     c_sources = {
         f"isodesign/{path.relative_to(REPO / 'isodesign').as_posix()}"
-        for path in (REPO / "isodesign" / "dynamics" / "csrc").iterdir()
+        for path in (REPO / "isodesign" / "csrc").iterdir()
     }
     assert shipped <= set(zipfile.ZipFile(wheel).namelist())
     assert c_sources and c_sources <= set(zipfile.ZipFile(wheel).namelist())

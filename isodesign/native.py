@@ -51,11 +51,11 @@ def compiler() -> str | None:
 
 def source_text(name: str) -> str:
     """The C source ``csrc/<name>`` shipped with the package."""
-    return resources.files("isodesign.dynamics").joinpath("csrc", name).read_text()
+    return resources.files("isodesign").joinpath("csrc", name).read_text()
 
 
 def _source_names() -> list[str]:
-    folder = resources.files("isodesign.dynamics").joinpath("csrc")
+    folder = resources.files("isodesign").joinpath("csrc")
     return sorted(entry.name for entry in folder.iterdir() if entry.name.endswith((".c", ".h")))
 
 
