@@ -10,6 +10,7 @@ processes compile a library once and no process ever loads a half-written one.
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import fcntl
 import hashlib
 import os
@@ -128,3 +129,17 @@ def _compile(units: dict[str, str], compiler_path: str, target: Path) -> None:
         if completed.returncode != 0:
             raise ModelError(f"compiling the dynamics failed: {completed.stderr.strip()[-500:]}")
         os.replace(partial, target)
+
+
+def load_library(name: str, sources: tuple[str, ...]) -> ctypes.CDLL | None:
+    """The robot-independent library ``name`` built from ``csrc/`` ``sources`` (compiled on a
+    cache miss), or None without a working compiler (the callers then use NumPy or Python)."""
+    path = compiler()
+    if path is None:
+        return None
+    target = cache_directory() / f"{name}_{build_key(path)}.so"
+    try:
+        ensure_library(target, lambda: {source: source_text(source) for source in sources}, path)
+        return ctypes.CDLL(str(target))
+    except (ModelError, OSError):
+        return None

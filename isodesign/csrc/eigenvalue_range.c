@@ -4,12 +4,13 @@
 
 #include "iso_parallel.h"
 
-/* Inlined with a constant n below, so the 6 x 6 case gets fixed-size arrays and unrolled
+/* Householder reduction of the symmetric n x n m to the tridiagonal (d, e), e[n - 1] = 0.
+   Inlined with a constant n below, so the 6 x 6 case gets fixed-size arrays and unrolled
    loops; the arithmetic, and so every result bit, is the same for any n. */
-static inline __attribute__((always_inline)) void iso_range(const double* m, int n, double* lo,
-                                                             double* hi) {
-  double a[n][n], d[n], e[n];
-  int i, j, k, l, iter;
+static inline __attribute__((always_inline)) void iso_tridiagonal(const double* m, int n,
+                                                                   double* d, double* e) {
+  double a[n][n];
+  int i, j, k, l;
   for (i = 0; i < n; ++i)
     for (j = 0; j < n; ++j) a[i][j] = m[i * n + j];
   for (i = n - 1; i > 0; --i) {
@@ -52,51 +53,97 @@ static inline __attribute__((always_inline)) void iso_range(const double* m, int
   for (i = 0; i < n; ++i) d[i] = a[i][i];
   for (i = 1; i < n; ++i) e[i - 1] = e[i];
   e[n - 1] = 0.0;
-  for (l = 0; l < n; ++l) {
-    int mm;
-    iter = 0;
-    do {
-      for (mm = l; mm < n - 1; ++mm) {
-        double dd = fabs(d[mm]) + fabs(d[mm + 1]);
-        if (fabs(e[mm]) <= DBL_EPSILON * dd) break;
-      }
-      if (mm != l) {
-        double g, r, s, c, p, f, b;
-        int underflow = 0;
-        if (iter++ == 60) break;
-        g = (d[l + 1] - d[l]) / (2.0 * e[l]);
-        r = sqrt(g * g + 1.0);
-        g = d[mm] - d[l] + e[l] / (g + (g >= 0.0 ? r : -r));
-        s = c = 1.0;
-        p = 0.0;
-        for (i = mm - 1; i >= l; --i) {
-          f = s * e[i];
-          b = c * e[i];
-          e[i + 1] = r = sqrt(f * f + g * g);
-          if (r == 0.0) {
-            d[i + 1] -= p;
-            e[mm] = 0.0;
-            underflow = 1;
-            break;
-          }
-          s = f / r;
-          c = g / r;
-          g = d[i + 1] - p;
-          r = (d[i] - g) * s + 2.0 * c * b;
-          d[i + 1] = g + (p = s * r);
-          g = c * r - b;
-        }
-        if (underflow) continue;
-        d[l] -= p;
-        e[l] = g;
-        e[mm] = 0.0;
-      }
-    } while (mm != l);
+}
+
+#define ISO_EIGEN_MAX 64 /* largest matrix (EIGEN_MAX_SIZE of spectra.py) */
+#define ISO_EIGEN_GROUP 3 /* matrices whose QL iterations are interleaved */
+
+/* The implicit QL iteration of one tridiagonal matrix as a sequence of small steps, so that
+   the steps of several matrices can alternate: their dependent square roots and divisions
+   then overlap in the processor. Each matrix still sees exactly the operations of the plain
+   loop (tqli): the same results, bit for bit. */
+typedef struct {
+  double d[ISO_EIGEN_MAX], e[ISO_EIGEN_MAX];
+  double g, s, c, p;
+  int n, l, mm, i, iter, phase; /* phase: 0 find the next split, 1 rotate at i, 2 done */
+} iso_ql;
+
+static inline void iso_ql_step(iso_ql* q) {
+  double* d = q->d;
+  double* e = q->e;
+  if (q->phase == 0) {
+    int mm, l = q->l;
+    double g, r;
+    for (mm = l; mm < q->n - 1; ++mm) {
+      double dd = fabs(d[mm]) + fabs(d[mm + 1]);
+      if (fabs(e[mm]) <= DBL_EPSILON * dd) break;
+    }
+    if (mm == l || q->iter++ == 60) { /* d[l] has converged (or given up): next l */
+      q->iter = 0;
+      if (++q->l == q->n) q->phase = 2;
+      return;
+    }
+    g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+    r = sqrt(g * g + 1.0);
+    q->g = d[mm] - d[l] + e[l] / (g + (g >= 0.0 ? r : -r));
+    q->s = q->c = 1.0;
+    q->p = 0.0;
+    q->mm = mm;
+    q->i = mm - 1;
+    q->phase = 1;
+    return;
   }
-  *lo = *hi = d[0];
-  for (i = 1; i < n; ++i) {
-    if (d[i] < *lo) *lo = d[i];
-    if (d[i] > *hi) *hi = d[i];
+  {
+    int i = q->i;
+    double f = q->s * e[i], b = q->c * e[i], g = q->g, r, s, c;
+    e[i + 1] = r = sqrt(f * f + g * g);
+    if (r == 0.0) { /* underflow: search again from the same l */
+      d[i + 1] -= q->p;
+      e[q->mm] = 0.0;
+      q->phase = 0;
+      return;
+    }
+    q->s = s = f / r;
+    q->c = c = g / r;
+    g = d[i + 1] - q->p;
+    r = (d[i] - g) * s + 2.0 * c * b;
+    d[i + 1] = g + (q->p = s * r);
+    q->g = c * r - b;
+    if (--q->i < q->l) {
+      d[q->l] -= q->p;
+      e[q->l] = q->g;
+      e[q->mm] = 0.0;
+      q->phase = 0;
+    }
+  }
+}
+
+/* Extreme eigenvalues of count consecutive symmetric n x n matrices, ISO_EIGEN_GROUP at a time. */
+static inline __attribute__((always_inline)) void iso_range_group(const double* m, int n,
+                                                                   long count, double* lo,
+                                                                   double* hi) {
+  iso_ql q[ISO_EIGEN_GROUP];
+  int busy, g, i;
+  for (g = 0; g < count; ++g) {
+    iso_tridiagonal(m + g * n * n, n, q[g].d, q[g].e);
+    q[g].n = n;
+    q[g].l = q[g].iter = q[g].phase = 0;
+  }
+  do {
+    busy = 0;
+    for (g = 0; g < count; ++g)
+      if (q[g].phase != 2) {
+        iso_ql_step(&q[g]);
+        busy = 1;
+      }
+  } while (busy);
+  for (g = 0; g < count; ++g) {
+    double* d = q[g].d;
+    lo[g] = hi[g] = d[0];
+    for (i = 1; i < n; ++i) {
+      if (d[i] < lo[g]) lo[g] = d[i];
+      if (d[i] > hi[g]) hi[g] = d[i];
+    }
   }
 }
 
@@ -109,10 +156,13 @@ typedef struct {
 static long iso_range_slice(void* context, long start, long stop) {
   iso_range_batch* t = (iso_range_batch*)context;
   long k;
-  if (t->n == 6)
-    for (k = start; k < stop; ++k) iso_range(t->m + k * 36, 6, t->lo + k, t->hi + k);
-  else
-    for (k = start; k < stop; ++k) iso_range(t->m + k * t->n * t->n, t->n, t->lo + k, t->hi + k);
+  for (k = start; k < stop; k += ISO_EIGEN_GROUP) {
+    long size = stop - k < ISO_EIGEN_GROUP ? stop - k : ISO_EIGEN_GROUP;
+    if (t->n == 6)
+      iso_range_group(t->m + k * 36, 6, size, t->lo + k, t->hi + k);
+    else
+      iso_range_group(t->m + k * t->n * t->n, t->n, size, t->lo + k, t->hi + k);
+  }
   return 0;
 }
 

@@ -16,17 +16,12 @@ import numpy as np
 
 from isodesign.dynamics.terms import FloatArray
 from isodesign.errors import ModelError
-from isodesign.native import (
-    build_key,
-    cache_directory,
-    compiler,
-    default_threads,
-    ensure_library,
-    source_text,
-)
+from isodesign.native import default_threads, load_library
 
 SOURCES = ("eigenvalue_range.c", "singular_value_range.c")
 
+EIGEN_MAX_SIZE = 64
+"""Largest m that :func:`eigenvalue_range` computes in C (NumPy above)."""
 SINGULAR_MAX_COLUMNS = 6
 """Largest column count k that :func:`singular_value_range` accepts."""
 SINGULAR_MAX_ROWS = 64
@@ -36,15 +31,7 @@ SINGULAR_MAX_ROWS = 64
 @functools.cache
 def _library() -> ctypes.CDLL | None:
     """The compiled kernels, None without a working compiler."""
-    path = compiler()
-    if path is None:
-        return None
-    target = cache_directory() / f"spectra_{build_key(path)}.so"
-    try:
-        ensure_library(target, lambda: {name: source_text(name) for name in SOURCES}, path)
-        return ctypes.CDLL(str(target))
-    except (ModelError, OSError):
-        return None
+    return load_library("spectra", SOURCES)
 
 
 @functools.cache
@@ -100,7 +87,7 @@ def eigenvalue_range(
         raise ModelError(f"eigenvalue_range needs (..., m, m) matrices, got {stack.shape=}")
     shape, size = stack.shape[:-2], stack.shape[-1]
     function = _eigenvalue_function()
-    if function is None or size == 0:
+    if function is None or size == 0 or size > EIGEN_MAX_SIZE:
         values = np.linalg.eigvalsh(stack)
         return values[..., 0], values[..., -1]
     lowest = np.empty(shape)

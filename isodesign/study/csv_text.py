@@ -20,15 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.arrays import BoolArray, FloatArray
-from isodesign.errors import ModelError
-from isodesign.native import (
-    build_key,
-    cache_directory,
-    compiler,
-    default_threads,
-    ensure_library,
-    source_text,
-)
+from isodesign.native import default_threads, load_library
 
 SOURCE = "csv_rows.c"
 _PRECISION_FORMAT = re.compile(r"^%(?:\.(\d+))?g$")
@@ -206,15 +198,10 @@ def _python_column(column: Column, float_format: str) -> list[str]:
 @functools.cache
 def _writer() -> ctypes._CFuncPtr | None:
     """The compiled writer, None without a working compiler."""
-    path = compiler()
-    if path is None:
+    library = load_library("csv_rows", (SOURCE,))
+    if library is None:
         return None
-    target = cache_directory() / f"csv_rows_{build_key(path)}.so"
-    try:
-        ensure_library(target, lambda: {SOURCE: source_text(SOURCE)}, path)
-        function = ctypes.CDLL(str(target)).isodesign_csv_rows
-    except (ModelError, OSError):
-        return None
+    function = library.isodesign_csv_rows
     pointer = ctypes.c_void_p
     function.restype = ctypes.c_longlong
     function.argtypes = [

@@ -182,3 +182,22 @@ def test_singular_value_range_falls_back_to_numpy(monkeypatch: pytest.MonkeyPatc
     matrices[3, 0, 0] = np.nan
     with pytest.raises(ModelError, match="1 of 50 matrices contain NaN or infinite"):
         singular_value_range(matrices)
+
+
+def test_eigenvalue_range_of_large_matrices_falls_back_to_lapack() -> None:
+    x = np.random.default_rng(SEED).normal(size=(3, 70, 70))
+    matrices = x + np.swapaxes(x, -1, -2)
+    lowest, highest = eigenvalue_range(matrices)
+    expected = np.linalg.eigvalsh(matrices)
+    np.testing.assert_allclose(lowest, expected[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(highest, expected[:, -1], rtol=1e-12)
+
+
+def test_eigenvalue_range_groups_give_the_same_bits_for_any_batch_size() -> None:
+    """The QL iterations of neighbouring matrices are interleaved: no effect on the results."""
+    x = np.random.default_rng(SEED).normal(size=(301, 6, 6))
+    matrices = x + np.swapaxes(x, -1, -2)
+    together = eigenvalue_range(matrices, threads=1)
+    for index in (0, 1, 2, 150, 300):
+        alone = eigenvalue_range(matrices[index : index + 1], threads=1)
+        assert together[0][index] == alone[0][0] and together[1][index] == alone[1][0]
