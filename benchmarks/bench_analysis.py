@@ -37,6 +37,8 @@ SEED = 560
 SWEEP = 1_000_000
 SWEEP_CHUNK = 50_000
 REPEATS = 3
+SUMMARY: list[str] = []
+"""The figures worth pasting, printed together at the end."""
 
 
 def _best(function: Callable[[], object], repeats: int = REPEATS) -> tuple[float, object]:
@@ -74,10 +76,12 @@ def sweep_memory(robot: RobotDescription, analyse: Callable[..., object] | None)
         if analyse is not None:
             analyse(op, robot.torque_lower, robot.torque_upper)
     elapsed = time.perf_counter() - start
-    print(
-        f"(f) 10^6-configuration sweep in chunks of {SWEEP_CHUNK}: {elapsed:.1f} s, "
+    line = (
+        f"10^6-configuration sweep in chunks of {SWEEP_CHUNK}: {elapsed:.1f} s, "
         f"peak RSS {_peak_rss_mib():.0f} MiB"
     )
+    print(f"(f) {line}")
+    SUMMARY.append(line)
 
 
 def compile_times(robot: RobotDescription) -> None:
@@ -99,6 +103,38 @@ def compile_times(robot: RobotDescription) -> None:
             else:
                 os.environ[native.CACHE_ENV] = previous
     print(f"(e) compile: cold {cold:.2f} s, cached load {cached * 1e3:.1f} ms")
+    SUMMARY.append(f"compile: cold {cold:.2f} s, cached load {cached * 1e3:.1f} ms")
+
+
+def table_formatting(robot: RobotDescription, q: np.ndarray) -> None:
+    """isotropy.csv rows of ``q`` as the study writes them: compiled writer against Python."""
+    from isodesign.study import csv_text
+    from isodesign.study.csv_text import Column, csv_cells, csv_rows
+
+    result = _analysis()(evaluate_operational(robot, q), robot.torque_lower, robot.torque_upper)
+    count = len(q)
+
+    def table() -> list[Column]:
+        joints = csv_cells([Column.floats(q[:, j]) for j in range(robot.dof)], "%.10g")
+        columns = [
+            Column.constant("base", count),
+            Column.ints(np.arange(count)),
+            Column.text(joints),
+        ]
+        for name in ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew"):
+            columns.append(Column.floats(getattr(result, name)))
+        for name in ("a_limit_joint", "b_limit_joint", "e_limit_joint"):
+            columns.append(Column.ints(getattr(result, name)))
+        return columns
+
+    compiled, _ = _best(lambda: csv_rows(table(), "%.10g"))
+    python, _ = _best(lambda: csv_text._python_cells(table(), "%.10g", "\n"), repeats=1)
+    line = (
+        f"table rows: compiled {compiled / count * 1e6:.2f} us/config, "
+        f"Python {python / count * 1e6:.2f} us/config ({python / compiled:.0f}x)"
+    )
+    print(f"(g) {line}")
+    SUMMARY.append(line)
 
 
 def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
@@ -122,7 +158,7 @@ def main() -> None:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        robot = load_robot("puma560")
+        robot = load_robot("puma560").with_tool(np.array([0.0, 0.0, 0.1524]))
     analyse = _analysis()
     model = compiled_model(robot)
     print(f"PUMA 560, {os.cpu_count()} CPUs, compiled={model.compiled}, threads={model.threads}")
@@ -159,6 +195,9 @@ def main() -> None:
         print(
             f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
         )
+        SUMMARY.append(
+            f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads)"
+        )
 
     op = evaluate_operational(robot, q)
     forms = np.where(op.singular[:, None, None, None], 0.0, op.velocity_forms)
@@ -166,6 +205,7 @@ def main() -> None:
     print(f"    velocity-form eigenvalues, np.linalg.eigvalsh: {elapsed / count * 1e6:.2f} us")
     elapsed, _ = _best(lambda: eigenvalue_range(forms))
     print(f"    velocity-form eigenvalues, eigenvalue_range:   {elapsed / count * 1e6:.2f} us")
+    SUMMARY.append(f"velocity-form eigenvalue extremes: {elapsed / count * 1e6:.2f} us/config")
 
     from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 
@@ -180,6 +220,7 @@ def main() -> None:
         f"(d) pinocchio loop:       {slow_rate:,.0f} configs/s ({elapsed / len(qr) * 1e6:.1f} us)"
     )
     print(f"    ratio fast / pinocchio: {fast_rate / slow_rate:.1f}x")
+    SUMMARY.append(f"pinocchio loop: {slow_rate:,.0f}/s, ratio {fast_rate / slow_rate:.1f}x")
     fast_op = evaluate_operational(robot, qr)
     slow_op = operational_terms_pinocchio(robot, qr)
     worst = max(
@@ -187,6 +228,7 @@ def main() -> None:
         for name in ("reflected", "gravity", "velocity_forms", "jacobian_conditioning")
     )
     print(f"    max relative difference of the operational terms: {worst:.1e}")
+    SUMMARY.append(f"agreement: operational terms {worst:.1e}")
     if analyse is not None:
         fast = end_to_end(qr)
         names = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
@@ -198,7 +240,10 @@ def main() -> None:
         print(
             f"    max relative difference of {', '.join(names)}: {worst:.1e}; limiting joints equal: {same}"
         )
+        SUMMARY.append(f"agreement: a/b/e/kappa {worst:.1e}, limiting joints equal: {same}")
+        table_formatting(robot, q)
     compile_times(robot)
+    print(f"\nsummary (load {os.getloadavg()[0]:.1f})\n  " + "\n  ".join(SUMMARY))
 
 
 if __name__ == "__main__":
