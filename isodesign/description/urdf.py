@@ -283,6 +283,14 @@ def urdf_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
         inertia = model.inertias[joint_id]
         is_last = i == len(path)
         kind, axis = axes[joint_id]  # type: ignore[misc]
+        limits = entry.limits if entry.limits is not None else _urdf_limits(model, joint_id)
+        if kind == "prismatic" and limits is None:
+            raise ConfigError(
+                f"the URDF gives prismatic joint {name!r} no finite limits; "
+                "give limits: [lower, upper] [m], its stroke",
+                file=file,
+                key=f"joints.{i}",
+            )
         joints.append(
             Joint(
                 name=name,
@@ -294,7 +302,7 @@ def urdf_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
                 ),
                 actuator=entry.to_actuator(effort_limit=effort),
                 link_frame=tip_frame.placement.homogeneous if is_last else np.eye(4),
-                limits=entry.limits if entry.limits is not None else _urdf_limits(model, joint_id),
+                limits=limits,
             )
         )
     return tuple(joints)

@@ -270,3 +270,13 @@ def test_malformed_urdf_is_a_config_error(tmp_path):
 def test_tip_fixed_to_the_base_is_rejected(tmp_path):
     urdf = write_urdf(tmp_path, chain("revolute"))
     expect_error(write_robot(tmp_path, urdf, "base"), "tip", "frame 'base' is fixed to the base")
+
+
+def test_a_prismatic_urdf_joint_without_limits_needs_a_stroke(tmp_path):
+    urdf = write_urdf(tmp_path, chain("revolute", "prismatic"))
+    text = urdf.read_text().replace('lower="-2" upper="2" ', "", 2)
+    urdf.write_text(text)
+    path = write_robot(tmp_path, urdf, "link2", task="vx,vy")
+    expect_error(path, "joints.2", "the URDF gives prismatic joint 'j2' no finite limits")
+    fixed = write_robot(tmp_path, urdf, "link2", [{}, {"limits": [0.0, 0.3]}], task="vx,vy")
+    assert load_robot(fixed).joints[1].limits == (0.0, 0.3)
