@@ -1,8 +1,12 @@
 """Read a YAML robot file (or a built-in robot name) into a :class:`RobotDescription`.
 
 Errors are :class:`~isodesign.errors.ConfigError` with the file and the dotted key path
-(list entries counted from 1: ``joints.3.mass``); a physically inconsistent but positive
-inertia gives an :class:`~isodesign.description.schema.InertiaWarning` instead.
+(list entries counted from 1: ``joints.3.mass``). What loads but deserves a word is a warning:
+a physically inconsistent but positive inertia an
+:class:`~isodesign.description.schema.InertiaWarning` (for a built-in file only through
+:func:`validate_robot_file`: its comments state it), a value in a likely wrong unit a
+:class:`~isodesign.description.units.UnitWarning`, a default or a locked URDF joint a
+:class:`~isodesign.description.schema.RobotFileNotice`.
 """
 
 from __future__ import annotations
