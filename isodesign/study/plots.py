@@ -35,22 +35,50 @@ MAP_METRICS = (
 )
 
 
-def prefetch_plotting() -> threading.Thread:
-    """Import matplotlib and the figure modules on a background thread (a few tenths of a
-    second), so that a study's plots do not wait for them once its sweep is done.
+class PlotPreparation:
+    """A study's empty figure, made on a background thread while the sweep runs.
 
-    The import runs while the main thread compiles and evaluates the dynamics (mostly outside
-    the GIL). Join the thread before plotting; an import error surfaces again when plotting.
+    Importing matplotlib and laying out a figure's axes, colour bars and ticks take a few
+    tenths of a second that do not depend on the results; here they overlap the sweep (whose
+    compiled dynamics run mostly outside the GIL). :meth:`figure` waits for it. Should the
+    thread fail, :meth:`figure` gives None and the plots build their figure themselves, where
+    any error surfaces.
     """
 
-    def load() -> None:
-        with contextlib.suppress(Exception):
-            import isodesign.analysis.plots
-            import isodesign.study.map_figure  # noqa: F401
+    def __init__(self, study: Study):
+        self._figure: Any = None
+        self._thread = threading.Thread(
+            target=self._prepare, args=(study,), name="isodesign-plots", daemon=True
+        )
+        self._thread.start()
 
-    thread = threading.Thread(target=load, name="isodesign-plot-imports", daemon=True)
-    thread.start()
-    return thread
+    def _prepare(self, study: Study) -> None:
+        with contextlib.suppress(Exception):
+            self._figure = empty_figure(study)
+
+    def figure(self) -> Any:
+        """The prepared :class:`MapFigure` or :class:`CurveFigure` (None if it failed)."""
+        self._thread.join()
+        return self._figure
+
+
+def empty_figure(study: Study) -> Any:
+    """The study's figure before any results: a map figure for a grid, else a curve figure."""
+    axes = map_axes(study)
+    if axes is None:
+        from isodesign.analysis.plots import CurveFigure
+
+        return CurveFigure()
+    from isodesign.study.map_figure import MapFigure
+
+    assert study.configurations.axes is not None
+    return MapFigure(
+        np.rad2deg(study.configurations.axes[axes[1]]),
+        np.rad2deg(study.configurations.axes[axes[0]]),
+        [(metric, label) for metric, _, label in MAP_METRICS],
+        (f"q{axes[0] + 1} [deg]", f"q{axes[1] + 1} [deg]"),
+        study.robot.dof,
+    )
 
 
 def map_axes(study: Study) -> tuple[int, int] | None:
@@ -138,22 +166,16 @@ def requirement_levels(study: Study, variant: str) -> dict[str, list[tuple[str, 
 
 
 def plot_maps(
-    study: Study, summaries: Mapping[str, Mapping[str, NDArray[Any]]], directory: Path
+    study: Study,
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+    directory: Path,
+    figure: Any = None,
 ) -> list[Path]:
-    """One PNG per variant: the a_iso, b_iso and e_max maps over their limiting actuators."""
-    axes = map_axes(study)
-    if axes is None:
+    """One PNG per variant: the a_iso, b_iso and e_max maps over their limiting actuators
+    (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
+    if map_axes(study) is None:
         return []
-    from isodesign.study.map_figure import MapFigure
-
-    assert study.configurations.axes is not None
-    figure = MapFigure(
-        np.rad2deg(study.configurations.axes[axes[1]]),
-        np.rad2deg(study.configurations.axes[axes[0]]),
-        [(metric, label) for metric, _, label in MAP_METRICS],
-        (f"q{axes[0] + 1} [deg]", f"q{axes[1] + 1} [deg]"),
-        study.robot.dof,
-    )
+    figure = figure or empty_figure(study)
     paths = []
     for variant, columns in summaries.items():
         maps = [
@@ -180,10 +202,12 @@ def _map_title(study: Study, variant: str, others: tuple[int, ...]) -> str:
     return title
 
 
-def plot_curves(study: Study, designs: Sequence[DesignTask], directory: Path) -> list[Path]:
-    """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations."""
+def plot_curves(
+    study: Study, designs: Sequence[DesignTask], directory: Path, figure: Any = None
+) -> list[Path]:
+    """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations
+    (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
     from isodesign.analysis.configuration import analyse_configuration
-    from isodesign.analysis.plots import CurveFigure
     from isodesign.description.robot import RobotDescription
 
     limit = study.spec.output.curve_plots_limit
@@ -191,7 +215,7 @@ def plot_curves(study: Study, designs: Sequence[DesignTask], directory: Path) ->
     block = study.configurations.block(0, count)
     chosen = np.flatnonzero(block.in_limits)[:limit]
     robots = [RobotDescription.from_dict(design.robot) for design in designs]
-    figure = CurveFigure()
+    figure = figure or empty_figure(study)
     paths = []
     for index in chosen:
         q = block.q[index]
@@ -222,9 +246,13 @@ def write_plots(
     designs: Sequence[DesignTask],
     summaries: Mapping[str, Mapping[str, NDArray[Any]]],
     directory: Path,
+    figure: Any = None,
 ) -> list[Path]:
-    """Maps for grids, curves for list and random studies; returns the files written."""
+    """Maps for grids, curves for list and random studies; returns the files written.
+
+    ``figure``: the study's :func:`empty_figure`, if one was prepared (:class:`PlotPreparation`).
+    """
     directory.mkdir(parents=True, exist_ok=True)
     if map_axes(study) is not None:
-        return plot_maps(study, summaries, directory)
-    return plot_curves(study, designs, directory)
+        return plot_maps(study, summaries, directory, figure)
+    return plot_curves(study, designs, directory, figure)

@@ -26,7 +26,7 @@ from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
-from isodesign.study.plots import prefetch_plotting, write_plots
+from isodesign.study.plots import PlotPreparation, write_plots
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
@@ -174,7 +174,7 @@ def run_study(
     """
     check_backend_options(backend, workers, scheduler)
     previous = claim_output_folder(study.name, Path(out_dir), force=force)
-    plot_imports = prefetch_plotting() if study.spec.output.plots else None
+    prepared_plots = PlotPreparation(study) if study.spec.output.plots else None
     timings: dict[str, float] = {}
     began = time.perf_counter()
     sizing = _size(study)
@@ -221,9 +221,8 @@ def run_study(
 
     stage = time.perf_counter()
     plots: list[Path] = []
-    if plot_imports is not None:
-        plot_imports.join()
-        plots = write_plots(study, designs, summaries, out / "plots")
+    if prepared_plots is not None:
+        plots = write_plots(study, designs, summaries, out / "plots", prepared_plots.figure())
     timings["plots"] = time.perf_counter() - stage
 
     files["normalised_study"] = out / "study.normalised.yaml"
