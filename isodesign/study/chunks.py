@@ -133,6 +133,11 @@ def _analyse_variant(
     return columns
 
 
+def face_labels(robot: RobotDescription) -> tuple[str, ...]:
+    """The limiting-joint labels indexed by the summaries' ``*_limit_joint`` codes (0: none)."""
+    return ("0", *(joint_label(j) for j in face_joints(robot.dof, robot.task.dimension)))
+
+
 def _isotropy_rows(
     name: str,
     ids: NDArray[np.int64],
@@ -182,7 +187,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     for design in task.designs:
         robot = _robot(design)
         op = evaluate_faces(robot, block.q[inside]) if inside.size else None
-        labels = ("0", *(joint_label(j) for j in face_joints(robot.dof, robot.task.dimension)))
+        labels = face_labels(robot)
         for name, lower, upper in design.variants:
             lo, hi = np.asarray(lower), np.asarray(upper)
             summary[name] = _analyse_variant(op, inside, count, lo, hi, weights)

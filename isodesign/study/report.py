@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import defined_codes
 from isodesign.atomic import atomic_write_text
+from isodesign.study.chunks import face_labels
 from isodesign.study.loader import Study, study_configuration_text
 from isodesign.study.requirements import UNITS, format_violations
 
@@ -24,14 +25,21 @@ def _number(value: float) -> str:
     return "n/a" if value != value else ("inf" if np.isinf(value) else f"{value:.4g}")
 
 
-def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[dict[str, Any]]:
-    """Per variant and quantity: min, median, max over the analysed configurations and the worst one."""
+def headline_rows(
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]], study: Study
+) -> list[dict[str, Any]]:
+    """Per variant and quantity: min, median, max over the analysed configurations and the
+    worst one, with the limiting joints there as the tables write them (``2`` or ``1+2``).
+
+    A quantity the variant's task does not have (b_iso of a position-only task) has count 0.
+    """
     rows = []
     for variant, columns in summaries.items():
         defined = defined_codes(columns["status"])
+        labels = face_labels(study.variant_robot(variant))
         for metric, joint in HEADLINE:
-            values = columns[metric][defined]
-            ids = np.flatnonzero(defined)
+            ids = np.flatnonzero(defined & np.isfinite(columns[metric]))
+            values = columns[metric][ids]
             if values.size == 0:
                 rows.append({"variant": variant, "metric": metric, "count": 0})
                 continue
@@ -45,7 +53,7 @@ def headline_rows(summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[d
                     "median": float(np.median(values)),
                     "max": float(values.max()),
                     "worst_config": int(ids[worst]),
-                    "worst_joint": int(columns[joint][ids[worst]]),
+                    "worst_joint": labels[int(columns[joint][ids[worst]])],
                 }
             )
     return rows
@@ -100,7 +108,7 @@ def render_report(
         "| variant | quantity | min | median | max | worst config_id | limiting joint there |",
         "|---|---|---|---|---|---|---|",
     ]
-    for row in headline_rows(summaries):
+    for row in headline_rows(summaries, study):
         label = f"{row['metric']} [{UNITS[row['metric']]}]"
         if row["count"] == 0:
             lines.append(f"| {row['variant']} | {label} | n/a | n/a | n/a | - | - |")

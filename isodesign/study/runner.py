@@ -241,7 +241,7 @@ def run_study(
         chunks_resumed=resumed,
         status_counts=_status_counts(summaries),
         timings=timings,
-        headline=tuple(headline_rows(summaries)),
+        headline=tuple(headline_rows(summaries, study)),
     )
     write_report(files["report"], study, result, summaries)
     write_manifest(

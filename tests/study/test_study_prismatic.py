@@ -107,3 +107,33 @@ def test_a_violated_requirement_prints_the_slider_in_metres(tmp_path: Path) -> N
     result = run_study(study, tmp_path / "out")
     lines = format_violations(result.requirements, study_configuration_text(study))
     assert ", q = [20, 60, 0.05 m, 0] deg:" in lines[1]
+
+
+def test_the_headline_names_face_sets_and_skips_what_the_task_lacks(tmp_path: Path) -> None:
+    study_path = tmp_path / "headline.yaml"
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "headline",
+                "robot": str(write_scara(tmp_path)),
+                "variants": {"base": [1, 1, 1, 1], "planar": {"task": ["vx", "vy"]}},
+                "configurations": {
+                    "kind": "list",
+                    "values": [[0.3, 1.0, 0.05, 0.0], [-0.7, 1.5, 0.15, 0.5]],
+                },
+                "output": {"plots": False},
+            }
+        )
+    )
+    result = run_study(load_study(study_path), tmp_path / "out")
+    rows = {(row["variant"], row["metric"]): row for row in result.headline}
+    assert rows["planar", "b_iso"]["count"] == 0
+    with (tmp_path / "out" / "isotropy.csv").open() as table:
+        written = {
+            (row["variant"], int(row["config_id"])): row for row in csv.DictReader(table)
+        }
+    for (variant, metric), row in rows.items():
+        if row["count"]:
+            cell = written[variant, row["worst_config"]][f"{metric[0]}_limit_joint"]
+            assert row["worst_joint"] == cell
+    assert "+" in rows["planar", "a_iso"]["worst_joint"]  # 4 joints, 2 task directions
