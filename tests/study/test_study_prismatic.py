@@ -129,9 +129,7 @@ def test_the_headline_names_face_sets_and_skips_what_the_task_lacks(tmp_path: Pa
     rows = {(row["variant"], row["metric"]): row for row in result.headline}
     assert rows["planar", "b_iso"]["count"] == 0
     with (tmp_path / "out" / "isotropy.csv").open() as table:
-        written = {
-            (row["variant"], int(row["config_id"])): row for row in csv.DictReader(table)
-        }
+        written = {(row["variant"], int(row["config_id"])): row for row in csv.DictReader(table)}
     for (variant, metric), row in rows.items():
         if row["count"]:
             cell = written[variant, row["worst_config"]][f"{metric[0]}_limit_joint"]
