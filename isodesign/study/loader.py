@@ -160,7 +160,7 @@ def load_study(path: str | Path) -> Study:
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":
-        _check_catalogue(spec.sizing, file, n)
+        _check_catalogue(spec.sizing, file, robot)
     variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
     configurations = build_configurations(spec.configurations, robot, file=file)
     names = set(variants_spec) | (
@@ -183,13 +183,13 @@ def load_study(path: str | Path) -> Study:
     )
 
 
-def _check_catalogue(sizing: object, file: Path, dof: int) -> None:
+def _check_catalogue(sizing: object, file: Path, robot: RobotDescription) -> None:
     """Read the sizing block's catalogue now, so bad parts fail validation (errors in the
     catalogue file name it, its row and column; the others name the study's key)."""
     from isodesign.sizing.catalogue.selection import catalogue_for
 
     try:
-        catalogue_for(sizing, file.parent, dof)  # type: ignore[arg-type]
+        catalogue_for(sizing, file.parent, robot)  # type: ignore[arg-type]
     except ConfigError as error:
         if error.file is not None:
             raise

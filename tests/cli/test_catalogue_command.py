@@ -107,6 +107,31 @@ def test_bad_sizing_keys_exit_2(tmp_path, capsys, sizing, message):
     assert err.count("\n") == 1 and re.search(message, err), err
 
 
+@pytest.mark.parametrize(
+    ("study", "message"),
+    [
+        (
+            {"robot": "panda", "tool": None},
+            r"sizing\.method: catalogue selection needs a non-redundant 6-joint arm",
+        ),
+        (
+            {"task": ["vx", "vy", "vz"]},
+            r"sizing\.method: catalogue selection needs the full six-component task",
+        ),
+    ],
+)
+def test_arms_the_selection_cannot_serve_exit_2(tmp_path, capsys, study, message):
+    path = write(tmp_path)
+    data = yaml.safe_load(path.read_text())
+    data.update({k: v for k, v in study.items() if v is not None})
+    data = {k: v for k, v in data.items() if k not in study or study[k] is not None}
+    data["configurations"] = {"kind": "random", "count": 2, "seed": 1}
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and re.search(message, err), err
+
+
 def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(tmp_path):
     study = write(tmp_path, requirements={"a_iso": 50.0})
     done = subprocess.run(

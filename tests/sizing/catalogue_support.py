@@ -63,8 +63,11 @@ def nominal_requirement(robot: RobotDescription, q: np.ndarray, levels: Requirem
     return np.max(coefficients.required_symmetric(levels), axis=0)
 
 
-def joint_speeds_pinocchio(robot: RobotDescription, q: np.ndarray, e: float) -> np.ndarray:
-    """(n,) ``e max_k |row i of J^-1|`` from pinocchio's frame Jacobian."""
+def joint_speeds_pinocchio(
+    robot: RobotDescription, q: np.ndarray, e: float, weights: np.ndarray | None = None
+) -> np.ndarray:
+    """(n,) ``e max_k |row i of J^-1 W^-1/2|`` from pinocchio's frame Jacobian."""
+    scale = np.ones(6) if weights is None else 1.0 / np.sqrt(np.asarray(weights, float))
     reference = build_pinocchio_model(robot)
     worst = np.zeros(robot.dof)
     for config in q:
@@ -72,7 +75,7 @@ def joint_speeds_pinocchio(robot: RobotDescription, q: np.ndarray, e: float) -> 
             reference.model, reference.data, config, reference.tool_frame_id,
             pin.LOCAL_WORLD_ALIGNED,
         )  # fmt: skip
-        worst = np.maximum(worst, np.linalg.norm(np.linalg.inv(jacobian), axis=1))
+        worst = np.maximum(worst, np.linalg.norm(np.linalg.inv(jacobian) * scale, axis=1))
     return e * worst
 
 
@@ -105,11 +108,12 @@ def seeded_catalogue(
 def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
+    weights: np.ndarray | None = None,
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
     """The optimum over every combination: (objective, part names, feasible combinations)."""
     n = robot.dof
     layout = DesignParameters(n)
-    speeds = joint_speeds_pinocchio(robot, q, levels.e)
+    speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
     best, choice, feasible = np.inf, None, 0
     signs = np.sign(robot.gear_ratios)
     for combination in itertools.product(*options):
@@ -120,7 +124,7 @@ def enumerate_selections(
         p[layout.rotor_inertia] = [c.rotor_inertia for c in combination]
         if carries_masses:
             p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
-        coefficients = requirement_coefficients(evaluate_operational(robot, q, p))
+        coefficients = requirement_coefficients(evaluate_operational(robot, q, p), weights)
         required = np.max(coefficients.required_symmetric(levels), axis=0)
         if np.all(required <= np.array([c.torque_bound for c in combination])):
             feasible += 1

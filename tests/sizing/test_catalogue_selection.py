@@ -211,3 +211,18 @@ def test_selection_equals_enumeration_of_4096_combinations(puma, tmp_path, seed)
     else:
         assert result.status == "optimal" and chosen_parts(result) == choice
         assert result.objective == pytest.approx(best, rel=1e-12)
+
+
+def test_selection_equals_enumeration_with_velocity_weights(puma, tmp_path):
+    weights = np.array([1.0, 1.0, 1.0, 0.25, 0.25, 0.25])
+    q = regular_configurations(puma, 12, seed=21)
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = seeded_catalogue(tmp_path, puma, q, levels, 22, per_joint=3)
+    result = size_design(catalogue_spec(path, allowed), puma, q, weights=weights)
+    best, choice, feasible = enumerate_selections(
+        puma, q, levels, options_of(path, allowed, 6),
+        carries_masses=True, objective="min_mass", weights=weights,
+    )  # fmt: skip
+    assert choice is not None and feasible > 0
+    assert result.status == "optimal" and chosen_parts(result) == choice
+    assert result.objective == pytest.approx(best, rel=1e-12)

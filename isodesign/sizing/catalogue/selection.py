@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.feasibility import JointCheck
@@ -33,11 +33,29 @@ SELECTED_VARIANT = "selected"
 """The variant under which the study re-analyses the selected drives."""
 
 
-def catalogue_for(spec: SizingSpec, study_dir: str | Path | None, dof: int) -> Catalogue:
-    """Load and check the spec's catalogue (bad input raises :class:`ConfigError`)."""
+def catalogue_for(
+    spec: SizingSpec, study_dir: str | Path | None, robot: RobotDescription
+) -> Catalogue:
+    """Load and check the spec's catalogue for ``robot`` (bad input raises :class:`ConfigError`).
+
+    The selection decides joint by joint, which needs one face per actuator: a non-redundant
+    six-joint arm of revolute joints (rotary drives) with the full six-component task.
+    """
+    dof = robot.dof
     if dof != 6:
         raise ConfigError(
             f"catalogue selection needs a non-redundant 6-joint arm; the robot has {dof} joints",
+            key="sizing.method",
+        )
+    if not robot.task.is_full:
+        raise ConfigError(
+            f"catalogue selection needs the full six-component task, not {robot.task}",
+            key="sizing.method",
+        )
+    prismatic = [i + 1 for i, j in enumerate(robot.joints) if j.kind != "revolute"]
+    if prismatic:
+        raise ConfigError(
+            f"catalogue selection chooses rotary drives; joint(s) {prismatic} are prismatic",
             key="sizing.method",
         )
     catalogue = load_spec_catalogue(spec, study_dir)
@@ -108,7 +126,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     started = time.perf_counter()
     spec, robot, q, levels = problem.spec, problem.robot, problem.q, problem.levels
     n = robot.dof
-    catalogue = catalogue_for(spec, problem.study_dir, n)
+    catalogue = catalogue_for(spec, problem.study_dir, robot)
     parts = catalogue.parts
     carries = not spec.motors_in_links
     objective = objective_form("catalogue", spec.objective)(parts)
