@@ -26,7 +26,7 @@ requirements:
   variants: [selected]
 sizing:
   method: catalogue
-  catalogue: ../../configs/catalogues/strain_wave_actuators.csv
+  catalogue: strain_wave_actuators   # shipped: configs/catalogues/strain_wave_actuators.csv
   objective: min_mass
   requirements: {a_iso: 2.0, b_iso: 8.0, e_max: 0.5}
   motors_in_links: true

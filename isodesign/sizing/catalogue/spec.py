@@ -10,7 +10,8 @@ Example::
       allowed: {1: [eRob110H-100, eRob90H-100]}   # optional, joints from 1
       motors_in_links: false           # the robot's link masses exclude the drives
 
-Paths are relative to the study file.
+Paths are relative to the study file; a bare name such as ``strain_wave_actuators`` names a
+shipped catalogue (``configs/catalogues/``).
 """
 
 from __future__ import annotations
@@ -68,16 +69,29 @@ def check_catalogue_keys(spec: SizingSpec) -> None:
             raise ValueError(f"allowed: joints are numbered from 1, got {joint}")
 
 
+def catalogue_path(name: str, folder: Path) -> Path:
+    """``name`` relative to ``folder``; else, for a bare name (``strain_wave_actuators``), the
+    shipped catalogue ``configs/catalogues/<name>.csv``."""
+    candidate = folder / name
+    if candidate.is_file() or "/" in name or "\\" in name:
+        return candidate
+    from isodesign.shipped import shipped_folder
+
+    shipped = shipped_folder("catalogues") / (name if name.endswith(".csv") else f"{name}.csv")
+    return shipped if shipped.is_file() else candidate
+
+
 def load_spec_catalogue(spec: SizingSpec, study_dir: str | Path | None) -> Catalogue:
-    """The catalogue the spec names, read relative to the study's folder."""
+    """The catalogue the spec names, read relative to the study's folder (or shipped)."""
     from isodesign.sizing.catalogue.parts import load_actuators, load_motors_and_gearheads
 
     folder = Path(study_dir) if study_dir is not None else Path()
     if isinstance(spec.catalogue, CatalogueFiles):
         return load_motors_and_gearheads(
-            folder / spec.catalogue.motors, folder / spec.catalogue.gearheads
+            catalogue_path(spec.catalogue.motors, folder),
+            catalogue_path(spec.catalogue.gearheads, folder),
         )
-    return load_actuators(folder / str(spec.catalogue))
+    return load_actuators(catalogue_path(str(spec.catalogue), folder))
 
 
 def check_catalogue(spec: SizingSpec, catalogue: Catalogue, dof: int) -> None:
