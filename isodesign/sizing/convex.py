@@ -12,6 +12,19 @@ requirement is linear in ``tau`` and in ``(a, b, e^2)``:
 ``min_cost`` is an LP whose requirement levels are cvxpy parameters (DPP: built once, re-solved
 for a Pareto sweep). ``max_scale`` maximises ``t`` with ``(a, b, e^2) = t (a*, b*, e*^2)`` given a
 budget (a parameter) on added torque or cost above the robot's own bounds.
+
+How it stays fast and never calls a feasible problem infeasible:
+
+- The LP is solved on the candidate rows of :mod:`isodesign.sizing.rows` (per joint, the upper
+  envelope of its requirements), each row divided by its joint's largest candidate requirement
+  so every coefficient is O(1) whatever the spread of the rows (near-singular configurations
+  make them span many decades); rows found violated at the solution are added and the LP
+  re-solved until none is.
+- ``infeasible`` is only returned with a proof from :mod:`isodesign.sizing.closed_form` (a joint
+  whose least bound is above its cap, a budget that cannot even hold gravity, or a singular
+  configuration). When Clarabel fails on a feasible problem, the closed form (``min_cost``) or a
+  bisection on the exact per-joint envelope (``max_scale``) gives the answer, and what the
+  solver said is recorded in ``details``.
 """
 
 from __future__ import annotations
@@ -25,15 +38,27 @@ import pandas as pd
 
 from isodesign.description.robot import FloatArray
 from isodesign.errors import ConfigError
+from isodesign.sizing.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
 from isodesign.sizing.problem import SizingProblem, joint_values
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
+from isodesign.sizing.rows import (
+    UPPER,
+    RowSet,
+    envelope_rows,
+    largest_requirement,
+    violated_rows,
+)
 from isodesign.sizing.solution import ConvexSolution
 
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 """Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""
-
-FEASIBILITY_TOLERANCE = 1e-9
-"""Relative slack under which a closed-form requirement counts as exceeding a cap."""
+ROW_TOLERANCE = 1e-8
+"""A row whose requirement exceeds the LP's bound by more than this (relative) is added back."""
+MAX_ROUNDS = 20
+"""Most LP solves of one call (each adds the violated rows)."""
+CLOSED_FORM_AGREEMENT = 1e-6
+"""Relative cost difference above which a ``min_cost`` LP optimum is not trusted."""
+SOLVED = (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
 
 
 def _timed_solve(problem: cp.Problem) -> tuple[float, str | None]:
@@ -47,14 +72,10 @@ def _timed_solve(problem: cp.Problem) -> tuple[float, str | None]:
 
 
 def _status(problem: cp.Problem) -> str:
-    if problem.status == cp.OPTIMAL:
-        return "optimal"
     if problem.status == cp.OPTIMAL_INACCURATE:
         warnings.warn("Clarabel returned an inaccurate solution", RuntimeWarning, stacklevel=3)
         return "optimal_inaccurate"
-    if problem.status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-        return "infeasible"
-    return "solver_error"
+    return "optimal"
 
 
 class ConvexSizing:
@@ -68,6 +89,7 @@ class ConvexSizing:
         lower_bounds: (n,) smallest allowed bound [N*m] per joint (NaN/None: none).
         shared_motors: Groups of 0-based joints that use one motor type.
         baseline: (n,) present bounds [N*m] from which ``max_scale`` adds torque.
+        config_ids: (N,) the names of the configurations in messages (default 0..N-1).
     """
 
     def __init__(
@@ -80,27 +102,31 @@ class ConvexSizing:
         lower_bounds: FloatArray | None = None,
         shared_motors: tuple[tuple[int, ...], ...] = (),
         baseline: FloatArray | None = None,
+        config_ids: np.ndarray | None = None,
     ):
         n = coefficients.dof
         self.coefficients = coefficients
-        self.regular = coefficients.take(~coefficients.singular)
+        regular = ~coefficients.singular
+        self.regular = coefficients.take(regular)
+        ids = np.arange(coefficients.count) if config_ids is None else np.asarray(config_ids)
+        self.config_ids = ids
+        self.regular_ids = ids[regular]
         self.n = n
-        self.gear_ratios = np.abs(np.asarray(gear_ratios, dtype=float))
         self.cost = np.ones(n) if cost is None else np.asarray(cost, dtype=float)
-        self.caps = joint_values(caps, n, np.inf)
-        self.lower_bounds = joint_values(lower_bounds, n, 0.0)
-        self.shared_motors = tuple(tuple(g) for g in shared_motors)
+        self.limits = JointLimits(
+            gear_ratios=np.abs(np.asarray(gear_ratios, dtype=float)),
+            caps=joint_values(caps, n, np.inf),
+            lower_bounds=joint_values(lower_bounds, n, 0.0),
+            shared_motors=tuple(tuple(g) for g in shared_motors),
+        )
+        self.caps, self.lower_bounds = self.limits.caps, self.limits.lower_bounds
+        self.shared_motors = self.limits.shared_motors
         self.baseline = None if baseline is None else np.asarray(baseline, dtype=float)
-        # Joint torques differ by orders of magnitude: solve for tau / unit (well scaled).
-        r = self.regular
-        typical = np.abs(r.gravity) + r.linear + r.angular + r.velocity_upper + r.velocity_lower
-        reference = np.median(typical, axis=0) if r.count else np.ones(n)
-        if self.baseline is not None:
-            reference = np.maximum(reference, self.baseline)
-        top = float(np.max(reference)) if np.all(np.isfinite(reference)) else 1.0
-        self.unit = np.maximum(reference, 1e-6 * top) if top > 0 else np.ones(n)
+        self.rows = RowSet.empty()
+        self._directions: set[tuple[float, float, float]] = set()
+        self._built: dict[tuple, tuple] = {}
         self._min_cost: tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]] | None = None
-        self._max_scale: dict[tuple[float, float, float, bytes], tuple] = {}
+        self._max_scale: dict[tuple, tuple] = {}
 
     @classmethod
     def from_problem(
@@ -115,52 +141,51 @@ class ConvexSizing:
             lower_bounds=problem.lower_bounds,
             shared_motors=problem.shared_motors,
             baseline=problem.baseline,
+            config_ids=problem.config_ids,
         )
 
-    # ----- closed form and diagnosis -------------------------------------------------------
+    @property
+    def full_rows(self) -> int:
+        """Rows of the full LP (two faces per joint and regular configuration)."""
+        return 2 * self.regular.count * self.n
+
+    # ----- closed form and proofs ----------------------------------------------------------
     def closed_form(self, levels: RequirementLevels) -> FloatArray:
         """Per joint, the largest required bound over configurations [N*m], with the lower
-        bounds and shared-motor groups applied (the min-cost optimum when no cap binds)."""
+        bounds and shared-motor groups applied: the min-cost optimum whenever it meets the caps."""
         required = np.max(self.regular.required_symmetric(levels), axis=0, initial=0.0)
-        return self._couple(np.maximum(required, self.lower_bounds))
-
-    def _couple(self, required: FloatArray) -> FloatArray:
-        bound = required.copy()
-        for group in self.shared_motors:
-            index = list(group)
-            motor = np.max(required[index] / self.gear_ratios[index])
-            bound[index] = motor * self.gear_ratios[index]
-        return bound
+        return self.limits.least_bounds(required)
 
     def _singular_problem(self, levels: RequirementLevels) -> ConvexSolution | None:
         if not np.any(self.coefficients.singular):
             return None
-        config = int(np.flatnonzero(self.coefficients.singular)[0])
-        return self._failure(
+        config = int(self.config_ids[np.flatnonzero(self.coefficients.singular)[0]])
+        return ConvexSolution.failure(
             "infeasible",
+            self.n,
             levels,
             f"configuration {config} is kinematically singular: no finite torque gives an "
-            "isotropic acceleration or speed there (remove it from the study)",
-            None,
-            config,
+            "isotropic acceleration or speed there (remove it from the study, or leave out "
+            "near-singular configurations with sizing.exclude)",
+            config=config,
+            details={"proof": "singular configuration"},
         )
 
     def diagnose(self, levels: RequirementLevels) -> tuple[int | None, int | None, str]:
-        """The joint (1-based) and configuration (0-based) whose requirement exceeds a cap."""
+        """The joint (1-based) and configuration whose requirement exceeds a cap."""
         required = self.regular.required_symmetric(levels)
-        configs = np.flatnonzero(~self.coefficients.singular)
         joint_need = np.maximum(np.max(required, axis=0, initial=0.0), self.lower_bounds)
-        coupled = self._couple(joint_need)
-        excess = _relative_excess(coupled, self.caps)
+        coupled = self.limits.couple(joint_need)
+        excess = self.limits.excess(coupled)
         if np.all(excess <= FEASIBILITY_TOLERANCE):
             return None, None, "no single joint's requirement exceeds its cap"
         joint = int(np.argmax(excess))
-        driver = joint
-        for group in self.shared_motors:
-            if joint in group:
-                index = list(group)
-                driver = index[int(np.argmax(joint_need[index] / self.gear_ratios[index]))]
-        config = int(configs[int(np.argmax(required[:, driver]))]) if configs.size else None
+        driver = self.limits.driver(joint, joint_need)
+        config = (
+            int(self.regular_ids[int(np.argmax(required[:, driver]))])
+            if self.regular.count
+            else None
+        )
         via = "" if driver == joint else f" through the motor shared with joint {driver + 1}"
         return (
             joint + 1,
@@ -169,82 +194,204 @@ class ConvexSizing:
             f"above its cap of {self.caps[joint]:.6g} N*m",
         )
 
-    def _failure(
-        self,
-        status: str,
-        levels: RequirementLevels,
-        message: str,
-        joint: int | None,
-        config: int | None,
-    ) -> ConvexSolution:
-        return ConvexSolution.failure(status, self.n, levels, message, joint=joint, config=config)
+    # ----- the LP on candidate rows --------------------------------------------------------
+    def _add_envelope(self, levels: RequirementLevels) -> None:
+        top = max(levels.a, levels.b, levels.e2)
+        if top <= 0:
+            return
+        direction = tuple(round(v / top, 12) for v in (levels.a, levels.b, levels.e2))
+        if direction not in self._directions:
+            self._directions.add(direction)
+            self.rows = self.rows.union(envelope_rows(self.regular, levels))
 
-    # ----- min cost --------------------------------------------------------------------------
-    def _build_min_cost(self) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
-        c = self.regular
-        x = cp.Variable(self.n, name="torque_bound_over_unit")
-        tau = cp.multiply(self.unit, x)
-        a = cp.Parameter(nonneg=True, name="a")
-        b = cp.Parameter(nonneg=True, name="b")
-        e2 = cp.Parameter(nonneg=True, name="e2")
-        constraints = self._common_constraints(tau)
-        if c.count:
-            u = self.unit
-            rows = np.ones((c.count, 1)) @ cp.reshape(x, (1, self.n), order="C")
-            constraints += [
-                rows
-                >= c.gravity / u
-                + a * (c.linear / u)
-                + b * (c.angular / u)
-                + e2 * (c.velocity_upper / u),
-                rows
-                >= -c.gravity / u
-                + a * (c.linear / u)
-                + b * (c.angular / u)
-                + e2 * (c.velocity_lower / u),
-            ]
-        problem = cp.Problem(cp.Minimize(self.cost @ tau), constraints)
-        return problem, tau, (a, b, e2)
+    def _row_terms(self) -> dict[str, FloatArray]:
+        """Per candidate row: the joint and the constant coefficients of its requirement."""
+        c, r = self.regular, self.rows
+        upper = r.face == UPPER
+        index = (r.config, r.joint)
+        return {
+            "joint": r.joint,
+            "gravity": np.where(upper, 1.0, -1.0) * c.gravity[index],
+            "linear": c.linear[index],
+            "angular": c.angular[index],
+            "velocity": np.where(upper, c.velocity_upper[index], c.velocity_lower[index]),
+        }
 
-    def _common_constraints(self, tau: cp.Expression) -> list[cp.Constraint]:
-        constraints: list[cp.Constraint] = [tau >= self.lower_bounds]
-        capped = np.isfinite(self.caps)
-        if np.any(capped):
-            constraints.append(tau[np.flatnonzero(capped)] <= self.caps[capped])
+    def _unit(self, terms: dict[str, FloatArray], levels: RequirementLevels) -> FloatArray:
+        """Per joint, its largest candidate requirement [N*m] (and bound floors): rows divided
+        by it have O(1) coefficients however many decades the requirements span."""
+        size = (
+            np.abs(terms["gravity"])
+            + levels.a * terms["linear"]
+            + levels.b * terms["angular"]
+            + levels.e2 * terms["velocity"]
+        )
+        unit = np.zeros(self.n)
+        np.maximum.at(unit, terms["joint"], size)
+        unit = np.maximum(unit, self.lower_bounds)
+        if self.baseline is not None:
+            unit = np.maximum(unit, self.baseline)
+        top = float(np.max(unit, initial=0.0))
+        return np.maximum(unit, 1e-9 * top) if top > 0 else np.ones(self.n)
+
+    def _common_constraints(self, x: cp.Variable, u: FloatArray) -> list[cp.Constraint]:
+        """Lower bounds, caps and shared motors on ``tau = u x``, each row divided by its
+        right-hand side's scale."""
+        constraints: list[cp.Constraint] = [x >= self.lower_bounds / u]
+        capped = np.flatnonzero(np.isfinite(self.caps))
+        if capped.size:
+            constraints.append(x[capped] <= self.caps[capped] / u[capped])
+        motor = u / self.limits.gear_ratios
         for group in self.shared_motors:
             first = group[0]
             for other in group[1:]:
-                constraints.append(
-                    tau[other] / self.gear_ratios[other] == tau[first] / self.gear_ratios[first]
-                )
+                constraints.append(x[other] * (motor[other] / motor[first]) == x[first])
         return constraints
 
+    def _build_min_cost(
+        self, levels: RequirementLevels
+    ) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
+        terms = self._row_terms()
+        u = self._unit(terms, levels)
+        x = cp.Variable(self.n, name="torque_bound_over_unit")
+        tau = cp.multiply(u, x)
+        a = cp.Parameter(nonneg=True, name="a")
+        b = cp.Parameter(nonneg=True, name="b")
+        e2 = cp.Parameter(nonneg=True, name="e2")
+        constraints = self._common_constraints(x, u)
+        if len(self.rows):
+            j = terms["joint"]
+            scale = u[j]
+            constraints.append(
+                x[j]
+                >= terms["gravity"] / scale
+                + a * (terms["linear"] / scale)
+                + b * (terms["angular"] / scale)
+                + e2 * (terms["velocity"] / scale)
+            )
+        weights = self.cost * u
+        problem = cp.Problem(cp.Minimize((weights / np.sum(weights)) @ x), constraints)
+        return problem, tau, (a, b, e2)
+
+    def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
+        assert self.baseline is not None
+        terms = self._row_terms()
+        u = self._unit(terms, levels)
+        x = cp.Variable(self.n, name="torque_bound_over_unit")
+        tau = cp.multiply(u, x)
+        t = cp.Variable(nonneg=True, name="scale")
+        budget = cp.Parameter(nonneg=True, name="budget")
+        spend = weights * u
+        total = float(np.sum(spend))
+        constraints = [*self._common_constraints(x, u), x >= self.baseline / u]
+        constraints.append((spend / total) @ x <= (budget + float(weights @ self.baseline)) / total)
+        if len(self.rows):
+            j = terms["joint"]
+            slope = (
+                levels.a * terms["linear"]
+                + levels.b * terms["angular"]
+                + levels.e2 * terms["velocity"]
+            )
+            constraints.append(x[j] >= terms["gravity"] / u[j] + t * (slope / u[j]))
+        problem = cp.Problem(cp.Maximize(t), constraints)
+        return problem, tau, t, budget
+
+    def _solve_on_rows(self, prepare, levels: RequirementLevels):
+        """Solve on the candidate rows, adding violated rows until none is.
+
+        ``prepare()`` returns ``(problem, tau, scale)`` for the current rows with the parameters
+        set (``scale`` a variable, or None for 1). Returns ``(problem, bound, scale, wall)`` or
+        None, and the attempts made (rows, Clarabel's status, iterations).
+        """
+        self._add_envelope(levels)
+        attempts: list[dict[str, object]] = []
+        for _ in range(MAX_ROUNDS):
+            problem, tau, scale = prepare()
+            wall, error = _timed_solve(problem)
+            stats = problem.solver_stats if error is None else None
+            attempts.append(
+                {
+                    "rows": len(self.rows),
+                    "clarabel_status": error or str(problem.status),
+                    "iterations": int(stats.num_iters or 0) if stats is not None else 0,
+                }
+            )
+            if error is not None or problem.status not in SOLVED or tau.value is None:
+                return None, attempts
+            bound = np.asarray(tau.value, dtype=float)
+            t = 1.0 if scale is None else float(scale.value)
+            missing = violated_rows(self.regular, levels, bound, t, ROW_TOLERANCE)
+            if not len(missing):
+                return (problem, bound, t, wall), attempts
+            self.rows = self.rows.union(missing)
+        attempts[-1]["clarabel_status"] += f"; rows still violated after {MAX_ROUNDS} rounds"
+        return None, attempts
+
+    def _details(self, attempts: list[dict[str, object]], **more: object) -> dict[str, object]:
+        return {
+            "lp_rows": len(self.rows),
+            "full_rows": self.full_rows,
+            "lp_attempts": attempts,
+            **more,
+        }
+
+    # ----- min cost --------------------------------------------------------------------------
     def min_cost(self, levels: RequirementLevels) -> ConvexSolution:
         """The cheapest bounds meeting ``levels`` at every configuration."""
         singular = self._singular_problem(levels)
         if singular is not None:
             return singular
-        if self._min_cost is None:
-            self._min_cost = self._build_min_cost()
-        problem, tau, (a, b, e2) = self._min_cost
-        a.value, b.value, e2.value = levels.a, levels.b, levels.e2
-        wall, error = _timed_solve(problem)
-        if error is not None:
-            return self._failure("solver_error", levels, error, None, None)
-        status = _status(problem)
-        if status == "infeasible" or status == "solver_error":
+        least = self.closed_form(levels)
+        if not self.limits.fits(least):
             joint, config, message = self.diagnose(levels)
-            return self._failure(status, levels, message, joint, config)
-        stats = problem.solver_stats
+            return ConvexSolution.failure(
+                "infeasible",
+                self.n,
+                levels,
+                message,
+                joint=joint,
+                config=config,
+                details={"proof": "closed form: the least bound of the joint is above its cap"},
+            )
+
+        def prepare():
+            key = ("min_cost", self.rows.key())
+            if key not in self._built:
+                self._built[key] = self._build_min_cost(levels)
+            self._min_cost = self._built[key]
+            problem, tau, (a, b, e2) = self._min_cost
+            a.value, b.value, e2.value = levels.a, levels.b, levels.e2
+            return problem, tau, None
+
+        solved, attempts = self._solve_on_rows(prepare, levels)
+        exact = float(self.cost @ least)
+        if solved is not None:
+            problem, bound, _, wall = solved
+            cost = float(self.cost @ bound)
+            gap = abs(cost - exact) / max(abs(exact), 1e-300)
+            if gap <= CLOSED_FORM_AGREEMENT or exact == 0.0:
+                stats = problem.solver_stats
+                return ConvexSolution(
+                    status=_status(problem),
+                    torque_bound=bound,
+                    levels=levels,
+                    objective=cost,
+                    iterations=int(stats.num_iters or 0),
+                    solve_time=float(stats.solve_time or 0.0),
+                    wall_time=wall,
+                    message="minimum cost bounds found",
+                    details=self._details(attempts),
+                )
+            reason = f"the LP optimum differs from the closed form by {gap:.2g} relative"
+        else:
+            reason = f"Clarabel returned {attempts[-1]['clarabel_status']}"
         return ConvexSolution(
-            status=status,
-            torque_bound=np.asarray(tau.value, dtype=float),
+            status="optimal",
+            torque_bound=least,
             levels=levels,
-            objective=float(problem.value),
-            iterations=int(stats.num_iters or 0),
-            solve_time=float(stats.solve_time or 0.0),
-            wall_time=wall,
-            message="minimum cost bounds found",
+            objective=exact,
+            message=f"minimum cost bounds from the closed form ({reason})",
+            details=self._details(attempts, fallback="closed_form", lp_failure=reason),
         )
 
     def pareto(self, levels: RequirementLevels, scales: list[float]) -> pd.DataFrame:
@@ -266,6 +413,12 @@ class ConvexSizing:
         return pd.DataFrame(rows)
 
     # ----- max scale -------------------------------------------------------------------------
+    def _least_at_scale(self, levels: RequirementLevels, t: float) -> FloatArray:
+        """The least bounds (at least the baseline) meeting ``levels.scaled(t)`` everywhere."""
+        assert self.baseline is not None
+        need, _, _ = largest_requirement(self.regular, levels, t)
+        return self.limits.least_bounds(np.maximum(need, self.baseline))
+
     def max_scale(
         self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
     ) -> ConvexSolution:
@@ -277,76 +430,91 @@ class ConvexSizing:
         if singular is not None:
             return singular
         weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
-        key = (levels.a, levels.b, levels.e2, weights.tobytes())
-        if key not in self._max_scale:
-            self._max_scale[key] = self._build_max_scale(levels, weights)
-        problem, tau, t, budget_parameter = self._max_scale[key]
-        budget_parameter.value = float(budget)
-        wall, error = _timed_solve(problem)
-        if error is not None:
-            return self._failure("solver_error", levels, error, None, None)
-        status = _status(problem)
-        if problem.status in (cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE):
-            return self._failure(
-                "solver_error",
-                levels,
-                "the scale is unbounded: the requirements cost nothing",
-                None,
-                None,
-            )
-        if not (status == "optimal" or status == "optimal_inaccurate"):
+        baseline = self.baseline
+
+        def spent(bound: FloatArray) -> float:
+            return float(weights @ (bound - baseline))
+
+        slack = FEASIBILITY_TOLERANCE * max(abs(budget), float(weights @ baseline))
+        hold = self._least_at_scale(levels, 0.0)
+        if not self.limits.fits(hold) or spent(hold) > budget + slack:
             joint, config, message = self._diagnose_budget(weights, float(budget))
-            return self._failure(status, levels, message, joint, config)
-        scale = float(t.value)
-        stats = problem.solver_stats
+            return ConvexSolution.failure(
+                "infeasible",
+                self.n,
+                levels,
+                message,
+                joint=joint,
+                config=config,
+                details={"proof": "closed form: holding gravity alone breaks a cap or the budget"},
+            )
+        key_levels = (levels.a, levels.b, levels.e2, weights.tobytes())
+
+        def prepare():
+            key = (*key_levels, self.rows.key())
+            if key not in self._max_scale:
+                self._max_scale[key] = self._build_max_scale(levels, weights)
+            problem, tau, t, budget_parameter = self._max_scale[key]
+            budget_parameter.value = float(budget)
+            return problem, tau, t
+
+        solved, attempts = self._solve_on_rows(prepare, levels)
+        if solved is not None:
+            problem, bound, scale, wall = solved
+            stats = problem.solver_stats
+            return ConvexSolution(
+                status=_status(problem),
+                torque_bound=bound,
+                levels=levels.scaled(max(scale, 0.0)),
+                scale=scale,
+                objective=scale,
+                iterations=int(stats.num_iters or 0),
+                solve_time=float(stats.solve_time or 0.0),
+                wall_time=wall,
+                message="maximum requirement scale found",
+                details=self._details(attempts),
+            )
+        reason = f"Clarabel returned {attempts[-1]['clarabel_status']}"
+
+        def feasible(t: float) -> bool:
+            bound = self._least_at_scale(levels, t)
+            return self.limits.fits(bound) and spent(bound) <= budget + slack
+
+        scale = largest_scale(feasible)
+        if not np.isfinite(scale):
+            return ConvexSolution.failure(
+                "solver_error",
+                self.n,
+                levels,
+                f"the scale is unbounded: the requirements cost nothing ({reason})",
+                details=self._details(attempts),
+            )
         return ConvexSolution(
-            status=status,
-            torque_bound=np.asarray(tau.value, dtype=float),
-            levels=levels.scaled(max(scale, 0.0)),
+            status="optimal",
+            torque_bound=self._least_at_scale(levels, scale),
+            levels=levels.scaled(scale),
             scale=scale,
             objective=scale,
-            iterations=int(stats.num_iters or 0),
-            solve_time=float(stats.solve_time or 0.0),
-            wall_time=wall,
-            message="maximum requirement scale found",
+            message=f"maximum requirement scale by bisection on the exact envelope ({reason})",
+            details=self._details(attempts, fallback="bisection", lp_failure=reason),
         )
-
-    def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
-        c = self.regular
-        u = self.unit
-        x = cp.Variable(self.n, name="torque_bound_over_unit")
-        tau = cp.multiply(u, x)
-        t = cp.Variable(nonneg=True, name="scale")
-        budget = cp.Parameter(nonneg=True, name="budget")
-        assert self.baseline is not None
-        constraints = [*self._common_constraints(tau), tau >= self.baseline]
-        constraints.append(weights @ (tau - self.baseline) <= budget)
-        if c.count:
-            rows = np.ones((c.count, 1)) @ cp.reshape(x, (1, self.n), order="C")
-            constraints += [
-                rows >= c.gravity / u + t * (c.dynamic_upper(levels) / u),
-                rows >= -c.gravity / u + t * (c.dynamic_lower(levels) / u),
-            ]
-        problem = cp.Problem(cp.Maximize(t), constraints)
-        return problem, tau, t, budget
 
     def _diagnose_budget(
         self, weights: FloatArray, budget: float
     ) -> tuple[int | None, int | None, str]:
         assert self.baseline is not None
         hold = np.abs(self.regular.gravity)
-        configs = np.flatnonzero(~self.coefficients.singular)
-        need = self._couple(
-            np.maximum(
-                np.max(hold, axis=0, initial=0.0), np.maximum(self.baseline, self.lower_bounds)
-            )
+        need = self.limits.least_bounds(
+            np.maximum(np.max(hold, axis=0, initial=0.0), self.baseline)
         )
-        over_cap = _relative_excess(need, self.caps)
+        over_cap = self.limits.excess(need)
         if np.any(over_cap > FEASIBILITY_TOLERANCE):
             joint = int(np.argmax(over_cap))
         else:
             joint = int(np.argmax(weights * (need - self.baseline)))
-        config = int(configs[int(np.argmax(hold[:, joint]))]) if configs.size else None
+        config = (
+            int(self.regular_ids[int(np.argmax(hold[:, joint]))]) if self.regular.count else None
+        )
         spent = float(weights @ (need - self.baseline))
         return (
             joint + 1,
@@ -355,11 +523,3 @@ class ConvexSizing:
             f"(configuration {config}); the budget {budget:.6g} cannot cover {spent:.6g} "
             "or a cap is below it",
         )
-
-
-def _relative_excess(need: FloatArray, caps: FloatArray) -> FloatArray:
-    """``(need - cap) / cap`` where a cap is set, ``-inf`` elsewhere."""
-    finite = np.isfinite(caps)
-    excess = np.full(need.shape, -np.inf)
-    excess[finite] = (need[finite] - caps[finite]) / np.maximum(caps[finite], 1e-300)
-    return excess

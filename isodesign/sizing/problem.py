@@ -50,6 +50,8 @@ class SizingProblem:
         shared_motors: Groups of 0-based joints that use one motor type.
         baseline: (n,) the robot's own symmetric bounds [N*m].
         study_dir: The study's folder (files the spec names are relative to it).
+        config_ids: (N,) the study's ``config_id`` of each configuration (messages and tables
+            name configurations by it).
     """
 
     spec: SizingSpec
@@ -63,6 +65,7 @@ class SizingProblem:
     shared_motors: tuple[tuple[int, ...], ...]
     baseline: FloatArray
     study_dir: Path | None = None
+    config_ids: np.ndarray
 
     @classmethod
     def from_spec(
@@ -73,6 +76,7 @@ class SizingProblem:
         *,
         weights: FloatArray | None = None,
         study_dir: str | Path | None = None,
+        config_ids: np.ndarray | None = None,
     ) -> SizingProblem:
         """Check ``spec`` against ``robot`` and ``q`` and build the problem.
 
@@ -85,7 +89,10 @@ class SizingProblem:
                 f"q has {configurations.shape[1]} columns, the robot {robot.dof} joints", key="q"
             )
         spec.check_dof(robot.dof)
-        n = robot.dof
+        n, count = robot.dof, configurations.shape[0]
+        ids = np.arange(count) if config_ids is None else np.asarray(config_ids, dtype=np.int64)
+        if ids.shape != (count,):
+            raise ConfigError(f"{ids.size} config ids for {count} configurations", key="config_ids")
         return cls(
             spec=spec,
             robot=robot,
@@ -98,11 +105,16 @@ class SizingProblem:
             shared_motors=tuple(tuple(j - 1 for j in g) for g in spec.shared_motors),
             baseline=baseline_bounds(robot),
             study_dir=None if study_dir is None else Path(study_dir),
+            config_ids=ids,
         )
 
     @property
     def dof(self) -> int:
         return self.robot.dof
+
+    def index_of(self, config_id: int) -> int:
+        """The row of ``q`` of the configuration named ``config_id``."""
+        return int(np.flatnonzero(self.config_ids == config_id)[0])
 
     def budget(self) -> tuple[float, FloatArray]:
         """The ``max_scale`` budget and the per-joint weights it is spent with (ones: torque)."""

@@ -126,7 +126,7 @@ class SizingResult:
             and "singular" in solution.message
         ):
             assert solution.limiting_config is not None
-            joint = singular_joint(robot, q[solution.limiting_config])
+            joint = singular_joint(robot, q[problem.index_of(solution.limiting_config)])
             solution = replace(
                 solution,
                 limiting_joint=joint,

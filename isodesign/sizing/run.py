@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.sizing.objectives import METHODS, resolve
 from isodesign.sizing.problem import SizingProblem
@@ -21,6 +23,7 @@ def size_design(
     study_dir: str | Path | None = None,
     *,
     weights: FloatArray | None = None,
+    config_ids: np.ndarray | None = None,
 ) -> SizingResult:
     """Size the actuators of ``robot`` to meet ``spec`` at every configuration of ``q``.
 
@@ -30,6 +33,7 @@ def size_design(
         q: (N, n) configurations [rad].
         study_dir: The study's folder (a catalogue's path is relative to it).
         weights: The study's velocity weights, used unless ``spec.velocity_weights`` is set.
+        config_ids: (N,) the study's ``config_id`` of each configuration (default 0..N-1).
 
     Returns:
         The :class:`SizingResult`; infeasible requirements give status ``infeasible`` with the
@@ -38,5 +42,7 @@ def size_design(
     Raises:
         ConfigError: A per-joint list of ``spec`` does not match the robot.
     """
-    problem = SizingProblem.from_spec(spec, robot, q, weights=weights, study_dir=study_dir)
+    problem = SizingProblem.from_spec(
+        spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
+    )
     return resolve(METHODS[spec.method].entry)(problem)
