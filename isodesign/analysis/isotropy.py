@@ -162,9 +162,16 @@ def _same_or_clean(
 
 
 def isotropy_from_normalised(
-    norm: NormalisedTerms, weights: FloatArray | None = None
+    norm: NormalisedTerms,
+    weights: FloatArray | None = None,
+    *,
+    form_extremes: tuple[FloatArray, FloatArray] | None = None,
 ) -> IsotropyBatch:
-    """The isotropic characteristics of already normalised terms (see :func:`isotropy`)."""
+    """The isotropic characteristics of already normalised terms (see :func:`isotropy`).
+
+    ``form_extremes``: the (N, F) ``lambda+``, ``lambda-`` of the un-normalised weighted forms
+    when already known (the sizing's rows), so they are not computed again.
+    """
     singular = norm.singular
     clean = ~singular[:, None]
     linear = np.where(clean[:, :, None], norm.linear, 0.0)
@@ -175,7 +182,10 @@ def isotropy_from_normalised(
 
     a_iso, a_joint = _limited(_ratio(slack, np.linalg.norm(linear, axis=2)))
     b_iso, b_joint = _limited(_ratio(slack, np.linalg.norm(angular, axis=2)))
-    lam_upper, lam_lower = velocity_extremes(norm, weights)
+    if form_extremes is None:
+        lam_upper, lam_lower = velocity_extremes(norm, weights)
+    else:
+        lam_upper, lam_lower = form_extremes[0] / norm.support, form_extremes[1] / norm.support
     lam_upper = np.where(clean, lam_upper, 0.0)
     lam_lower = np.where(clean, lam_lower, 0.0)
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))
@@ -221,6 +231,8 @@ def isotropy(
     lower: FloatArray,
     upper: FloatArray,
     weights: FloatArray | None = None,
+    *,
+    form_extremes: tuple[FloatArray, FloatArray] | None = None,
 ) -> IsotropyBatch:
     """Isotropic accelerations, sustainable speed and condition numbers at N configurations.
 
@@ -230,6 +242,8 @@ def isotropy(
         upper: Joint-side upper torque bounds [N*m], (n,) or (N, n).
         weights: Diagonal of the velocity weight ``W`` over ``[vx, vy, vz, wx, wy, wz]``
             (default identity, as the paper).
+        form_extremes: The weighted forms' extreme eigenvalues, if already known
+            (:func:`isotropy_from_normalised`).
 
     Returns:
         The :class:`IsotropyBatch`.
@@ -237,4 +251,6 @@ def isotropy(
     Raises:
         ConfigError: Invalid bounds or weights.
     """
-    return isotropy_from_normalised(normalise(op, lower, upper), weights)
+    return isotropy_from_normalised(
+        normalise(op, lower, upper), weights, form_extremes=form_extremes
+    )

@@ -51,10 +51,9 @@ def output_directory(study: Study, out: Path | None) -> Path:
 def _violations(study: Study, result: StudyResult) -> list[str]:
     lines = []
     if result.sizing is not None and result.sizing.robot is None:
-        lines.append(
-            f"sizing found no design: status {result.sizing.status}: "
-            f"{getattr(result.sizing, 'message', '')}"
-        )
+        from isodesign.sizing.summary import reasons
+
+        lines += reasons(result.sizing)
     if result.requirements is not None:
         lines += format_violations(result.requirements, study_configuration_text(study))
     return lines
@@ -224,6 +223,11 @@ def run(
 
             print("selected drives (bom.csv):")
             print(bom_text(result.sizing.tables["bom"], result.sizing.manifest))
+        if result.sizing is not None:
+            from isodesign.sizing.summary import terminal_lines
+
+            for line in terminal_lines(result.sizing):
+                print(line)
         if result.requirements is not None and result.requirements.passed:
             print(
                 "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)

@@ -351,7 +351,10 @@ class ConvexSizing:
                 message,
                 joint=joint,
                 config=config,
-                details={"proof": "closed form: the least bound of the joint is above its cap"},
+                details={
+                    "proof": "closed form: the least bound of the joint is above its cap",
+                    "least_bounds": least.tolist(),
+                },
             )
 
         def prepare():

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pandas as pd
 
 from isodesign.sizing.convex import ConvexSizing
@@ -34,9 +35,10 @@ def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
 def size_convex(problem: SizingProblem) -> SizingResult:
     """Size ``problem`` with the convex method (see the module docstring)."""
     started = time.perf_counter()
-    coefficients = requirement_coefficients(
-        operational_terms(problem.robot, problem.q), problem.weights
-    )
+    op = operational_terms(problem.robot, problem.q)
+    problem, keep = problem.excluding(op.jacobian_conditioning)
+    op = op if np.all(keep) else op.take(np.flatnonzero(keep))
+    coefficients = requirement_coefficients(op, problem.weights)
     sizing = ConvexSizing.from_problem(problem, coefficients)
     solution = objective_form("convex", problem.spec.objective)(sizing, problem)
     tables: dict[str, pd.DataFrame] = {}
@@ -51,4 +53,5 @@ def size_convex(problem: SizingProblem) -> SizingResult:
         started=started,
         tables=tables,
         reference_levels=problem.levels,
+        known=(op, coefficients),
     )

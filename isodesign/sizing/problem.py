@@ -7,7 +7,7 @@ own bounds and the requirement levels.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +52,7 @@ class SizingProblem:
         study_dir: The study's folder (files the spec names are relative to it).
         config_ids: (N,) the study's ``config_id`` of each configuration (messages and tables
             name configurations by it).
+        excluded_ids: The ``config_id`` of the configurations ``sizing.exclude`` left out.
     """
 
     spec: SizingSpec
@@ -66,6 +67,7 @@ class SizingProblem:
     baseline: FloatArray
     study_dir: Path | None = None
     config_ids: np.ndarray
+    excluded_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @classmethod
     def from_spec(
@@ -116,6 +118,32 @@ class SizingProblem:
         """The row of ``q`` of the configuration named ``config_id``."""
         return int(np.flatnonzero(self.config_ids == config_id)[0])
 
+    def excluding(self, conditioning: FloatArray) -> tuple[SizingProblem, np.ndarray]:
+        """The problem without the configurations ``sizing.exclude`` leaves out, and the mask of
+        those kept, from (N,) ``sigma_min / sigma_max`` of J."""
+        keep = np.ones(self.q.shape[0], dtype=bool)
+        if self.spec.exclude is not None:
+            with np.errstate(divide="ignore"):
+                kappa = np.where(conditioning > 0, 1.0 / conditioning, np.inf)
+            keep = kappa <= self.spec.exclude.kappa_J_above
+        if np.all(keep):
+            return self, keep
+        if not np.any(keep):
+            raise ConfigError(
+                f"leaves out all {keep.size} configurations (the smallest kappa(J) is "
+                f"{float(np.min(kappa)):.4g})",
+                key="sizing.exclude.kappa_J_above",
+            )
+        return (
+            replace(
+                self,
+                q=self.q[keep],
+                config_ids=self.config_ids[keep],
+                excluded_ids=np.concatenate([self.excluded_ids, self.config_ids[~keep]]),
+            ),
+            keep,
+        )
+
     def budget(self) -> tuple[float, FloatArray]:
         """The ``max_scale`` budget and the per-joint weights it is spent with (ones: torque)."""
         budget = self.spec.budget
@@ -128,14 +156,19 @@ class SizingProblem:
 
     def manifest(self, method: str, solver: str) -> dict[str, object]:
         """The problem's entries of run.json."""
-        return {
+        levels = self.levels
+        data: dict[str, object] = {
             "method": method,
             "objective": self.spec.objective,
             "solver": solver,
-            "requirements": {
-                "a_iso": self.levels.a,
-                "b_iso": self.levels.b,
-                "e_max": self.levels.e,
-            },
+            "requirements": {"a_iso": levels.a, "b_iso": levels.b, "e_max": levels.e},
             "configurations": int(self.q.shape[0]),
+            "caps": [None if not np.isfinite(c) else float(c) for c in self.caps],
         }
+        if self.spec.exclude is not None:
+            data["excluded"] = {
+                "kappa_J_above": self.spec.exclude.kappa_J_above,
+                "count": int(self.excluded_ids.size),
+                "config_ids": [int(i) for i in self.excluded_ids],
+            }
+        return data

@@ -9,10 +9,12 @@ import numpy as np
 import pandas as pd
 
 from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.comparison import compare_designs
 from isodesign.sizing.design import sized_robot
+from isodesign.sizing.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.singular import singular_joint
 from isodesign.sizing.solution import FOUND, ConvexSolution
 from isodesign.sizing.table import design_table
@@ -61,6 +63,8 @@ class SizingResult:
         limiting_config: 0-based configuration responsible for infeasibility, if known.
         verification: The re-analysis of the sized design (None without a solution).
         tables: Extra tables by name (``pareto``, ``comparison``).
+        drivers: Per joint, the configuration that sets its bound (None without a solution).
+        warnings: What the designer should know (near-singular configurations dominating).
     """
 
     status: str
@@ -79,6 +83,8 @@ class SizingResult:
     limiting_config: int | None = None
     verification: Verification | None = None
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    drivers: Drivers | None = None
+    warnings: tuple[str, ...] = ()
 
     @property
     def found(self) -> bool:
@@ -95,6 +101,7 @@ class SizingResult:
         tables: dict[str, pd.DataFrame] | None = None,
         motors: MotorChoice | None = None,
         reference_levels: RequirementLevels | None = None,
+        known: tuple[OperationalTerms, RequirementCoefficients] | None = None,
     ) -> SizingResult:
         """Re-verify ``solution`` by re-analysis, count binding configurations, build tables.
 
@@ -106,6 +113,8 @@ class SizingResult:
             tables: Extra tables (``pareto`` ...), completed here with ``comparison``.
             motors: The NLP's motors and gears (None: the robot's own).
             reference_levels: The levels the comparison table scales (default the solution's).
+            known: The terms and coefficients at ``problem.q`` with the robot's own inertias,
+                reused by the re-verification when the design keeps them (``motors`` None).
         """
         robot, q, n = problem.robot, problem.q, problem.dof
         motors = MotorChoice() if motors is None else motors
@@ -175,8 +184,19 @@ class SizingResult:
             rotor_inertia=rotors,
             carried_mass=motors.carried_mass,
         )
-        verification = verify_design(design, q, solution.levels, weights=problem.weights)
+        verification = verify_design(
+            design,
+            q,
+            solution.levels,
+            weights=problem.weights,
+            known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
+        )
         tolerance = problem.spec.binding_tolerance
+        required = solution.torque_bound * (1.0 - verification.margin)
+        drivers = driving_configurations(required, verification.conditioning, problem.config_ids)
+        exclude = problem.spec.exclude
+        warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
+        warnings = () if warning is None else (warning,)
         binding = np.sum(verification.margin <= tolerance, axis=0).astype(int)
         status, message = solution.status, solution.message
         if not verification.met:
@@ -191,6 +211,8 @@ class SizingResult:
             message=message,
             verified=bool(verification.met),
             worst_relative_margin=verification.worst_margin,
+            drivers=drivers.to_manifest(),
+            warnings=list(warnings),
             total_time_s=time.perf_counter() - started,
         )
         if problem.spec.compare_with_scale is not None:
@@ -217,6 +239,7 @@ class SizingResult:
             at_variable_limit=limited,
             above_nominal=problem.spec.budget is not None,
             tolerance=tolerance,
+            drivers=drivers,
         )
         return cls(
             status=status,
@@ -226,5 +249,7 @@ class SizingResult:
             manifest=manifest,
             message=message,
             verification=verification,
+            drivers=drivers,
+            warnings=warnings,
             **common,
         )

@@ -10,6 +10,7 @@ Example::
       caps: [200, 300, 150, null, null, null]               # joint side [N*m]
       shared_motors: [[4, 5, 6]]  # one motor type: equal motor-side bounds
       budget: {kind: torque, match_scale: [1, 1.15, 1.15, 1, 1, 1]}   # max_scale only
+      exclude: {kappa_J_above: 1000}   # leave out near-singular configurations
 
 Joint lists have one entry per joint (checked against the robot in
 :func:`isodesign.sizing.run.size_design`); joints in ``shared_motors`` are numbered from 1.
@@ -86,6 +87,18 @@ class ParetoSpec(_Strict):
     scales: list[PositiveFloat] = Field(min_length=1)
 
 
+class ExcludeSpec(_Strict):
+    """Configurations left out of the sizing (recorded in run.json).
+
+    Attributes:
+        kappa_J_above: Leave out configurations whose ``kappa(J) = sigma_max / sigma_min`` of
+            the Jacobian is above this (near-singular ones, where isotropy asks for torque
+            growing like ``kappa(J)``).
+    """
+
+    kappa_J_above: float = Field(gt=1.0)
+
+
 class NlpSpec(_Strict):
     """Options of the nonlinear (CasADi + IPOPT) sizing.
 
@@ -132,6 +145,7 @@ class SizingSpec(_Strict):
     pareto: ParetoSpec | None = None
     compare_with_scale: list[PositiveFloat] | None = None
     binding_tolerance: float = Field(default=1e-6, gt=0.0, lt=1.0)
+    exclude: ExcludeSpec | None = None
     nlp: NlpSpec = NlpSpec()
     catalogue: str | CatalogueFiles | None = None
     allowed: dict[int, list[str]] | None = None

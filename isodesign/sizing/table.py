@@ -1,5 +1,9 @@
 """``sizing.csv`` and its companions: the columns, the table of a design, the one writer.
 
+Per joint: the bound and motor, how many configurations bind it, caps and lower bounds, and the
+configuration with its largest requirement (``binding_config``, a study ``config_id``) with
+``kappa(J)`` there and that requirement over the joint's median.
+
 ``sizing.csv`` has one row per joint of the sized design. A sizing that found no design
 writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
 and on the terminal. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
@@ -15,6 +19,7 @@ import pandas as pd
 
 from isodesign.atomic import atomic_write_csv
 from isodesign.description.robot import FloatArray
+from isodesign.sizing.drivers import Drivers
 
 SIZING_COLUMNS = (
     "joint",
@@ -34,6 +39,9 @@ SIZING_COLUMNS = (
     "nominal_torque_bound [N*m]",
     "added_torque [N*m]",
     "worst_margin [-]",
+    "binding_config",
+    "kappa_J_at_binding [-]",
+    "binding_over_median [-]",
 )
 """The columns of ``sizing.csv``, in order."""
 SIZING_FILE = "sizing.csv"
@@ -55,6 +63,7 @@ def design_table(
     at_variable_limit: np.ndarray,
     above_nominal: bool,
     tolerance: float,
+    drivers: Drivers,
 ) -> pd.DataFrame:
     """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
     whose bounds never go below the robot's own)."""
@@ -81,6 +90,9 @@ def design_table(
         "nominal_torque_bound [N*m]": nominal,
         "added_torque [N*m]": bound - nominal,
         "worst_margin [-]": np.min(margin, axis=0),
+        "binding_config": drivers.config,
+        "kappa_J_at_binding [-]": drivers.kappa,
+        "binding_over_median [-]": drivers.over_median,
     }
     assert tuple(columns) == SIZING_COLUMNS
     return pd.DataFrame(columns)

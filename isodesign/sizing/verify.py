@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.requirements import (
+    RequirementCoefficients,
     RequirementLevels,
     operational_terms,
     requirement_coefficients,
@@ -35,6 +37,7 @@ class Verification:
         status: (N,) analysis status per configuration.
         levels: The requirement levels checked.
         tolerance: Relative tolerance [-].
+        conditioning: (N,) ``sigma_min / sigma_max`` of J (``1 / kappa(J)``).
     """
 
     margin: FloatArray
@@ -44,6 +47,7 @@ class Verification:
     status: np.ndarray
     levels: RequirementLevels
     tolerance: float
+    conditioning: FloatArray
 
     @property
     def worst_margin(self) -> float:
@@ -76,18 +80,33 @@ def verify_design(
     *,
     weights: FloatArray | None = None,
     tolerance: float = VERIFY_TOLERANCE,
+    known: tuple[OperationalTerms, RequirementCoefficients] | None = None,
 ) -> Verification:
-    """Re-analyse ``robot`` (the sized design) at ``q`` against ``levels``."""
+    """Re-analyse ``robot`` (the sized design) at ``q`` against ``levels``.
+
+    ``known``: the operational terms and requirement coefficients at ``q`` when the design
+    keeps the inertias they were computed with (only its bounds differ), so neither the
+    dynamics nor the velocity forms' eigenvalues are computed again.
+    """
     from isodesign.analysis.isotropy import isotropy
 
-    op = operational_terms(robot, q)
-    coefficients = requirement_coefficients(op, weights)
+    if known is None:
+        op = operational_terms(robot, q)
+        coefficients = requirement_coefficients(op, weights)
+    else:
+        op, coefficients = known
     upper, lower = robot.torque_upper, -robot.torque_lower
     margin = np.minimum(
         (upper - coefficients.required_upper(levels)) / upper,
         (lower - coefficients.required_lower(levels)) / lower,
     )
-    batch = isotropy(op, robot.torque_lower, robot.torque_upper, weights)
+    batch = isotropy(
+        op,
+        robot.torque_lower,
+        robot.torque_upper,
+        weights,
+        form_extremes=(coefficients.velocity_upper, coefficients.velocity_lower),
+    )
     return Verification(
         margin=margin,
         a_iso=np.asarray(batch.a_iso, dtype=float),
@@ -96,4 +115,5 @@ def verify_design(
         status=np.asarray(batch.status),
         levels=levels,
         tolerance=tolerance,
+        conditioning=np.asarray(op.jacobian_conditioning, dtype=float),
     )

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from isodesign.analysis.status import defined_codes
 from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import face_labels
-from isodesign.study.loader import Study, study_configuration_text
+from isodesign.study.loader import SIZED_VARIANT, Study, study_configuration_text
 from isodesign.study.requirements import UNITS, format_violations
 
 if TYPE_CHECKING:
@@ -134,10 +134,9 @@ def render_report(
         if failures:
             lines += ["", "```", *failures, "```"]
     if result.sizing is not None:
-        lines += ["", "## Sizing", "", f"Status: `{result.sizing.status}`."]
-        message = getattr(result.sizing, "message", "")
-        if message:
-            lines += ["", message]
+        from isodesign.sizing.summary import markdown_lines
+
+        lines += ["", "## Sizing", "", *markdown_lines(result.sizing)]
         if "bom" in getattr(result.sizing, "tables", {}):
             from isodesign.sizing.catalogue.bom import bom_text
 
@@ -149,8 +148,11 @@ def render_report(
                 bom_text(result.sizing.tables["bom"], result.sizing.manifest),
                 "```",
             ]
-        elif "sizing" in result.files:
-            lines.append("The sized design is in `sizing.csv` and analysed as variant `sized`.")
+        elif "sizing" in result.files and SIZED_VARIANT in summaries:
+            lines += [
+                "",
+                f"The sized design is in `sizing.csv` and analysed as variant `{SIZED_VARIANT}`.",
+            ]
     lines += ["", "## Plots", ""]
     if not result.plots:
         lines.append("No plots.")

@@ -1,0 +1,142 @@
+"""What a designer reads of a sizing: the sized table, or every reason there is none.
+
+Used by the terminal summary of ``isodesign run`` and by report.md, from the result's table
+(``sizing.csv``) and manifest (run.json's ``sizing``), so both say the same thing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+SIZED_HEADER = (
+    "joint",
+    "bound [N*m]",
+    "change",
+    "binding config",
+    "kappa(J) there",
+    "x median",
+    "at cap",
+)
+
+
+def _number(value: float) -> str:
+    return "n/a" if not np.isfinite(value) else f"{value:.4g}"
+
+
+def _change(before: float, after: float) -> str:
+    if before <= 0 or not np.isfinite(after):
+        return "n/a"
+    return f"{100.0 * (after / before - 1.0):+.3g} %"
+
+
+def sized_rows(result: Any) -> list[tuple[str, ...]]:
+    """One row of :data:`SIZED_HEADER` per joint of a found design (empty without one)."""
+    table = getattr(result, "table", None)
+    needed = {"torque_bound [N*m]", "nominal_torque_bound [N*m]", "at_cap", "binding_config"}
+    if getattr(result, "robot", None) is None or table is None or not needed <= set(table):
+        return []
+    rows = []
+    for _, row in table.iterrows():
+        before, after = float(row["nominal_torque_bound [N*m]"]), float(row["torque_bound [N*m]"])
+        cap = row.get("cap [N*m]", np.nan)
+        at_cap = f"yes ({_number(float(cap))})" if bool(row["at_cap"]) else "no"
+        rows.append(
+            (
+                str(int(row["joint"])),
+                f"{_number(before)} -> {_number(after)}",
+                _change(before, after),
+                str(int(row["binding_config"])),
+                _number(float(row.get("kappa_J_at_binding [-]", np.nan))),
+                _number(float(row.get("binding_over_median [-]", np.nan))),
+                at_cap,
+            )
+        )
+    return rows
+
+
+def headline(result: Any) -> str:
+    """``sizing (convex, min_cost): optimal, re-verified at N configurations``."""
+    manifest = getattr(result, "manifest", {}) or {}
+    method = manifest.get("method", "?")
+    objective = manifest.get("objective", "?")
+    status = getattr(result, "status", manifest.get("status", "?"))
+    text = f"sizing ({method}, {objective}): {status}"
+    if manifest.get("verified"):
+        text += f", re-verified at {manifest.get('configurations')} configurations"
+    excluded = manifest.get("excluded")
+    if isinstance(excluded, dict):
+        text += (
+            f"; {excluded['count']} configuration(s) with kappa(J) > "
+            f"{excluded['kappa_J_above']:g} left out"
+        )
+    if manifest.get("scale") is not None:
+        text += f"; requirement scale t = {float(manifest['scale']):.6g}"
+    return text
+
+
+def reasons(result: Any) -> list[str]:
+    """Every reason a sizing found no design (empty when it found one)."""
+    if getattr(result, "robot", None) is not None:
+        return []
+    manifest = getattr(result, "manifest", {}) or {}
+    lines = [f"sizing found no design: status {getattr(result, 'status', '?')}"]
+    message = manifest.get("message") or getattr(result, "message", "")
+    if message:
+        lines.append(f"  {message}")
+    if manifest.get("proof"):
+        lines.append(f"  proof: {manifest['proof']}")
+    least, caps = manifest.get("least_bounds"), manifest.get("caps")
+    if isinstance(least, list) and isinstance(caps, list):
+        for joint, (need, cap) in enumerate(zip(least, caps, strict=True), 1):
+            if cap is not None and need > cap:
+                lines.append(
+                    f"  joint {joint} needs {need:.6g} N*m, above its cap of {cap:.6g} N*m"
+                )
+    for attempt in manifest.get("lp_attempts", []) or []:
+        lines.append(
+            f"  tried: LP on {attempt['rows']} rows -> Clarabel {attempt['clarabel_status']}"
+        )
+    warm = manifest.get("warm_start")
+    if isinstance(warm, dict):
+        lines.append(f"  convex warm start (robot's own motors and gears): {warm.get('status')}")
+    if manifest.get("ipopt_status"):
+        lines.append(
+            f"  IPOPT: {manifest['ipopt_status']} after {manifest.get('rounds', '?')} round(s)"
+        )
+    return lines
+
+
+def text_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str]:
+    """Aligned plain-text lines."""
+    widths = [max(len(r[i]) for r in (header, *rows)) for i in range(len(header))]
+    return ["  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)).rstrip()
+            for r in (header, *rows)]  # fmt: skip
+
+
+def terminal_lines(result: Any) -> list[str]:
+    """The terminal summary of a found design: headline, sized table, warnings."""
+    rows = sized_rows(result)
+    if not rows:
+        return []
+    lines = [headline(result), *("  " + line for line in text_table(SIZED_HEADER, rows))]
+    lines += [f"warning: {w}" for w in getattr(result, "warnings", ())]
+    return lines
+
+
+def markdown_lines(result: Any) -> list[str]:
+    """The report's sizing section body (status, sized table or reasons, warnings)."""
+    lines = [headline(result) + ".", ""]
+    rows = sized_rows(result)
+    if rows:
+        lines += [
+            "| " + " | ".join(SIZED_HEADER) + " |",
+            "|" + "---|" * len(SIZED_HEADER),
+            *("| " + " | ".join(row) + " |" for row in rows),
+        ]
+    elif getattr(result, "robot", None) is None:
+        lines += ["```", *reasons(result), "```"]
+    for warning in getattr(result, "warnings", ()):
+        lines += ["", f"**Warning:** {warning}"]
+    return lines
