@@ -42,10 +42,11 @@ from isodesign.sizing.closed_form import FEASIBILITY_TOLERANCE, JointLimits, lar
 from isodesign.sizing.problem import SizingProblem, joint_values
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.rows import (
-    UPPER,
     RowSet,
     envelope_rows,
     largest_requirement,
+    row_terms,
+    row_units,
     violated_rows,
 )
 from isodesign.sizing.solution import ConvexSolution
@@ -204,35 +205,13 @@ class ConvexSizing:
             self._directions.add(direction)
             self.rows = self.rows.union(envelope_rows(self.regular, levels))
 
-    def _row_terms(self) -> dict[str, FloatArray]:
-        """Per candidate row: the joint and the constant coefficients of its requirement."""
-        c, r = self.regular, self.rows
-        upper = r.face == UPPER
-        index = (r.config, r.joint)
-        return {
-            "joint": r.joint,
-            "gravity": np.where(upper, 1.0, -1.0) * c.gravity[index],
-            "linear": c.linear[index],
-            "angular": c.angular[index],
-            "velocity": np.where(upper, c.velocity_upper[index], c.velocity_lower[index]),
-        }
-
-    def _unit(self, terms: dict[str, FloatArray], levels: RequirementLevels) -> FloatArray:
-        """Per joint, its largest candidate requirement [N*m] (and bound floors): rows divided
-        by it have O(1) coefficients however many decades the requirements span."""
-        size = (
-            np.abs(terms["gravity"])
-            + levels.a * terms["linear"]
-            + levels.b * terms["angular"]
-            + levels.e2 * terms["velocity"]
+    def _floors(self) -> FloatArray:
+        floors = (
+            self.lower_bounds
+            if self.baseline is None
+            else np.maximum(self.lower_bounds, self.baseline)
         )
-        unit = np.zeros(self.n)
-        np.maximum.at(unit, terms["joint"], size)
-        unit = np.maximum(unit, self.lower_bounds)
-        if self.baseline is not None:
-            unit = np.maximum(unit, self.baseline)
-        top = float(np.max(unit, initial=0.0))
-        return np.maximum(unit, 1e-9 * top) if top > 0 else np.ones(self.n)
+        return floors
 
     def _common_constraints(self, x: cp.Variable, u: FloatArray) -> list[cp.Constraint]:
         """Lower bounds, caps and shared motors on ``tau = u x``, each row divided by its
@@ -251,8 +230,8 @@ class ConvexSizing:
     def _build_min_cost(
         self, levels: RequirementLevels
     ) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
-        terms = self._row_terms()
-        u = self._unit(terms, levels)
+        terms = row_terms(self.regular, self.rows)
+        u = row_units(terms, levels, self._floors())
         x = cp.Variable(self.n, name="torque_bound_over_unit")
         tau = cp.multiply(u, x)
         a = cp.Parameter(nonneg=True, name="a")
@@ -275,8 +254,8 @@ class ConvexSizing:
 
     def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
         assert self.baseline is not None
-        terms = self._row_terms()
-        u = self._unit(terms, levels)
+        terms = row_terms(self.regular, self.rows)
+        u = row_units(terms, levels, self._floors())
         x = cp.Variable(self.n, name="torque_bound_over_unit")
         tau = cp.multiply(u, x)
         t = cp.Variable(nonneg=True, name="scale")

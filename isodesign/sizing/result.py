@@ -192,8 +192,9 @@ class SizingResult:
             known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
         )
         tolerance = problem.spec.binding_tolerance
-        required = solution.torque_bound * (1.0 - verification.margin)
-        drivers = driving_configurations(required, verification.conditioning, problem.config_ids)
+        drivers = driving_configurations(
+            verification.required, verification.conditioning, problem.config_ids
+        )
         exclude = problem.spec.exclude
         warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
         warnings = () if warning is None else (warning,)

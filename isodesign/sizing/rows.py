@@ -130,3 +130,36 @@ def violated_rows(
     violated = need > bound * (1 + tolerance) + tolerance * np.max(np.abs(bound), initial=0.0)
     joints = np.flatnonzero(violated)
     return RowSet(config[joints], joints.astype(np.int64), face[joints])
+
+
+def row_terms(coefficients: RequirementCoefficients, rows: RowSet) -> dict[str, FloatArray]:
+    """Per row: its joint and the constant coefficients of its requirement (gravity with the
+    face's sign, linear, angular, the face's velocity extreme)."""
+    upper = rows.face == UPPER
+    index = (rows.config, rows.joint)
+    return {
+        "joint": rows.joint,
+        "gravity": np.where(upper, 1.0, -1.0) * coefficients.gravity[index],
+        "linear": coefficients.linear[index],
+        "angular": coefficients.angular[index],
+        "velocity": np.where(
+            upper, coefficients.velocity_upper[index], coefficients.velocity_lower[index]
+        ),
+    }
+
+
+def row_units(
+    terms: dict[str, FloatArray], levels: RequirementLevels, floors: FloatArray
+) -> FloatArray:
+    """Per joint, its largest row requirement [N*m] (at least ``floors``): rows divided by it
+    have O(1) coefficients however many decades the requirements span."""
+    size = (
+        np.abs(terms["gravity"])
+        + levels.a * terms["linear"]
+        + levels.b * terms["angular"]
+        + levels.e2 * terms["velocity"]
+    )
+    unit = np.maximum(np.zeros(floors.size), floors)
+    np.maximum.at(unit, terms["joint"], size)
+    top = float(np.max(unit, initial=0.0))
+    return np.maximum(unit, 1e-9 * top) if top > 0 else np.ones(floors.size)

@@ -38,6 +38,7 @@ class Verification:
         levels: The requirement levels checked.
         tolerance: Relative tolerance [-].
         conditioning: (N,) ``sigma_min / sigma_max`` of J (``1 / kappa(J)``).
+        required: (N, n) smallest symmetric bound meeting ``levels`` [N*m] (its larger face).
     """
 
     margin: FloatArray
@@ -48,6 +49,7 @@ class Verification:
     levels: RequirementLevels
     tolerance: float
     conditioning: FloatArray
+    required: FloatArray
 
     @property
     def worst_margin(self) -> float:
@@ -116,4 +118,5 @@ def verify_design(
         levels=levels,
         tolerance=tolerance,
         conditioning=np.asarray(op.jacobian_conditioning, dtype=float),
+        required=coefficients.required_symmetric(levels),
     )

@@ -72,6 +72,7 @@ def _size(study: Study) -> SizingResult | None:
         block.q[block.in_limits],
         study.path.parent,
         weights=study.weights,
+        config_ids=np.flatnonzero(block.in_limits),
     )
 
 
