@@ -32,8 +32,11 @@ def _change(before: float, after: float) -> str:
 
 
 def sized_rows(result: Any) -> list[tuple[str, ...]]:
-    """One row of :data:`SIZED_HEADER` per joint of a found design (empty without one)."""
+    """One row of :data:`SIZED_HEADER` per joint of a found design (empty without one, and for a
+    catalogue selection, whose bill of materials says the same per part)."""
     table = getattr(result, "table", None)
+    if "bom" in getattr(result, "tables", {}):
+        return []
     needed = {"torque_bound [N*m]", "nominal_torque_bound [N*m]", "at_cap", "binding_config"}
     if getattr(result, "robot", None) is None or table is None or not needed <= set(table):
         return []
@@ -117,10 +120,12 @@ def text_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str
 
 def terminal_lines(result: Any) -> list[str]:
     """The terminal summary of a found design: headline, sized table, warnings."""
-    rows = sized_rows(result)
-    if not rows:
+    if getattr(result, "robot", None) is None:
         return []
-    lines = [headline(result), *("  " + line for line in text_table(SIZED_HEADER, rows))]
+    rows = sized_rows(result)
+    lines = [headline(result)]
+    if rows:
+        lines += ["  " + line for line in text_table(SIZED_HEADER, rows)]
     lines += [f"warning: {w}" for w in getattr(result, "warnings", ())]
     return lines
 
