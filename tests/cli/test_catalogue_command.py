@@ -141,12 +141,12 @@ def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(t
     assert done.returncode == 1, done.stderr
     assert "Traceback" not in done.stderr
     assert re.search(
-        r"status infeasible: no combination of the allowed parts meets the requirements: "
+        r"status infeasible\n  no combination of the allowed parts meets the requirements: "
         r"joint \d .*needs [\d.]+ N\*m at configuration 0 and gives [\d.]+ N\*m \(short by",
         done.stderr,
     ), done.stderr
     report = (tmp_path / "o" / "report.md").read_text()
-    assert "Status: `infeasible`" in report and "short by" in report
+    assert "sizing (catalogue, min_mass): infeasible." in report and "short by" in report
 
 
 def test_selection_prints_the_bom(tmp_path, capsys):
