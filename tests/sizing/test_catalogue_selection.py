@@ -16,6 +16,7 @@ from catalogue_support import (
 from conftest import regular_configurations
 from robot_support import random_arm
 
+from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.problem import requirement_levels
 from isodesign.sizing.run import size_design
@@ -140,6 +141,11 @@ def test_no_combination_is_infeasible_naming_joint_configuration_and_shortfall(
     assert "joint 6" in result.message and "J6-2" in result.message
     assert f"configuration {result.limiting_config}" in result.message
     assert "short by" in result.message
+    # the stated shortfall is real: joint 6 with the closest part (J6-2, the strongest of the
+    # three, nothing carried) needs more than it has at the named configuration (re-analysis)
+    need = nominal_requirement(puma, puma_q[[result.limiting_config]], levels)
+    strongest = load_actuators(path).parts[-1]
+    assert strongest.name == "J6-2" and need[5] > strongest.torque_bound
 
 
 def test_a_search_stopped_by_its_node_limit_is_not_infeasible(puma, puma_q, tmp_path):
