@@ -81,7 +81,7 @@ def joint_speeds_pinocchio(
 
 def seeded_catalogue(
     directory: Path, robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
-    seed: int, per_joint: int,
+    seed: int, per_joint: int, inertia: tuple[float, float] = (0.02, 0.4),
 ) -> tuple[Path, dict[int, list[str]]]:  # fmt: skip
     """A catalogue with ``per_joint`` parts for each joint around its nominal requirement
     (some too weak, some too slow), and the ``allowed`` map that gives each joint its own."""
@@ -94,7 +94,7 @@ def seeded_catalogue(
         for k in range(per_joint):
             name = f"J{j + 1}-{k}"
             ratio = float(rng.choice([50, 80, 100, 120]))
-            reflected = rng.uniform(0.02, 0.4) * (1.0 if j < 3 else 0.2)
+            reflected = rng.uniform(*inertia) * (1.0 if j < 3 else 0.2)
             rows.append([
                 name, "test", need[j] * rng.uniform(0.9, 2.5),
                 speed[j] * rng.choice([0.8, 1.5, 3.0]) + 1e-3, ratio, reflected / ratio**2,

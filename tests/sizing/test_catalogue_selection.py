@@ -232,3 +232,29 @@ def test_selection_equals_enumeration_with_velocity_weights(puma, tmp_path):
     assert choice is not None and feasible > 0
     assert result.status == "optimal" and chosen_parts(result) == choice
     assert result.objective == pytest.approx(best, rel=1e-12)
+
+
+def test_selection_equals_enumeration_on_the_ur5(tmp_path):
+    import warnings
+    from pathlib import Path
+
+    from isodesign.description import load_robot
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the notice that the URDF arm states no drives
+        robot = load_robot(
+            Path(__file__).resolve().parents[2] / "studies" / "examples" / "robots" / "ur5.yaml"
+        )
+    q = well_conditioned(robot, 10, seed=31)
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    # the URDF states no rotor inertia: parts with small reflected inertias, as its wrists need
+    path, allowed = seeded_catalogue(
+        tmp_path, robot, q, levels, 35, per_joint=3, inertia=(0.001, 0.02)
+    )
+    result = size_design(catalogue_spec(path, allowed), robot, q)
+    best, choice, feasible = enumerate_selections(
+        robot, q, levels, options_of(path, allowed, 6), carries_masses=True, objective="min_mass"
+    )
+    assert choice is not None and feasible > 0
+    assert result.status == "optimal" and chosen_parts(result) == choice
+    assert result.objective == pytest.approx(best, rel=1e-12)
