@@ -10,6 +10,7 @@ import argparse
 import time
 import warnings
 
+import cvxpy as cp
 import numpy as np
 
 from isodesign.description import load_robot
@@ -33,6 +34,46 @@ def configurations(robot, count: int, seed: int) -> np.ndarray:
     q = rng.uniform(limits[:, 0], limits[:, 1], size=(3 * count, robot.dof))
     op = operational_terms(robot, q)
     return q[np.flatnonzero(op.jacobian_conditioning > MIN_CONDITIONING)[:count]]
+
+
+def full_lp(coefficients, levels: RequirementLevels) -> tuple[float, str, np.ndarray | None]:
+    """The straightforward LP over every row (bounds scaled by their median requirement):
+    (build + solve time [s], Clarabel's status, bounds)."""
+    start = time.perf_counter()
+    c, n = coefficients, coefficients.dof
+    typical = np.abs(c.gravity) + c.linear + c.angular + c.velocity_upper + c.velocity_lower
+    unit = np.maximum(np.median(typical, axis=0), 1e-9)
+    x = cp.Variable(n)
+    rows = np.ones((c.count, 1)) @ cp.reshape(x, (1, n), order="C")
+    constraints = [
+        x >= 0,
+        rows >= (c.gravity + c.dynamic_upper(levels)) / unit,
+        rows >= (-c.gravity + c.dynamic_lower(levels)) / unit,
+    ]
+    problem = cp.Problem(cp.Minimize(unit @ x), constraints)
+    try:
+        problem.solve(solver=cp.CLARABEL)
+    except cp.SolverError as error:
+        return time.perf_counter() - start, f"error: {error}", None
+    bound = None if x.value is None else np.asarray(x.value) * unit
+    return time.perf_counter() - start, str(problem.status), bound
+
+
+def compare_with_full_lp(robot, q: np.ndarray, label: str) -> None:
+    levels = RequirementLevels(REQUIREMENTS["a_iso"], REQUIREMENTS["b_iso"], REQUIREMENTS["e_max"])
+    coefficients = requirement_coefficients(operational_terms(robot, q))
+    start = time.perf_counter()
+    mine = ConvexSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(levels)
+    candidate = time.perf_counter() - start
+    full, status, bound = full_lp(coefficients, levels)
+    gap = "n/a" if bound is None else f"{np.max(np.abs(bound / mine.torque_bound - 1)):.1e}"
+    print(f"min_cost LP, {label}: {len(q)} configurations, {12 * len(q)} rows")
+    print(
+        f"  candidate rows          {candidate:8.3f} s  ({mine.status}, "
+        f"{mine.details.get('lp_rows')} rows, {mine.details.get('fallback') or 'LP'})"
+    )
+    print(f"  full LP (cvxpy)         {full:8.3f} s  ({status}); ratio {full / candidate:.1f}x")
+    print(f"  max relative difference of the bounds {gap}")
 
 
 def bench_convex(robot, q: np.ndarray) -> None:
@@ -69,6 +110,8 @@ def bench_convex(robot, q: np.ndarray) -> None:
         f"  max_scale build + solve {max_scale:8.3f} s  ({budget.status}, t = {budget.scale:.4g})"
     )
     print(f"  size_design end to end  {end_to_end:8.3f} s  ({result.status}, re-verified)")
+    m = result.manifest
+    print(f"  LP rows used            {m['lp_rows']} of {m['full_rows']}")
     print(f"  max relative gap to the closed form {closed:.2e}")
 
 
@@ -104,7 +147,13 @@ def main() -> None:
         warnings.simplefilter("ignore")
         robot = load_robot("puma560", tool=[0.0, 0.0, 0.1524])
     operational_terms(robot, np.zeros((1, robot.dof)) + 0.3)  # compile / load the cache once
-    bench_convex(robot, configurations(robot, args.convex, seed=1))
+    regular = configurations(robot, args.convex, seed=1)
+    compare_with_full_lp(robot, regular, "regular configurations")
+    rng = np.random.default_rng(11)
+    limits = robot.joint_limits
+    anywhere = rng.uniform(limits[:, 0], limits[:, 1], size=(args.convex, robot.dof))
+    compare_with_full_lp(robot, anywhere, "random over the joint range")
+    bench_convex(robot, regular)
     bench_nlp(robot, configurations(robot, args.nlp, seed=2))
 
 

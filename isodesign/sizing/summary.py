@@ -19,6 +19,8 @@ SIZED_HEADER = (
     "x median",
     "at cap",
 )
+CHANGE_RESOLUTION = 1e-3
+"""Changes below this [%] print as 0 (solver round-off on a bound that did not move)."""
 
 
 def _number(value: float) -> str:
@@ -28,7 +30,8 @@ def _number(value: float) -> str:
 def _change(before: float, after: float) -> str:
     if before <= 0 or not np.isfinite(after):
         return "n/a"
-    return f"{100.0 * (after / before - 1.0):+.3g} %"
+    change = 100.0 * (after / before - 1.0)
+    return "0 %" if abs(change) < CHANGE_RESOLUTION else f"{change:+.3g} %"
 
 
 def sized_rows(result: Any) -> list[tuple[str, ...]]:
@@ -45,6 +48,8 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
         before, after = float(row["nominal_torque_bound [N*m]"]), float(row["torque_bound [N*m]"])
         cap = row.get("cap [N*m]", np.nan)
         at_cap = f"yes ({_number(float(cap))})" if bool(row["at_cap"]) else "no"
+        if not bool(row["at_cap"]) and bool(row.get("at_lower_bound", False)):
+            at_cap = "no (at its floor)"
         rows.append(
             (
                 str(int(row["joint"])),
@@ -93,7 +98,7 @@ def reasons(result: Any) -> list[str]:
     least, caps = manifest.get("least_bounds"), manifest.get("caps")
     if isinstance(least, list) and isinstance(caps, list):
         for joint, (need, cap) in enumerate(zip(least, caps, strict=True), 1):
-            if cap is not None and need > cap:
+            if cap is not None and need > cap and f"joint {joint} needs" not in message:
                 lines.append(
                     f"  joint {joint} needs {need:.6g} N*m, above its cap of {cap:.6g} N*m"
                 )

@@ -71,7 +71,7 @@ def test_every_infeasibility_reason_is_printed_and_reported(tmp_path, capsys):
     assert need > 50.0
     assert "sizing found no design: status infeasible" in err
     assert manifest["message"] in err  # the reason run.json holds, on the terminal too
-    assert f"joint 2 needs {need:.6g} N*m, above its cap of 50 N*m" in err
+    assert f"joint 2 needs {need:.6g} N*m at configuration" in err and "cap of 50 N*m" in err
     assert "proof: closed form" in err
     report = (tmp_path / "out" / "report.md").read_text()
     assert manifest["message"] in report and f"joint 2 needs {need:.6g} N*m" in report
