@@ -305,35 +305,88 @@ def task_conditioning(jacobian: FloatArray) -> FloatArray:
     return np.where(finite & np.isfinite(ratio), ratio, 0.0)
 
 
-def _normals(b: FloatArray, lam_jt: FloatArray, subsets: tuple[tuple[int, ...], ...]):
+def _null_vectors(
+    b: FloatArray, mass: FloatArray, jt: FloatArray, torque_map: FloatArray
+) -> FloatArray:
+    """(R, n, n-m) vectors spanning the null space of each (m, n) ``B``.
+
+    With one null direction it is any nonzero column of ``A - J_t^T Lambda_t J_t`` =
+    ``A^1/2 (I - P) A^1/2`` (``P`` an orthogonal projector, so no cancellation beyond
+    ``eps kappa(A)``): the column of the largest diagonal entry, normalised. More directions:
+    the last right singular vectors.
+    """
+    _, m, n = b.shape
+    if n - m != 1:
+        return np.swapaxes(np.linalg.svd(b)[2][:, m:, :], 1, 2)
+    internal = mass - torque_map @ jt  # A - J_t^T Lambda_t J_t
+    pivot = np.argmax(np.einsum("rii->ri", internal), axis=1)
+    column = np.take_along_axis(internal, pivot[:, None, None], axis=2)
+    return column / np.linalg.norm(column, axis=1, keepdims=True)
+
+
+def _normals(
+    b: FloatArray,
+    mass: FloatArray,
+    jt: FloatArray,
+    lam_jt: FloatArray,
+    subsets: tuple[tuple[int, ...], ...],
+) -> tuple[FloatArray, FloatArray]:
     """(R, F, m) normals ``h`` and (R, F, n) couplings ``c = B^T h`` with ``max |c| = 1``,
     zero for degenerate subsets (see the module docstring for the two routes)."""
     count, m, n = b.shape
-    faces = len(subsets)
+    outside = np.array(subsets)  # (F, n-m+1)
+    faces = outside.shape[0]
     if m - 1 <= n - m:
-        normal = np.empty((count, faces, m))
-        volume = np.empty((count, faces))
-        column_norm = np.linalg.norm(b, axis=1)
-        for f, outside in enumerate(subsets):
-            inside = [k for k in range(n) if k not in outside]
-            normal[:, f] = generalised_cross(b[:, :, inside])
-            volume[:, f] = np.prod(column_norm[:, inside], axis=1)
-        coupling = np.einsum("rfl,rlk->rfk", normal, b)
+        inside = np.array([[k for k in range(n) if k not in row] for row in subsets], int)
+        columns = np.moveaxis(b[:, :, inside], 1, 2)  # (R, F, m, m-1)
+        normal = generalised_cross(columns)
+        volume = np.prod(np.linalg.norm(columns, axis=2), axis=2)
+        coupling = normal @ b
         degenerate = np.linalg.norm(normal, axis=2) <= DEGENERATE_FACE * volume
     else:
-        # null vectors of B, orthonormal: the last n - m right singular vectors
-        null = np.swapaxes(np.linalg.svd(b)[2][:, m:, :], 1, 2)
+        null = _null_vectors(b, mass, jt, np.swapaxes(lam_jt, 1, 2))
+        local = generalised_cross(null[:, outside, :])  # (R, F, n-m+1)
         coupling = np.zeros((count, faces, n))
-        for f, outside in enumerate(subsets):
-            coupling[:, f, list(outside)] = generalised_cross(null[:, list(outside), :])
-        degenerate = np.linalg.norm(coupling, axis=2) <= DEGENERATE_FACE
-        normal = np.einsum("rak,rfk->rfa", lam_jt, coupling)
+        coupling[:, np.arange(faces)[:, None], outside] = local
+        degenerate = np.linalg.norm(local, axis=2) <= DEGENERATE_FACE
+        normal = coupling @ np.swapaxes(lam_jt, 1, 2)  # h = Lambda_t J_t c
     largest = np.max(np.abs(coupling), axis=2)
     scale = np.where(degenerate, 0.0, 1.0 / np.where(degenerate, 1.0, largest))
     return normal * scale[:, :, None], coupling * scale[:, :, None]
 
 
-def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_TOLERANCE) -> Faces:
+FACE_CHUNK = 256
+"""Configurations per block of :func:`task_faces` (the blocks stay in cache and run on threads)."""
+
+
+def _zonotope_block(
+    mass: FloatArray,
+    jt: FloatArray,
+    gravity: FloatArray,
+    christoffel: FloatArray,
+    hessian: FloatArray,
+    subsets: tuple[tuple[int, ...], ...],
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Normals, couplings, loads, velocity forms and torque maps of regular configurations."""
+    count, m, n = jt.shape
+    inverse_jt = np.linalg.solve(mass, np.swapaxes(jt, 1, 2))  # A^-1 J_t^T, (R, n, m)
+    b = np.swapaxes(inverse_jt, 1, 2)
+    lam = np.linalg.inv(jt @ inverse_jt)
+    lam = 0.5 * (lam + np.swapaxes(lam, 1, 2))
+    lam_jt = lam @ jt
+    h, c = _normals(b, mass, jt, lam_jt, subsets)
+    jbar = inverse_jt @ lam
+    inner = 0.5 * (hessian + np.swapaxes(hessian, -1, -2))
+    inner -= (b @ christoffel.reshape(count, n, n * n)).reshape(count, m, n, n)
+    shift = np.swapaxes(jbar, 1, 2)[:, None] @ (inner @ jbar[:, None])  # (R, m, m, m)
+    form = -(h @ shift.reshape(count, m, m * m)).reshape(count, len(subsets), m, m)
+    load = (c @ gravity[:, :, None])[:, :, 0]
+    return h, c, load, 0.5 * (form + np.swapaxes(form, -1, -2)), np.swapaxes(lam_jt, 1, 2)
+
+
+def task_faces(
+    js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_TOLERANCE
+) -> Faces:
     """The faces of the zonotope of task accelerations at every configuration of ``js``.
 
     Args:
@@ -345,6 +398,10 @@ def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_T
     Raises:
         ConfigError: The task has more components than the arm has joints.
     """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from isodesign.dynamics.native import default_threads
+
     count, _, n = js.jacobian.shape
     rows, m = list(task.rows), task.dimension
     if m > n:
@@ -354,31 +411,42 @@ def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_T
     jt_all = js.jacobian[:, rows]
     conditioning = task_conditioning(jt_all)
     singular = ~(conditioning >= tolerance)
-    regular = np.flatnonzero(~singular)
 
-    normal = np.full((count, faces, m), np.nan)
-    coupling = np.full((count, faces, n), np.nan)
-    gravity = np.full((count, faces), np.nan)
-    forms = np.full((count, faces, m, m), np.nan)
-    torque_map = np.full((count, n, m), np.nan)
-    if regular.size:
-        jt, mass = jt_all[regular], js.mass_matrix[regular]
-        inverse_jt = np.linalg.solve(mass, np.swapaxes(jt, 1, 2))  # A^-1 J_t^T, (R, n, m)
-        b = np.swapaxes(inverse_jt, 1, 2)
-        lam = np.linalg.inv(jt @ inverse_jt)
-        lam = 0.5 * (lam + np.swapaxes(lam, 1, 2))
-        lam_jt = lam @ jt
-        h, c = _normals(b, lam_jt, subsets)
-        jbar = inverse_jt @ lam
-        hessian = js.jacobian_hessian[regular][:, rows]
-        inner = 0.5 * (hessian + np.swapaxes(hessian, -1, -2))
-        inner = inner - np.einsum("rlk,rkij->rlij", b, js.christoffel[regular], optimize=True)
-        shift = np.einsum("ria,rlij,rjb->rlab", jbar, inner, jbar, optimize=True)
-        form = -np.einsum("rfl,rlab->rfab", h, shift, optimize=True)
-        normal[regular], coupling[regular] = h, c
-        gravity[regular] = np.einsum("rfk,rk->rf", c, js.gravity[regular])
-        forms[regular] = 0.5 * (form + np.swapaxes(form, -1, -2))
-        torque_map[regular] = np.swapaxes(lam_jt, 1, 2)
+    normal = np.empty((count, faces, m))
+    coupling = np.empty((count, faces, n))
+    gravity = np.empty((count, faces))
+    forms = np.empty((count, faces, m, m))
+    torque_map = np.empty((count, n, m))
+    outputs = (normal, coupling, gravity, forms, torque_map)
+
+    def block(start: int) -> None:
+        stop = min(start + FACE_CHUNK, count)
+        regular = start + np.flatnonzero(~singular[start:stop])
+        for output in outputs:
+            output[start:stop] = np.nan
+        if regular.size == 0:
+            return
+        every = regular.size == stop - start
+        pick = slice(start, stop) if every else regular
+        values = _zonotope_block(
+            js.mass_matrix[pick],
+            jt_all[pick],
+            js.gravity[pick],
+            js.christoffel[pick],
+            js.jacobian_hessian[pick][:, rows],
+            subsets,
+        )
+        for output, value in zip(outputs, values, strict=True):
+            output[pick] = value
+
+    starts = range(0, count, FACE_CHUNK)
+    threads = min(default_threads(), len(starts))
+    if threads > 1:
+        with ThreadPoolExecutor(threads) as pool:
+            list(pool.map(block, starts))
+    else:
+        for start in starts:
+            block(start)
     return Faces(
         q=js.q,
         linear=normal[:, :, linear],
