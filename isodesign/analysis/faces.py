@@ -243,6 +243,13 @@ def faces_from_operational(op: OperationalTerms, task: Task | None = None) -> Fa
     )
 
 
+def non_redundant(robot: RobotDescription, task: Task | None = None) -> bool:
+    """Whether ``robot`` serves ``task`` (default: its own) as a non-redundant 6-joint arm, the
+    paper's case: ``J`` square, ``R = A J^-1`` (the compiled fast path)."""
+    task = robot.task if task is None else task
+    return task.is_full and robot.dof == task.dimension
+
+
 def evaluate_faces(robot: RobotDescription, q: FloatArray, task: Task | None = None) -> Faces:
     """The faces of ``robot`` at configurations ``q`` (N, n) [rad] for ``task`` (default: the
     robot's): the compiled non-redundant path for a 6-joint arm and the full task, the
@@ -250,7 +257,7 @@ def evaluate_faces(robot: RobotDescription, q: FloatArray, task: Task | None = N
     from isodesign.dynamics.compiled import compiled_model, evaluate_operational
 
     task = robot.task if task is None else task
-    if task.is_full and robot.dof == task.dimension:
+    if non_redundant(robot, task):
         return faces_from_operational(evaluate_operational(robot, q), task)
     return task_faces(compiled_model(robot).evaluate(q), task)
 
@@ -384,9 +391,7 @@ def _zonotope_block(
     return h, c, load, 0.5 * (form + np.swapaxes(form, -1, -2)), np.swapaxes(lam_jt, 1, 2)
 
 
-def task_faces(
-    js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_TOLERANCE
-) -> Faces:
+def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_TOLERANCE) -> Faces:
     """The faces of the zonotope of task accelerations at every configuration of ``js``.
 
     Args:

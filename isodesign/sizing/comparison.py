@@ -8,8 +8,8 @@ import pandas as pd
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.sizing.requirements import (
     RequirementLevels,
-    operational_terms,
     requirement_coefficients,
+    sizing_faces,
 )
 
 
@@ -21,7 +21,7 @@ def achievable_scale(
 ) -> float:
     """The largest ``t`` such that ``levels.scaled(t)`` holds at every configuration of ``q``
     with the robot's own bounds (NaN if a configuration is singular)."""
-    coefficients = requirement_coefficients(operational_terms(robot, q), weights)
+    coefficients = requirement_coefficients(sizing_faces(robot, q), weights)
     if np.any(coefficients.singular):
         return float("nan")
     slack_upper = robot.torque_upper - coefficients.gravity
@@ -59,7 +59,7 @@ def compare_designs(
     rows = []
     for name in names:
         robot = designs[name]
-        op = operational_terms(robot, q)
+        op = sizing_faces(robot, q)
         batch = isotropy(op, robot.torque_lower, robot.torque_upper, weights)
         row: dict[str, object] = {"design": name}
         for metric, unit in (("a_iso", "m/s^2"), ("b_iso", "rad/s^2"), ("e_max", "-")):

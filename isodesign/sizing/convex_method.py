@@ -12,9 +12,10 @@ import numpy as np
 import pandas as pd
 
 from isodesign.sizing.convex import ConvexSizing
+from isodesign.sizing.facets import FacetSizing
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import operational_terms, requirement_coefficients
+from isodesign.sizing.requirements import requirement_coefficients, sizing_faces
 from isodesign.sizing.result import SizingResult
 from isodesign.sizing.solution import ConvexSolution
 
@@ -35,11 +36,12 @@ def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
 def size_convex(problem: SizingProblem) -> SizingResult:
     """Size ``problem`` with the convex method (see the module docstring)."""
     started = time.perf_counter()
-    op = operational_terms(problem.robot, problem.q)
+    op = sizing_faces(problem.robot, problem.q)
     problem, keep = problem.excluding(op.jacobian_conditioning)
     op = op if np.all(keep) else op.take(np.flatnonzero(keep))
     coefficients = requirement_coefficients(op, problem.weights)
-    sizing = ConvexSizing.from_problem(problem, coefficients)
+    method = ConvexSizing if coefficients.coupling is None else FacetSizing
+    sizing = method.from_problem(problem, coefficients)
     solution = objective_form("convex", problem.spec.objective)(sizing, problem)
     tables: dict[str, pd.DataFrame] = {}
     if problem.spec.pareto is not None:

@@ -59,6 +59,11 @@ class RequirementLevels:
 class RequirementCoefficients(ConfigurationBatch):
     """Coefficients of the required torque at N configurations of an n-joint arm.
 
+    One row per face pair of :class:`~isodesign.analysis.faces.Faces`: for a non-redundant arm
+    face i is joint i (``coupling`` None) and the rows read ``tau_i >= required_i``; with a
+    coupling ``c`` (a redundant arm or a reduced task) face f needs
+    ``sum_k |c_fk| tau_k >= required_f`` of symmetric bounds ``tau``.
+
     Attributes:
         q: (N, n) configurations [rad].
         linear: (N, n) ``|r_v,i|`` [N*m per m/s^2] (joint side).
@@ -67,6 +72,8 @@ class RequirementCoefficients(ConfigurationBatch):
         velocity_lower: (N, n) ``-min(lambda_min(Qhat_i), 0)`` [N*m].
         gravity: (N, n) gravity torque ``g_i`` [N*m].
         singular: (N,) kinematically singular configurations (their coefficients are NaN).
+        coupling: (N, F, n) each face's ``c = B^T h``; None when face i is joint i.
+        joints: Per face, the joints it saturates (from 1); empty: face i is joint i.
     """
 
     q: FloatArray
@@ -76,6 +83,28 @@ class RequirementCoefficients(ConfigurationBatch):
     velocity_lower: FloatArray
     gravity: FloatArray
     singular: BoolArray
+    coupling: FloatArray | None = None
+    joints: tuple[tuple[int, ...], ...] = ()
+
+    def capacity(self, lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(N, F) what the bounds ``lower <= tau <= upper`` [N*m] offer each face pair:
+        ``sum_k c+_k upper_k - c-_k lower_k`` and ``sum_k c-_k upper_k - c+_k lower_k``."""
+        if self.coupling is None:
+            return np.broadcast_to(upper, self.gravity.shape), np.broadcast_to(
+                -np.asarray(lower), self.gravity.shape
+            )
+        plus, minus = np.maximum(self.coupling, 0.0), np.maximum(-self.coupling, 0.0)
+        return plus @ upper - minus @ lower, minus @ upper - plus @ lower
+
+    def margins(
+        self, lower: FloatArray, upper: FloatArray, levels: RequirementLevels
+    ) -> FloatArray:
+        """(N, F) smallest relative margin ``(offered - required) / offered`` of each face pair."""
+        offered_upper, offered_lower = self.capacity(lower, upper)
+        return np.minimum(
+            (offered_upper - self.required_upper(levels)) / offered_upper,
+            (offered_lower - self.required_lower(levels)) / offered_lower,
+        )
 
     def dynamic_upper(self, levels: RequirementLevels) -> FloatArray:
         """(N, n) acceleration and velocity torque against the upper face [N*m]."""
@@ -106,6 +135,8 @@ class RequirementCoefficients(ConfigurationBatch):
             velocity_lower=self.velocity_lower[index],
             gravity=self.gravity[index],
             singular=self.singular[index],
+            coupling=None if self.coupling is None else self.coupling[index],
+            joints=self.joints,
         )
 
 
@@ -131,11 +162,22 @@ def requirement_coefficients(
         velocity_lower=lower,
         gravity=np.asarray(faces.gravity, dtype=float),
         singular=np.asarray(faces.singular, dtype=bool),
+        coupling=faces.coupling,
+        joints=() if faces.coupling is None else faces.joints,
     )
 
 
+def sizing_faces(robot: RobotDescription, q: FloatArray) -> Faces:
+    """The faces of ``robot`` at ``q`` (one configuration or (N, n)) for its task: the compiled
+    operational terms of a non-redundant 6-joint arm, the zonotope's faces otherwise."""
+    from isodesign.analysis.faces import evaluate_faces
+
+    return evaluate_faces(robot, np.atleast_2d(np.asarray(q, dtype=float)))
+
+
 def operational_terms(robot: RobotDescription, q: FloatArray) -> OperationalTerms:
-    """Operational terms of ``robot`` at ``q`` (one configuration or (N, n)), compiled fast path."""
+    """Operational terms of ``robot`` at ``q`` (one configuration or (N, n)), compiled fast path
+    (a non-redundant 6-joint arm; :func:`sizing_faces` serves any task)."""
     from isodesign.dynamics.compiled import evaluate_operational
 
     return evaluate_operational(robot, np.atleast_2d(np.asarray(q, dtype=float)))

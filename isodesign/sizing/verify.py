@@ -17,8 +17,8 @@ from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.requirements import (
     RequirementCoefficients,
     RequirementLevels,
-    operational_terms,
     requirement_coefficients,
+    sizing_faces,
 )
 
 VERIFY_TOLERANCE = 1e-6
@@ -30,7 +30,8 @@ class Verification:
     """Re-analysis of a sized design at N configurations.
 
     Attributes:
-        margin: (N, n) smallest relative face margin ``(bound - required) / bound`` [-].
+        margin: (N, F) smallest relative margin ``(offered - required) / offered`` of each
+            face pair (face i = joint i for a non-redundant arm) [-].
         a_iso: (N,) isotropic linear acceleration of the design [m/s^2] (analysis layer).
         b_iso: (N,) isotropic angular acceleration [rad/s^2].
         e_max: (N,) sustainable weighted speed [-].
@@ -69,10 +70,15 @@ class Verification:
             return False
         slack = 1.0 - self.tolerance
         return bool(
-            np.all(self.a_iso >= slack * self.levels.a)
-            and np.all(self.b_iso >= slack * self.levels.b)
-            and np.all(self.e_max >= np.sqrt(slack) * self.levels.e)
+            _holds(self.a_iso, slack * self.levels.a)
+            and _holds(self.b_iso, slack * self.levels.b)
+            and _holds(self.e_max, np.sqrt(slack) * self.levels.e)
         )
+
+
+def _holds(values: FloatArray, level: float) -> bool:
+    """Every value reaches ``level``; a quantity the task lacks (NaN) only if none is asked."""
+    return bool(np.all(values >= level) or (level == 0.0 and np.all(np.isnan(values))))
 
 
 def verify_design(
@@ -93,15 +99,11 @@ def verify_design(
     from isodesign.analysis.isotropy import isotropy
 
     if known is None:
-        op = operational_terms(robot, q)
+        op = sizing_faces(robot, q)
         coefficients = requirement_coefficients(op, weights)
     else:
         op, coefficients = known
-    upper, lower = robot.torque_upper, -robot.torque_lower
-    margin = np.minimum(
-        (upper - coefficients.required_upper(levels)) / upper,
-        (lower - coefficients.required_lower(levels)) / lower,
-    )
+    margin = coefficients.margins(robot.torque_lower, robot.torque_upper, levels)
     batch = isotropy(
         op,
         robot.torque_lower,

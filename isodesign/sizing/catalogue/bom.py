@@ -21,8 +21,8 @@ from isodesign.sizing.catalogue.rows import JointRows
 from isodesign.sizing.catalogue.search import SearchOutcome
 from isodesign.sizing.requirements import (
     RequirementLevels,
-    operational_terms,
     requirement_coefficients,
+    sizing_faces,
 )
 
 BOM_COLUMNS = (
@@ -51,7 +51,7 @@ def bill_of_materials(
     speeds: FloatArray,
 ) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
     """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals."""
-    coefficients = requirement_coefficients(operational_terms(design, q), weights)
+    coefficients = requirement_coefficients(sizing_faces(design, q), weights)
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
     bound = np.array([p.torque_bound for p in chosen])

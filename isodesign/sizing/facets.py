@@ -1,0 +1,141 @@
+"""Convex sizing when faces couple joints: a redundant arm, or a task with fewer components.
+
+Each face of the zonotope (:mod:`isodesign.analysis.faces`) saturates several actuators, with
+coupling ``c_k = h . b_k``; with symmetric bounds ``tau`` it offers ``sum_k |c_k| tau_k`` against
+the requirement, so the rows of the LP read, for every configuration and face,
+
+.. math::
+
+    \\sum_k |c_k| \\tau_k \\ge \\pm \\gamma + a |h_v| + b |h_\\omega| + e^2 \\lambda^\\pm,
+
+still linear in ``tau`` and in ``(a, b, e^2)``: the same LP as :mod:`isodesign.sizing.convex`,
+whose per-joint shortcuts (candidate envelope, closed form) do not apply. Every row is posed
+(each divided by the size of its own left-hand side); caps, lower bounds, shared motors and
+the objective are those of :class:`~isodesign.sizing.convex.ConvexSizing`.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from isodesign.arrays import FloatArray
+from isodesign.errors import ConfigError
+from isodesign.sizing.convex import ConvexSizing, _status, _timed_solve
+from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.solution import ConvexSolution
+
+COUPLED_FACES = (
+    "no design within the caps and budget meets the requirements; the faces of this task "
+    "couple several joints each, so no single joint is responsible"
+)
+FOUND = ("optimal", "optimal_inaccurate")
+
+
+class FacetSizing(ConvexSizing):
+    """:class:`ConvexSizing` on coefficients whose faces couple joints (every row posed)."""
+
+    def closed_form(self, levels: RequirementLevels) -> FloatArray:
+        raise ConfigError("coupled faces have no per-joint closed form", key="sizing")
+
+    def diagnose(self, levels: RequirementLevels) -> tuple[int | None, int | None, str]:
+        return None, None, COUPLED_FACES
+
+    def _units(self, levels: RequirementLevels) -> FloatArray:
+        """Per joint, its largest share of a requirement [N*m] (the variable's unit)."""
+        c = self.regular
+        size = np.abs(c.gravity) + levels.a * c.linear + levels.b * c.angular
+        size = size + levels.e2 * np.maximum(c.velocity_upper, c.velocity_lower)
+        share = np.max(size[:, :, None] * np.abs(c.coupling), axis=(0, 1), initial=0.0)
+        unit = np.maximum(share, self._floors())
+        top = float(np.max(unit, initial=0.0))
+        return np.maximum(unit, 1e-9 * top) if top > 0 else np.ones(self.n)
+
+    def _facet_rows(self, x: cp.Variable, u: FloatArray, a, b, e2) -> list[cp.Constraint]:
+        """Both faces of every (configuration, face) pair, each over its offered torque's size."""
+        c = self.regular
+        offered = np.abs(c.coupling).reshape(-1, self.n) * u
+        scale = offered.sum(axis=1)
+        lhs = (offered / scale[:, None]) @ x
+        gravity = c.gravity.reshape(-1) / scale
+        common = a * (c.linear.reshape(-1) / scale) + b * (c.angular.reshape(-1) / scale)
+        return [
+            lhs >= gravity + common + e2 * (c.velocity_upper.reshape(-1) / scale),
+            lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1) / scale),
+        ]
+
+    def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> ConvexSolution:
+        wall, error = _timed_solve(problem)
+        status = "solver_error" if error is not None else _status(problem)
+        if status not in FOUND:
+            message = error or (COUPLED_FACES if status == "infeasible" else str(problem.status))
+            return ConvexSolution.failure(status, self.n, levels, message)
+        stats = problem.solver_stats
+        return ConvexSolution(
+            status=status,
+            torque_bound=np.asarray(tau.value, dtype=float),
+            levels=found.pop("levels", levels),
+            iterations=int(stats.num_iters or 0),
+            solve_time=float(stats.solve_time or 0.0),
+            wall_time=wall,
+            details={"rows": 2 * self.regular.count * self.regular.gravity.shape[1]},
+            **found,
+        )
+
+    def min_cost(self, levels: RequirementLevels) -> ConvexSolution:
+        """The cheapest bounds meeting ``levels`` at every configuration and face."""
+        singular = self._singular_problem(levels)
+        if singular is not None:
+            return singular
+        if self._min_cost is None:
+            u = self._units(levels)
+            x = cp.Variable(self.n, name="torque_bound_over_unit")
+            a, b, e2 = (cp.Parameter(nonneg=True, name=k) for k in ("a", "b", "e2"))
+            constraints = self._common_constraints(x, u)
+            if self.regular.count:
+                constraints += self._facet_rows(x, u, a, b, e2)
+            weights = self.cost * u
+            problem = cp.Problem(cp.Minimize((weights / np.sum(weights)) @ x), constraints)
+            self._min_cost = (problem, cp.multiply(u, x), (a, b, e2))
+        problem, tau, (a, b, e2) = self._min_cost
+        a.value, b.value, e2.value = levels.a, levels.b, levels.e2
+        solution = self._solution(problem, tau, levels, message="minimum cost bounds found")
+        if solution.found:
+            return ConvexSolution(
+                **{**vars(solution), "objective": float(self.cost @ solution.torque_bound)}
+            )
+        return solution
+
+    def max_scale(
+        self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
+    ) -> ConvexSolution:
+        """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere within ``budget``."""
+        if self.baseline is None:
+            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
+        singular = self._singular_problem(levels)
+        if singular is not None:
+            return singular
+        weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
+        u = self._units(levels)
+        x = cp.Variable(self.n, name="torque_bound_over_unit")
+        t = cp.Variable(nonneg=True, name="scale")
+        constraints = [*self._common_constraints(x, u), x >= self.baseline / u]
+        spend = weights * u
+        total = float(np.sum(spend))
+        constraints.append((spend / total) @ x <= (budget + float(weights @ self.baseline)) / total)
+        if self.regular.count:
+            constraints += self._facet_rows(x, u, t * levels.a, t * levels.b, t * levels.e2)
+        problem = cp.Problem(cp.Maximize(t), constraints)
+        solution = self._solution(problem, cp.multiply(u, x), levels)
+        if not solution.found:
+            return solution
+        scale = float(t.value)
+        return ConvexSolution(
+            **{
+                **vars(solution),
+                "levels": levels.scaled(max(scale, 0.0)),
+                "scale": scale,
+                "objective": scale,
+                "message": "maximum requirement scale found",
+            }
+        )

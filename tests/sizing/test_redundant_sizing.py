@@ -1,0 +1,74 @@
+"""Convex sizing of a redundant arm: one LP row per face of its zonotope and configuration."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from robot_support import random_arm
+
+from isodesign.description.task import parse_task
+from isodesign.errors import ConfigError
+from isodesign.sizing.affine import affine_terms
+from isodesign.sizing.facets import FacetSizing
+from isodesign.sizing.design import sized_robot
+from isodesign.sizing.requirements import (
+    RequirementLevels,
+    requirement_coefficients,
+    sizing_faces,
+)
+from isodesign.sizing.verify import verify_design
+
+SEED = 20261216
+LEVELS = RequirementLevels(a=3.0, b=10.0, e=0.4)
+BINDING_TOLERANCE = 1e-6
+"""Relative face margin under which a face counts as binding."""
+
+
+@pytest.fixture(scope="module")
+def arm7():
+    return random_arm(SEED, dof=7, upper_range=(150.0, 300.0), gravity=(0.0, 0.0, -9.81))
+
+
+@pytest.fixture(scope="module")
+def q(arm7):
+    return np.random.default_rng(SEED).uniform(-np.pi, np.pi, size=(40, arm7.dof))
+
+
+@pytest.mark.parametrize("task", ["vx,vy,vz,wx,wy,wz", "vx,vy,vz"])
+def test_min_cost_design_meets_every_requirement_and_every_joint_binds(arm7, q, task):
+    robot = arm7.with_task(parse_task(task))
+    levels = LEVELS if robot.task.angular_rows else RequirementLevels(a=LEVELS.a, e=LEVELS.e)
+    coefficients = requirement_coefficients(sizing_faces(robot, q))
+    assert coefficients.coupling is not None and not coefficients.singular.any()
+    caps = np.full(robot.dof, np.inf)
+    caps[0] = (
+        0.9
+        * FacetSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(levels).torque_bound[0]
+    )
+    sizing = FacetSizing(coefficients, gear_ratios=robot.gear_ratios, caps=caps)
+    solution = sizing.min_cost(levels)
+    assert solution.status == "optimal", solution.message
+    design = sized_robot(robot, torque_bound=solution.torque_bound)
+    verification = verify_design(design, q, levels)
+    assert verification.met, verification.worst_margin
+    margin = requirement_coefficients(sizing_faces(design, q)).margins(
+        design.torque_lower, design.torque_upper, levels
+    )
+    binding = margin <= BINDING_TOLERANCE
+    at_cap = solution.torque_bound >= caps * (1 - 1e-9)
+    assert at_cap[0]
+    for joint in np.flatnonzero(~at_cap):
+        saturated = np.abs(coefficients.coupling[:, :, joint]) > 1e-9
+        assert np.any(binding & saturated), f"joint {joint + 1} binds nowhere"
+
+
+def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
+    coefficients = requirement_coefficients(sizing_faces(arm7, q))
+    bound = FacetSizing(coefficients, gear_ratios=arm7.gear_ratios).min_cost(LEVELS).torque_bound
+    weaker = sized_robot(arm7, torque_bound=bound * (1 - 1e-3))
+    assert not verify_design(weaker, q, LEVELS).met
+
+
+def test_the_nonlinear_methods_name_the_redundant_arm(arm7, q):
+    with pytest.raises(ConfigError, match=r"non-redundant 6-joint arm.*use method: convex"):
+        affine_terms(arm7, q[:2])
