@@ -405,7 +405,7 @@ def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_T
     """
     from concurrent.futures import ThreadPoolExecutor
 
-    from isodesign.dynamics.native import default_threads
+    from isodesign.native import default_threads
 
     count, _, n = js.jacobian.shape
     rows, m = list(task.rows), task.dimension
