@@ -9,8 +9,8 @@ from robot_support import random_arm
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
-from isodesign.sizing.facets import FacetSizing
 from isodesign.sizing.design import sized_robot
+from isodesign.sizing.facets import FacetSizing
 from isodesign.sizing.requirements import (
     RequirementLevels,
     requirement_coefficients,
