@@ -58,8 +58,9 @@ def lower_envelope(
     x = 0.0
     vertices = [EnvelopeVertex(0.0, float(start), current)]
     while True:
-        height_at = intercept[current] - gradient[current] * x
-        ground = x + height_at / gradient[current] if gradient[current] > 0.0 else np.inf
+        # the line's own zero, bound / slope: the same division as the ratios of isotropy.py,
+        # so the boundary ends exactly at b_iso (a-b curve) or e_max^2 (speed curves)
+        ground = bound[current] / slope[current] if slope[current] > 0.0 else np.inf
         steeper = lines[gradient[lines] > gradient[current]]
         with np.errstate(divide="ignore", invalid="ignore"):
             crossing = (intercept[steeper] - intercept[current]) / (

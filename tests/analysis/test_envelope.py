@@ -42,6 +42,9 @@ def test_envelope_matches_the_minimum_of_the_lines(seed):
     assert np.all(np.diff([v.x for v in vertices]) > 0) and np.all(
         np.diff([v.y for v in vertices]) <= 0
     )
+    sloped = slope > 0.0
+    if sloped.any():  # the end is the first zero of a line, divided as the isotropy ratios are
+        assert vertices[-1].x == np.min(bound[sloped] / slope[sloped])
     x = np.linspace(0.0, vertices[-1].x, 501)
     expected = np.maximum(_brute_force(weight, slope, bound, x), 0.0)
     assert np.allclose(_interpolated(vertices, x), expected, rtol=ENVELOPE_TOLERANCE, atol=1e-12)
@@ -92,3 +95,6 @@ def test_envelope_is_feasible_concave_and_tight(lines):
     assert np.all(residual <= 1e-9 * scale)
     tight = np.abs(residual).min(axis=0) <= 1e-9 * scale
     assert np.all(tight | (y == 0.0) | (x == 0.0))
+    sloped = slope > 0.0
+    if sloped.any() and np.isfinite(x[-1]):
+        assert x[-1] == np.min(bound[sloped] / slope[sloped])

@@ -8,6 +8,7 @@ from analysis_support import (
     WELL_CONDITIONED,
     WRIST_SINGULAR,
     joint_torques,
+    random_arm,
     unit_directions,
     within_bounds,
 )
@@ -23,9 +24,15 @@ POINTS = 6
 DIRECTIONS_PER_POINT = 150
 
 
-@pytest.fixture(scope="module", params=["puma", "arm"])
+RANDOM_ARM_SEEDS = (1, 2, 3, 7)
+"""Seeds of the random arm; 1, 3 and 7 end a speed curve where a division order once put its
+last breakpoint one ulp before e_max."""
+
+
+@pytest.fixture(scope="module", params=["puma", *RANDOM_ARM_SEEDS])
 def case(request):
-    robot = request.getfixturevalue(request.param).with_tool(np.array([0.0, 0.0, 0.1524]))
+    base = request.getfixturevalue("puma") if request.param == "puma" else random_arm(request.param)
+    robot = base.with_tool(np.array([0.0, 0.0, 0.1524]))
     q = np.vstack([WELL_CONDITIONED, np.random.default_rng(31).uniform(-np.pi, np.pi, (3, 6))])
     op = operational_terms_pinocchio(robot, q)
     return robot, normalise(op, robot.torque_lower, robot.torque_upper)
@@ -43,7 +50,9 @@ def test_surface_ends_agree_with_the_batched_isotropy(case):
             assert curve.vertices[0].e == 0.0
             assert curve.vertices[0].value == pytest.approx(start, rel=SURFACE_TOLERANCE)
             assert curve.vertices[-1].value == 0.0
-            assert curve.vertices[-1].e == pytest.approx(surface.e_max, rel=1e-9)
+            assert curve.vertices[-1].e == surface.e_max == iso.e_max[k]
+            end_value = curve.value_at(surface.e_max)  # 0 up to the round-off of s - e^2 lam
+            assert 0.0 <= end_value <= SURFACE_TOLERANCE * curve.vertices[0].value
             e = np.linspace(0.0, surface.e_max, 200)
             value = curve.value_at(e)
             assert np.all(np.diff(value) <= 1e-12)
