@@ -190,13 +190,16 @@ def main() -> None:
         print("(c) end-to-end analysis: skipped (isodesign.analysis.isotropy not available)")
         fast_rate = count / elapsed
     else:
+        cpu_began = time.process_time()
         elapsed, _ = _best(lambda: end_to_end(q))
+        cpu = (time.process_time() - cpu_began) / REPEATS / count
         fast_rate = count / elapsed
         print(
             f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
         )
         SUMMARY.append(
-            f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads)"
+            f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads), "
+            f"CPU {cpu * 1e6:.2f} us/config (all threads; 2 / CPU = {2 / cpu:,.0f}/s)"
         )
 
     op = evaluate_operational(robot, q)

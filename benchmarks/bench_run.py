@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -51,18 +52,29 @@ def _environment() -> dict[str, str]:
     return {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
 
 
+CPU_SECONDS: dict[str, float] = {}
+"""Per command, the CPU time [s] (user + system, all threads and processes) of its fastest run:
+a figure that load from other processes changes much less than the wall time."""
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _timed(command: list[str], repeats: int = REPEATS) -> float:
     """Smallest wall time [s] of ``repeats`` runs of ``command`` (a fresh process each)."""
     best = np.inf
     for _ in range(repeats):
-        began = time.perf_counter()
+        began, cpu = time.perf_counter(), _children_cpu()
         completed = subprocess.run(
             command, cwd=REPO, env=_environment(), capture_output=True, text=True, check=False
         )
         elapsed = time.perf_counter() - began
         if completed.returncode not in (0, 1):
             raise SystemExit(f"{' '.join(command)} failed:\n{completed.stderr}")
-        best = min(best, elapsed)
+        if elapsed < best:
+            best, CPU_SECONDS[" ".join(command)] = elapsed, _children_cpu() - cpu
     return best
 
 
@@ -93,15 +105,18 @@ def startup(summary: list[str]) -> None:
 def end_to_end(folder: Path, count: int, *, plots: bool, backend: str) -> float:
     path = folder / f"run_{count}_{int(plots)}.yaml"
     path.write_text(yaml.safe_dump(random_study(count, plots=plots)))
-    command = [sys.executable, "-m", "isodesign", "run", str(path), "--quiet"]
+    command = [sys.executable, "-m", "isodesign", "run", str(path), "--quiet", "--force"]
     command += ["--out", str(folder / "out"), "--backend", backend]
     if backend != "serial":
         command += ["--workers", "2"]
-    return _timed(command)
+    seconds = _timed(command)
+    CPU_SECONDS[f"{count}-{plots}-{backend}"] = CPU_SECONDS.pop(" ".join(command))
+    return seconds
 
 
-def pinocchio_rate(reference: int) -> float:
-    """Configurations/s of the per-configuration pinocchio loop, then the same analysis."""
+def pinocchio_rate(reference: int) -> tuple[float, float]:
+    """Configurations/s of the per-configuration pinocchio loop, then the same analysis, and
+    its CPU time per configuration [s]."""
     from isodesign.analysis.isotropy import isotropy
     from isodesign.description import load_robot
     from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
@@ -111,9 +126,9 @@ def pinocchio_rate(reference: int) -> float:
         robot = load_robot("puma560").with_tool(np.array([0.0, 0.0, 0.1524]))
     limits = robot.joint_limits
     q = np.random.default_rng(560).uniform(limits[:, 0], limits[:, 1], (reference, robot.dof))
-    began = time.perf_counter()
+    began, cpu = time.perf_counter(), time.process_time()
     isotropy(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
-    return reference / (time.perf_counter() - began)
+    return reference / (time.perf_counter() - began), (time.process_time() - cpu) / reference
 
 
 def main() -> None:
@@ -139,16 +154,21 @@ def main() -> None:
         if args.million:
             million = end_to_end(folder, 1_000_000, plots=False, backend="process")
             print(f"(3) isodesign run, 1,000,000 random, process, plots off: {million:.2f} s")
-    slow = pinocchio_rate(args.reference)
+    slow, slow_cpu = pinocchio_rate(args.reference)
     print(f"(4) pinocchio loop: {slow:,.0f} configurations/s ({1e6 / slow:.0f} us)")
     for (backend, plots), seconds in times.items():
         ratio = args.count / seconds / slow
-        line = f"run {args.count:,} {backend} plots {'on' if plots else 'off'}: {seconds:.2f} s = {ratio:.1f}x pinocchio"
+        cpu = CPU_SECONDS[f"{args.count}-{plots}-{backend}"]
+        line = (
+            f"run {args.count:,} {backend} plots {'on' if plots else 'off'}: {seconds:.2f} s "
+            f"(CPU {cpu:.2f} s) = {ratio:.1f}x pinocchio (CPU: {args.count * slow_cpu / cpu:.1f}x)"
+        )
         print(f"    {line}")
         summary.append(line)
     if million is not None:
-        summary.append(f"run 1,000,000 process plots off: {million:.2f} s")
-    summary.append(f"pinocchio loop: {slow:,.0f}/s")
+        cpu = CPU_SECONDS["1000000-False-process"]
+        summary.append(f"run 1,000,000 process plots off: {million:.2f} s (CPU {cpu:.2f} s)")
+    summary.append(f"pinocchio loop: {slow:,.0f}/s (CPU {slow_cpu * 1e6:.0f} us/config)")
     print("\nsummary\n  " + "\n  ".join(summary))
 
 
