@@ -9,18 +9,20 @@ from __future__ import annotations
 import sys
 import warnings
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.progress import Progress
 
 from isodesign.cli.notices import warning_line
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
-from isodesign.study.loader import Study, load_study, study_configuration_text
-from isodesign.study.requirements import format_violations
-from isodesign.study.result import StudyResult
-from isodesign.study.runner import ProgressCallback, run_study
+
+if TYPE_CHECKING:  # the study modules import the schemas (pydantic): not for --help
+    from rich.progress import Progress
+
+    from isodesign.study.loader import Study
+    from isodesign.study.result import StudyResult
+    from isodesign.study.runner import ProgressCallback
 
 EXIT_REQUIREMENT_VIOLATED = 1
 
@@ -55,6 +57,9 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
 
         lines += reasons(result.sizing)
     if result.requirements is not None:
+        from isodesign.study.loader import study_configuration_text
+        from isodesign.study.requirements import format_violations
+
         lines += format_violations(result.requirements, study_configuration_text(study))
     return lines
 
@@ -137,7 +142,7 @@ def _progress_bar(quiet: bool) -> tuple[Progress | None, ProgressCallback | None
     if quiet or not sys.stderr.isatty():
         return None, None
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
     bar = Progress(
         "[progress.description]{task.description}",
@@ -180,6 +185,9 @@ def run(
     ] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
+    from isodesign.study.loader import load_study
+    from isodesign.study.runner import run_study
+
     check_backend_options(backend, workers, scheduler)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -16,9 +16,7 @@ from typing import Annotated
 import typer
 
 from isodesign.cli.notices import warning_line
-from isodesign.description import builtin_robot_names, validate_robot_file
 from isodesign.errors import ConfigError
-from isodesign.study.loader import load_study, read_yaml
 
 
 def validate_file(path: Path) -> str:
@@ -27,6 +25,9 @@ def validate_file(path: Path) -> str:
     Raises:
         ConfigError: The file is invalid or of neither kind.
     """
+    from isodesign.description import builtin_robot_names, validate_robot_file
+    from isodesign.study.loader import load_study, read_yaml  # the schemas: pydantic
+
     if not path.exists() and str(path) in builtin_robot_names():
         robot = validate_robot_file(str(path))
         return f"built-in robot {robot.name!r}, {robot.dof} joints"

@@ -1,21 +1,27 @@
-"""Robot descriptions: the numeric robot and the YAML/URDF files it is read from."""
+"""Robot descriptions: the numeric robot and the YAML/URDF files it is read from.
 
-from isodesign.description.builtin import builtin_robot_names
-from isodesign.description.loader import load_robot, validate_robot_file
-from isodesign.description.robot import Actuator, Inertial, Joint, Payload, RobotDescription
-from isodesign.description.schema import InertiaWarning, RobotFileNotice
-from isodesign.description.task import Task
+Names are re-exported lazily, so that importing the numeric robot
+(:mod:`~isodesign.description.robot`) does not import the file schema (pydantic).
+"""
 
-__all__ = [
-    "Actuator",
-    "InertiaWarning",
-    "Inertial",
-    "Joint",
-    "Payload",
-    "RobotDescription",
-    "RobotFileNotice",
-    "Task",
-    "builtin_robot_names",
-    "load_robot",
-    "validate_robot_file",
-]
+from __future__ import annotations
+
+from isodesign._lazy import lazy_exports
+
+_EXPORTS = {
+    "builtin_robot_names": "builtin",
+    "load_robot": "loader",
+    "validate_robot_file": "loader",
+    "Actuator": "robot",
+    "Inertial": "robot",
+    "Joint": "robot",
+    "Payload": "robot",
+    "RobotDescription": "robot",
+    "InertiaWarning": "schema",
+    "RobotFileNotice": "schema",
+    "Task": "task",
+}
+
+__all__ = sorted(_EXPORTS)
+
+__getattr__ = lazy_exports(__name__, _EXPORTS)

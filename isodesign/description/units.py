@@ -14,12 +14,15 @@ import math
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from isodesign.description.robot import RobotDescription
-from isodesign.description.schema import DHJointSpec, RobotFileSpec
+
+if TYPE_CHECKING:  # the schema imports pydantic: not for the joint-value hint
+    from isodesign.description.schema import DHJointSpec, RobotFileSpec
 
 ANGLE_LIMIT = 2.0 * math.pi + 1e-9
 """Largest angle [rad] not taken as a sign of degrees: one full turn (a joint range of

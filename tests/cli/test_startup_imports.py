@@ -16,6 +16,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SOLVERS = ("cvxpy", "clarabel", "pinocchio")
+HEAVY = (*SOLVERS, "pydantic", "casadi", "matplotlib", "pandas")
 
 PROBE = """
 import contextlib, io, sys
@@ -30,7 +31,7 @@ print(" ".join(name for name in {solvers!r} if name in sys.modules))
 def _loaded_after(argv: list[str], cwd: Path) -> tuple[int, set[str]]:
     environment = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
     completed = subprocess.run(
-        [sys.executable, "-c", PROBE.format(argv=argv, solvers=SOLVERS)],
+        [sys.executable, "-c", PROBE.format(argv=argv, solvers=HEAVY)],
         cwd=cwd,
         env=environment,
         capture_output=True,
@@ -46,7 +47,7 @@ def test_the_probe_sees_a_solver_when_one_is_imported(tmp_path: Path) -> None:
     """The check itself can fail: ``analyse`` runs a Clarabel check and loads cvxpy."""
     argv = ["analyse", "puma560", "--q=0,33,-24,0,87,0", "--deg"]
     code, loaded = _loaded_after(argv, tmp_path)
-    assert code == 0 and "cvxpy" in loaded
+    assert code == 0 and {"cvxpy", "pydantic"} <= loaded
 
 
 @pytest.mark.parametrize(
@@ -55,6 +56,13 @@ def test_the_probe_sees_a_solver_when_one_is_imported(tmp_path: Path) -> None:
 )
 def test_help_and_validate_import_no_solver(argv: list[str], tmp_path: Path) -> None:
     code, loaded = _loaded_after(argv, tmp_path)
+    assert code == 0
+    assert not loaded & set(SOLVERS)
+
+
+def test_help_imports_neither_the_schemas_nor_the_dynamics(tmp_path: Path) -> None:
+    """``--help`` needs the commands' options only: no pydantic, CasADi, matplotlib, pandas."""
+    code, loaded = _loaded_after(["--help"], tmp_path)
     assert code == 0
     assert not loaded
 
@@ -66,4 +74,4 @@ def test_a_study_without_sizing_or_plots_imports_no_solver(tmp_path: Path) -> No
     path.write_text(yaml.safe_dump(study))
     code, loaded = _loaded_after(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 0 and (tmp_path / "out" / "isotropy.csv").exists()
-    assert not loaded
+    assert not loaded & set(SOLVERS)
