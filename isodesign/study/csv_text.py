@@ -1,4 +1,4 @@
-"""CSV text of table columns, the one place where table rows are formatted.
+"""CSV text of table columns: how the isotropy rows (the bulk of a study's output) are written.
 
 A table is a list of columns: floats written with the study's printf ``float_format``
 (an empty cell where invalid or NaN), integers, labels (a small index into a tuple of
