@@ -13,12 +13,39 @@ import numpy as np
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.nlp import NlpSizing
+from isodesign.sizing.nlp_proof import prove_joint
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.requirements import operational_terms, requirement_coefficients
 from isodesign.sizing.result import MotorChoice, SizingResult
 from isodesign.sizing.solution import ConvexSolution
 
 SOLVER = "IPOPT (CasADi, exact derivatives)"
+
+
+def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str | None]:
+    """``infeasible`` only with a per-joint proof (:mod:`isodesign.sizing.nlp_proof`); otherwise
+    the search failed: ``solver_error``."""
+    violation, _, _ = nlp.exact(x)
+    per_joint = np.nanmax(violation, axis=(0, 2))
+    tried = []
+    for joint in np.argsort(-per_joint):
+        if per_joint[joint] <= 0:
+            break
+        proof = prove_joint(nlp, int(joint), x)
+        tried.append(proof)
+        if proof.proven:
+            text = (
+                f"proven: no motor torque and gear ratio within the ranges give joint "
+                f"{proof.joint} the torque it needs at configurations {list(proof.configs)} "
+                f"(per-joint convex bound, {proof.cells} cells)"
+            )
+            return "infeasible", f"{message}; {text}", text
+    joints = ", ".join(str(p.joint) for p in tried) or "none"
+    text = (
+        "not proven infeasible: the per-joint convex bound does not exclude every motor and "
+        f"gear of joint(s) {joints}; IPOPT may have missed a feasible design"
+    )
+    return "solver_error", f"{message}; {text}", None
 
 
 def size_nlp(problem: SizingProblem) -> SizingResult:
@@ -67,6 +94,9 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     message = f"IPOPT: {info['ipopt_status']} after {info['rounds']} round(s)"
     if not found:
         joint, config, message = nlp.diagnose(x)
+        if status == "infeasible":
+            status, message, proof = _proven(nlp, x, message)
+            manifest["proof"] = proof
     motor_limit, gear_limit = nlp.at_limits(x)
     manifest.update(
         motor_torque_at_range_limit=[int(j) + 1 for j in np.flatnonzero(motor_limit)],

@@ -219,3 +219,44 @@ def test_cut_loop_ends_optimal_and_feasible(puma, q):
     assert result.status == "optimal", result.message
     assert result.manifest["max_relative_violation"] <= 0.0
     assert result.verification is not None and result.verification.met
+
+
+def test_an_unproven_ipopt_failure_is_a_solver_error(puma, q, monkeypatch):
+    """Without the per-joint proof, IPOPT's least-violation design is no verdict."""
+    from isodesign.sizing import nlp_method
+    from isodesign.sizing.nlp_proof import JointProof
+
+    monkeypatch.setattr(
+        nlp_method, "prove_joint", lambda nlp, joint, x: JointProof(joint + 1, False, 0, ())
+    )
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": JOINT_1_UNREACHABLE,
+            "method": "nlp",
+            "objective": "min_mass",
+            "nlp": {"gear_ratio_range": [0.5, 2.0]},
+        }
+    )
+    result = size_design(spec, puma, q)
+    assert result.status == "solver_error" and result.robot is None
+    assert "not proven infeasible" in result.message
+    assert result.manifest["proof"] is None
+
+
+def test_the_per_joint_proof_never_refutes_a_feasible_joint(puma, q):
+    """Soundness: where a design exists (the requirements the robot's own motors meet), no
+    joint is 'proven' infeasible, whatever design seeds the bound."""
+    from isodesign.sizing.nlp_proof import prove_joint
+
+    spec = SizingSpec.model_validate(
+        {
+            "requirements": {"a_iso": 0.5, "b_iso": 2.0, "e_max": 0.1},
+            "method": "nlp",
+            "nlp": {"gear_ratio_range": [0.9, 1.1], "motor_torque_range": [0.5, 2.0]},
+        }
+    )
+    nlp = NlpSizing(SizingProblem.from_spec(spec, puma, q), affine_terms(puma, q))
+    assert np.nanmax(nlp.exact(np.ones(12))[0]) <= 0, "the robot itself meets these"
+    for joint in range(6):
+        proof = prove_joint(nlp, joint, np.full(12, 0.6))
+        assert not proof.proven, joint
