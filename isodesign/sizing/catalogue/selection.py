@@ -29,10 +29,6 @@ from isodesign.sizing.result import MotorChoice, SizingResult
 from isodesign.sizing.solution import ConvexSolution
 from isodesign.sizing.spec import SizingSpec
 
-SELECTED_VARIANT = "selected"
-"""The variant under which the study re-analyses the selected drives."""
-
-
 def catalogue_for(
     spec: SizingSpec, study_dir: str | Path | None, robot: RobotDescription
 ) -> Catalogue:
