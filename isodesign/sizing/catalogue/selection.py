@@ -29,6 +29,7 @@ from isodesign.sizing.result import MotorChoice, SizingResult
 from isodesign.sizing.solution import ConvexSolution
 from isodesign.sizing.spec import SizingSpec
 
+
 def catalogue_for(
     spec: SizingSpec, study_dir: str | Path | None, robot: RobotDescription
 ) -> Catalogue:
