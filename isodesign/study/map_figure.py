@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
@@ -35,7 +36,6 @@ class MapFigure:
         x: (nj,) values of the horizontal joint [deg]; ``y``: (ni,) of the vertical one.
         labels: ``(metric, colour-bar label)`` of the three columns.
         axis_names: ``(vertical, horizontal)`` axis labels.
-        dof: Number of actuators (the colours of the limiting-joint maps).
     """
 
     def __init__(
@@ -44,34 +44,27 @@ class MapFigure:
         y: NDArray[np.float64],
         labels: Sequence[tuple[str, str]],
         axis_names: tuple[str, str],
-        dof: int,
     ):
         self.figure = new_figure(15.0, 8.2)
         self.figure.subplots_adjust(
-            left=0.05, right=0.95, bottom=0.12, top=0.9, wspace=0.3, hspace=0.3
+            left=0.05, right=0.93, bottom=0.13, top=0.9, wspace=0.42, hspace=0.3
         )
         self.panels = self.figure.subplots(2, len(labels), sharex=True, sharey=True)
         self.labels = labels
         empty = np.full((len(y), len(x)), np.nan)
-        joint_cmap = ListedColormap([joint_colour(j) for j in range(1, dof + 1)])
-        joint_norm = BoundaryNorm(np.arange(0.5, dof + 1.5), dof)
         blank_cmap = ListedColormap(BLANK_COLOURS)
         blank_norm = BoundaryNorm(np.arange(0.5, len(BLANK_KINDS) + 1.5), len(BLANK_KINDS))
-        self.values, self.joints, self.blanks = [], [], []
+        self.values, self.bars, self.joints, self.blanks = [], [], [], []
         for column, (metric, label) in enumerate(labels):
             top, bottom = self.panels[0, column], self.panels[1, column]
             mesh = top.pcolormesh(x, y, empty, shading="nearest", cmap="viridis")
-            bar = self.figure.colorbar(mesh, ax=top, label=label, fraction=0.06, pad=0.02)
+            # inside the panel's own width, so both rows keep the same panel sizes
+            bar = self.figure.colorbar(mesh, cax=top.inset_axes((1.03, 0.0, 0.05, 1.0)))
+            bar.set_label(label)
             bar.locator = MaxNLocator(TICKS)
             self.values.append(mesh)
-            joints = bottom.pcolormesh(
-                x, y, empty, shading="nearest", cmap=joint_cmap, norm=joint_norm
-            )
-            self.figure.colorbar(
-                joints, ax=bottom, label="limiting joint", fraction=0.06, pad=0.02,
-                ticks=range(1, dof + 1),
-            )  # fmt: skip
-            self.joints.append(joints)
+            self.bars.append(bar)
+            self.joints.append(bottom.pcolormesh(x, y, empty, shading="nearest"))
             bottom.set_title(f"actuator limiting {metric}", fontsize=10)
             for panel in (top, bottom):
                 self.blanks.append(
@@ -93,13 +86,24 @@ class MapFigure:
         path: Path | Any,
         title: str,
         maps: Sequence[Any],
+        joint_labels: Sequence[str],
         levels: Mapping[str, Sequence[tuple[str, float]]],
     ) -> None:
         """Draw ``maps`` (one :class:`~isodesign.study.plots.WorstCaseMap` per column) and
-        write the PNG to ``path`` (a path or a binary stream)."""
+        write the PNG to ``path`` (a path or a binary stream).
+
+        ``joint_labels[code]`` names the actuator (``"2"``) or actuators (``"1+2"``) of a
+        limiting code of the maps (0: none); each one present gets a colour and a legend entry.
+        """
         for artist in self._transient:
             artist.remove()
         self._transient = []
+        present = sorted({int(c) for m in maps for c in np.unique(m.joints) if c})
+        colours = _limit_colours([joint_labels[c] for c in present])
+        category = np.zeros(len(joint_labels), dtype=float)
+        category[present] = np.arange(1, len(present) + 1)
+        joint_cmap = ListedColormap(colours or ["white"])
+        joint_norm = BoundaryNorm(np.arange(0.5, max(len(present), 1) + 1.5), max(len(present), 1))
         for column, ((metric, _), worst) in enumerate(zip(self.labels, maps, strict=True)):
             top = self.panels[0, column]
             values = worst.values
@@ -107,13 +111,20 @@ class MapFigure:
             shown = np.where(np.isposinf(values), finite.max() if finite.size else np.nan, values)
             mesh = self.values[column]
             mesh.set_array(np.ma.masked_invalid(shown))
+            self.bars[column].ax.set_visible(bool(finite.size))
             if finite.size:
                 mesh.set_clim(finite.min(), finite.max())
-            self.joints[column].set_array(np.ma.masked_equal(worst.joints, 0))
+            joints = self.joints[column]
+            joints.set_cmap(joint_cmap)
+            joints.set_norm(joint_norm)
+            joints.set_array(np.ma.masked_equal(category[worst.joints], 0))
             for blank in self.blanks[2 * column : 2 * column + 2]:
                 blank.set_array(np.ma.masked_equal(worst.blank, 0))
             required = levels.get(metric, [])
-            top.set_title(metric + _requirement_note(finite, required), fontsize=10)
+            if finite.size or np.any(worst.blank):
+                top.set_title(metric + _requirement_note(finite, required), fontsize=10)
+            else:
+                top.set_title(f"{metric}: not defined for this task", fontsize=10)
             for _, level in required:
                 if finite.size and finite.min() < level < finite.max():
                     with warnings.catch_warnings():
@@ -122,12 +133,26 @@ class MapFigure:
                             self.x, self.y, shown, levels=[level], colors=REQUIREMENT_COLOUR
                         )
                     self._transient.append(contour)
-        handles = _legend(maps, bool(levels))
+        handles = [
+            Patch(color=colour, label=f"joint{'s' if '+' in joint_labels[c] else ''} "
+                  f"{joint_labels[c]}")
+            for c, colour in zip(present, colours, strict=True)
+        ] + _legend(maps, bool(levels))  # fmt: skip
         if handles:
-            legend = self.figure.legend(handles=handles, loc="lower center", ncol=4, fontsize=9)
+            legend = self.figure.legend(
+                handles=handles, loc="lower center", ncol=min(len(handles), 8), fontsize=9
+            )
             self._transient.append(legend)
         self.figure.suptitle(title, fontsize=12)
         save_png(self.figure, path)
+
+
+def _limit_colours(labels: Sequence[str]) -> list[Any]:
+    """A colour per limiting label: a single actuator keeps its colour of every plot, a set
+    of actuators (a redundant arm's face) gets one of a second palette."""
+    palette = colormaps["tab20b"].colors  # five hues of four shades: hues first
+    extra = iter(palette[k] for shade in (0, 2, 1, 3) for k in range(shade, len(palette), 4))
+    return [joint_colour(int(label)) if label.isdigit() else next(extra) for label in labels]
 
 
 def _requirement_note(finite: NDArray[np.float64], levels: Sequence[tuple[str, float]]) -> str:

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import Status, defined_codes
 from isodesign.atomic import atomic_file
-from isodesign.study.chunks import DesignTask
+from isodesign.study.chunks import DesignTask, face_labels
 from isodesign.study.loader import Study
 
 MAP_METRICS = (
@@ -77,7 +77,6 @@ def empty_figure(study: Study) -> Any:
         np.rad2deg(study.configurations.axes[axes[0]]),
         [(metric, label) for metric, _, label in MAP_METRICS],
         (f"q{axes[0] + 1} [deg]", f"q{axes[1] + 1} [deg]"),
-        study.robot.dof,
     )
 
 
@@ -100,7 +99,9 @@ class WorstCaseMap:
     Attributes:
         values: (len(axis i), len(axis j)) minimum over the other joints; NaN where no
             configuration of the cell has a value; ``inf`` stays ``inf``.
-        joints: Limiting actuator (from 1) at the minimising configuration; 0 without a value.
+        joints: Limiting code at the minimising configuration, as the summaries store it (an
+            index into :func:`~isodesign.study.chunks.face_labels`: the actuator, or the set of
+            actuators of a redundant arm's face); 0 without a value.
         blank: 0 where there is a value, else 1 + the index of why not in
             :data:`isodesign.study.map_figure.BLANK_KINDS` (singular, out of limits, both).
         others: The other swept joints (0-based) the minimum runs over; empty if none.
@@ -188,6 +189,7 @@ def plot_maps(
                 stream,
                 _map_title(study, variant, maps[0].others),
                 maps,
+                face_labels(study.variant_robot(variant)),
                 requirement_levels(study, variant),
             )
         paths.append(path)

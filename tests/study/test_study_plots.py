@@ -114,9 +114,10 @@ def test_map_figure_titles_contours_and_legend(tmp_path):
     a_values = maps[0].values[np.isfinite(maps[0].values)]
     middle = float(np.round(np.median(a_values), 2))  # crossed by the contour
     labels = [(metric, label) for metric, _, label in MAP_METRICS]
-    figure = MapFigure(np.arange(5.0), np.arange(8.0), labels, ("q2 [deg]", "q5 [deg]"), 6)
+    figure = MapFigure(np.arange(5.0), np.arange(8.0), labels, ("q2 [deg]", "q5 [deg]"))
+    joint_labels = ("0", "1", "2", "3", "4", "5", "6")
     levels = {"a_iso": [("min", middle)], "e_max": [("min", 0.01)], "b_iso": [("max", 1.0)]}
-    figure.write(tmp_path / "map.png", "title", maps, levels)
+    figure.write(tmp_path / "map.png", "title", maps, joint_labels, levels)
     titles = [panel.get_title() for panel in figure.panels[0]]
     assert titles == [
         f"a_iso (required >= {middle:g}: red contour)",
@@ -128,15 +129,64 @@ def test_map_figure_titles_contours_and_legend(tmp_path):
     ]
     assert [len(c) for c in contours] == [1, 0, 0]
     legend = [text.get_text() for text in figure.figure.legends[0].get_texts()]
-    assert legend == ["singular", "out of limits", "required"]
+    limiting = sorted({int(j) for m in maps for j in np.unique(m.joints) if j})
+    assert limiting and legend == [
+        *(f"joint {j}" for j in limiting),
+        "singular",
+        "out of limits",
+        "required",
+    ]
     # redrawn for another variant: the old contour and legend are gone
-    figure.write(tmp_path / "map2.png", "title", maps, {})
+    figure.write(tmp_path / "map2.png", "title", maps, joint_labels, {})
     assert not any(isinstance(c, ContourSet) for c in figure.panels[0, 0].collections)
     assert [t.get_text() for t in figure.figure.legends[-1].get_texts()] == [
+        *(f"joint {j}" for j in limiting),
         "singular",
         "out of limits",
     ]
     assert len(figure.figure.legends) == 1
+
+
+def test_limiting_sets_of_a_redundant_task_get_their_own_legend_entries(tmp_path):
+    study = load_study(write_study(tmp_path, GRID_STUDY, configurations=EDGE_GRID))
+    run_study(study, tmp_path / "out")
+    columns = _columns(_by_variant(_rows(tmp_path / "out"), "base"))
+    maps = [
+        worst_case_map(study, columns[metric], columns["status"], columns[joint])
+        for metric, joint, _ in MAP_METRICS
+    ]
+    codes = sorted({int(j) for m in maps for j in np.unique(m.joints) if j})
+    # the same codes named as faces of a redundant arm: each set is one legend entry
+    names = [f"{c}+7" for c in range(0, 8)]
+    labels = [(metric, label) for metric, _, label in MAP_METRICS]
+    figure = MapFigure(np.arange(5.0), np.arange(8.0), labels, ("q2 [deg]", "q5 [deg]"))
+    figure.write(tmp_path / "map.png", "title", maps, names, {})
+    legend = [text.get_text() for text in figure.figure.legends[0].get_texts()]
+    assert legend[: len(codes)] == [f"joints {c}+7" for c in codes]
+
+
+def test_a_quantity_the_task_lacks_is_said_not_defined(tmp_path, monkeypatch):
+    from isodesign.study import plots
+
+    made = []
+
+    def recorded(study):
+        made.append(plots_empty_figure(study))
+        return made[-1]
+
+    plots_empty_figure = plots.empty_figure
+    monkeypatch.setattr(plots, "empty_figure", recorded)
+    # variants are drawn in name order on one figure: "position" last
+    variants = {"full": [1] * 6, "position": {"scale": [1] * 6, "task": ["vx", "vy", "vz"]}}
+    study = load_study(write_study(tmp_path, GRID_STUDY, variants=variants))
+    result = run_study(study, tmp_path / "out")
+    assert {p.name for p in result.plots} == {"maps_full.png", "maps_position.png"}
+    (figure,) = made
+    titles = [panel.get_title() for panel in figure.panels[0]]
+    assert titles[1] == "b_iso: not defined for this task"
+    assert not figure.bars[1].ax.get_visible() and figure.bars[0].ax.get_visible()
+    legend = [text.get_text() for text in figure.figure.legends[0].get_texts()]
+    assert any(entry.startswith("joints ") and "+" in entry for entry in legend)
 
 
 def test_grid_title_names_the_joints_the_worst_case_runs_over(tmp_path):
