@@ -115,7 +115,7 @@ def velocity_extremes(
     forms = weighted_forms(norm.unscaled_velocity_forms, weights, norm.task)
     # eigenvalues of Mhat / sigma are those of Mhat divided by sigma > 0
     upper, lower = form_extremes(forms, norm.singular)
-    return upper / norm.support, lower / norm.support
+    return norm.per_support(upper), norm.per_support(lower)
 
 
 def condition_numbers(matrices: FloatArray) -> FloatArray:
@@ -185,7 +185,7 @@ def isotropy_from_normalised(
     if form_extremes is None:
         lam_upper, lam_lower = velocity_extremes(norm, weights)
     else:
-        lam_upper, lam_lower = form_extremes[0] / norm.support, form_extremes[1] / norm.support
+        lam_upper, lam_lower = (norm.per_support(extremes) for extremes in form_extremes)
     lam_upper = np.where(clean, lam_upper, 0.0)
     lam_lower = np.where(clean, lam_lower, 0.0)
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))

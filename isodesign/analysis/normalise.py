@@ -78,7 +78,17 @@ class NormalisedTerms(ConfigurationBatch):
     @cached_property
     def velocity_forms(self) -> FloatArray:
         """(N, F, m, m) symmetric ``M = Mhat / sigma`` (per unit squared operational speed)."""
-        return self.unscaled_velocity_forms / self.support[:, :, None, None]
+        return self.per_support(self.unscaled_velocity_forms)
+
+    def per_support(self, values: FloatArray) -> FloatArray:
+        """(N, F, ...) per-face ``values`` divided by the face's support ``sigma``.
+
+        An absent face (a degenerate subset: zero normal and coupling, so ``sigma = 0`` and
+        every value 0) stays 0, as its slack is infinite: it limits nothing.
+        """
+        support = self.support.reshape(self.support.shape + (1,) * (values.ndim - 2))
+        out = np.zeros(np.broadcast_shapes(values.shape, support.shape))
+        return np.divide(values, support, out=out, where=support != 0.0)
 
     @property
     def slack(self) -> FloatArray:

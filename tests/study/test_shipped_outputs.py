@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).with_name("golden_tables.json")
 QUICK = ("ci_smoke", "paper_puma560", "puma560_plus15", "puma560_paper_points")
 
-pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning", "ignore:.*triangle inequality")
 
 
 def shipped_studies() -> dict[str, Path]:
