@@ -98,7 +98,10 @@ def summary(analysis: ConfigurationAnalysis) -> str:
         ("e_max (sustainable speed)", _number(analysis.e_max), analysis.e_limit_joint, face),
     ]
     for name, value, joint, side in rows:
-        which = f"joints {joint}" if isinstance(joint, str) else f"joint {joint}"
+        # a redundant arm's face saturates several actuators, on no one side of them
+        which, side = (
+            (f"joints {joint}", "") if isinstance(joint, str) else (f"joint {joint}", side)
+        )
         limit = f"limited by {which}" + (f" ({side} bound)" if side else "") if joint else ""
         lines.append(f"  {name:<28}{value:<18}{limit}")
     lines.append(

@@ -3,7 +3,7 @@
 References share nothing with :mod:`isodesign.analysis.faces` beyond the robot description:
 pinocchio's mass matrix, Jacobian, gravity and ``nonLinearEffects``; an LP per sampled
 direction (cvxpy + Clarabel: the largest ``t`` with ``B (tau - g) = t u`` inside the torque
-bounds); and pycapacity's acceleration polytope (hyperplane shifting).
+bounds); and pycapacity's acceleration polytope (its hyperplane-shifting method).
 """
 
 from __future__ import annotations
@@ -41,6 +41,13 @@ def arm7() -> RobotDescription:
     return random_arm(
         SEED, dof=7, lower_ratio=0.7, upper_range=(150.0, 300.0), gravity=(0.0, 0.0, -9.81)
     )
+
+
+@pytest.fixture(scope="module")
+def panda() -> RobotDescription:
+    from isodesign.description import load_robot
+
+    return load_robot("panda")
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +113,7 @@ def limiting_direction(norm, k: int, part: str, face: int) -> np.ndarray:
 
 @pytest.mark.parametrize(
     ("robot_name", "task", "facets"),
-    [("arm7", FULL, 42), ("arm7", POSITION, 42), ("arm6", POSITION, 30)],
+    [("panda", FULL, 42), ("arm7", FULL, 42), ("arm7", POSITION, 42), ("arm6", POSITION, 30)],
 )
 def test_isotropic_accelerations_agree_with_an_lp_per_direction(
     robot_name: str, task: Task, facets: int, request: pytest.FixtureRequest
@@ -134,29 +141,35 @@ def test_isotropic_accelerations_agree_with_an_lp_per_direction(
             assert at_face == pytest.approx(value[k], rel=AGREEMENT), (part, k)
 
 
-@pytest.mark.parametrize(("robot_name", "task"), [("arm7", FULL), ("arm6", POSITION)])
+@pytest.mark.parametrize(
+    ("robot_name", "task"),
+    [("panda", FULL), ("panda", POSITION), ("arm7", FULL), ("arm6", POSITION)],
+)
 def test_isotropic_accelerations_agree_with_pycapacity(
     robot_name: str, task: Task, request: pytest.FixtureRequest
 ) -> None:
-    from pycapacity.robot import acceleration_polytope
+    from pycapacity.algorithms import hyper_plane_shift_method
 
     robot = request.getfixturevalue(robot_name)
     q = configurations(robot, 5, SEED + 7)
     iso = isotropy(evaluate_faces(robot, q, task), robot.torque_lower, robot.torque_upper)
     for k, config in enumerate(q):
-        _, gravity, jacobian, mass = pinocchio_terms(robot, config, task)
-        polytope = acceleration_polytope(
-            jacobian, mass, robot.torque_upper, robot.torque_lower, t_bias=gravity
+        b, gravity, _, _ = pinocchio_terms(robot, config, task)
+        # what pycapacity's acceleration_polytope computes, without its vertex enumeration
+        # (qhull, which can fail on a 6-D zonotope and is not needed for the faces)
+        normals, offsets = hyper_plane_shift_method(
+            b, robot.torque_lower - gravity, robot.torque_upper - gravity
         )
-        assert polytope.H.shape[0] == 2 * len(face_joints(robot.dof, task.dimension))
+        # it merges faces that coincide, so it may list fewer
+        assert normals.shape[0] <= 2 * len(face_joints(robot.dof, task.dimension))
         for rows, value in ((task.linear_rows, iso.a_iso), (task.angular_rows, iso.b_iso)):
             if not rows:
                 assert np.isnan(value[k])
                 continue
             # the largest ball about 0 in the slice of the other part = 0
-            reach = np.linalg.norm(polytope.H[:, list(rows)], axis=1)
+            reach = np.linalg.norm(normals[:, list(rows)], axis=1)
             used = reach > 1e-12 * reach.max()
-            ball = np.min(np.ravel(polytope.d)[used] / reach[used])
+            ball = np.min(np.ravel(offsets)[used] / reach[used])
             assert value[k] == pytest.approx(ball, rel=AGREEMENT)
 
 
