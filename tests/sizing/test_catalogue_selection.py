@@ -258,3 +258,31 @@ def test_selection_equals_enumeration_on_the_ur5(tmp_path):
     assert choice is not None and feasible > 0
     assert result.status == "optimal" and chosen_parts(result) == choice
     assert result.objective == pytest.approx(best, rel=1e-12)
+
+
+def test_configurations_are_named_by_their_config_id(puma, puma_q, tmp_path):
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    ids = 100 + 2 * np.arange(puma_q.shape[0])
+    path, allowed = stepped_catalogue(tmp_path / "stepped.csv", puma, puma_q, levels)
+    chosen = size_design(catalogue_spec(path, allowed), puma, puma_q, config_ids=ids)
+    assert set(chosen.tables["bom"]["binding_config"]) <= set(ids.tolist())
+    weak, allowed = stepped_catalogue(
+        tmp_path / "weak.csv", puma, puma_q, levels, factors=(0.5, 0.7, 0.9)
+    )
+    failed = size_design(catalogue_spec(weak, allowed), puma, puma_q, config_ids=ids)
+    assert failed.status == "infeasible" and failed.limiting_config in set(ids.tolist())
+    assert f"configuration {failed.limiting_config} " in failed.message
+
+
+def test_exclude_leaves_near_singular_configurations_out(puma, puma_q, tmp_path):
+    levels = requirement_levels(catalogue_spec("unused.csv"))
+    path, allowed = stepped_catalogue(tmp_path / "stepped.csv", puma, puma_q, levels)
+    near = puma_q[:1].copy()
+    near[0, 4] = 1e-7  # the wrist singularity
+    q = np.vstack([puma_q, near])
+    without = size_design(catalogue_spec(path, allowed), puma, q)
+    assert without.status == "infeasible"
+    spec = catalogue_spec(path, allowed, exclude={"kappa_J_above": 1e5})
+    with_exclude = size_design(spec, puma, q)
+    assert with_exclude.status == "optimal" and with_exclude.verification.met
+    assert with_exclude.manifest["excluded"]["config_ids"] == [puma_q.shape[0]]

@@ -49,6 +49,7 @@ def bill_of_materials(
     weights: FloatArray | None,
     chosen: list[Part],
     speeds: FloatArray,
+    config_ids: np.ndarray,
 ) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
     """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals."""
     coefficients = requirement_coefficients(sizing_faces(design, q), weights)
@@ -65,7 +66,7 @@ def bill_of_materials(
             "torque_bound [N*m]": bound,
             "required_torque [N*m]": worst,
             "margin [-]": bound / worst - 1.0,
-            "binding_config": np.argmax(required, axis=0),
+            "binding_config": np.asarray(config_ids)[np.argmax(required, axis=0)],
             "max_joint_speed [rad/s]": [p.speed_limit for p in chosen],
             "required_joint_speed [rad/s]": speeds,
             "mass [kg]": [p.mass for p in chosen],
@@ -130,6 +131,7 @@ def infeasible_message(
     allowed: list[np.ndarray],
     parts: tuple[Part, ...],
     carries_masses: bool,
+    config_ids: np.ndarray,
 ) -> tuple[int, int | None, str]:
     """(0-based joint, configuration, message) of a proved-infeasible search: at the dead end,
     the allowed part closest to meeting the requirement and what it lacks."""
@@ -148,7 +150,8 @@ def infeasible_message(
     shortfall = np.maximum(relative, speed_short)
     best = int(np.argmin(shortfall))
     part = candidates[best]
-    config = int(np.argmax(required[best]))
+    worst = int(np.argmax(required[best]))
+    config = int(config_ids[worst])
     context = ""
     if beyond and carries_masses:
         context = f" with {', '.join(f'{m:g}' for m in beyond)} kg carried beyond it"
@@ -157,7 +160,7 @@ def infeasible_message(
         f"{context} fails with every part; the closest, {part.name}, "
     )
     if relative[best] >= speed_short[best]:
-        need = float(required[best, config])
+        need = float(required[best, worst])
         message += (
             f"needs {need:.4g} N*m at configuration {config} and gives {part.torque_bound:.4g} "
             f"N*m (short by {need - part.torque_bound:.4g} N*m, {100 * relative[best]:.1f} %)"

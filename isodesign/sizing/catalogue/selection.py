@@ -121,14 +121,18 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     from isodesign.sizing.catalogue.bom import bill_of_materials, infeasible_message
 
     started = time.perf_counter()
-    spec, robot, q, levels = problem.spec, problem.robot, problem.q, problem.levels
+    spec, robot, levels = problem.spec, problem.robot, problem.levels
     n = robot.dof
     catalogue = catalogue_for(spec, problem.study_dir, robot)
     parts = catalogue.parts
     carries = not spec.motors_in_links
     objective = objective_form("catalogue", spec.objective)(parts)
     allowed = allowed_parts(spec, catalogue, n)
-    affine = affine_terms(robot, q)
+    affine = affine_terms(robot, problem.q)
+    problem, keep = problem.excluding(affine.base.jacobian_conditioning)
+    if not np.all(keep):
+        affine = affine_terms(robot, problem.q)
+    q, ids = problem.q, problem.config_ids
     manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
     manifest.update(
         catalogue=list(catalogue.files),
@@ -140,8 +144,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     if singular.size:
         solution = ConvexSolution.failure(
             "infeasible", n, levels,
-            f"configuration {int(singular[0])} is singular: no drive meets a requirement there",
-            config=int(singular[0]),
+            f"configuration {int(ids[singular[0]])} is singular: no drive meets a requirement "
+            "there",
+            config=int(ids[singular[0]]),
         )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     stage = time.perf_counter()
@@ -161,7 +166,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     if outcome.choice is None:
         if outcome.status == "infeasible":
             joint, config, message = infeasible_message(
-                outcome, rows, speeds, allowed, parts, carries
+                outcome, rows, speeds, allowed, parts, carries, ids
             )
             solution = ConvexSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
@@ -195,7 +200,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         problem, solution, manifest=manifest, started=started, motors=motors
     )
     if result.robot is not None:
-        tables, totals = bill_of_materials(result.robot, q, levels, problem.weights, chosen, speeds)
+        tables, totals = bill_of_materials(
+            result.robot, q, levels, problem.weights, chosen, speeds, ids
+        )
         result.tables.update(tables)
         result.manifest.update(totals)
     return result
