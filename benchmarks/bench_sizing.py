@@ -101,7 +101,7 @@ def bench_convex(robot, q: np.ndarray) -> None:
     end_to_end = time.perf_counter() - start
     print(f"convex sizing, {len(q)} configurations ({6 * 2 * len(q)} LP rows)")
     print(f"  operational terms       {terms:8.3f} s")
-    print(f"  coefficients (eigvalsh) {coefficient_time:8.3f} s")
+    print(f"  coefficients            {coefficient_time:8.3f} s")
     print(
         f"  min_cost build + solve  {build_solve:8.3f} s  ({first.status}, {first.iterations} it)"
     )

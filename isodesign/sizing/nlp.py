@@ -51,6 +51,7 @@ from isodesign.sizing.motors import MotorFamily
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.requirements import requirement_coefficients
+from isodesign.sizing.rows import envelope_rows
 from isodesign.sizing.spec import SizingSpec
 
 CONVERGED = 1e-9
@@ -147,6 +148,10 @@ class NlpSizing:
                 limit = GEAR_SPEED_MARGIN * speed / joint_speed / self.gear0
             self.gear_hi = np.minimum(self.gear_hi, limit)
         self.joint_speed_limited = self.gear_hi < hi * (1 - 1e-12)
+        # the convex sizing's candidate rows at the robot's own inertias seed the active set
+        kept = np.flatnonzero(regular)
+        envelope = envelope_rows(requirement_coefficients(affine.base, weights).take(kept), levels)
+        self.candidates = (kept[envelope.config], envelope.joint, envelope.face)
 
     def variable_bounds(self) -> tuple[FloatArray, FloatArray]:
         """Bounds of ``x = [m / m0, |G| / |G0|]``."""
@@ -483,6 +488,7 @@ class NlpSizing:
         self, rows: _Rows, violation: FloatArray, upper: FloatArray, lower: FloatArray
     ) -> None:
         near = violation >= -ACTIVE_BAND
+        near[self.candidates] = True
         near &= ~self.affine.base.singular[:, None, None]
         worst = np.nanargmax(violation, axis=0)  # (n, 2): keep each joint's worst configuration
         for j in range(violation.shape[1]):
