@@ -235,7 +235,7 @@ def run(
             from isodesign.sizing.summary import terminal_lines
 
             for line in terminal_lines(result.sizing):
-                print(line)
+                print(line, file=sys.stderr if line.startswith("warning:") else sys.stdout)
         if result.requirements is not None and result.requirements.passed:
             print(
                 "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)

@@ -85,3 +85,28 @@ def test_a_stale_sizing_csv_is_removed_when_no_design_is_found(tmp_path, capsys)
     caps = [None, 50.0, None, None, None, None]
     assert _run(tmp_path, capsys, {"requirements": REQUIREMENTS, "caps": caps})[0] == 1
     assert not (tmp_path / "out" / "sizing.csv").exists()
+
+
+def test_a_near_singular_configuration_that_dominates_is_named_and_can_be_left_out(
+    tmp_path, capsys
+):
+    values = [*STUDY["configurations"]["values"], [0, 33, 90, 0, 0.05, 0]]  # q5 near 0: wrist
+    configurations = {"kind": "list", "units": "deg", "values": values}
+    path = tmp_path / "study.yaml"
+    sizing = {"requirements": REQUIREMENTS}
+    path.write_text(yaml.safe_dump({**STUDY, "configurations": configurations, "sizing": sizing}))
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    captured = capsys.readouterr()
+    assert "warning: a few near-singular configurations dominate the design" in captured.err
+    assert "configuration 3 (kappa(J)" in captured.err
+    assert "sizing.exclude: {kappa_J_above: 1000}" in captured.err
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "near-singular configurations dominate" in report
+    sizing["exclude"] = {"kappa_J_above": 1000}
+    path.write_text(yaml.safe_dump({**STUDY, "configurations": configurations, "sizing": sizing}))
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    captured = capsys.readouterr()
+    assert "1 configuration(s) with kappa(J) > 1000 left out" in captured.out
+    assert "dominate" not in captured.err
+    manifest = json.loads((tmp_path / "out" / "run.json").read_text())["sizing"]
+    assert manifest["excluded"] == {"kappa_J_above": 1000.0, "count": 1, "config_ids": [3]}
