@@ -7,6 +7,7 @@ the same axes differ by line style. Figures are drawn without pyplot on a fixed 
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -29,12 +30,16 @@ TICKS = 6
 """At most this many ticks per axis: legible, and ticks are much of a figure's drawing time."""
 
 
-def joint_colour(joint: int) -> tuple[float, float, float]:
-    """The colour of actuator ``joint`` (from 1) in every plot."""
-    return _COLOURS[(joint - 1) % len(_COLOURS)]
+def joint_colour(joint: int | str) -> tuple[float, float, float]:
+    """The colour of actuator ``joint`` (from 1) in every plot; a redundant arm's face, the
+    actuators ``"1+2"`` it saturates, gets one of a second palette, the same for the same set."""
+    if isinstance(joint, str) and not joint.isdigit():
+        palette = colormaps["tab20b"].colors
+        return palette[zlib.crc32(joint.encode()) % len(palette)]
+    return _COLOURS[(int(joint) - 1) % len(_COLOURS)]
 
 
-def _label_piece(axes: Axes, x: np.ndarray, y: np.ndarray, joint: int) -> None:
+def _label_piece(axes: Axes, x: np.ndarray, y: np.ndarray, joint: int | str) -> None:
     middle = len(x) // 2
     axes.annotate(
         f"{joint}",

@@ -72,12 +72,23 @@ def empty_figure(study: Study) -> Any:
     from isodesign.study.map_figure import MapFigure
 
     assert study.configurations.axes is not None
-    return MapFigure(
-        np.rad2deg(study.configurations.axes[axes[1]]),
-        np.rad2deg(study.configurations.axes[axes[0]]),
-        [(metric, label) for metric, _, label in MAP_METRICS],
-        (f"q{axes[0] + 1} [deg]", f"q{axes[1] + 1} [deg]"),
+    (vertical, vertical_name), (horizontal, horizontal_name) = (
+        _map_axis(study, joint) for joint in axes
     )
+    return MapFigure(
+        horizontal,
+        vertical,
+        [(metric, label) for metric, _, label in MAP_METRICS],
+        (vertical_name, horizontal_name),
+    )
+
+
+def _map_axis(study: Study, joint: int) -> tuple[NDArray[np.float64], str]:
+    """A swept joint's values as the maps show them: degrees, or metres for a prismatic joint."""
+    values = study.configurations.axes[joint]
+    if study.robot.prismatic[joint]:
+        return values, f"q{joint + 1} [m]"
+    return np.rad2deg(values), f"q{joint + 1} [deg]"
 
 
 def map_axes(study: Study) -> tuple[int, int] | None:
@@ -232,12 +243,11 @@ def plot_curves(
         if not any(analysis.status == Status.OK for _, analysis in analyses):
             continue
         cid = int(block.config_id[index])
-        degrees = ", ".join(f"{v:.4g}" for v in np.rad2deg(q))
         path = directory / f"curves_config{cid}.png"
         figure.write(
             sorted(analyses, key=lambda item: item[0]),
             path,
-            title=f"{study.name}: config_id {cid}, q = [{degrees}] deg",
+            title=f"{study.name}: config_id {cid}, q = {study.robot.describe_configuration(q)}",
         )
         paths.append(path)
     return paths

@@ -7,6 +7,7 @@ import csv
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from robot_support import write_scara
 
@@ -135,3 +136,64 @@ def test_the_headline_names_face_sets_and_skips_what_the_task_lacks(tmp_path: Pa
             cell = written[variant, row["worst_config"]][f"{metric[0]}_limit_joint"]
             assert row["worst_joint"] == cell
     assert "+" in rows["planar", "a_iso"]["worst_joint"]  # 4 joints, 2 task directions
+
+
+def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from isodesign.analysis.plots import CurveFigure, joint_colour
+
+    titles = []
+    write = CurveFigure.write
+
+    def recording_write(self, analyses, path, *, title=None):
+        titles.append(title)
+        return write(self, analyses, path, title=title)
+
+    monkeypatch.setattr(CurveFigure, "write", recording_write)
+    study_path = tmp_path / "curves.yaml"
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "curves",
+                "robot": str(write_scara(tmp_path)),
+                "variants": {"base": [1, 1, 1, 1], "planar": {"task": ["vx", "vy"]}},
+                "configurations": {"kind": "list", "units": "deg", "values": [[20, 60, 0.05, 0]]},
+            }
+        )
+    )
+    result = run_study(load_study(study_path), tmp_path / "out")
+    figure = tmp_path / "out" / "plots" / "curves_config0.png"
+    assert figure in result.plots and figure.read_bytes().startswith(b"\x89PNG")
+    assert titles == ["curves: config_id 0, q = [20, 60, 0.05 m, 0] deg"]
+    # the planar task's faces saturate three actuators: one colour per set, kept across plots
+    assert joint_colour("1+3+4") == joint_colour("1+3+4") != joint_colour(1)
+    assert joint_colour("2") == joint_colour(2)
+
+
+def test_maps_over_a_slider_are_in_metres(tmp_path: Path) -> None:
+    from isodesign.study.plots import empty_figure
+
+    study_path = tmp_path / "grid.yaml"
+    study_path.write_text(
+        yaml.safe_dump(
+            {
+                "name": "grid",
+                "robot": str(write_scara(tmp_path)),
+                "configurations": {
+                    "kind": "grid",
+                    "units": "deg",
+                    "joints": {
+                        "q1": 0,
+                        "q2": {"start": 10, "stop": 150, "num": 3},
+                        "q3": {"start": 0.0, "stop": 0.2, "num": 3},
+                        "q4": 0,
+                    },
+                },
+            }
+        )
+    )
+    figure = empty_figure(load_study(study_path))
+    bottom = figure.panels[1, 0]
+    assert (bottom.get_ylabel(), bottom.get_xlabel()) == ("q2 [deg]", "q3 [m]")
+    assert np.allclose(figure.x, [0.0, 0.1, 0.2]) and np.allclose(figure.y, [10, 80, 150])
