@@ -427,11 +427,12 @@ def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_T
     def block(start: int) -> None:
         stop = min(start + FACE_CHUNK, count)
         regular = start + np.flatnonzero(~singular[start:stop])
-        for output in outputs:
-            output[start:stop] = np.nan
+        every = regular.size == stop - start
+        if not every:
+            for output in outputs:
+                output[start:stop] = np.nan
         if regular.size == 0:
             return
-        every = regular.size == stop - start
         pick = slice(start, stop) if every else regular
         values = _zonotope_block(
             js.mass_matrix[pick],
