@@ -237,3 +237,38 @@ def test_curve_figure_legend_lists_every_variant(tmp_path, variants):
     assert len(ab_lines) == sum(len(a.ab_curve.segments) for _, a in analyses)
     legend = [t.get_text() for t in figure.figure.legends[0].get_texts()]
     assert legend == [f"v{k}" for k in range(variants)]
+
+
+def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypatch):
+    study = {
+        "name": "panda_curves",
+        "robot": "panda",
+        "variants": {
+            "full": {"scale": [1] * 7},
+            "position": {"scale": [1] * 7, "task": ["vx", "vy", "vz"]},
+        },
+        "configurations": {
+            "kind": "list",
+            "units": "deg",
+            "values": [[0, -30, 0, -120, 0, 90, 45]],
+        },
+        "analyses": ["isotropy", "ab_curve"],
+    }
+    from isodesign.analysis import plots as curve_plots
+
+    drawn: list[str] = []
+    label_piece = curve_plots._label_piece
+
+    def recorded(axes, x, y, joint):
+        drawn.append(str(joint))
+        label_piece(axes, x, y, joint)
+
+    monkeypatch.setattr(curve_plots, "_label_piece", recorded)
+    result = run_study(load_study(write_study(tmp_path, study)), tmp_path / "out")
+    assert [p.name for p in result.plots] == ["curves_config0.png"]
+    rows = _rows(tmp_path / "out")
+    # every limiting label of the tables appears on the curves, sets of joints included
+    labels = {r[j] for r in rows for j in ("a_limit_joint", "e_limit_joint") if r[j]}
+    assert any("+" in label for label in labels) and labels <= set(drawn)
+    assert curve_plots.joint_colour("1+2") == curve_plots.joint_colour("1+2")
+    assert curve_plots.joint_colour("2") == curve_plots.joint_colour(2)
