@@ -53,8 +53,10 @@ def _environment() -> dict[str, str]:
 
 
 CPU_SECONDS: dict[str, float] = {}
-"""Per command, the CPU time [s] (user + system, all threads and processes) of its fastest run:
-a figure that load from other processes changes much less than the wall time."""
+"""Per command, the CPU time [s] (user + system, all threads) of its fastest run: a figure
+that load from other processes changes much less than the wall time. Only the serial backend's
+is complete: the process backend's workers are children of its fork server, which this
+process does not wait for, so their time is not counted."""
 
 
 def _children_cpu() -> float:
@@ -159,15 +161,14 @@ def main() -> None:
     for (backend, plots), seconds in times.items():
         ratio = args.count / seconds / slow
         cpu = CPU_SECONDS[f"{args.count}-{plots}-{backend}"]
-        line = (
-            f"run {args.count:,} {backend} plots {'on' if plots else 'off'}: {seconds:.2f} s "
-            f"(CPU {cpu:.2f} s) = {ratio:.1f}x pinocchio (CPU: {args.count * slow_cpu / cpu:.1f}x)"
-        )
+        line = f"run {args.count:,} {backend} plots {'on' if plots else 'off'}: {seconds:.2f} s"
+        if backend == "serial":
+            line += f" (CPU {cpu:.2f} s, {args.count * slow_cpu / cpu:.1f}x the loop's CPU)"
+        line += f" = {ratio:.1f}x pinocchio"
         print(f"    {line}")
         summary.append(line)
     if million is not None:
-        cpu = CPU_SECONDS["1000000-False-process"]
-        summary.append(f"run 1,000,000 process plots off: {million:.2f} s (CPU {cpu:.2f} s)")
+        summary.append(f"run 1,000,000 process plots off: {million:.2f} s")
     summary.append(f"pinocchio loop: {slow:,.0f}/s (CPU {slow_cpu * 1e6:.0f} us/config)")
     print("\nsummary\n  " + "\n  ".join(summary))
 
