@@ -13,18 +13,10 @@ requirement is linear in ``tau`` and in ``(a, b, e^2)``:
 for a Pareto sweep). ``max_scale`` maximises ``t`` with ``(a, b, e^2) = t (a*, b*, e*^2)`` given a
 budget (a parameter) on added torque or cost above the robot's own bounds.
 
-How it stays fast and never calls a feasible problem infeasible:
-
-- The LP is solved on the candidate rows of :mod:`isodesign.sizing.rows` (per joint, the upper
-  envelope of its requirements), each row divided by its joint's largest candidate requirement
-  so every coefficient is O(1) whatever the spread of the rows (near-singular configurations
-  make them span many decades); rows found violated at the solution are added and the LP
-  re-solved until none is.
-- ``infeasible`` is only returned with a proof from :mod:`isodesign.sizing.closed_form` (a joint
-  whose least bound is above its cap, a budget that cannot even hold gravity, or a singular
-  configuration). When Clarabel fails on a feasible problem, the closed form (``min_cost``) or a
-  bisection on the exact per-joint envelope (``max_scale``) gives the answer, and what the
-  solver said is recorded in ``details``.
+The LP is solved on the candidate rows of :mod:`isodesign.sizing.rows`, divided by each joint's
+largest requirement, with violated rows added back until none is; ``infeasible`` needs a proof
+from :mod:`isodesign.sizing.closed_form`, which also answers when Clarabel fails (the solver's
+statuses go to ``details``); docs/method.md, *Candidate rows, and what proves infeasibility*.
 """
 
 from __future__ import annotations

@@ -44,7 +44,7 @@ import casadi as ca
 import numpy as np
 
 from isodesign.analysis.faces import as_faces, weighted_forms
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.description.robot import FloatArray
 from isodesign.description.task import Task
 from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.motors import MotorFamily
@@ -52,7 +52,6 @@ from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.rows import envelope_rows
-from isodesign.sizing.spec import SizingSpec
 
 CONVERGED = 1e-9
 """Largest relative violation (over all configurations) accepted as converged [-]."""
@@ -79,19 +78,6 @@ RESTORE_OVERSHOOT = 1e-9
 """Relative excess of each restoring step over the violation it removes [-]."""
 RESTORE_WITHIN = 1e-4
 """An outer loop that ends this close to feasible is finished by restoration [-]."""
-
-
-def motor_speed_limits(spec: SizingSpec, robot: RobotDescription) -> FloatArray:
-    """(n,) motor speed limits [rad/s] (inf where unknown): the spec's, else the robot's."""
-    n = robot.dof
-    setting = spec.nlp.motor_speed_max
-    if setting is None:
-        values = [j.actuator.motor_speed_max for j in robot.joints]
-    elif isinstance(setting, list):
-        values = list(setting)
-    else:
-        values = [setting] * n
-    return np.array([np.inf if v is None else float(v) for v in values])
 
 
 class _Rows:
@@ -140,7 +126,7 @@ class NlpSizing:
         lo, hi = spec.nlp.gear_ratio_range
         self.gear_lo = lo * np.ones(n)
         self.gear_hi = hi * np.ones(n)
-        speed = motor_speed_limits(spec, robot)
+        speed = problem.motor_speed_limits()
         if levels.e > 0 and np.any(regular):
             jinv = affine.jacobian_inverse[regular] / forms_w[None, None, :]
             joint_speed = levels.e * np.max(np.linalg.norm(jinv, axis=-1), axis=0)

@@ -114,6 +114,17 @@ class SizingProblem:
     def dof(self) -> int:
         return self.robot.dof
 
+    def motor_speed_limits(self) -> FloatArray:
+        """(n,) motor speed limits [rad/s] (inf where unknown): the spec's, else the robot's."""
+        setting = self.spec.nlp.motor_speed_max
+        if setting is None:
+            values = [j.actuator.motor_speed_max for j in self.robot.joints]
+        elif isinstance(setting, list):
+            values = list(setting)
+        else:
+            values = [setting] * self.dof
+        return np.array([np.inf if v is None else float(v) for v in values])
+
     def index_of(self, config_id: int) -> int:
         """The row of ``q`` of the configuration named ``config_id``."""
         return int(np.flatnonzero(self.config_ids == config_id)[0])
