@@ -91,13 +91,16 @@ def build_configurations(
         for i, row in enumerate(spec.values):
             if len(row) != n:
                 raise ConfigError(
-                    f"has {len(row)} joint values, the robot {robot.name!r} has {n}",
+                    f"has {len(row)} joint values (config_id {i}), the robot {robot.name!r} "
+                    f"has {n}",
                     file=file,
                     key=f"configurations.values.{i + 1}",
                 )
             if not all(math.isfinite(v) for v in row):
                 raise ConfigError(
-                    "values must be finite", file=file, key=f"configurations.values.{i + 1}"
+                    f"values must be finite (config_id {i})",
+                    file=file,
+                    key=f"configurations.values.{i + 1}",
                 )
         array = np.array(spec.values, dtype=float)
         if spec.units != "deg":

@@ -1,9 +1,10 @@
 # 2,000 random PUMA 560 configurations within the joint limits, carrying a 2 kg payload at a
 # point 0.1524 m out from the wrist. The gate ignores exactly singular configurations but
-# FAILS (exit 1) at a few near-singular wrist poses (q5 close to 0): run it to see what a
-# violated requirement looks like in the terminal and in report.md.
+# FAILS (exit 1) at a few near-singular poses (the elbow stretched, q3 close to 92.7 deg, or
+# the wrist, q5 close to 0): run it to see what a violated requirement looks like in the
+# terminal and in report.md.
 name: puma560_random_payload
-description: Random workspace sample with a 2 kg payload; a gate on a_iso and e_max.
+description: Random workspace sample with a 2 kg payload; a gate on a_iso.
 robot: puma560
 tool: [0, 0, 0.1524]
 payload: {mass: 2.0, inertia: [0.002, 0.002, 0.001]}

@@ -46,7 +46,11 @@ CASES = [
     ({"configurations": {"kind": "list", "values": []}}, r"configurations\.values: .*at least 1"),
     (
         {"configurations": {"kind": "list", "values": [[0, 0, 0, 0, 0]]}},
-        r"configurations\.values\.1: has 5 joint values, the robot .* has 6",
+        r"configurations\.values\.1: has 5 joint values \(config_id 0\), the robot .* has 6",
+    ),
+    (
+        {"configurations": {"kind": "list", "values": [[0] * 6, [0, 0, 0, 0, 0, 0, 0]]}},
+        r"configurations\.values\.2: has 7 joint values \(config_id 1\), the robot .* has 6",
     ),
     (
         {"configurations": {"kind": "list", "units": "grad", "values": [[0] * 6]}},
