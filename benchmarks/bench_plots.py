@@ -8,8 +8,8 @@ the sweep:
 (1) isodesign as it runs: the empty figure prepared on a thread while the sweep runs;
 (2) the same without that thread (everything after the sweep);
 (3) the same drawing code with the usual habits instead of isodesign's choices: ``pyplot``
-    figures with constrained layout and ``savefig`` at 110 dpi with default PNG compression
-    (the figures are still reused);
+    figures with constrained layout and ``savefig`` at 110 dpi with default PNG compression,
+    no thread (the figures are still reused);
 
 and prints the ratio (3)/(1). Usage::
 
@@ -34,27 +34,26 @@ STUDIES = (
 )
 
 RUN = """
-import json, sys, tempfile, warnings
+import json, sys, tempfile, types, warnings
 warnings.simplefilter("ignore")
-import isodesign.figures as figures
-import isodesign.study.runner as runner
-from isodesign.study.loader import load_study
 study_file, mode = sys.argv[1], sys.argv[2]
-if mode != "isodesign":
-    class NoPreparation:
-        def __init__(self, study): pass
-        def figure(self): return None
-    runner.PlotPreparation = NoPreparation
-if mode == "pyplot":
+if mode == "pyplot":  # before any figure module binds isodesign.figures; imports stay lazy
     def new_figure(width, height):
         import matplotlib.pyplot as plt
         return plt.figure(figsize=(width, height), layout="constrained")
     def save_png(figure, target):
         figure.savefig(target, format="png", dpi=110)
-    figures.new_figure, figures.save_png = new_figure, save_png
-    import isodesign.analysis.plots as curves, isodesign.study.map_figure as maps
-    curves.new_figure = maps.new_figure = new_figure
-    curves.save_png = maps.save_png = save_png
+    stub = types.ModuleType("isodesign.figures")
+    stub.new_figure, stub.save_png = new_figure, save_png
+    sys.modules["isodesign.figures"] = stub
+import isodesign.study.runner as runner
+from isodesign.study.loader import load_study
+if mode != "isodesign":
+    class NoPreparation:
+        def __init__(self, study): pass
+        def figure(self): return None
+    runner.PlotPreparation = NoPreparation
+assert "matplotlib" not in sys.modules  # its import is part of what is timed
 result = runner.run_study(load_study(study_file), tempfile.mkdtemp())
 print(json.dumps({"plots": result.timings["plots"], "figures": len(result.plots)}))
 """
