@@ -62,9 +62,12 @@ class Column:
     def label(
         cls, index: NDArray[np.integer], labels: Sequence[str], valid: BoolArray | None = None
     ) -> Column:
-        return cls(
-            "label", np.ascontiguousarray(index, dtype=np.int32), _mask(valid), tuple(labels)
-        )
+        values = np.ascontiguousarray(index, dtype=np.int32)
+        if values.size and not (values.min() >= 0 and values.max() < len(labels)):
+            raise IndexError(
+                f"label indices {values.min()}..{values.max()} of {len(labels)} labels"
+            )
+        return cls("label", values, _mask(valid), tuple(labels))
 
     @classmethod
     def constant(cls, text: str, count: int) -> Column:

@@ -72,3 +72,8 @@ def test_without_a_compiler_python_writes_the_rows(monkeypatch: pytest.MonkeyPat
 def test_empty_tables_have_no_rows() -> None:
     assert csv_rows([Column.floats(np.zeros(0))], "%.10g") == b""
     assert csv_cells([], "%.10g").offsets.tolist() == [0]
+
+
+def test_a_label_index_out_of_range_is_refused() -> None:
+    with pytest.raises(IndexError, match=r"label indices 0\.\.3 of 3 labels"):
+        Column.label(np.array([0, 3]), ("ok", "singular", "gravity_overload"))
