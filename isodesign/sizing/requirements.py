@@ -25,6 +25,9 @@ from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
 
+SATURATED = 1e-9
+"""A face saturates a joint when their coupling ``|c_k|`` (largest 1) is above this."""
+
 
 @dataclass(frozen=True)
 class RequirementLevels:
@@ -96,7 +99,7 @@ class RequirementCoefficients(ConfigurationBatch):
         plus, minus = np.maximum(self.coupling, 0.0), np.maximum(-self.coupling, 0.0)
         return plus @ upper - minus @ lower, minus @ upper - plus @ lower
 
-    def margins(
+    def face_margins(
         self, lower: FloatArray, upper: FloatArray, levels: RequirementLevels
     ) -> FloatArray:
         """(N, F) smallest relative margin ``(offered - required) / offered`` of each face pair."""
@@ -105,6 +108,17 @@ class RequirementCoefficients(ConfigurationBatch):
             (offered_upper - self.required_upper(levels)) / offered_upper,
             (offered_lower - self.required_lower(levels)) / offered_lower,
         )
+
+    def margins(
+        self, lower: FloatArray, upper: FloatArray, levels: RequirementLevels
+    ) -> FloatArray:
+        """(N, n) per joint, the smallest relative margin of the faces that saturate it (face i
+        is joint i for a non-redundant arm)."""
+        faces = self.face_margins(lower, upper, levels)
+        if self.coupling is None:
+            return faces
+        involved = np.abs(self.coupling) > SATURATED
+        return np.where(involved, faces[:, :, None], np.inf).min(axis=1)
 
     def dynamic_upper(self, levels: RequirementLevels) -> FloatArray:
         """(N, n) acceleration and velocity torque against the upper face [N*m]."""
@@ -123,8 +137,12 @@ class RequirementCoefficients(ConfigurationBatch):
         return -self.gravity + self.dynamic_lower(levels)
 
     def required_symmetric(self, levels: RequirementLevels) -> FloatArray:
-        """(N, n) smallest symmetric bound ``tau`` (``-tau <= torque <= tau``) [N*m]."""
-        return np.maximum(self.required_upper(levels), self.required_lower(levels))
+        """(N, n) smallest symmetric bound ``tau`` (``-tau <= torque <= tau``) [N*m]; with faces
+        that couple joints, the largest share ``|c_k| required`` a face asks of joint k."""
+        face = np.maximum(self.required_upper(levels), self.required_lower(levels))
+        if self.coupling is None:
+            return face
+        return np.max(np.abs(self.coupling) * face[:, :, None], axis=1)
 
     def take(self, index: np.ndarray | slice) -> RequirementCoefficients:
         return RequirementCoefficients(

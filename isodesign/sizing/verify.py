@@ -30,8 +30,8 @@ class Verification:
     """Re-analysis of a sized design at N configurations.
 
     Attributes:
-        margin: (N, F) smallest relative margin ``(offered - required) / offered`` of each
-            face pair (face i = joint i for a non-redundant arm) [-].
+        margin: (N, n) per joint, the smallest relative margin ``(offered - required) /
+            offered`` of the faces that saturate it (face i is joint i when non-redundant) [-].
         a_iso: (N,) isotropic linear acceleration of the design [m/s^2] (analysis layer).
         b_iso: (N,) isotropic angular acceleration [rad/s^2].
         e_max: (N,) sustainable weighted speed [-].

@@ -58,8 +58,7 @@ def test_min_cost_design_meets_every_requirement_and_every_joint_binds(arm7, q, 
     at_cap = solution.torque_bound >= caps * (1 - 1e-9)
     assert at_cap[0]
     for joint in np.flatnonzero(~at_cap):
-        saturated = np.abs(coefficients.coupling[:, :, joint]) > 1e-9
-        assert np.any(binding & saturated), f"joint {joint + 1} binds nowhere"
+        assert np.any(binding[:, joint]), f"joint {joint + 1} is in no binding face"
 
 
 def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
@@ -72,3 +71,29 @@ def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
 def test_the_nonlinear_methods_name_the_redundant_arm(arm7, q):
     with pytest.raises(ConfigError, match=r"non-redundant 6-joint arm.*use method: convex"):
         affine_terms(arm7, q[:2])
+
+
+def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
+    import json
+
+    from isodesign.cli.app import main
+
+    study = tmp_path / "panda_sizing.yaml"
+    study.write_text(
+        "name: panda_sizing\n"
+        "robot: panda\n"
+        "configurations: {kind: random, count: 20, seed: 3}\n"
+        "analyses: [isotropy]\n"
+        "sizing:\n"
+        "  method: convex\n"
+        "  objective: min_cost\n"
+        "  requirements: {a_iso: 5.0, b_iso: 20.0, e_max: 0.5}\n"
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(study), "--out", str(out), "--quiet"]) == 0
+    manifest = json.loads((out / "run.json").read_text())
+    assert manifest["sizing"]["verified"] is True
+    rows = (out / "sizing.csv").read_text().splitlines()
+    assert len(rows) == 1 + 7
+    sized = [line.split(",") for line in (out / "isotropy.csv").read_text().splitlines()[1:]]
+    assert all(float(row[9]) >= 5.0 * (1 - 1e-6) for row in sized if row[0] == "sized")
