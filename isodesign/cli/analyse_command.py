@@ -18,7 +18,7 @@ from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_conf
 from isodesign.cli.notices import warning_line
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
-from isodesign.description.units import degrees_hint
+from isodesign.description.units import check_lengths, degrees_hint
 from isodesign.errors import ConfigError
 
 
@@ -47,10 +47,13 @@ def _load(robot: str, tool: str | None, task: str | None) -> tuple[RobotDescript
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
+        tool_point = None if tool is None else parse_values(tool, "--tool", 3)
+        if tool_point is not None:
+            check_lengths(None, "--tool", tool_point.tolist())
         try:
             description = load_robot(
                 robot,
-                tool=None if tool is None else parse_values(tool, "--tool", 3),
+                tool=tool_point,
                 task=None if task is None else parse_task(task, key="--task"),
             )
         except ConfigError as error:

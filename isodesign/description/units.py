@@ -39,8 +39,9 @@ def _numbers(values: Sequence[float]) -> str:
     return ", ".join(f"{v:g}" for v in values)
 
 
-def _warn(file: Path, key: str, message: str) -> None:
-    warnings.warn(f"{file}: {key}: {message}", UnitWarning, stacklevel=4)
+def _warn(file: Path | None, key: str, message: str) -> None:
+    where = f"{key}: " if file is None else f"{file}: {key}: "
+    warnings.warn(where + message, UnitWarning, stacklevel=4)
 
 
 def check_angles(file: Path, key: str, values: Sequence[float]) -> None:
@@ -57,7 +58,8 @@ def check_angles(file: Path, key: str, values: Sequence[float]) -> None:
         )
 
 
-def check_lengths(file: Path, key: str, values: Sequence[float]) -> None:
+def check_lengths(file: Path | None, key: str, values: Sequence[float]) -> None:
+    """Warn if a length [m] looks like millimetres (``file`` None: a command-line option)."""
     if any(abs(v) > LENGTH_LIMIT for v in values):
         shown = _numbers(values) if len(values) == 1 else f"[{_numbers(values)}]"
         meant = [v / 1000.0 for v in values]

@@ -21,6 +21,7 @@ from isodesign.description import Payload, RobotDescription, load_robot
 from isodesign.description.loader import resolve_task
 from isodesign.description.robot import TORQUE_SCALE_RANGE
 from isodesign.description.task import parse_task
+from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
@@ -122,7 +123,11 @@ def load_study(path: str | Path) -> Study:
     variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * n}
     scales: dict[str, list[float]] = {}
     variant_robots: dict[str, RobotDescription] = {}
+    if spec.tool is not None:
+        check_lengths(file, "tool", spec.tool)
     for name, variant in variants_spec.items():
+        if isinstance(variant, VariantSpec) and variant.tool is not None:
+            check_lengths(file, f"variants.{name}.tool", variant.tool)
         scale = variant.scale if isinstance(variant, VariantSpec) else variant
         scales[name] = scale = [1.0] * n if scale is None else scale
         if isinstance(variant, VariantSpec) and (variant.tool or variant.payload or variant.task):

@@ -104,3 +104,24 @@ def test_summary_counts_singular_configurations(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "1 of 3 configurations singular (values left empty)" in out
     assert "outside the robot file's joint limits" not in out
+
+
+def test_a_tool_in_millimetres_warns_in_the_study_and_in_analyse(tmp_path, capsys):
+    variants = {"base": [1] * 6, "far": {"tool": [0, 0, 152.4]}}
+    path = write_study(tmp_path, LIST_STUDY, tool=[0, 0, 100], variants=variants)
+    assert _unit_warnings(path) == [
+        f"{path}: tool: [0, 0, 100] m is longer than an arm: it looks like millimetres; "
+        "write [0, 0, 0.1] if millimetres were meant",
+        f"{path}: variants.far.tool: [0, 0, 152.4] m is longer than an arm: it looks like "
+        "millimetres; write [0, 0, 0.1524] if millimetres were meant",
+    ]
+    metres = write_study(tmp_path, LIST_STUDY, tool=[0, 0, 0.1], variants={"base": [1] * 6})
+    assert _unit_warnings(metres) == []
+    q = "--q=0,0.5,-0.4,0,1.5,0"
+    assert main(["analyse", "puma560", q, "--tool", "0,0,152.4"]) == 0
+    assert (
+        "warning: --tool: [0, 0, 152.4] m is longer than an arm: it looks like millimetres; "
+        "write [0, 0, 0.1524] if millimetres were meant" in capsys.readouterr().err.splitlines()
+    )
+    assert main(["analyse", "puma560", q, "--tool", "0,0,0.1524"]) == 0
+    assert "millimetres" not in capsys.readouterr().err
