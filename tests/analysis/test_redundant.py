@@ -74,6 +74,20 @@ def pinocchio_terms(robot: RobotDescription, q: np.ndarray, task: Task):
     return jacobian @ np.linalg.inv(mass), gravity, jacobian, mass
 
 
+def task_shift(robot: RobotDescription, config: np.ndarray, task: Task, theta: np.ndarray):
+    """``c(theta) = Jdot_t qd - B b(q, qd)`` at ``qd = Jbar theta``, from pinocchio."""
+    reference = build_pinocchio_model(robot)
+    model, data, frame = reference.model, reference.data, reference.tool_frame_id
+    b, gravity, jacobian, mass = pinocchio_terms(robot, config, task)
+    qd = np.linalg.solve(mass, jacobian.T) @ np.linalg.inv(b @ jacobian.T) @ theta
+    pin.forwardKinematics(model, data, config, qd, np.zeros(model.nv))
+    classical = pin.getFrameClassicalAcceleration(
+        model, data, frame, pin.LOCAL_WORLD_ALIGNED
+    ).vector[list(task.rows)]
+    velocity_torque = np.array(pin.nonLinearEffects(model, data, config, qd)) - gravity
+    return classical - b @ velocity_torque
+
+
 class DirectionLP:
     """``max t`` with ``B (tau - g) = t u``, ``lower <= tau <= upper`` (DPP, re-solved)."""
 
@@ -204,26 +218,15 @@ def test_velocity_forms_are_the_task_acceleration_lost_to_speed(
     arm7: RobotDescription, task: Task
 ) -> None:
     """``theta^T M theta = -h . (Jdot_t qd - B b)`` at ``qd = Jbar theta``, from pinocchio."""
-    reference = build_pinocchio_model(arm7)
-    model, data, frame = reference.model, reference.data, reference.tool_frame_id
     q = configurations(arm7, 3)
     faces = evaluate_faces(arm7, q, task)
     rng = np.random.default_rng(SEED)
     for k, config in enumerate(q):
-        b, gravity, jacobian, mass = pinocchio_terms(arm7, config, task)
-        jbar = np.linalg.solve(mass, jacobian.T) @ np.linalg.inv(b @ jacobian.T)
         normal = np.zeros((faces.face_count, task.dimension))
         normal[:, list(task.linear_rows)] = faces.linear[k]
         normal[:, list(task.angular_rows)] = faces.angular[k]
         for theta in rng.normal(size=(3, task.dimension)):
-            qd = jbar @ theta
-            pin.forwardKinematics(model, data, config, qd, np.zeros(model.nv))
-            classical = pin.getFrameClassicalAcceleration(
-                model, data, frame, pin.LOCAL_WORLD_ALIGNED
-            ).vector[list(task.rows)]
-            velocity_torque = np.array(pin.nonLinearEffects(model, data, config, qd)) - gravity
-            shift = classical - b @ velocity_torque
-            expected = -normal @ shift
+            expected = -normal @ task_shift(arm7, config, task, theta)
             got = np.einsum("i,fij,j->f", theta, faces.velocity_forms[k], theta)
             assert np.allclose(got, expected, rtol=1e-8, atol=1e-9 * np.abs(expected).max())
 
@@ -258,3 +261,60 @@ def test_a_non_redundant_arm_keeps_its_fast_path(arm6: RobotDescription) -> None
     assert faces.coupling is None and faces.joints == tuple((i,) for i in range(1, 7))
     reference = faces_from_operational(evaluate_operational(arm6, q))
     assert np.array_equal(faces.linear, reference.linear)
+
+
+def test_analyse_json_of_a_position_task_on_the_panda(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from isodesign.cli.app import main
+
+    q = "--q=0,-0.785,0,-2.356,0,1.571,0.785"
+    assert main(["analyse", "panda", q, "--task", "vx,vy,vz", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["task"] == "vx,vy,vz" and result["status"] == "ok"
+    assert result["b_iso"] is None and result["b_limit_joint"] is None
+    assert result["kappa_Ew"] is None and result["ab_curve"] == []
+    assert result["a_iso"] > 0 and result["a_limit_joint"].count("+") == 4  # n - m + 1 = 5 joints
+    assert main(["analyse", "panda", q, "--json"]) == 0
+    full = json.loads(capsys.readouterr().out)
+    assert full["a_limit_joint"].count("+") == 1 and len(full["ab_curve"]) >= 2
+
+
+def _holds_still(b, gravity, lower, upper, shift) -> bool:
+    """Whether some torque within the bounds gives zero task acceleration against ``shift``."""
+    tau = cp.Variable(b.shape[1])
+    problem = cp.Problem(
+        cp.Minimize(0), [b @ (tau - gravity) == -shift, tau >= lower, tau <= upper]
+    )
+    problem.solve(solver=cp.CLARABEL)
+    return problem.status == cp.OPTIMAL
+
+
+@pytest.mark.parametrize("task", [FULL, POSITION])
+def test_e_max_is_the_speed_at_which_the_arm_can_no_longer_hold_still(
+    arm7: RobotDescription, task: Task
+) -> None:
+    """Below e_max every sampled task velocity leaves zero acceleration reachable (an LP on
+    pinocchio's dynamics at ``qd = Jbar theta``); just above it, the limiting face's worst
+    velocity does not."""
+    q = configurations(arm7, 2, SEED + 3)
+    norm = normalise(evaluate_faces(arm7, q, task), arm7.torque_lower, arm7.torque_upper)
+    iso = isotropy_from_normalised(norm)
+    for k, config in enumerate(q):
+        b, gravity, _, _ = pinocchio_terms(arm7, config, task)
+
+        def shift(theta: np.ndarray, config: np.ndarray = config) -> np.ndarray:
+            return task_shift(arm7, config, task, theta)
+
+        e_max, face = iso.e_max[k], int(iso.e_limit_joint[k]) - 1
+        bounds = (arm7.torque_lower, arm7.torque_upper)
+        for theta in sphere(40, task.dimension, k) * e_max * (1 - 1e-6):
+            assert _holds_still(b, gravity, *bounds, shift(theta))
+        form = norm.velocity_forms[k, face]
+        values, vectors = np.linalg.eigh(form)
+        upper = norm.slack_upper[k, face] / max(values[-1], 1e-300)
+        lower = norm.slack_lower[k, face] / max(-values[0], 1e-300)
+        worst = vectors[:, -1] if upper <= lower else vectors[:, 0]
+        assert np.sqrt(min(upper, lower)) == pytest.approx(e_max, rel=1e-9)
+        assert not _holds_still(b, gravity, *bounds, shift(worst * e_max * (1 + 1e-4)))
+        assert _holds_still(b, gravity, *bounds, shift(worst * e_max * (1 - 1e-4)))
