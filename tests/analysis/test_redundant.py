@@ -33,6 +33,7 @@ AGREEMENT = 1e-6
 """Relative agreement required with the LP and with pycapacity [-]."""
 FULL = Task()
 POSITION = parse_task("vx,vy,vz")
+SCARA = parse_task("vx,vy,vz,wz")
 
 
 @pytest.fixture(scope="module")
@@ -48,6 +49,14 @@ def panda() -> RobotDescription:
     from isodesign.description import load_robot
 
     return load_robot("panda")
+
+
+@pytest.fixture(scope="module")
+def scara() -> RobotDescription:
+    """A SCARA-like general 4-joint arm whose third joint slides (forces in N)."""
+    return random_arm(
+        SEED + 2, dof=4, prismatic=(2,), upper_range=(150.0, 300.0), gravity=(0.0, 0.0, -9.81)
+    )
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +136,13 @@ def limiting_direction(norm, k: int, part: str, face: int) -> np.ndarray:
 
 @pytest.mark.parametrize(
     ("robot_name", "task", "facets"),
-    [("panda", FULL, 42), ("arm7", FULL, 42), ("arm7", POSITION, 42), ("arm6", POSITION, 30)],
+    [
+        ("panda", FULL, 42),
+        ("arm7", FULL, 42),
+        ("arm7", POSITION, 42),
+        ("arm6", POSITION, 30),
+        ("scara", SCARA, 8),
+    ],
 )
 def test_isotropic_accelerations_agree_with_an_lp_per_direction(
     robot_name: str, task: Task, facets: int, request: pytest.FixtureRequest
@@ -157,7 +172,7 @@ def test_isotropic_accelerations_agree_with_an_lp_per_direction(
 
 @pytest.mark.parametrize(
     ("robot_name", "task"),
-    [("panda", FULL), ("panda", POSITION), ("arm7", FULL), ("arm6", POSITION)],
+    [("panda", FULL), ("panda", POSITION), ("arm7", FULL), ("arm6", POSITION), ("scara", SCARA)],
 )
 def test_isotropic_accelerations_agree_with_pycapacity(
     robot_name: str, task: Task, request: pytest.FixtureRequest
@@ -213,11 +228,14 @@ def test_the_zonotope_of_a_non_redundant_arm_is_the_paper_form(arm6: RobotDescri
     assert general.labels(general.a_limit_joint[:3]) == [str(j) for j in fast.a_limit_joint[:3]]
 
 
-@pytest.mark.parametrize("task", [FULL, POSITION])
+@pytest.mark.parametrize(
+    ("robot_name", "task"), [("arm7", FULL), ("arm7", POSITION), ("scara", SCARA)]
+)
 def test_velocity_forms_are_the_task_acceleration_lost_to_speed(
-    arm7: RobotDescription, task: Task
+    robot_name: str, task: Task, request: pytest.FixtureRequest
 ) -> None:
     """``theta^T M theta = -h . (Jdot_t qd - B b)`` at ``qd = Jbar theta``, from pinocchio."""
+    arm7 = request.getfixturevalue(robot_name)
     q = configurations(arm7, 3)
     faces = evaluate_faces(arm7, q, task)
     rng = np.random.default_rng(SEED)
