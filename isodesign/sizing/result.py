@@ -56,7 +56,8 @@ class SizingResult:
         binding_configs: (n,) configurations at which each joint's requirement is active.
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
-        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design.
+        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design and for
+            a catalogue selection (its table is ``bom.csv``).
         manifest: Plain data for run.json (objective, solver, status, iterations, times, ...).
         message: Human-readable outcome.
         limiting_joint: 1-based joint responsible for infeasibility, if known.

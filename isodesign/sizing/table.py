@@ -6,7 +6,8 @@ configuration with its largest requirement (``binding_config``, a study ``config
 
 ``sizing.csv`` has one row per joint of the sized design. A sizing that found no design
 writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
-and on the terminal. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
+and on the terminal. Nor does a catalogue selection (its result has no ``table``): its
+per-joint table is ``bom.csv``. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
 """
 
 from __future__ import annotations

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
@@ -27,7 +28,11 @@ CATALOGUE = ROOT / "configs" / "catalogues" / "strain_wave_actuators.csv"
 
 def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     study = load_study(EXAMPLE)
+    (tmp_path / "sizing.csv").write_text("joint,cost\n1,1\n")  # an earlier convex run's
     result = run_study(study, tmp_path)
+    # bom.csv is the selection's table of record; the convex table's columns mean nothing here
+    assert not (tmp_path / "sizing.csv").exists() and "sizing" not in result.files
+    assert result.sizing.table is None
     assert result.passed and result.sizing.status == "optimal"
     iso = pd.read_csv(tmp_path / "isotropy.csv")
     selected = iso[iso["variant"] == "selected"]
@@ -43,10 +48,15 @@ def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     bom = pd.read_csv(tmp_path / "bom.csv", keep_default_na=False)
     assert tuple(bom.columns) == BOM_COLUMNS
     parts = {p.name: p for p in load_actuators(CATALOGUE).parts}
-    for row in bom.itertuples(index=False):
-        part = parts[row.part]
-        assert row.vendor == part.vendor and row.source == part.source
-        assert row._4 == part.torque_bound  # torque_bound [N*m]
+    design = result.sizing.robot
+    for joint, row in bom.iterrows():
+        part = parts[row["part"]]
+        assert row["vendor"] == part.vendor and row["source"] == part.source
+        assert row["torque_bound [N*m]"] == part.torque_bound
+        # the inertia the re-analysed model carries, as the joint sees it
+        seen = design.rotor_inertias[joint] * design.gear_ratios[joint] ** 2
+        assert row["output_inertia [kg*m^2]"] == pytest.approx(seen, rel=1e-12)
+        assert row["output_inertia [kg*m^2]"] == pytest.approx(part.reflected_inertia, rel=1e-15)
     torque, required = bom["torque_bound [N*m]"], bom["required_torque [N*m]"]
     assert (required <= torque).all()
     np.testing.assert_allclose(bom["margin [-]"], torque / required - 1, atol=1e-8)

@@ -30,6 +30,7 @@ BOM_COLUMNS = (
     "part",
     "vendor",
     "gear_ratio [-]",
+    "output_inertia [kg*m^2]",
     "torque_bound [N*m]",
     "required_torque [N*m]",
     "margin [-]",
@@ -51,7 +52,10 @@ def bill_of_materials(
     speeds: FloatArray,
     config_ids: np.ndarray,
 ) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
-    """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals."""
+    """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals.
+
+    ``output_inertia``: each part's rotor inertia as the joint sees it (``ratio^2 J``), as in
+    the catalogue's column of that name."""
     coefficients = requirement_coefficients(sizing_faces(design, q), weights)
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
@@ -63,6 +67,7 @@ def bill_of_materials(
             "part": [p.name for p in chosen],
             "vendor": [p.vendor for p in chosen],
             "gear_ratio [-]": [p.gear_ratio for p in chosen],
+            "output_inertia [kg*m^2]": [p.reflected_inertia for p in chosen],
             "torque_bound [N*m]": bound,
             "required_torque [N*m]": worst,
             "margin [-]": bound / worst - 1.0,

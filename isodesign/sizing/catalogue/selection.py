@@ -5,12 +5,14 @@ candidate parts (``allowed``, the joint-speed limit at operational speed ``e``, 
 necessary condition over the box of carried masses, tip to base); the exact branch and bound
 (:mod:`isodesign.sizing.catalogue.search`); the selected robot — torque bounds, gear ratios,
 rotor inertias and, unless ``motors_in_links``, each drive's mass as a point mass at its joint's
-origin on the link before it — re-analysed at every configuration; the bill of materials.
+origin on the link before it — re-analysed at every configuration; the bill of materials
+(``bom.csv``, the selection's only per-joint table: it writes no ``sizing.csv``).
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -199,10 +201,13 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     result = SizingResult.from_solution(
         problem, solution, manifest=manifest, started=started, motors=motors
     )
-    if result.robot is not None:
-        tables, totals = bill_of_materials(
-            result.robot, q, levels, problem.weights, chosen, speeds, ids
-        )
-        result.tables.update(tables)
-        result.manifest.update(totals)
-    return result
+    if result.robot is None:
+        return result
+    tables, totals = bill_of_materials(
+        result.robot, q, levels, problem.weights, chosen, speeds, ids
+    )
+    result.tables.update(tables)
+    result.manifest.update(totals)
+    # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
+    # nothing for a choice among parts, so a selection writes none
+    return replace(result, table=None)
