@@ -127,6 +127,8 @@ def render_report(
         ]
         for v in result.requirements.verdicts:
             verdict = "pass" if v.passed else "**FAIL**"
+            if v.absent_variants:
+                verdict += f" (no {', '.join(f'`{name}`' for name, _ in v.absent_variants)})"
             lines.append(
                 f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
             )

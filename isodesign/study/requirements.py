@@ -64,8 +64,9 @@ class Verdict:
         extreme: The worst value over the checked configurations (NaN if none).
         unchecked: ``(status, count)`` of the configurations not checked (summed over
             variants): outside the joint limits, or singular with ``singular: ignore``.
-        absent_variants: Variants the requirements name that the run does not have (``sized``
-            after a sizing that found no design).
+        absent_variants: ``(variant, why)`` for the variants the requirements name that the
+            run does not have (``sized`` or ``selected`` after a sizing that found no design;
+            ``why``: the sizing's status and reason, empty if unknown).
     """
 
     metric: str
@@ -76,13 +77,13 @@ class Verdict:
     worst: tuple[Violation, ...]
     extreme: float
     unchecked: tuple[tuple[str, int], ...] = ()
-    absent_variants: tuple[str, ...] = ()
+    absent_variants: tuple[tuple[str, str], ...] = ()
 
     @property
     def passed(self) -> bool:
         """No configuration breaks the bound, and at least one was checked (a bound on a
         variant that does not exist, e.g. ``sized`` after a failed sizing, is not met)."""
-        return self.violated == 0 and self.checked > 0
+        return self.violated == 0 and self.checked > 0 and not self.absent_variants
 
     @property
     def text(self) -> str:
@@ -94,8 +95,17 @@ class Verdict:
     def why_unchecked(self) -> str:
         """Why configurations were left out, e.g. ``126 outside the joint limits``."""
         reasons = [f"{count} {UNCHECKED_REASONS[status]}" for status, count in self.unchecked]
-        reasons += [f"variant {name!r} does not exist" for name in self.absent_variants]
         return ", ".join(reasons) or "no configurations"
+
+    @property
+    def why_absent(self) -> list[str]:
+        """Per missing variant, why (``no design was selected, ...; sizing infeasible: ...``)."""
+        return [
+            f"no design was selected, so variant {name!r} was not analysed; {why}"
+            if why
+            else f"variant {name!r} does not exist"
+            for name, why in self.absent_variants
+        ]
 
 
 @dataclass(frozen=True)
@@ -110,7 +120,9 @@ class RequirementReport:
 
 
 def check_requirements(
-    requirements: Requirements, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+    requirements: Requirements,
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+    absent: Mapping[str, str] | None = None,
 ) -> RequirementReport:
     """Check every bound of ``requirements`` on the per-variant summaries.
 
@@ -118,6 +130,8 @@ def check_requirements(
         requirements: The study's requirements block.
         summaries: Per variant, numeric columns as written by the chunk worker
             (``a_iso`` ..., ``*_limit_joint``, ``status``), indexed by config_id.
+        absent: Why a variant is missing, by name (the sizing's result variant when the
+            sizing found no design: its status and reason).
 
     Returns:
         One verdict per stated bound.
@@ -183,7 +197,11 @@ def check_requirements(
                     tuple(v for _, v in found[:WORST_SHOWN]),
                     float(extreme),
                     tuple(sorted(unchecked.items())),
-                    tuple(v for v in requirements.variants or () if v not in summaries),
+                    tuple(
+                        (v, (absent or {}).get(v, ""))
+                        for v in requirements.variants or ()
+                        if v not in summaries
+                    ),
                 )
             )
     return RequirementReport(tuple(verdicts))
@@ -202,12 +220,13 @@ def format_violations(
     for verdict in report.verdicts:
         if verdict.passed:
             continue
-        if verdict.checked == 0:
-            lines.append(
-                f"requirement {verdict.text} not met: no configuration was checked "
-                f"({verdict.why_unchecked})"
-            )
+        if verdict.violated == 0:
+            why = verdict.why_absent
+            if verdict.checked == 0 and (verdict.unchecked or not why):
+                why.insert(0, f"no configuration was checked ({verdict.why_unchecked})")
+            lines.append(f"requirement {verdict.text} not met: {'; '.join(why)}")
             continue
+        lines += [f"requirement {verdict.text} not met: {why}" for why in verdict.why_absent]
         lines.append(
             f"requirement {verdict.text} violated at {verdict.violated} of {verdict.checked} "
             "configurations; worst:"

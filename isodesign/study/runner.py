@@ -76,6 +76,15 @@ def _size(study: Study) -> SizingResult | None:
     )
 
 
+def _why_absent(study: Study, sizing: SizingResult | None) -> dict[str, str]:
+    """The sizing's result variant when the sizing found no design, with its status and reason."""
+    if sizing is None or sizing.robot is not None:
+        return {}
+    message = getattr(sizing, "message", "")
+    why = f"sizing {sizing.status}: {message}" if message else f"sizing {sizing.status}"
+    return {result_variant(study.spec.sizing): why}
+
+
 def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]:
     """Every chunk of the study, in config_id order."""
     size = study.spec.output.chunk_size
@@ -218,7 +227,9 @@ def run_study(
         files.update(write_sizing_tables(sizing, out))
     requirements = None
     if study.spec.requirements is not None:
-        requirements = check_requirements(study.spec.requirements, summaries)
+        requirements = check_requirements(
+            study.spec.requirements, summaries, _why_absent(study, sizing)
+        )
 
     stage = time.perf_counter()
     plots: list[Path] = []

@@ -149,6 +149,28 @@ def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(t
     assert "sizing (catalogue, min_mass): infeasible." in report and "short by" in report
 
 
+def test_requirements_on_an_unselected_design_fail_with_the_reason(tmp_path):
+    path = write(tmp_path, requirements={"a_iso": 50.0})
+    data = yaml.safe_load(path.read_text())
+    data["requirements"] = {"a_iso": {"min": 1.0}, "variants": ["selected"]}
+    path.write_text(yaml.safe_dump(data))
+    done = subprocess.run(
+        [sys.executable, "-m", "isodesign", "run", str(path), "--out", str(tmp_path / "o")],
+        capture_output=True, text=True, timeout=300, check=False, cwd=REPO,
+    )  # fmt: skip
+    assert done.returncode == 1, done.stderr
+    report = (tmp_path / "o" / "report.md").read_text()
+    for text in (done.stderr, report):
+        assert "violated at 0" not in text and "does not exist" not in text
+        assert re.search(
+            r"requirement a_iso >= 1 m/s\^2 not met: no design was selected, so variant "
+            r"'selected' was not analysed; sizing infeasible: no combination of the allowed "
+            r"parts meets the requirements: joint \d .*short by",
+            text,
+        ), text
+    assert "| a_iso >= 1 m/s^2 | **FAIL** (no `selected`) | 0 | 0 | n/a |" in report
+
+
 def test_selection_prints_the_bom(tmp_path, capsys):
     assert main(["run", str(write(tmp_path)), "--out", str(tmp_path / "o")]) == 0
     stdout = capsys.readouterr().out

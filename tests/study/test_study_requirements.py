@@ -85,3 +85,25 @@ def test_min_and_max_together() -> None:
     ]
     with pytest.raises(ValueError, match=r"min .* is above max"):
         Requirements(a_iso={"min": 8.0, "max": 2.0})
+
+
+def test_a_missing_sizing_result_fails_with_its_reason_not_a_count() -> None:
+    """``base`` passes; ``selected`` is missing (the sizing found no design): the bound fails and
+    says why, never ``violated at 0 of N``."""
+    data = {"base": summary([9, 9], [OK, OK])}
+    why = {"selected": "sizing infeasible: joint 4 is short by 27 N*m"}
+    for variants in (["selected"], ["base", "selected"]):
+        requirements = Requirements(a_iso={"min": 5.0}, variants=variants)
+        report = check_requirements(requirements, data, why)
+        (verdict,) = report.verdicts
+        assert not report.passed and verdict.violated == 0
+        assert verdict.checked == (2 if "base" in variants else 0)
+        assert format_violations(report) == [
+            "requirement a_iso >= 5 m/s^2 not met: no design was selected, so variant "
+            "'selected' was not analysed; sizing infeasible: joint 4 is short by 27 N*m"
+        ]
+    # a violation elsewhere is listed too, after the missing variant
+    data["base"]["a_iso"][1] = 1.0
+    lines = format_violations(check_requirements(requirements, data, why))
+    assert "no design was selected" in lines[0]
+    assert lines[1].startswith("requirement a_iso >= 5 m/s^2 violated at 1 of 2")

@@ -20,6 +20,7 @@ from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.study.loader import Study, load_study
+from isodesign.study.requirements import format_violations
 from isodesign.study.result import StudyResult
 from isodesign.study.runner import run_study
 from isodesign.study.tables import CHUNK_DIR
@@ -283,3 +284,7 @@ def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
     assert result.sizing is not None and result.sizing.status == "infeasible"
     assert not result.passed
     assert result.requirements is not None and not result.requirements.passed
+    assert format_violations(result.requirements) == [
+        "requirement a_iso >= 1 m/s^2 not met: no design was selected, so variant 'sized' was "
+        "not analysed; sizing infeasible"
+    ]
