@@ -55,6 +55,11 @@ class RobotFileNotice(UserWarning):
     """A default or a simplification that changes the answers, stated once (not a mistake)."""
 
 
+class DrivesNotStatedNotice(RobotFileNotice):
+    """A URDF robot file without ``joints:``: zero rotor inertias, the URDF's effort limits
+    (moot for a study whose catalogue sizing supplies the drives)."""
+
+
 _NAMES = {"pi": math.pi, "deg": math.pi / 180.0}
 _BINARY = {
     ast.Add: operator.add,

@@ -24,6 +24,7 @@ import pinocchio as pin
 
 from isodesign.description.robot import Inertial, Joint, JointKind
 from isodesign.description.schema import (
+    DrivesNotStatedNotice,
     RobotFileNotice,
     RobotFileSpec,
     URDFJointSpec,
@@ -247,7 +248,7 @@ def urdf_joints(spec: RobotFileSpec, file: Path) -> tuple[Joint, ...]:
             f"{file}: joints: not given, so every rotor inertia is taken as zero and the torque "
             "bounds are the URDF effort limits; add joints: entries with gear_ratio, "
             "rotor_inertia and a torque bound to state the drives",
-            RobotFileNotice,
+            DrivesNotStatedNotice,
             stacklevel=3,
         )
     else:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +21,7 @@ import yaml
 from isodesign.description import Payload, RobotDescription, load_robot
 from isodesign.description.loader import resolve_task
 from isodesign.description.robot import TORQUE_SCALE_RANGE
+from isodesign.description.schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError
@@ -117,7 +119,11 @@ def load_study(path: str | Path) -> Study:
     """
     file = Path(path)
     spec = parse_study_data(read_yaml(file), file=file)
-    robot = _load_study_robot(spec, file)
+    with warnings.catch_warnings():
+        if getattr(spec.sizing, "method", None) == "catalogue":
+            # the selection supplies every drive: the robot file's own need not be stated
+            warnings.simplefilter("ignore", DrivesNotStatedNotice)
+        robot = _load_study_robot(spec, file)
     n = robot.dof
 
     variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * n}

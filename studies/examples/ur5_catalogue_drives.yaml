@@ -5,7 +5,8 @@
 # and bound over every combination of parts); each joint's speed limit must cover the joint
 # speeds that e = 0.5 needs. The URDF's link masses include UR's own drives, so the selected
 # drives' masses are not added again (motors_in_links: true). The selected drives are re-analysed
-# as variant `selected`; bom.csv lists them with their datasheet sources.
+# as variant `selected`; bom.csv lists them with their datasheet sources. Variant `base` is the
+# robot file as given: the URDF's effort limits and no rotor inertia.
 name: ur5_catalogue_drives
 description: Lightest catalogue strain-wave actuators meeting a = 2 m/s^2, b = 8 rad/s^2, e = 0.5 together over a UR5 grid.
 robot: robots/ur5.yaml

@@ -4,12 +4,15 @@ with the re-analysis and with the continuous (LP) optimum of the same drive trai
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
+from isodesign.description.schema import DrivesNotStatedNotice
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.convex import ConvexSizing
@@ -75,3 +78,23 @@ def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     assert manifest["total_mass_kg"] == np.sum(bom["mass [kg]"])
     report = (tmp_path / "report.md").read_text()
     assert "analysed as variant `selected`" in report and "total: " in report
+
+
+def test_the_drives_notice_is_left_out_only_when_the_catalogue_supplies_the_drives(tmp_path):
+    """The UR5 file states no drives (UR publishes no rotor inertias): a study that analyses
+    them is told so; the catalogue study, whose selection supplies every drive, is not."""
+
+    def notices(path: Path) -> list[str]:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            load_study(path)
+        return [str(w.message) for w in caught if issubclass(w.category, DrivesNotStatedNotice)]
+
+    assert notices(EXAMPLE) == []
+    data = yaml.safe_load(EXAMPLE.read_text())
+    del data["sizing"], data["requirements"]["variants"]
+    data["robot"] = str(EXAMPLE.parent / data["robot"])
+    plain = tmp_path / "no_catalogue.yaml"
+    plain.write_text(yaml.safe_dump(data))
+    (notice,) = notices(plain)
+    assert "ur5.yaml: joints: not given" in notice
