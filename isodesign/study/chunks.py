@@ -111,15 +111,17 @@ def _analyse_variant(
     lower: NDArray[np.float64],
     upper: NDArray[np.float64],
     weights: NDArray[np.float64],
+    extremes: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> dict[str, NDArray[Any]]:
-    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed)."""
+    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed);
+    ``extremes``: the faces' velocity-form extremes, shared by the variants of a design."""
     from isodesign.analysis.isotropy import isotropy
 
     columns: dict[str, NDArray[Any]] = {k: np.full(count, np.nan) for k in SUMMARY_FLOATS}
     columns.update({k: np.zeros(count, dtype=np.int16) for k in SUMMARY_JOINTS})
     status = np.full(count, Status.OUT_OF_LIMITS.code, dtype=np.int8)
     if op is not None:
-        result = isotropy(op, lower, upper, weights=weights)
+        result = isotropy(op, lower, upper, weights=weights, form_extremes=extremes)
         for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
             columns[k][inside] = getattr(result, k)
         labels = np.asarray(result.status)
@@ -187,10 +189,12 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     for design in task.designs:
         robot = _robot(design)
         op = evaluate_faces(robot, block.q[inside]) if inside.size else None
+        # the bounds scale the forms' eigenvalues, not their vectors: one eigen-solve per design
+        extremes = None if op is None else op.velocity_extremes(weights)
         labels = face_labels(robot)
         for name, lower, upper in design.variants:
             lo, hi = np.asarray(lower), np.asarray(upper)
-            summary[name] = _analyse_variant(op, inside, count, lo, hi, weights)
+            summary[name] = _analyse_variant(op, inside, count, lo, hi, weights, extremes)
             isotropy_rows[name] = _isotropy_rows(
                 name, block.config_id, joint_values, summary[name], fmt, labels, robot.task
             )
