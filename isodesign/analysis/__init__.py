@@ -1,4 +1,5 @@
-"""The ellipsoid-expansion analysis: normalisation, isotropic accelerations, curves, surface, checks.
+"""The ellipsoid-expansion analysis: the faces of the admissible set (``faces``, any arm and
+task), normalisation, isotropic accelerations, curves, surface, checks.
 
 Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
 workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy``, ``ab_curve``
@@ -16,6 +17,9 @@ _EXPORTS = {
     "ABVertex": "ab_curve",
     "ab_curves": "ab_curve",
     "ConfigurationAnalysis": "configuration",
+    "Faces": "faces",
+    "evaluate_faces": "faces",
+    "task_faces": "faces",
     "analyse_configuration": "configuration",
     "IsotropyBatch": "isotropy",
     "isotropy_from_normalised": "isotropy",
