@@ -21,6 +21,9 @@ from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths, degrees_hint
 from isodesign.errors import ConfigError
 
+OPTION_KEYS = ("weights", "scale", "payload")
+"""Keys of analysis errors that come from an option of the same name."""
+
 
 def parse_values(text: str, option: str, count: int | None = None) -> np.ndarray:
     """Comma- (or space-) separated numbers of a command-line option.
@@ -160,13 +163,18 @@ def analyse(
     config = parse_values(q, "--q", n)
     if deg:
         config = description.from_degrees(config)
-    analysis = analyse_configuration(
-        description,
-        config,
-        weights=None if weights is None else parse_values(weights, "--weights", 6),
-        scale=None if scale is None else parse_values(scale, "--scale", n),
-        payload=payload,
-    )
+    try:
+        analysis = analyse_configuration(
+            description,
+            config,
+            weights=None if weights is None else parse_values(weights, "--weights", 6),
+            scale=None if scale is None else parse_values(scale, "--scale", n),
+            payload=payload,
+        )
+    except ConfigError as error:
+        if error.file is None and error.key in OPTION_KEYS:  # name the option the user typed
+            raise ConfigError(error.detail, key=f"--{error.key}") from None
+        raise
     outside = joints_outside_limits(description, config)
     hint = None if deg else degrees_hint(description, config, "pass --deg")
     if hint is not None:  # first, so it is read before the numbers

@@ -59,10 +59,18 @@ def assert_one_error(code: int, err: str, expected: str) -> None:
 ANALYSE_CASES = [
     ("unknown option", [Q, "--foo"], "No such option: --foo"),
     ("payload not a number", [Q, "--payload", "abc"], "Invalid value for '--payload'"),
-    ("scale overflows the bounds", [Q, "--deg", "--scale", ",".join(["1e308"] * 6)], "scale:"),
-    ("tiny scale", [Q, "--deg", "--scale", "1e-300,1,1,1,1,1"], "scale: scale factors must lie in"),
+    ("scale overflows the bounds", [Q, "--deg", "--scale", ",".join(["1e308"] * 6)], "--scale:"),
+    (
+        "tiny scale",
+        [Q, "--deg", "--scale", "1e-300,1,1,1,1,1"],
+        "--scale: scale factors must lie in",
+    ),
     ("huge payload overflows", [Q, "--deg", "--payload", "1e300"], "out of range"),
     ("scale below the range", [Q, "--deg", "--scale", "1e-30,1,1,1,1,1"], "must lie in [1e-06"),
+    # an analysis error names the option it came from
+    ("zero scale", [Q, "--deg", "--scale", "1,1,1,1,1,0"], "error: --scale: scale factors must"),
+    ("negative weight", [Q, "--deg", "--weights", "1,1,1,1,1,-1"], "error: --weights: weights"),
+    ("negative payload", [Q, "--deg", "--payload", "-2"], "error: --payload: payload mass must"),
 ]
 
 
