@@ -149,6 +149,16 @@ class ConvexSizing:
         required = np.max(self.regular.required_symmetric(levels), axis=0, initial=0.0)
         return self.limits.least_bounds(required)
 
+    def _budget_weights(
+        self, levels: RequirementLevels, budget_cost: FloatArray | None
+    ) -> tuple[FloatArray, ConvexSolution | None]:
+        """``max_scale``'s checks: the budget's weights, and the answer if a configuration is
+        singular (else None)."""
+        if self.baseline is None:
+            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
+        weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
+        return weights, self._singular_problem(levels)
+
     def _singular_problem(self, levels: RequirementLevels) -> ConvexSolution | None:
         if not np.any(self.coefficients.singular):
             return None
@@ -398,12 +408,9 @@ class ConvexSizing:
     ) -> ConvexSolution:
         """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere, adding at most
         ``budget`` of ``budget_cost @ (tau - baseline)`` (ones: added joint-side torque [N*m])."""
-        if self.baseline is None:
-            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
-        singular = self._singular_problem(levels)
+        weights, singular = self._budget_weights(levels, budget_cost)
         if singular is not None:
             return singular
-        weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
         baseline = self.baseline
 
         def spent(bound: FloatArray) -> float:

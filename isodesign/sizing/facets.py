@@ -110,12 +110,9 @@ class FacetSizing(ConvexSizing):
         self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
     ) -> ConvexSolution:
         """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere within ``budget``."""
-        if self.baseline is None:
-            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
-        singular = self._singular_problem(levels)
+        weights, singular = self._budget_weights(levels, budget_cost)
         if singular is not None:
             return singular
-        weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
         u = self._units(levels)
         x = cp.Variable(self.n, name="torque_bound_over_unit")
         t = cp.Variable(nonneg=True, name="scale")
