@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 from isodesign.errors import ConfigError
 
@@ -113,26 +112,3 @@ def default_task(joint_count: int, *, file: str | None = None, key: str = "task"
         file=file,
         key=key,
     )
-
-
-def analysed_task(
-    task: Task,
-    joint_count: int,
-    *,
-    robot: str = "the arm",
-    file: str | Path | None = None,
-    key: str | None = "task",
-) -> Task:
-    """``task``, once the analysis can serve it on an arm of ``joint_count`` joints.
-
-    Raises:
-        ConfigError: The arm cannot serve the task (naming ``file`` and ``key``).
-    """
-    if joint_count != len(TWIST_COMPONENTS):
-        raise ConfigError(
-            f"the analysis needs a non-redundant arm of {len(TWIST_COMPONENTS)} joints "
-            f"(a square Jacobian); {robot!r} has {joint_count}",
-            file=file,
-            key=key,
-        )
-    return task

@@ -21,8 +21,8 @@ from itertools import combinations
 import numpy as np
 import pinocchio as pin
 
+from isodesign.analysis.faces import non_redundant
 from isodesign.description.robot import RobotDescription
-from isodesign.description.task import analysed_task
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, FloatArray, OperationalTerms
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import PinocchioReference, build_pinocchio_model
@@ -84,7 +84,12 @@ def operational_terms_pinocchio(
     """
     configurations = np.atleast_2d(np.asarray(q, dtype=float))
     n = robot.dof
-    analysed_task(robot.task, n, robot=robot.name)
+    if not non_redundant(robot):
+        raise ConfigError(
+            f"the pinocchio reference needs a non-redundant 6-joint arm with the full task; "
+            f"{robot.name!r} has {n} joints and task {robot.task}",
+            key="task",
+        )
     if configurations.ndim != 2 or configurations.shape[1] != n:
         raise ConfigError(f"q has shape {np.shape(q)} but the robot has {n} joints", key="q")
     count = configurations.shape[0]

@@ -21,12 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.analysis.faces import non_redundant
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.terms import OperationalTerms
-from isodesign.errors import ConfigError
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,19 +90,10 @@ def _evaluator(robot: RobotDescription, q: FloatArray):
 
 
 def affine_terms(robot: RobotDescription, q: FloatArray) -> AffineTerms:
-    """The affine basis of the operational terms of ``robot`` at ``q`` (``2n`` evaluations).
-
-    Raises:
-        ConfigError: ``robot`` is redundant for its task: the faces of its zonotope are not
-            affine in the drive parameters (``A^-1`` enters them), so only the convex method
-            sizes it.
-    """
-    if not non_redundant(robot):
-        raise ConfigError(
-            f"the nlp and catalogue methods need a non-redundant 6-joint arm with the full task; "
-            f"{robot.name!r} has {robot.dof} joints and task {robot.task} (use method: convex)",
-            key="sizing.method",
-        )
+    """The affine basis of the operational terms of ``robot`` at ``q`` (``2n`` evaluations),
+    for a non-redundant arm (a redundant one's faces are not affine in the drive parameters:
+    ``A^-1`` enters them; the methods built on this basis declare so in
+    :mod:`isodesign.sizing.objectives`)."""
     n = robot.dof
     q = np.atleast_2d(np.asarray(q, dtype=float))
     evaluate = _evaluator(robot, q)

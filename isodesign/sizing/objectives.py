@@ -19,7 +19,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import import_module
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+from isodesign.errors import ConfigError
+
+if TYPE_CHECKING:
+    from isodesign.description.robot import RobotDescription
 
 
 @dataclass(frozen=True)
@@ -30,11 +35,15 @@ class Method:
         name: The ``sizing.method`` value.
         entry: ``module:function`` solving a problem: ``(SizingProblem) -> SizingResult``.
         description: One line for messages and docs.
+        serves: The arms it sizes: ``"any"`` (any joint count and task), or
+            ``"non-redundant"`` (a 6-joint arm with the full six-component task: one face per
+            actuator, affine in the drive parameters); :func:`check_arm` says so.
     """
 
     name: str
     entry: str
     description: str
+    serves: str = "any"
 
 
 @dataclass(frozen=True)
@@ -126,6 +135,19 @@ def check_combination(method: str, objective: str, has_budget: bool) -> None:
         raise ValueError(f"budget is only used by objective {_names(budgeted)}, not {objective}")
 
 
+def check_arm(method: str, robot: RobotDescription) -> None:
+    """Raise ConfigError (key ``sizing.method``) when ``method`` does not serve ``robot``'s
+    joints and task."""
+    from isodesign.analysis.faces import non_redundant
+
+    if METHODS[method].serves == "non-redundant" and not non_redundant(robot):
+        raise ConfigError(
+            f"method {method} needs a non-redundant 6-joint arm with the full six-component task; "
+            f"{robot.name!r} has {robot.dof} joints and task {robot.task} (use method: convex)",
+            key="sizing.method",
+        )
+
+
 def objective_form(method: str, objective: str) -> Callable[..., Any]:
     """The function implementing ``objective`` in ``method``."""
     return resolve(OBJECTIVES[objective].forms[method])
@@ -135,13 +157,19 @@ register_method(
     Method("convex", "isodesign.sizing.convex_method:size_convex", "an LP in the torque bounds")
 )
 register_method(
-    Method("nlp", "isodesign.sizing.nlp_method:size_nlp", "motors and gear ratios under IPOPT")
+    Method(
+        "nlp",
+        "isodesign.sizing.nlp_method:size_nlp",
+        "motors and gear ratios under IPOPT",
+        serves="non-redundant",
+    )
 )
 register_method(
     Method(
         "catalogue",
         "isodesign.sizing.catalogue.selection:size_catalogue",
         "one catalogue drive per joint, selected exactly (branch and bound)",
+        serves="non-redundant",
     )
 )
 register_objective(

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.sizing.objectives import METHODS, resolve
+from isodesign.sizing.objectives import METHODS, check_arm, resolve
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.result import SizingResult
 from isodesign.sizing.spec import SizingSpec
@@ -45,4 +45,5 @@ def size_design(
     problem = SizingProblem.from_spec(
         spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
     )
+    check_arm(spec.method, robot)
     return resolve(METHODS[spec.method].entry)(problem)

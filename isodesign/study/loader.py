@@ -25,6 +25,7 @@ from isodesign.description.schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError
+from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
@@ -165,9 +166,10 @@ def load_study(path: str | Path) -> Study:
             file=file,
             key="variants",
         )
-    if spec.sizing is not None and hasattr(spec.sizing, "check_dof"):
+    if spec.sizing is not None:
         try:
             spec.sizing.check_dof(n)
+            check_arm(spec.sizing.method, robot)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":

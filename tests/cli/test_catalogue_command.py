@@ -112,11 +112,12 @@ def test_bad_sizing_keys_exit_2(tmp_path, capsys, sizing, message):
     [
         (
             {"robot": "panda", "tool": None},
-            r"sizing\.method: catalogue selection needs a non-redundant 6-joint arm",
+            r"sizing\.method: method catalogue needs a non-redundant 6-joint arm",
         ),
         (
             {"task": ["vx", "vy", "vz"]},
-            r"sizing\.method: catalogue selection needs the full six-component task",
+            r"sizing\.method: method catalogue needs .* the full six-component task; "
+            r"'PUMA 560 \(AKB 1986\)' has 6 joints and task vx,vy,vz",
         ),
     ],
 )

@@ -8,9 +8,9 @@ from robot_support import random_arm
 
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
-from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.facets import FacetSizing
+from isodesign.sizing.objectives import check_arm
 from isodesign.sizing.requirements import (
     RequirementLevels,
     requirement_coefficients,
@@ -68,9 +68,14 @@ def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
     assert not verify_design(weaker, q, LEVELS).met
 
 
-def test_the_nonlinear_methods_name_the_redundant_arm(arm7, q):
-    with pytest.raises(ConfigError, match=r"non-redundant 6-joint arm.*use method: convex"):
-        affine_terms(arm7, q[:2])
+@pytest.mark.parametrize("method", ["nlp", "catalogue"])
+def test_the_nonlinear_methods_name_the_redundant_arm(arm7, method):
+    with pytest.raises(
+        ConfigError,
+        match=rf"method {method} needs a non-redundant 6-joint arm.*7 joints.*use method: convex",
+    ):
+        check_arm(method, arm7)
+    check_arm("convex", arm7)
 
 
 def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
@@ -97,3 +102,23 @@ def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
     assert len(rows) == 1 + 7
     sized = [line.split(",") for line in (out / "isotropy.csv").read_text().splitlines()[1:]]
     assert all(float(row[9]) >= 5.0 * (1 - 1e-6) for row in sized if row[0] == "sized")
+
+
+def test_an_nlp_study_of_the_panda_fails_validation_naming_the_method(tmp_path, capsys):
+    from isodesign.cli.app import main
+
+    study = tmp_path / "panda_nlp.yaml"
+    study.write_text(
+        "name: panda_nlp\n"
+        "robot: panda\n"
+        "configurations: {kind: random, count: 2, seed: 3}\n"
+        "analyses: [isotropy]\n"
+        "sizing:\n"
+        "  method: nlp\n"
+        "  objective: min_mass\n"
+        "  requirements: {a_iso: 5.0, b_iso: 20.0, e_max: 0.5}\n"
+    )
+    assert main(["validate", str(study)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert "panda_nlp.yaml: sizing.method: method nlp needs a non-redundant 6-joint arm" in err

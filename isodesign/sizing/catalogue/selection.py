@@ -37,20 +37,9 @@ def catalogue_for(
 ) -> Catalogue:
     """Load and check the spec's catalogue for ``robot`` (bad input raises :class:`ConfigError`).
 
-    The selection decides joint by joint, which needs one face per actuator: a non-redundant
-    six-joint arm of revolute joints (rotary drives) with the full six-component task.
+    The selection chooses rotary drives, so every joint must be revolute (the joint counts and
+    tasks it serves are declared with the method in :mod:`isodesign.sizing.objectives`).
     """
-    dof = robot.dof
-    if dof != 6:
-        raise ConfigError(
-            f"catalogue selection needs a non-redundant 6-joint arm; the robot has {dof} joints",
-            key="sizing.method",
-        )
-    if not robot.task.is_full:
-        raise ConfigError(
-            f"catalogue selection needs the full six-component task, not {robot.task}",
-            key="sizing.method",
-        )
     prismatic = [i + 1 for i, j in enumerate(robot.joints) if j.kind != "revolute"]
     if prismatic:
         raise ConfigError(
@@ -58,7 +47,7 @@ def catalogue_for(
             key="sizing.method",
         )
     catalogue = load_spec_catalogue(spec, study_dir)
-    check_catalogue(spec, catalogue, dof)
+    check_catalogue(spec, catalogue, robot.dof)
     return catalogue
 
 
