@@ -185,10 +185,16 @@ def velocity_weights(weights: FloatArray | None) -> FloatArray:
     return values
 
 
+def form_scale(weights: FloatArray | None, task: Task) -> FloatArray | None:
+    """The (m,) ``W^-1/2`` over ``task``'s components, None when it is the identity."""
+    scale = 1.0 / np.sqrt(velocity_weights(weights)[list(task.rows)])
+    return None if np.all(scale == 1.0) else scale
+
+
 def weighted_forms(forms: FloatArray, weights: FloatArray | None, task: Task) -> FloatArray:
     """``W^-1/2 M W^-1/2`` of (..., m, m) forms over ``task``'s components (W: 6 diagonal values)."""
-    scale = 1.0 / np.sqrt(velocity_weights(weights)[list(task.rows)])
-    if np.all(scale == 1.0):
+    scale = form_scale(weights, task)
+    if scale is None:
         return forms
     return forms * (scale[:, None] * scale[None, :])
 
@@ -203,7 +209,13 @@ def form_extremes(forms: FloatArray, singular: BoolArray) -> tuple[FloatArray, F
     if singular.any():
         forms = forms.copy()
         forms[singular] = 0.0
-    lowest, highest = eigenvalue_range(forms)
+    return extremes_from_range(*eigenvalue_range(forms), singular)
+
+
+def extremes_from_range(
+    lowest: FloatArray, highest: FloatArray, singular: BoolArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`form_extremes` from the forms' smallest and largest eigenvalues."""
     upper = np.maximum(highest, 0.0)
     lower = -np.minimum(lowest, 0.0)
     upper[singular] = np.nan
@@ -260,6 +272,25 @@ def evaluate_faces(robot: RobotDescription, q: FloatArray, task: Task | None = N
     if non_redundant(robot, task):
         return faces_from_operational(evaluate_operational(robot, q), task)
     return task_faces(compiled_model(robot).evaluate(q), task)
+
+
+def evaluate_faces_and_extremes(
+    robot: RobotDescription, q: FloatArray, weights: FloatArray | None
+) -> tuple[Faces, tuple[FloatArray, FloatArray]]:
+    """:func:`evaluate_faces` and its :meth:`Faces.velocity_extremes` for ``weights``; on the
+    compiled non-redundant path the extremes come from the driver, in the same pass."""
+    from isodesign.dynamics.compiled import compiled_model
+
+    task = robot.task
+    if non_redundant(robot, task):
+        scale = form_scale(weights, task)
+        op, form_range = compiled_model(robot).operational_with_form_range(q, form_scale=scale)
+        faces = faces_from_operational(op, task)
+        if form_range is not None:
+            return faces, extremes_from_range(*form_range, faces.singular)
+        return faces, faces.velocity_extremes(weights)
+    faces = evaluate_faces(robot, q, task)
+    return faces, faces.velocity_extremes(weights)
 
 
 def as_faces(terms: Faces | OperationalTerms) -> Faces:

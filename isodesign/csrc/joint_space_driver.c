@@ -4,10 +4,12 @@
    count), so both are compiled as one translation unit. For each configuration it evaluates
    joint_space and, for 6-joint arms, turns the flat output into the operational terms at
    once (R = A J^-1, g, the velocity forms, the conditioning of J), so no (N, K)
-   intermediate is formed. */
+   intermediate is formed, and on request the extreme eigenvalues of the weighted forms,
+   while they are still in cache (the same kernel as the stand-alone eigenvalue range). */
 #include <math.h>
 #include <stdlib.h>
 
+#include "eigenvalue_range.c"
 #include "iso_parallel.h"
 
 #define ISO_M 6
@@ -175,10 +177,35 @@ static void iso_operational(const double* flat, double tolerance, double* refl, 
 typedef struct {
   const double* q;
   const double* p;
+  const double* scale;
   double tolerance;
-  double *flat, *refl, *grav, *forms, *cond;
+  double *flat, *refl, *grav, *forms, *cond, *lowest, *highest;
   unsigned char* singular;
 } iso_batch;
+
+/* Extreme eigenvalues of the n forms of one configuration, each scaled to
+   form[a][b] * (scale[a] * scale[b]) first unless scale is NULL; NaN if singular. */
+static void iso_form_range(const double* forms, const double* scale, int singular,
+                           double* lowest, double* highest) {
+  double weighted[ISO_N * ISO_M * ISO_M];
+  int i, a, b;
+  if (singular) {
+    for (i = 0; i < ISO_N; ++i) lowest[i] = highest[i] = NAN;
+    return;
+  }
+  if (scale) {
+    for (i = 0; i < ISO_N; ++i)
+      for (a = 0; a < ISO_M; ++a)
+        for (b = 0; b < ISO_M; ++b)
+          weighted[(i * ISO_M + a) * ISO_M + b] =
+              forms[(i * ISO_M + a) * ISO_M + b] * (scale[a] * scale[b]);
+    forms = weighted;
+  }
+  for (i = 0; i < ISO_N; i += ISO_EIGEN_GROUP) {
+    int size = ISO_N - i < ISO_EIGEN_GROUP ? ISO_N - i : ISO_EIGEN_GROUP;
+    iso_range_group(forms + i * ISO_M * ISO_M, ISO_M, size, lowest + i, highest + i);
+  }
+}
 
 /* Configurations [start, stop) of one batch; 0 on success. */
 static long iso_batch_slice(void* context, long start, long stop) {
@@ -203,9 +230,14 @@ static long iso_batch_slice(void* context, long start, long stop) {
       status = 1;
       break;
     }
-    if (t->refl)
+    if (t->refl) {
+      double* forms = t->forms + k * ISO_N * ISO_M * ISO_M;
       iso_operational(out, t->tolerance, t->refl + k * ISO_N * ISO_M, t->grav + k * ISO_N,
-                      t->forms + k * ISO_N * ISO_M * ISO_M, t->cond + k, t->singular + k);
+                      forms, t->cond + k, t->singular + k);
+      if (t->lowest)
+        iso_form_range(forms, t->scale, t->singular[k], t->lowest + k * ISO_N,
+                       t->highest + k * ISO_N);
+    }
   }
   free(iw);
   free(w);
@@ -213,14 +245,20 @@ static long iso_batch_slice(void* context, long start, long stop) {
 }
 
 /* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
-   with refl/grav/forms/cond/singular (n == 6 only): the operational terms. 0 on success. */
+   with refl/grav/forms/cond/singular (n == 6 only): the operational terms; with
+   lowest/highest as well (count x n), the forms' extreme eigenvalues, scaled by scale (6
+   values, or NULL for none). 0 on success. */
 CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
                                          double tolerance, double* flat, double* refl,
                                          double* grav, double* forms, double* cond,
-                                         unsigned char* singular, int threads) {
+                                         unsigned char* singular, const double* scale,
+                                         double* lowest, double* highest, int threads) {
   iso_batch batch;
   batch.q = q;
   batch.p = p;
+  batch.scale = scale;
+  batch.lowest = lowest;
+  batch.highest = highest;
   batch.tolerance = tolerance;
   batch.flat = flat;
   batch.refl = refl;

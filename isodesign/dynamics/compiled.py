@@ -132,7 +132,7 @@ def _batch_function(library: Path) -> ctypes._CFuncPtr:
         pointer,
         ctypes.c_long,
         ctypes.c_double,
-        *[pointer] * 6,
+        *[pointer] * 9,
         ctypes.c_int,
     ]
     return batch
@@ -200,10 +200,14 @@ class CompiledModel:
         return self._maps[size]
 
     def _run_batch(
-        self, q: FloatArray, p: FloatArray, *outputs: np.ndarray | None, tolerance: float = 0.0
+        self, q: FloatArray, p: FloatArray, *buffers: np.ndarray | None, tolerance: float = 0.0
     ) -> None:
+        """The driver on ``q``; ``buffers``: flat, reflected, gravity, forms, conditioning,
+        singular, form scale, lowest, highest (None: not wanted)."""
+        if len(buffers) != 9:
+            raise ValueError(f"the driver takes 9 buffers, got {len(buffers)}")
         status = self._batch(  # type: ignore[misc]
-            _address(q), _address(p), q.shape[0], tolerance, *map(_address, outputs), self.threads
+            _address(q), _address(p), q.shape[0], tolerance, *map(_address, buffers), self.threads
         )
         if status != 0:
             raise ModelError(
@@ -224,7 +228,7 @@ class CompiledModel:
         p = self._parameters(p)
         out = np.empty((q.shape[0], self.size))
         if use_driver and self._batch is not None:
-            self._run_batch(q, p, out, None, None, None, None, None)
+            self._run_batch(q, p, out, *[None] * 8)
             return out
         # CasADi's column-major (n, N) input and (K, N) output are NumPy's C-order (N, n)
         # and (N, K): the buffers are handed over without copies.
@@ -253,6 +257,32 @@ class CompiledModel:
     ) -> OperationalTerms:
         """Operational terms at ``q`` (N, n) [rad]; the same numbers as
         ``operational_terms(self.evaluate(q, p), tolerance)``, computed in C when compiled."""
+        return self._operational(q, p, tolerance, None, with_range=False)[0]
+
+    def operational_with_form_range(
+        self,
+        q: FloatArray,
+        p: FloatArray | None = None,
+        *,
+        tolerance: float = SINGULARITY_TOLERANCE,
+        form_scale: FloatArray | None = None,
+    ) -> tuple[OperationalTerms, tuple[FloatArray, FloatArray] | None]:
+        """:meth:`operational` and, when the driver computes them, the (N, n) smallest and
+        largest eigenvalues of the velocity forms scaled to ``M_ab * (s_a * s_b)``
+        (``form_scale``: the (6,) ``s``, None for none), NaN at singular configurations: the
+        numbers of :func:`~isodesign.dynamics.spectra.eigenvalue_range` on the scaled forms,
+        computed while each configuration's forms are in cache. None without the driver."""
+        return self._operational(q, p, tolerance, form_scale, with_range=True)
+
+    def _operational(
+        self,
+        q: FloatArray,
+        p: FloatArray | None,
+        tolerance: float,
+        form_scale: FloatArray | None,
+        *,
+        with_range: bool,
+    ) -> tuple[OperationalTerms, tuple[FloatArray, FloatArray] | None]:
         q = _check_configurations(q, self.robot.dof)
         n = self.robot.dof
         if self._batch is None or n != OPERATIONAL_DOF:
@@ -260,13 +290,18 @@ class CompiledModel:
                 operational_terms(self.evaluate(q[start : start + self.chunk], p), tolerance)
                 for start in range(0, q.shape[0], self.chunk)
             ] or [operational_terms(self.evaluate(q, p), tolerance)]
-            return _concatenate(q, parts)
+            return _concatenate(q, parts), None
         count = q.shape[0]
         reflected = np.empty((count, n, OPERATIONAL_DOF))
         gravity = np.empty((count, n))
         forms = np.empty((count, n, OPERATIONAL_DOF, OPERATIONAL_DOF))
         conditioning = np.empty(count)
         singular = np.empty(count, dtype=np.bool_)
+        lowest = np.empty((count, n)) if with_range else None
+        highest = np.empty((count, n)) if with_range else None
+        scale = None if form_scale is None else np.ascontiguousarray(form_scale, dtype=float)
+        if scale is not None and scale.shape != (OPERATIONAL_DOF,):
+            raise ValueError(f"form_scale needs {OPERATIONAL_DOF} values, got {scale.shape}")
         self._run_batch(
             q,
             self._parameters(p),
@@ -276,9 +311,13 @@ class CompiledModel:
             forms,
             conditioning,
             singular,
+            scale,
+            lowest,
+            highest,
             tolerance=tolerance,
         )
-        return OperationalTerms(q, reflected, gravity, forms, conditioning, singular)
+        terms = OperationalTerms(q, reflected, gravity, forms, conditioning, singular)
+        return terms, None if lowest is None or highest is None else (lowest, highest)
 
 
 def _concatenate(q: FloatArray, parts: list[OperationalTerms]) -> OperationalTerms:

@@ -173,7 +173,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.analysis.faces import evaluate_faces
+    from isodesign.analysis.faces import evaluate_faces_and_extremes
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
@@ -188,9 +188,12 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     summary: dict[str, dict[str, NDArray[Any]]] = {}
     for design in task.designs:
         robot = _robot(design)
-        op = evaluate_faces(robot, block.q[inside]) if inside.size else None
         # the bounds scale the forms' eigenvalues, not their vectors: one eigen-solve per design
-        extremes = None if op is None else op.velocity_extremes(weights)
+        op, extremes = (
+            evaluate_faces_and_extremes(robot, block.q[inside], weights)
+            if inside.size
+            else (None, None)
+        )
         labels = face_labels(robot)
         for name, lower, upper in design.variants:
             lo, hi = np.asarray(lower), np.asarray(upper)
