@@ -54,6 +54,7 @@ import numpy as np
 from isodesign.arrays import BoolArray, FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import TWIST_COMPONENTS, Task
+from isodesign.dynamics.operational import task_inverse
 from isodesign.dynamics.spectra import eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import (
     SINGULARITY_TOLERANCE,
@@ -407,13 +408,11 @@ def _zonotope_block(
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Normals, couplings, loads, velocity forms and torque maps of regular configurations."""
     count, m, n = jt.shape
-    inverse_jt = np.linalg.solve(mass, np.swapaxes(jt, 1, 2))  # A^-1 J_t^T, (R, n, m)
-    b = np.swapaxes(inverse_jt, 1, 2)
-    lam = np.linalg.inv(jt @ inverse_jt)
-    lam = 0.5 * (lam + np.swapaxes(lam, 1, 2))
-    lam_jt = lam @ jt
+    inverse = task_inverse(jt, mass)
+    b = np.swapaxes(inverse.mobility, 1, 2)  # B = J_t A^-1, (R, m, n)
+    lam_jt = inverse.inertia @ jt
     h, c = _normals(b, mass, jt, lam_jt, subsets)
-    jbar = inverse_jt @ lam
+    jbar = inverse.joint_velocity
     inner = 0.5 * (hessian + np.swapaxes(hessian, -1, -2))
     inner -= (b @ christoffel.reshape(count, n, n * n)).reshape(count, m, n, n)
     shift = np.swapaxes(jbar, 1, 2)[:, None] @ (inner @ jbar[:, None])  # (R, m, m, m)

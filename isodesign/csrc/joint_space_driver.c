@@ -88,7 +88,8 @@ static double iso_conditioning(const double* m) {
   }
 }
 
-/* Gauss-Jordan inverse with partial pivoting of the row-major 6 x 6 m; 1 if singular. */
+/* Gauss-Jordan inverse with partial pivoting of the row-major 6 x 6 m; 1 if singular. The
+   compiled twin of isodesign.dynamics.operational.task_inverse (J^-1), the one NumPy inverse. */
 static int iso_invert(const double* m, double* inv) {
   double a[ISO_M][2 * ISO_M];
   int i, j, c, r;

@@ -6,13 +6,17 @@
     \\hat M_i = J^{-T}\\Big[\\Gamma_i - \\sum_l R_{il}\\,\\mathrm{sym}(H_l)\\Big] J^{-1},
 
 so that ``theta^T Mhat_i theta = (b - A J^-1 Jdot qd)_i`` at ``qd = J^-1 theta``. No Python loop
-runs over configurations.
+runs over configurations. :func:`task_inverse` is the one NumPy inverse of the Jacobian: these
+terms, the faces of a redundant arm and the sizing's joint speeds all take it from there.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from isodesign.arrays import FloatArray
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, OperationalTerms
 from isodesign.errors import ModelError
 
@@ -25,6 +29,47 @@ def jacobian_conditioning(jacobian: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = sigma[:, -1] / sigma[:, 0]
     return np.where(np.isfinite(ratio), ratio, 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class TaskInverse:
+    """The inverse of the (task) Jacobian at N configurations (see :func:`task_inverse`).
+
+    Attributes:
+        joint_velocity: (N, n, m) ``J#`` with ``qd = J# theta_t``: ``J^-1`` for a square
+            Jacobian, the dynamically consistent inverse ``A^-1 J_t^T Lambda_t`` otherwise.
+        mobility: (N, n, m) ``A^-1 J_t^T`` (its transpose maps joint torques to task
+            accelerations); None when the mass matrix was not given.
+        inertia: (N, m, m) ``Lambda_t = (J_t A^-1 J_t^T)^-1``, the task-space inertia; None
+            when the mass matrix was not given.
+    """
+
+    joint_velocity: FloatArray
+    mobility: FloatArray | None = None
+    inertia: FloatArray | None = None
+
+
+def task_inverse(jacobian: FloatArray, mass: FloatArray | None = None) -> TaskInverse:
+    """The one NumPy inverse of a stack of (task) Jacobians (N, m, n), regular ones only.
+
+    Without ``mass``, ``jacobian`` is square and the result is ``J^-1`` (LU with partial
+    pivoting). Its compiled twin is the Gauss-Jordan inverse of the batch driver
+    (``csrc/joint_space_driver.c``), which :func:`isodesign.dynamics.compiled.evaluate_operational`
+    runs instead when a compiler is available. With the (N, n, n) mass matrices it is the
+    dynamically consistent inverse and its pieces (:class:`TaskInverse`; ``J^-1`` again, up to
+    rounding, when ``m = n``).
+
+    Raises:
+        ModelError: ``mass`` is None and the Jacobians are not square.
+    """
+    if mass is None:
+        if jacobian.shape[-2] != jacobian.shape[-1]:
+            raise ModelError(f"J^-1 needs a square Jacobian, not {jacobian.shape[-2:]}")
+        return TaskInverse(np.linalg.inv(jacobian))
+    mobility = np.linalg.solve(mass, np.swapaxes(jacobian, -1, -2))
+    inertia = np.linalg.inv(jacobian @ mobility)
+    inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
+    return TaskInverse(mobility @ inertia, mobility, inertia)
 
 
 def operational_terms(
@@ -58,7 +103,7 @@ def operational_terms(
     if regular.size:
         jac = js.jacobian[regular]
         a = js.mass_matrix[regular]
-        inverse = np.linalg.inv(jac)
+        inverse = task_inverse(jac).joint_velocity
         r = a @ inverse
         h = js.jacobian_hessian[regular]
         sym_h = 0.5 * (h + np.swapaxes(h, -1, -2))

@@ -11,8 +11,8 @@ inertial parameters, and the Jacobian and its Hessian do not depend on them; hen
 the reflected rotor inertias ``d_i = G_i^2 J_m,i`` [kg*m^2] and the carried masses ``c_i`` [kg]
 (motor i+1 on link i, at joint i+1's origin). The basis is read off ``2n`` evaluations of the
 model with unit steps: exact up to rounding, so derivatives built on it are exact, and one
-model evaluation per configuration serves every NLP iteration. Row i of ``dR/dd_i`` is row i of
-``J^-1``, which gives the joint speeds for the speed limit at no extra cost.
+model evaluation per configuration serves every NLP iteration. ``J^-1`` (from
+:func:`isodesign.dynamics.operational.task_inverse`) gives the joint speeds for the speed limits.
 """
 
 from __future__ import annotations
@@ -21,8 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from isodesign.analysis.faces import velocity_weights
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.dynamics.compiled import evaluate_operational
+from isodesign.dynamics.compiled import compiled_model, evaluate_operational
+from isodesign.dynamics.operational import task_inverse
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.terms import OperationalTerms
 
@@ -37,6 +39,7 @@ class AffineTerms:
         reflected: (P, N, n, 6) ``dR/dpi``.
         gravity: (P, N, n) ``dg/dpi``.
         velocity_forms: (P, N, n, 6, 6) ``dMhat/dpi``.
+        jacobian_inverse: (N, n, 6) ``J^-1`` (NaN at singular configurations).
     """
 
     base: OperationalTerms
@@ -44,16 +47,17 @@ class AffineTerms:
     reflected: FloatArray
     gravity: FloatArray
     velocity_forms: FloatArray
+    jacobian_inverse: FloatArray
 
     @property
     def size(self) -> int:
         return int(self.nominal.size)
 
-    @property
-    def jacobian_inverse(self) -> FloatArray:
-        """(N, n, 6) rows of ``J^-1`` (from the reflected-inertia directions)."""
-        n = self.base.dof
-        return np.stack([self.reflected[i, :, i, :] for i in range(n)], axis=1)
+    def joint_speeds(self, e: float, weights: FloatArray | None) -> FloatArray:
+        """(n,) the largest joint speed [rad/s] over the regular configurations at operational
+        speed ``e``: ``e max_k |row i of J^-1 W^-1/2|``."""
+        rows = self.jacobian_inverse[~self.base.singular] / np.sqrt(velocity_weights(weights))
+        return e * np.max(np.linalg.norm(rows, axis=-1), axis=0, initial=0.0)
 
     def at(self, pi: FloatArray) -> OperationalTerms:
         """The operational terms at ``pi``."""
@@ -99,6 +103,10 @@ def affine_terms(robot: RobotDescription, q: FloatArray) -> AffineTerms:
     evaluate = _evaluator(robot, q)
     rotor0, ratio2 = robot.rotor_inertias, robot.gear_ratios**2
     base = evaluate(rotor0, np.zeros(n))
+    regular = ~base.singular
+    jacobian = compiled_model(robot).evaluate(q[regular]).jacobian
+    inverse = np.full((q.shape[0], n, jacobian.shape[1]), np.nan)
+    inverse[regular] = task_inverse(jacobian).joint_velocity
     steps = []
     for i in range(n):
         rotor = rotor0.copy()
@@ -114,4 +122,5 @@ def affine_terms(robot: RobotDescription, q: FloatArray) -> AffineTerms:
         reflected=np.stack([s.reflected - base.reflected for s in steps]),
         gravity=np.stack([s.gravity - base.gravity for s in steps]),
         velocity_forms=np.stack([s.velocity_forms - base.velocity_forms for s in steps]),
+        jacobian_inverse=inverse,
     )

@@ -120,7 +120,6 @@ class NlpSizing:
         self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
         self.groups = [list(g) for g in problem.shared_motors]
         regular = ~affine.base.singular
-        forms_w = np.sqrt(np.asarray(weights, float)) if weights is not None else np.ones(6)
         self.q_base = as_faces(affine.base).weighted_forms(weights)
         self.q_basis = weighted_forms(affine.velocity_forms, weights, Task())
         lo, hi = spec.nlp.gear_ratio_range
@@ -128,8 +127,7 @@ class NlpSizing:
         self.gear_hi = hi * np.ones(n)
         speed = problem.motor_speed_limits()
         if levels.e > 0 and np.any(regular):
-            jinv = affine.jacobian_inverse[regular] / forms_w[None, None, :]
-            joint_speed = levels.e * np.max(np.linalg.norm(jinv, axis=-1), axis=0)
+            joint_speed = affine.joint_speeds(levels.e, weights)
             with np.errstate(divide="ignore"):
                 limit = GEAR_SPEED_MARGIN * speed / joint_speed / self.gear0
             self.gear_hi = np.minimum(self.gear_hi, limit)

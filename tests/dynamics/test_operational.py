@@ -7,7 +7,7 @@ import pytest
 from robot_support import SEED
 
 from isodesign.description.robot import RobotDescription
-from isodesign.dynamics.operational import operational_terms
+from isodesign.dynamics.operational import operational_terms, task_inverse
 from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
 from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.errors import ModelError
@@ -123,3 +123,27 @@ def test_rejects_a_non_square_jacobian(sample: tuple[JointSpaceTerms, np.ndarray
     )
     with pytest.raises(ModelError, match="non-redundant"):
         operational_terms(redundant)
+
+
+def test_task_inverse_maps_task_velocities_to_joint_velocities(
+    sample: tuple[JointSpaceTerms, np.ndarray],
+) -> None:
+    js, _ = sample
+    square = task_inverse(js.jacobian)
+    assert square.mobility is None and square.inertia is None
+    _close(js.jacobian @ square.joint_velocity, np.broadcast_to(np.eye(6), js.jacobian.shape))
+    consistent = task_inverse(js.jacobian, js.mass_matrix)
+    _close(consistent.joint_velocity, square.joint_velocity)
+    # a position task of the same arm: J_t J# = I, and J# theta is the joint velocity of least
+    # kinetic energy among those giving theta (its A-weighted residual is A-orthogonal)
+    jt = js.jacobian[:, :3]
+    position = task_inverse(jt, js.mass_matrix)
+    _close(jt @ position.joint_velocity, np.broadcast_to(np.eye(3), (COUNT, 3, 3)))
+    theta = np.random.default_rng(SEED).normal(size=(COUNT, 3, 1))
+    qd = position.joint_velocity @ theta
+    other = np.linalg.pinv(jt) @ theta  # another joint velocity giving theta
+    energy = (np.swapaxes(qd, 1, 2) @ js.mass_matrix @ qd)[:, 0, 0]
+    energy_other = (np.swapaxes(other, 1, 2) @ js.mass_matrix @ other)[:, 0, 0]
+    assert np.all(energy <= energy_other * (1 + 1e-12))
+    with pytest.raises(ModelError, match="square"):
+        task_inverse(jt)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.analysis.faces import velocity_weights, weighted_forms
+from isodesign.analysis.faces import weighted_forms
 from isodesign.description.robot import FloatArray
 from isodesign.description.task import Task
 from isodesign.dynamics.spectra import eigenvalue_range
@@ -132,10 +132,3 @@ def joint_rows(
             )
         )
     return tuple(rows)
-
-
-def joint_speeds(affine: AffineTerms, levels: RequirementLevels, weights: FloatArray | None):
-    """(n,) largest joint speed [rad/s] over the configurations at operational speed ``e``:
-    ``e max_k |row i of J^-1 W^-1/2|``."""
-    rows = affine.jacobian_inverse / np.sqrt(velocity_weights(weights))
-    return levels.e * np.max(np.linalg.norm(rows, axis=-1), axis=0)

@@ -22,7 +22,7 @@ from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.parts import Catalogue, Part
-from isodesign.sizing.catalogue.rows import joint_rows, joint_speeds
+from isodesign.sizing.catalogue.rows import joint_rows
 from isodesign.sizing.catalogue.search import JointCandidates, select
 from isodesign.sizing.catalogue.spec import check_catalogue, load_spec_catalogue
 from isodesign.sizing.objectives import objective_form
@@ -142,7 +142,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     stage = time.perf_counter()
     rows = joint_rows(affine, levels, problem.weights)
-    speeds = joint_speeds(affine, levels, problem.weights)
+    speeds = affine.joint_speeds(levels.e, problem.weights)
     joints = candidates(rows, parts, allowed, speeds, objective, carries)
     outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)
     search_time = time.perf_counter() - stage
