@@ -21,15 +21,13 @@ statuses go to ``details``); docs/method.md, *Candidate rows, and what proves in
 
 from __future__ import annotations
 
-import time
-import warnings
-
 import cvxpy as cp
 import numpy as np
 import pandas as pd
 
 from isodesign.description.robot import FloatArray
 from isodesign.errors import ConfigError
+from isodesign.sizing import clarabel
 from isodesign.sizing.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
 from isodesign.sizing.problem import SizingProblem, joint_values
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
@@ -43,32 +41,12 @@ from isodesign.sizing.rows import (
 )
 from isodesign.sizing.solution import ConvexSolution
 
-SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
-"""Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""
 ROW_TOLERANCE = 1e-8
 """A row whose requirement exceeds the LP's bound by more than this (relative) is added back."""
 MAX_ROUNDS = 20
 """Most LP solves of one call (each adds the violated rows)."""
 CLOSED_FORM_AGREEMENT = 1e-6
 """Relative cost difference above which a ``min_cost`` LP optimum is not trusted."""
-SOLVED = (cp.OPTIMAL, cp.OPTIMAL_INACCURATE)
-
-
-def _timed_solve(problem: cp.Problem) -> tuple[float, str | None]:
-    """Solve with Clarabel: the wall time [s] and, if Clarabel raised, why."""
-    start = time.perf_counter()
-    try:
-        problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
-    except cp.SolverError as error:
-        return time.perf_counter() - start, f"Clarabel failed: {error}"
-    return time.perf_counter() - start, None
-
-
-def _status(problem: cp.Problem) -> str:
-    if problem.status == cp.OPTIMAL_INACCURATE:
-        warnings.warn("Clarabel returned an inaccurate solution", RuntimeWarning, stacklevel=3)
-        return "optimal_inaccurate"
-    return "optimal"
 
 
 class ConvexSizing:
@@ -288,7 +266,7 @@ class ConvexSizing:
         attempts: list[dict[str, object]] = []
         for _ in range(MAX_ROUNDS):
             problem, tau, scale = prepare()
-            wall, error = _timed_solve(problem)
+            wall, error = clarabel.timed_solve(problem)
             stats = problem.solver_stats if error is None else None
             attempts.append(
                 {
@@ -297,7 +275,7 @@ class ConvexSizing:
                     "iterations": int(stats.num_iters or 0) if stats is not None else 0,
                 }
             )
-            if error is not None or problem.status not in SOLVED or tau.value is None:
+            if error is not None or problem.status not in clarabel.SOLVED or tau.value is None:
                 return None, attempts
             bound = np.asarray(tau.value, dtype=float)
             t = 1.0 if scale is None else float(scale.value)
@@ -354,15 +332,12 @@ class ConvexSizing:
             cost = float(self.cost @ bound)
             gap = abs(cost - exact) / max(abs(exact), 1e-300)
             if gap <= CLOSED_FORM_AGREEMENT or exact == 0.0:
-                stats = problem.solver_stats
-                return ConvexSolution(
-                    status=_status(problem),
-                    torque_bound=bound,
-                    levels=levels,
+                return clarabel.solved_solution(
+                    problem,
+                    bound,
+                    levels,
+                    wall,
                     objective=cost,
-                    iterations=int(stats.num_iters or 0),
-                    solve_time=float(stats.solve_time or 0.0),
-                    wall_time=wall,
                     message="minimum cost bounds found",
                     details=self._details(attempts),
                 )
@@ -442,16 +417,13 @@ class ConvexSizing:
         solved, attempts = self._solve_on_rows(prepare, levels)
         if solved is not None:
             problem, bound, scale, wall = solved
-            stats = problem.solver_stats
-            return ConvexSolution(
-                status=_status(problem),
-                torque_bound=bound,
-                levels=levels.scaled(max(scale, 0.0)),
+            return clarabel.solved_solution(
+                problem,
+                bound,
+                levels.scaled(max(scale, 0.0)),
+                wall,
                 scale=scale,
                 objective=scale,
-                iterations=int(stats.num_iters or 0),
-                solve_time=float(stats.solve_time or 0.0),
-                wall_time=wall,
                 message="maximum requirement scale found",
                 details=self._details(attempts),
             )

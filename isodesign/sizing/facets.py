@@ -21,7 +21,8 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
-from isodesign.sizing.convex import ConvexSizing, _status, _timed_solve
+from isodesign.sizing import clarabel
+from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.requirements import RequirementLevels
 from isodesign.sizing.solution import ConvexSolution
 
@@ -65,19 +66,17 @@ class FacetSizing(ConvexSizing):
         ]
 
     def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> ConvexSolution:
-        wall, error = _timed_solve(problem)
-        status = "solver_error" if error is not None else _status(problem)
+        wall, error = clarabel.timed_solve(problem)
+        status = "solver_error" if error is not None else clarabel.solved_status(problem)
         if status not in FOUND:
             message = error or (COUPLED_FACES if status == "infeasible" else str(problem.status))
             return ConvexSolution.failure(status, self.n, levels, message)
-        stats = problem.solver_stats
-        return ConvexSolution(
-            status=status,
-            torque_bound=np.asarray(tau.value, dtype=float),
-            levels=found.pop("levels", levels),
-            iterations=int(stats.num_iters or 0),
-            solve_time=float(stats.solve_time or 0.0),
-            wall_time=wall,
+        return clarabel.solved_solution(
+            problem,
+            np.asarray(tau.value, dtype=float),
+            found.pop("levels", levels),
+            wall,
+            status,
             details={"rows": 2 * self.regular.count * self.regular.gravity.shape[1]},
             **found,
         )

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from isodesign.sizing import convex
+from isodesign.sizing import clarabel
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.requirements import (
     RequirementCoefficients,
@@ -174,7 +174,7 @@ def test_a_failing_solver_falls_back_to_the_exact_answer(puma, puma_q, monkeypat
     levels = RequirementLevels(5.0, 20.0, 0.5)
     fine = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
     reference_cost, reference_scale = fine.min_cost(levels), fine.max_scale(levels, 40.0)
-    monkeypatch.setattr(convex, "_timed_solve", lambda problem: (0.0, "Clarabel failed: forced"))
+    monkeypatch.setattr(clarabel, "timed_solve", lambda problem: (0.0, "Clarabel failed: forced"))
     broken = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
     cost = broken.min_cost(levels)
     assert cost.status == "optimal" and cost.details["fallback"] == "closed_form"
@@ -190,7 +190,7 @@ def test_a_solver_verdict_of_infeasible_is_not_believed(puma, puma_q, monkeypatc
     """Clarabel saying "infeasible" on a feasible problem gives the exact answer, not a verdict."""
     coefficients = requirement_coefficients(operational_terms(puma, puma_q))
     levels = RequirementLevels(5.0, 20.0, 0.5)
-    monkeypatch.setattr(convex, "SOLVED", ())
+    monkeypatch.setattr(clarabel, "SOLVED", ())
     sizing = ConvexSizing(
         coefficients, gear_ratios=puma.gear_ratios, shared_motors=((3, 4, 5),), caps=[1e4] * 6
     )
