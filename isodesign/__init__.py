@@ -1,4 +1,10 @@
-"""isodesign: size robot-arm actuators with Bowling & Khatib's isotropic-acceleration model."""
+"""isodesign: size robot-arm actuators with Bowling & Khatib's isotropic-acceleration model.
+
+Layers, each importing only those before it: ``description`` (robot files) -> ``dynamics``
+(symbolic, compiled, operational terms) -> ``analysis`` (faces, isotropy) -> ``sizing`` ->
+``study`` -> ``cli``; shared by all: ``arrays``, ``atomic``, ``errors``, ``native``, ``shipped``,
+``figures``; ``reference`` is the independent pinocchio oracle.
+"""
 
 from importlib.metadata import PackageNotFoundError, version
 

@@ -1,5 +1,6 @@
 """The ellipsoid-expansion analysis: the faces of the admissible set (``faces``, any arm and
-task), normalisation, isotropic accelerations, curves, surface, checks.
+task: the one place of the analysis formula), normalisation, isotropic accelerations, curves,
+surface, checks; ``status`` (the one status type) and ``columns`` (the tables' columns).
 
 Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
 workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy``, ``ab_curve``

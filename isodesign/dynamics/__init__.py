@@ -7,7 +7,11 @@ say) does not import CasADi.
 - :mod:`~isodesign.dynamics.symbolic`: the CasADi graph of A, J, g, Gamma, H.
 - :mod:`~isodesign.dynamics.compiled`: that graph compiled to C, cached, evaluated in batches.
 - :mod:`~isodesign.dynamics.spectra`: eigenvalue / singular-value extremes of small matrices.
-- :mod:`~isodesign.dynamics.operational`: the NumPy operational terms (reference and fallback).
+- :mod:`~isodesign.dynamics.operational`: the NumPy operational terms (the no-compiler fallback
+  of :func:`evaluate_operational`) and :func:`~isodesign.dynamics.operational.task_inverse`, the
+  one NumPy inverse of the Jacobian (the C driver's Gauss-Jordan inverse is its compiled twin).
+- :mod:`~isodesign.dynamics.parameters`, :mod:`~isodesign.dynamics.terms`: the design-parameter
+  vector and the result arrays every layer reads.
 """
 
 from __future__ import annotations

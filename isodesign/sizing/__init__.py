@@ -1,11 +1,14 @@
 """Actuator sizing: convex (cvxpy + Clarabel) and nonlinear (CasADi + IPOPT) optimisation of
 torque bounds, motors and gear ratios against isotropic-acceleration requirements.
 
-Where things are: ``spec`` (the ``sizing:`` block), ``objectives`` (the table of methods and
-objectives: add one there), ``problem`` (the block applied to a robot), ``requirements`` (the
-per-configuration torque rows), ``convex`` / ``convex_method`` and ``nlp`` / ``nlp_method``
-(the methods), ``solution`` (one solve's outcome), ``result`` (re-verified result),
-``table`` (``sizing.csv``), ``run`` (the entry point).
+Where things are: ``spec`` (the ``sizing:`` block), ``objectives`` (the table of methods, with
+the arms each serves, and of objectives: add one there), ``problem`` (the block applied to a
+robot), ``requirements`` and ``rows`` (the per-configuration torque rows and those that can
+bind), ``convex`` / ``facets`` (faces coupling joints) / ``clarabel`` (the solver) /
+``convex_method``, ``affine`` (terms affine in the drive parameters) / ``nlp`` / ``nlp_method``,
+``catalogue`` (exact selection of catalogue drives) (the methods), ``solution`` (one solve's
+outcome), ``result`` (re-verified result, ``verify``), ``table`` (``sizing.csv``), ``run`` (the
+entry point).
 
 Names are imported lazily, so validating a study's ``sizing:`` block (``isodesign.sizing.spec``)
 does not pay for importing cvxpy and CasADi.
