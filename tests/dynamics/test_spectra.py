@@ -201,3 +201,20 @@ def test_eigenvalue_range_groups_give_the_same_bits_for_any_batch_size() -> None
     for index in (0, 1, 2, 150, 300):
         alone = eigenvalue_range(matrices[index : index + 1], threads=1)
         assert together[0][index] == alone[0][0] and together[1][index] == alone[1][0]
+
+
+@pytest.mark.parametrize("shape", [(6, 3), (5, 4)])
+def test_singular_value_range_groups_give_the_same_bits_for_any_batch_size(
+    shape: tuple[int, int],
+) -> None:
+    """Neighbouring matrices are rotated in lockstep (a zero one and ones that need different
+    sweep counts among them): no effect on the results."""
+    matrices = np.random.default_rng(SEED).normal(size=(203, *shape))
+    matrices[1] = 0.0
+    matrices[2, :, 0] *= 1e-9  # graded columns: more sweeps than its neighbours
+    matrices[5, :, 1] = matrices[5, :, 0]  # rank-deficient
+    together = singular_value_range(matrices, threads=1)
+    for index in (0, 1, 2, 3, 5, 100, 202):
+        alone = singular_value_range(matrices[index : index + 1], threads=1)
+        assert together[0][index] == alone[0][0] and together[1][index] == alone[1][0]
+    assert together[0][1] == together[1][1] == 0.0
