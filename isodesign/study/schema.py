@@ -31,13 +31,7 @@ from isodesign.description.schema import (
     INERTIA_SYMMETRY_TOLERANCE,
 )
 from isodesign.errors import ConfigError
-
-try:  # the sizing helper's schema, when it is installed
-    from isodesign.sizing.spec import SizingSpec as _SizingSpec
-
-    SizingBlock: Any = _SizingSpec
-except ImportError:  # pragma: no cover - placeholder until the sizing layer lands
-    SizingBlock = dict[str, Any]
+from isodesign.sizing.spec import SizingSpec
 
 METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
 """Per-configuration quantities a requirement can bound."""
@@ -292,7 +286,7 @@ class StudyFile(_Strict):
     configurations: Configurations
     analyses: Annotated[list[Literal["isotropy", "ab_curve"]], Field(min_length=1)] = ["isotropy"]
     requirements: Requirements | None = None
-    sizing: SizingBlock | None = None
+    sizing: SizingSpec | None = None
     output: OutputOptions = OutputOptions()
 
     @field_validator("name")
