@@ -14,12 +14,9 @@ import cvxpy as cp
 import numpy as np
 
 from isodesign.description import load_robot
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    operational_terms,
-    requirement_coefficients,
-)
+from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
 from isodesign.sizing.run import size_design
 from isodesign.sizing.spec import SizingSpec
 
@@ -32,7 +29,7 @@ def configurations(robot, count: int, seed: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
     limits = robot.joint_limits
     q = rng.uniform(limits[:, 0], limits[:, 1], size=(3 * count, robot.dof))
-    op = operational_terms(robot, q)
+    op = evaluate_operational(robot, q)
     return q[np.flatnonzero(op.jacobian_conditioning > MIN_CONDITIONING)[:count]]
 
 
@@ -61,7 +58,7 @@ def full_lp(coefficients, levels: RequirementLevels) -> tuple[float, str, np.nda
 
 def compare_with_full_lp(robot, q: np.ndarray, label: str) -> None:
     levels = RequirementLevels(REQUIREMENTS["a_iso"], REQUIREMENTS["b_iso"], REQUIREMENTS["e_max"])
-    coefficients = requirement_coefficients(operational_terms(robot, q))
+    coefficients = requirement_coefficients(evaluate_operational(robot, q))
     start = time.perf_counter()
     mine = ConvexSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(levels)
     candidate = time.perf_counter() - start
@@ -79,7 +76,7 @@ def compare_with_full_lp(robot, q: np.ndarray, label: str) -> None:
 def bench_convex(robot, q: np.ndarray) -> None:
     levels = RequirementLevels(REQUIREMENTS["a_iso"], REQUIREMENTS["b_iso"], REQUIREMENTS["e_max"])
     start = time.perf_counter()
-    op = operational_terms(robot, q)
+    op = evaluate_operational(robot, q)
     terms = time.perf_counter() - start
     start = time.perf_counter()
     coefficients = requirement_coefficients(op)
@@ -146,7 +143,7 @@ def main() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         robot = load_robot("puma560", tool=[0.0, 0.0, 0.1524])
-    operational_terms(robot, np.zeros((1, robot.dof)) + 0.3)  # compile / load the cache once
+    evaluate_operational(robot, np.zeros((1, robot.dof)) + 0.3)  # compile / load the cache once
     regular = configurations(robot, args.convex, seed=1)
     compare_with_full_lp(robot, regular, "regular configurations")
     rng = np.random.default_rng(11)

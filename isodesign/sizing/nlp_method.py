@@ -10,12 +10,13 @@ import time
 
 import numpy as np
 
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.nlp import NlpSizing
 from isodesign.sizing.nlp_proof import prove_joint
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import operational_terms, requirement_coefficients
+from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.result import MotorChoice, SizingResult
 from isodesign.sizing.solution import ConvexSolution
 
@@ -52,7 +53,7 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp`)."""
     started = time.perf_counter()
     if problem.spec.exclude is not None:
-        op = operational_terms(problem.robot, problem.q)
+        op = evaluate_operational(problem.robot, problem.q)
         problem, _ = problem.excluding(op.jacobian_conditioning)
     robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
     affine = affine_terms(robot, problem.q)

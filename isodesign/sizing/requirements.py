@@ -191,11 +191,3 @@ def sizing_faces(robot: RobotDescription, q: FloatArray) -> Faces:
     from isodesign.analysis.faces import evaluate_faces
 
     return evaluate_faces(robot, np.atleast_2d(np.asarray(q, dtype=float)))
-
-
-def operational_terms(robot: RobotDescription, q: FloatArray) -> OperationalTerms:
-    """Operational terms of ``robot`` at ``q`` (one configuration or (N, n)), compiled fast path
-    (a non-redundant 6-joint arm; :func:`sizing_faces` serves any task)."""
-    from isodesign.dynamics.compiled import evaluate_operational
-
-    return evaluate_operational(robot, np.atleast_2d(np.asarray(q, dtype=float)))

@@ -21,11 +21,7 @@ from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 from isodesign.sizing.catalogue.parts import Part, load_actuators
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    operational_terms,
-    requirement_coefficients,
-)
+from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
 
 HEADER = [
     "part",
@@ -53,13 +49,13 @@ def well_conditioned(robot: RobotDescription, count: int, seed: int) -> np.ndarr
     rng = np.random.default_rng(seed)
     limits = robot.joint_limits
     q = rng.uniform(limits[:, 0], limits[:, 1], size=(20 * count, robot.dof))
-    conditioning = operational_terms(robot, q).jacobian_conditioning
+    conditioning = evaluate_operational(robot, q).jacobian_conditioning
     return q[np.argsort(-conditioning)[:count]]
 
 
 def nominal_requirement(robot: RobotDescription, q: np.ndarray, levels: RequirementLevels):
     """(n,) worst required torque of the robot as it is (own inertias, nothing carried)."""
-    coefficients = requirement_coefficients(operational_terms(robot, q))
+    coefficients = requirement_coefficients(evaluate_operational(robot, q))
     return np.max(coefficients.required_symmetric(levels), axis=0)
 
 

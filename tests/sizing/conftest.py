@@ -9,7 +9,7 @@ import pytest
 
 from isodesign.description import load_robot
 from isodesign.description.robot import RobotDescription
-from isodesign.sizing.requirements import operational_terms
+from isodesign.dynamics.compiled import evaluate_operational
 
 TOOL = np.array([0.0, 0.0, 0.1524])
 """The paper's operational point, 6 in out from the wrist [m]."""
@@ -22,7 +22,7 @@ def regular_configurations(robot: RobotDescription, count: int, seed: int) -> np
     rng = np.random.default_rng(seed)
     limits = robot.joint_limits
     q = rng.uniform(limits[:, 0], limits[:, 1], size=(8 * count, robot.dof))
-    op = operational_terms(robot, q)
+    op = evaluate_operational(robot, q)
     keep = np.flatnonzero(op.jacobian_conditioning > MIN_CONDITIONING)[:count]
     assert keep.size == count
     return q[keep]

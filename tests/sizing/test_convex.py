@@ -7,16 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.terms import OperationalTerms
 from isodesign.errors import ConfigError
 from isodesign.sizing.comparison import achievable_scale
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.design import sized_robot
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    operational_terms,
-    requirement_coefficients,
-)
+from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
 from isodesign.sizing.verify import verify_design
 
 CLOSED_FORM_TOLERANCE = 1e-6
@@ -32,7 +29,7 @@ LEVELS = RequirementLevels(a=5.0, b=20.0, e=0.5)
 
 @pytest.fixture(scope="module")
 def coefficients(puma, puma_q):
-    return requirement_coefficients(operational_terms(puma, puma_q))
+    return requirement_coefficients(evaluate_operational(puma, puma_q))
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +94,7 @@ def test_caps_too_low_name_joint_and_configuration(puma, coefficients):
 
 def test_singular_configuration_is_infeasible_not_a_crash(puma, puma_q):
     q = np.vstack([puma_q[:5], [0.0, -0.3, 0.5, 0.0, 0.0, 0.0]])  # q5 = 0: wrist singularity
-    op = operational_terms(puma, q)
+    op = evaluate_operational(puma, q)
     assert op.singular[5]
     sizing = ConvexSizing(requirement_coefficients(op), gear_ratios=puma.gear_ratios)
     solution = sizing.min_cost(LEVELS)
@@ -107,7 +104,7 @@ def test_singular_configuration_is_infeasible_not_a_crash(puma, puma_q):
 
 
 def test_singular_terms_with_nan_do_not_leak(puma, puma_q):
-    op = operational_terms(puma, puma_q[:3])
+    op = evaluate_operational(puma, puma_q[:3])
     nan = OperationalTerms(
         q=op.q,
         reflected=op.reflected.copy(),

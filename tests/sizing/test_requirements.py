@@ -5,12 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    operational_terms,
-    requirement_coefficients,
-)
+from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
 
 SAMPLES = 4000
 SAMPLE_TOLERANCE = 1e-12
@@ -27,7 +24,7 @@ def _unit(rng: np.random.Generator, count: int, dim: int) -> np.ndarray:
 def test_coefficients_are_the_worst_case_torque(puma, puma_q):
     """a|r_v| + b|r_w| + e^2 lambda+ is the largest torque over |vdot|<=a, |wdot|<=b, |theta|<=e."""
     rng = np.random.default_rng(11)
-    op = operational_terms(puma, puma_q[:5])
+    op = evaluate_operational(puma, puma_q[:5])
     weights = np.array([1.0, 2.0, 0.5, 1.5, 1.0, 3.0])
     c = requirement_coefficients(op, weights)
     levels = RequirementLevels(a=2.0, b=7.0, e=0.8)
@@ -61,7 +58,7 @@ def test_coefficients_are_the_worst_case_torque(puma, puma_q):
 
 
 def test_bad_weights_and_levels_are_rejected(puma, puma_q):
-    op = operational_terms(puma, puma_q[:2])
+    op = evaluate_operational(puma, puma_q[:2])
     with pytest.raises(ConfigError, match="weights: weights must be finite and positive"):
         requirement_coefficients(op, np.array([1.0, 1.0, -1.0, 1.0, 1.0, 1.0]))
     with pytest.raises(ConfigError, match="requirement a must be finite and >= 0"):

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 import yaml
 
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing import clarabel
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.requirements import (
     RequirementCoefficients,
     RequirementLevels,
-    operational_terms,
     requirement_coefficients,
 )
 from isodesign.sizing.run import size_design
@@ -49,7 +49,7 @@ def test_20000_random_configurations_solve_to_the_closed_form(random_study):
     result = size_design(study.spec.sizing, study.robot, q, config_ids=ids)
     assert result.status == "optimal", result.message
     assert "fallback" not in result.manifest, result.manifest.get("lp_failure")
-    coefficients = requirement_coefficients(operational_terms(study.robot, q))
+    coefficients = requirement_coefficients(evaluate_operational(study.robot, q))
     assert not coefficients.singular.any()
     required = coefficients.required_symmetric(LEVELS)
     closed = required.max(axis=0)
@@ -93,7 +93,7 @@ def pinocchio_kappa(robot, q: np.ndarray) -> np.ndarray:
 
 def test_exclusion_leaves_out_exactly_the_configurations_above_the_threshold(random_study):
     study, q, ids = random_study
-    op = operational_terms(study.robot, q)
+    op = evaluate_operational(study.robot, q)
     rng = np.random.default_rng(3)
     worst = np.argsort(op.jacobian_conditioning)[:400]  # the most singular, and a sample
     sample = np.concatenate([rng.choice(q.shape[0], 300, replace=False), worst])
@@ -170,7 +170,7 @@ def _check_max_scale(coefficients, levels, solution, budget, baseline):
 
 
 def test_a_failing_solver_falls_back_to_the_exact_answer(puma, puma_q, monkeypatch):
-    coefficients = requirement_coefficients(operational_terms(puma, puma_q))
+    coefficients = requirement_coefficients(evaluate_operational(puma, puma_q))
     levels = RequirementLevels(5.0, 20.0, 0.5)
     fine = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
     reference_cost, reference_scale = fine.min_cost(levels), fine.max_scale(levels, 40.0)
@@ -188,7 +188,7 @@ def test_a_failing_solver_falls_back_to_the_exact_answer(puma, puma_q, monkeypat
 
 def test_a_solver_verdict_of_infeasible_is_not_believed(puma, puma_q, monkeypatch):
     """Clarabel saying "infeasible" on a feasible problem gives the exact answer, not a verdict."""
-    coefficients = requirement_coefficients(operational_terms(puma, puma_q))
+    coefficients = requirement_coefficients(evaluate_operational(puma, puma_q))
     levels = RequirementLevels(5.0, 20.0, 0.5)
     monkeypatch.setattr(clarabel, "SOLVED", ())
     sizing = ConvexSizing(
@@ -200,7 +200,7 @@ def test_a_solver_verdict_of_infeasible_is_not_believed(puma, puma_q, monkeypatc
 
 
 def test_true_infeasibility_is_proven_and_names_joint_configuration_and_cap(puma, puma_q):
-    coefficients = requirement_coefficients(operational_terms(puma, puma_q))
+    coefficients = requirement_coefficients(evaluate_operational(puma, puma_q))
     levels = RequirementLevels(5.0, 20.0, 0.5)
     required = coefficients.required_symmetric(levels)
     caps = np.full(6, np.inf)

@@ -9,9 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
 from isodesign.sizing.problem import requirement_levels
-from isodesign.sizing.requirements import operational_terms, requirement_coefficients
+from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.run import size_design
 from isodesign.sizing.spec import SizingSpec
 from isodesign.sizing.table import SIZING_COLUMNS, write_sizing_tables
@@ -58,7 +59,9 @@ def test_min_cost_result_table_and_reanalysis(puma, puma_q, tmp_path):
 
 def test_infeasible_caps_reported_not_raised(puma, puma_q):
     levels = requirement_levels(SizingSpec.model_validate({"requirements": REQUIREMENTS}))
-    required = requirement_coefficients(operational_terms(puma, puma_q)).required_symmetric(levels)
+    required = requirement_coefficients(evaluate_operational(puma, puma_q)).required_symmetric(
+        levels
+    )
     caps = [None] * 6
     caps[1] = 0.5 * float(required[:, 1].max())
     result = size_design(
@@ -80,7 +83,7 @@ def test_singular_configuration_reported(puma, puma_q):
     # The joint named is the one whose normalised requirement diverges first on approach.
     near = q[3].copy()
     near[4] = NEAR_SINGULAR
-    op = operational_terms(puma, near[None])
+    op = evaluate_operational(puma, near[None])
     growth = np.linalg.norm(op.reflected[0], axis=1) / puma.torque_upper
     assert result.limiting_joint == int(np.argmax(growth)) + 1
     assert f"joint {result.limiting_joint}" in result.message

@@ -13,14 +13,11 @@ import pytest
 import yaml
 
 from isodesign.description.schema import DrivesNotStatedNotice
+from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import (
-    RequirementLevels,
-    operational_terms,
-    requirement_coefficients,
-)
+from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
 from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
 
@@ -67,7 +64,7 @@ def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     comparison = pd.read_csv(tmp_path / "sizing_comparison.csv")
     # the convex LP (Clarabel) for the selected drive train gives the continuous optimum
     coefficients = requirement_coefficients(
-        operational_terms(result.sizing.robot, study.configurations.block(0, 160).q), None
+        evaluate_operational(result.sizing.robot, study.configurations.block(0, 160).q), None
     )
     levels_ = RequirementLevels(levels.a_iso, levels.b_iso, levels.e_max)
     lp = ConvexSizing(coefficients, gear_ratios=result.sizing.robot.gear_ratios).min_cost(levels_)
