@@ -4,7 +4,8 @@ Prints, for the PUMA 560 on this machine:
 
 (a) compiled ``joint_space`` throughput on 100k configurations,
 (b) ``operational_terms`` (NumPy) throughput,
-(c) end-to-end analysis throughput (``evaluate_operational`` + ``isotropy``),
+(c) end-to-end analysis throughput (``evaluate_operational`` + ``isotropy``), and as a study
+    chunk runs it (the velocity forms' extremes from the driver),
 (d) the straightforward per-configuration pinocchio loop, the ratio and the largest relative
     difference between the two paths,
 (e) compile time of the dynamics, cold and from the cache,
@@ -149,6 +150,22 @@ def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
     return float((np.abs(f[rows] - r[rows]).max(axis=1) / scale).max())
 
 
+def _run_path(
+    robot: RobotDescription, q: np.ndarray, analyse: Callable[..., object]
+) -> tuple[float, float]:
+    """Configurations/s and CPU s per configuration of the analysis as a study chunk runs it:
+    the velocity forms' eigenvalue extremes computed by the driver in the same pass."""
+    from isodesign.analysis.faces import evaluate_faces_and_extremes
+
+    def run_path() -> object:
+        faces, extremes = evaluate_faces_and_extremes(robot, q, None)
+        return analyse(faces, robot.torque_lower, robot.torque_upper, form_extremes=extremes)
+
+    cpu_began = time.process_time()
+    elapsed, _ = _best(run_path)
+    return q.shape[0] / elapsed, (time.process_time() - cpu_began) / REPEATS / q.shape[0]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--configs", type=int, default=100_000)
@@ -200,6 +217,13 @@ def main() -> None:
         SUMMARY.append(
             f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads), "
             f"CPU {cpu * 1e6:.2f} us/config (all threads; 2 / CPU = {2 / cpu:,.0f}/s)"
+        )
+        run_rate, run_cpu = _run_path(robot, q, analyse)
+        print(f"    the same as isodesign run computes it (forms' extremes in the driver): "
+              f"{run_rate:,.0f} configs/s, CPU {run_cpu * 1e6:.2f} us/config")  # fmt: skip
+        SUMMARY.append(
+            f"full analysis, isodesign run's path: {run_rate:,.0f} configurations/s, "
+            f"CPU {run_cpu * 1e6:.2f} us/config (2 / CPU = {2 / run_cpu:,.0f}/s)"
         )
 
     op = evaluate_operational(robot, q)

@@ -152,10 +152,19 @@ def main() -> None:
                 print(f"(2) isodesign run, {args.count:,} random, {backend}, plots "
                       f"{'on' if plots else 'off'}: {times[backend, plots]:.2f} s "
                       f"({args.count / times[backend, plots]:,.0f}/s)")  # fmt: skip
+        small = {b: end_to_end(folder, 1000, plots=False, backend=b) for b in ("serial", "process")}
+        start_cost = small["process"] - small["serial"]
+        print(f"(2) isodesign run, 1,000 random, plots off: serial {small['serial']:.2f} s, "
+              f"process {small['process']:.2f} s (pool start ~{start_cost:.2f} s)")  # fmt: skip
         million = None
         if args.million:
             million = end_to_end(folder, 1_000_000, plots=False, backend="process")
             print(f"(3) isodesign run, 1,000,000 random, process, plots off: {million:.2f} s")
+            million_serial = end_to_end(folder, 1_000_000, plots=False, backend="serial")
+            million_cpu = CPU_SECONDS["1000000-False-serial"]
+            peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+            print(f"(3) isodesign run, 1,000,000 random, serial, plots off: {million_serial:.2f} s "
+                  f"(CPU {million_cpu:.2f} s; largest child's peak RSS {peak:.0f} MiB)")  # fmt: skip
     slow, slow_cpu = pinocchio_rate(args.reference)
     print(f"(4) pinocchio loop: {slow:,.0f} configurations/s ({1e6 / slow:.0f} us)")
     for (backend, plots), seconds in times.items():
@@ -167,8 +176,11 @@ def main() -> None:
         line += f" = {ratio:.1f}x pinocchio"
         print(f"    {line}")
         summary.append(line)
+    summary.append(f"process backend start on 1,000 configurations: ~{start_cost:.2f} s")
     if million is not None:
         summary.append(f"run 1,000,000 process plots off: {million:.2f} s")
+        summary.append(f"run 1,000,000 serial plots off: {million_serial:.2f} s "
+                       f"(CPU {million_cpu:.2f} s, peak RSS {peak:.0f} MiB)")  # fmt: skip
     summary.append(f"pinocchio loop: {slow:,.0f}/s (CPU {slow_cpu * 1e6:.0f} us/config)")
     print("\nsummary\n  " + "\n  ".join(summary))
 
