@@ -10,6 +10,7 @@
 #include <stdlib.h>
 
 #include "eigenvalue_range.c"
+#include "singular_value_range.c"
 #include "iso_parallel.h"
 
 #define ISO_M 6
@@ -21,71 +22,13 @@
 #define ISO_K (ISO_H + ISO_M * ISO_N * ISO_N)
 #define ISO_MAX_ARGS 16
 
-/* One Jacobi rotation of columns i and j (rows of a are the columns of the matrix), unless
-   they are already orthogonal to 1e-15 relative to their norms (tested on squares, so
-   without a square root); 1 if it rotated. */
-static inline int iso_orthogonalise(double (*a)[ISO_M], double* norm, int i, int j) {
-  double gamma = 0, zeta, t, c, s;
-  int k;
-  for (k = 0; k < ISO_M; ++k) gamma += a[i][k] * a[j][k];
-  if (gamma * gamma <= 1e-30 * norm[i] * norm[j]) return 0;
-  zeta = (norm[j] - norm[i]) / (2.0 * gamma);
-  t = (zeta >= 0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
-  c = 1.0 / sqrt(1.0 + t * t);
-  s = c * t;
-  for (k = 0; k < ISO_M; ++k) {
-    double x = a[i][k], y = a[j][k];
-    a[i][k] = c * x - s * y;
-    a[j][k] = s * x + c * y;
-  }
-  norm[i] -= t * gamma;
-  norm[j] += t * gamma;
-  return 1;
-}
-
-/* One-sided (Hestenes) Jacobi: sigma_min / sigma_max of the 6 x n row-major matrix m.
-   Each sweep visits the column pairs in round-robin order (the circle method: every round
-   rotates disjoint pairs, which the processor overlaps); column norms are updated through
-   each rotation and recomputed at the end. */
+/* sigma_min / sigma_max of the row-major 6 x n Jacobian (n <= 6 here: the operational path is
+   for square J), by the package's one one-sided Jacobi kernel (singular_value_range.c); 0 for a
+   zero matrix, NaN for a non-finite entry. */
 static double iso_conditioning(const double* m) {
-  enum { SLOTS = ISO_N + (ISO_N & 1) }; /* an odd n plays a bye: slot n is no column */
-  double a[ISO_N][ISO_M], norm[ISO_N];
-  int slot[SLOTS];
-  int i, j, k, sweep, round;
-  for (j = 0; j < ISO_N; ++j) {
-    norm[j] = 0;
-    for (i = 0; i < ISO_M; ++i) {
-      a[j][i] = m[i * ISO_N + j];
-      norm[j] += a[j][i] * a[j][i];
-    }
-  }
-  for (sweep = 0; sweep < 30; ++sweep) {
-    int rotated = 0;
-    for (k = 0; k < SLOTS; ++k) slot[k] = k;
-    for (round = 0; round < SLOTS - 1; ++round) {
-      int first;
-      for (k = 0; k < SLOTS / 2; ++k) {
-        i = slot[k];
-        j = slot[SLOTS - 1 - k];
-        if (i < ISO_N && j < ISO_N) rotated |= iso_orthogonalise(a, norm, i, j);
-      }
-      first = slot[SLOTS - 1]; /* slot 0 stays, the others turn by one */
-      for (k = SLOTS - 1; k > 1; --k) slot[k] = slot[k - 1];
-      slot[1] = first;
-    }
-    if (!rotated) break;
-  }
-  {
-    double smin = INFINITY, smax = 0.0;
-    for (j = 0; j < ISO_N; ++j) {
-      double value = 0;
-      for (k = 0; k < ISO_M; ++k) value += a[j][k] * a[j][k];
-      value = sqrt(value);
-      if (value < smin) smin = value;
-      if (value > smax) smax = value;
-    }
-    return smax > 0.0 ? smin / smax : 0.0;
-  }
+  double lo, hi;
+  iso_singular_group(m, ISO_M, ISO_N, 1, &lo, &hi);
+  return hi > 0.0 ? lo / hi : (hi == 0.0 ? 0.0 : NAN);
 }
 
 /* Gauss-Jordan inverse with partial pivoting of the row-major 6 x 6 m; 1 if singular. The
