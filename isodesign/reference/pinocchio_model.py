@@ -25,6 +25,14 @@ class PinocchioReference:
     data: pin.Data
     tool_frame_id: int
 
+    def tool_jacobian(self, q: FloatArray) -> FloatArray:
+        """(6, n) Jacobian of the operational point at ``q``, rows ``[v; w]`` in base-frame axes."""
+        return np.array(
+            pin.computeFrameJacobian(
+                self.model, self.data, q, self.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
+            )
+        )
+
 
 _ALIGNED = {
     "revolute": (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ),

@@ -108,11 +108,7 @@ def operational_terms_pinocchio(
     for index, config in enumerate(configurations):
         mass_matrix = np.array(pin.crba(model, data, config))
         mass_matrix = 0.5 * (mass_matrix + mass_matrix.T)
-        jacobian = np.array(
-            pin.computeFrameJacobian(
-                model, data, config, reference.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
-            )
-        )
+        jacobian = reference.tool_jacobian(config)
         singular_values = np.linalg.svd(jacobian, compute_uv=False)
         conditioning[index] = singular_values[-1] / singular_values[0]
         if conditioning[index] < tolerance:

@@ -76,9 +76,7 @@ def pinocchio_terms(robot: RobotDescription, q: np.ndarray, task: Task):
     model, data = reference.model, reference.data
     mass = np.array(pin.crba(model, data, q))
     mass = np.triu(mass) + np.triu(mass, 1).T
-    jacobian = pin.computeFrameJacobian(
-        model, data, q, reference.tool_frame_id, pin.LOCAL_WORLD_ALIGNED
-    )[list(task.rows)]
+    jacobian = reference.tool_jacobian(q)[list(task.rows)]
     gravity = np.array(pin.computeGeneralizedGravity(model, data, q))
     return jacobian @ np.linalg.inv(mass), gravity, jacobian, mass
 

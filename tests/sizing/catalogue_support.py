@@ -14,7 +14,6 @@ import itertools
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.compiled import evaluate_operational
@@ -67,11 +66,8 @@ def joint_speeds_pinocchio(
     reference = build_pinocchio_model(robot)
     worst = np.zeros(robot.dof)
     for config in q:
-        jacobian = pin.computeFrameJacobian(
-            reference.model, reference.data, config, reference.tool_frame_id,
-            pin.LOCAL_WORLD_ALIGNED,
-        )  # fmt: skip
-        worst = np.maximum(worst, np.linalg.norm(np.linalg.inv(jacobian) * scale, axis=1))
+        jacobian_inverse = np.linalg.inv(reference.tool_jacobian(config))
+        worst = np.maximum(worst, np.linalg.norm(jacobian_inverse * scale, axis=1))
     return e * worst
 
 

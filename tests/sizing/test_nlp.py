@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 from isodesign.reference.pinocchio_model import build_pinocchio_model
@@ -89,14 +88,7 @@ def test_scaled_motors_verified_by_reanalysis(puma, q, objective):
     # Joint speeds at the required operational speed stay within omega_max / |G|.
     reference = build_pinocchio_model(result.robot)
     for config in q:
-        jacobian = pin.computeFrameJacobian(
-            reference.model,
-            reference.data,
-            config,
-            reference.tool_frame_id,
-            pin.LOCAL_WORLD_ALIGNED,
-        )
-        rows = np.linalg.norm(np.linalg.inv(jacobian), axis=1)
+        rows = np.linalg.norm(np.linalg.inv(reference.tool_jacobian(config)), axis=1)
         speed = REQUIREMENTS["e_max"] * rows * np.abs(result.gear_ratio)
         assert np.all(speed <= MOTOR_SPEED * (1 + 1e-9))
 

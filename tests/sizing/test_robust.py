@@ -72,21 +72,13 @@ def test_20000_random_configurations_solve_to_the_closed_form(random_study):
 
 def pinocchio_kappa(robot, q: np.ndarray) -> np.ndarray:
     """kappa(J) from pinocchio's frame Jacobian, independently of the compiled dynamics."""
-    import pinocchio as pin
 
     from isodesign.reference.pinocchio_model import build_pinocchio_model
 
     reference = build_pinocchio_model(robot)
     values = []
     for config in q:
-        jacobian = pin.computeFrameJacobian(
-            reference.model,
-            reference.data,
-            config,
-            reference.tool_frame_id,
-            pin.LOCAL_WORLD_ALIGNED,
-        )
-        s = np.linalg.svd(jacobian, compute_uv=False)
+        s = np.linalg.svd(reference.tool_jacobian(config), compute_uv=False)
         values.append(s[0] / s[-1])
     return np.array(values)
 
