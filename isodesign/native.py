@@ -21,6 +21,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 from isodesign.errors import ModelError
 
@@ -129,6 +130,18 @@ def _compile(units: dict[str, str], compiler_path: str, target: Path) -> None:
         if completed.returncode != 0:
             raise ModelError(f"compiling the dynamics failed: {completed.stderr.strip()[-500:]}")
         os.replace(partial, target)
+
+
+def c_function(
+    library: ctypes.CDLL | None, symbol: str, restype: Any, argtypes: list[Any]
+) -> ctypes._CFuncPtr | None:
+    """``symbol`` of ``library`` with its C signature declared, or None without a library."""
+    if library is None:
+        return None
+    function = getattr(library, symbol)
+    function.restype = restype
+    function.argtypes = argtypes
+    return function
 
 
 def load_library(name: str, sources: tuple[str, ...]) -> ctypes.CDLL | None:

@@ -16,7 +16,7 @@ import numpy as np
 
 from isodesign.dynamics.terms import FloatArray
 from isodesign.errors import ModelError
-from isodesign.native import default_threads, load_library
+from isodesign.native import c_function, default_threads, load_library
 
 SOURCES = ("eigenvalue_range.c", "singular_value_range.c")
 
@@ -36,34 +36,24 @@ def _library() -> ctypes.CDLL | None:
 
 @functools.cache
 def _eigenvalue_function() -> ctypes._CFuncPtr | None:
-    library = _library()
-    if library is None:
-        return None
-    function = library.isodesign_eigenvalue_range
-    pointer = ctypes.c_void_p
-    function.restype = ctypes.c_int
-    function.argtypes = [pointer, ctypes.c_long, ctypes.c_int, pointer, pointer, ctypes.c_int]
-    return function
+    pointer, c_int = ctypes.c_void_p, ctypes.c_int
+    return c_function(
+        _library(),
+        "isodesign_eigenvalue_range",
+        c_int,
+        [pointer, ctypes.c_long, c_int, pointer, pointer, c_int],
+    )
 
 
 @functools.cache
 def _singular_function() -> ctypes._CFuncPtr | None:
-    library = _library()
-    if library is None:
-        return None
-    function = library.isodesign_singular_value_range
-    pointer = ctypes.c_void_p
-    function.restype = ctypes.c_long
-    function.argtypes = [
-        pointer,
+    pointer, c_int = ctypes.c_void_p, ctypes.c_int
+    return c_function(
+        _library(),
+        "isodesign_singular_value_range",
         ctypes.c_long,
-        ctypes.c_int,
-        ctypes.c_int,
-        pointer,
-        pointer,
-        ctypes.c_int,
-    ]
-    return function
+        [pointer, ctypes.c_long, c_int, c_int, pointer, pointer, c_int],
+    )
 
 
 def eigenvalue_range(

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.arrays import BoolArray, FloatArray
-from isodesign.native import default_threads, load_library
+from isodesign.native import c_function, default_threads, load_library
 
 SOURCE = "csv_rows.c"
 _PRECISION_FORMAT = re.compile(r"^%(?:\.(\d+))?g$")
@@ -201,25 +201,20 @@ def _python_column(column: Column, float_format: str) -> list[str]:
 @functools.cache
 def _writer() -> ctypes._CFuncPtr | None:
     """The compiled writer, None without a working compiler."""
-    library = load_library("csv_rows", (SOURCE,))
-    if library is None:
-        return None
-    function = library.isodesign_csv_rows
-    pointer = ctypes.c_void_p
-    function.restype = ctypes.c_longlong
-    function.argtypes = [
-        ctypes.c_long,
-        ctypes.c_int,
-        pointer,
-        pointer,
-        pointer,
-        pointer,
-        pointer,
-        ctypes.c_int,
-        ctypes.c_long,
-        ctypes.c_char,
-        pointer,
-        pointer,
-        ctypes.c_int,
-    ]
-    return function
+    pointer, c_int = ctypes.c_void_p, ctypes.c_int
+    return c_function(
+        load_library("csv_rows", (SOURCE,)),
+        "isodesign_csv_rows",
+        ctypes.c_longlong,
+        [
+            ctypes.c_long,
+            c_int,
+            *[pointer] * 5,
+            c_int,
+            ctypes.c_long,
+            ctypes.c_char,
+            pointer,
+            pointer,
+            c_int,
+        ],
+    )
