@@ -150,16 +150,19 @@ def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
     return float((np.abs(f[rows] - r[rows]).max(axis=1) / scale).max())
 
 
-def _run_path(
-    robot: RobotDescription, q: np.ndarray, analyse: Callable[..., object]
-) -> tuple[float, float]:
+def _run_path(robot: RobotDescription, q: np.ndarray) -> tuple[float, float]:
     """Configurations/s and CPU s per configuration of the analysis as a study chunk runs it:
-    the velocity forms' eigenvalue extremes computed by the driver in the same pass."""
-    from isodesign.analysis.faces import evaluate_faces_and_extremes
+    bounds on the velocity forms' eigenvalues from the driver in the same pass, then the
+    eigenvalues that decide e_max."""
+    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
+    from isodesign.analysis.isotropy import deciding_velocity_extremes, isotropy_from_normalised
+    from isodesign.analysis.normalise import normalise
 
     def run_path() -> object:
-        faces, extremes = evaluate_faces_and_extremes(robot, q, None)
-        return analyse(faces, robot.torque_lower, robot.torque_upper, form_extremes=extremes)
+        faces, bounds = evaluate_faces_and_form_bounds(robot, q, None)
+        norm = normalise(faces, robot.torque_lower, robot.torque_upper)
+        extremes = deciding_velocity_extremes([norm], None, bounds)
+        return isotropy_from_normalised(norm, form_extremes=extremes)
 
     cpu_began = time.process_time()
     elapsed, _ = _best(run_path)
@@ -218,8 +221,8 @@ def main() -> None:
             f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads), "
             f"CPU {cpu * 1e6:.2f} us/config (all threads; 2 / CPU = {2 / cpu:,.0f}/s)"
         )
-        run_rate, run_cpu = _run_path(robot, q, analyse)
-        print(f"    the same as isodesign run computes it (forms' extremes in the driver): "
+        run_rate, run_cpu = _run_path(robot, q)
+        print(f"    the same as isodesign run computes it (eigenvalue bounds in the driver): "
               f"{run_rate:,.0f} configs/s, CPU {run_cpu * 1e6:.2f} us/config")  # fmt: skip
         SUMMARY.append(
             f"full analysis, isodesign run's path: {run_rate:,.0f} configurations/s, "

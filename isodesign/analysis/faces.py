@@ -55,7 +55,7 @@ from isodesign.arrays import BoolArray, FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import TWIST_COMPONENTS, Task
 from isodesign.dynamics.operational import task_inverse
-from isodesign.dynamics.spectra import eigenvalue_range, singular_value_range
+from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import (
     SINGULARITY_TOLERANCE,
     ConfigurationBatch,
@@ -275,23 +275,24 @@ def evaluate_faces(robot: RobotDescription, q: FloatArray, task: Task | None = N
     return task_faces(compiled_model(robot).evaluate(q), task)
 
 
-def evaluate_faces_and_extremes(
+def evaluate_faces_and_form_bounds(
     robot: RobotDescription, q: FloatArray, weights: FloatArray | None
-) -> tuple[Faces, tuple[FloatArray, FloatArray]]:
-    """:func:`evaluate_faces` and its :meth:`Faces.velocity_extremes` for ``weights``; on the
-    compiled non-redundant path the extremes come from the driver, in the same pass."""
+) -> tuple[Faces, FloatArray]:
+    """:func:`evaluate_faces` and the (N, F, 4) bounds of
+    :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on its forms weighted by ``weights``;
+    on the compiled non-redundant path the bounds come from the driver, in the same pass."""
     from isodesign.dynamics.compiled import compiled_model
 
     task = robot.task
+    scale = form_scale(weights, task)
     if non_redundant(robot, task):
-        scale = form_scale(weights, task)
-        op, form_range = compiled_model(robot).operational_with_form_range(q, form_scale=scale)
+        op, bounds = compiled_model(robot).operational_with_form_bounds(q, form_scale=scale)
         faces = faces_from_operational(op, task)
-        if form_range is not None:
-            return faces, extremes_from_range(*form_range, faces.singular)
-        return faces, faces.velocity_extremes(weights)
-    faces = evaluate_faces(robot, q, task)
-    return faces, faces.velocity_extremes(weights)
+        if bounds is not None:
+            return faces, bounds
+    else:
+        faces = evaluate_faces(robot, q, task)
+    return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale)
 
 
 def as_faces(terms: Faces | OperationalTerms) -> Faces:

@@ -18,6 +18,7 @@ configurations): it runs on 10^5-10^6 configurations.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,13 +28,14 @@ from isodesign.analysis.columns import ISOTROPY_COLUMNS
 from isodesign.analysis.faces import (
     Faces,
     form_extremes,
+    form_scale,
     joint_label,
     weighted_forms,
 )
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.status import Status
 from isodesign.arrays import FloatArray, IntArray
-from isodesign.dynamics.spectra import singular_value_range
+from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import OperationalTerms
 
 
@@ -118,6 +120,51 @@ def velocity_extremes(
     return norm.per_support(upper), norm.per_support(lower)
 
 
+def deciding_velocity_extremes(
+    norms: Sequence[NormalisedTerms],
+    weights: FloatArray | None = None,
+    bounds: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """(N, F) ``lambda+``, ``lambda-`` of the weighted forms, exact wherever they can decide e_max.
+
+    ``norms``: the same faces normalised under one or more sets of torque bounds. A face's
+    eigenvalues are computed only where, under some of ``norms``, the bounds of
+    :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` (``bounds``, computed when None) leave
+    its ratio in ``e_max^2`` able to reach the smallest; elsewhere the bound that gives the
+    smaller ratio stands in, strictly above the smallest. So e_max and its limiting face are
+    those of the exact extremes bit for bit, for configurations that carry gravity (slack >= 0;
+    under gravity overload both are overwritten), and typically 1-2 of 6 faces need their
+    eigenvalues. Use :func:`velocity_extremes` where the eigenvalues themselves are wanted.
+    """
+    first = norms[0]
+    forms = first.unscaled_velocity_forms
+    scale = form_scale(weights, first.task)
+    if bounds is None:
+        bounds = eigenvalue_bounds(forms, scale=scale)
+    low_min, high_min, low_max, high_max = np.moveaxis(bounds, -1, 0)
+    upper_outer, lower_outer = np.maximum(high_max, 0.0), np.maximum(-low_min, 0.0)
+    upper_inner, lower_inner = np.maximum(low_max, 0.0), np.maximum(-high_min, 0.0)
+    needed = np.zeros(forms.shape[:2], dtype=np.bool_)
+    for norm in norms:
+        nearest = _squared_speed(norm, norm.per_support(upper_outer), norm.per_support(lower_outer))
+        farthest = _squared_speed(
+            norm, norm.per_support(upper_inner), norm.per_support(lower_inner)
+        )
+        with np.errstate(invalid="ignore"):
+            needed |= nearest <= farthest.min(axis=1, keepdims=True)
+    lowest, highest = eigenvalue_range(forms, scale=scale, where=needed)
+    upper = np.where(needed, np.maximum(highest, 0.0), upper_outer)
+    lower = np.where(needed, -np.minimum(lowest, 0.0), lower_outer)
+    upper[first.singular] = np.nan
+    lower[first.singular] = np.nan
+    return upper, lower
+
+
+def _squared_speed(norm: NormalisedTerms, upper: FloatArray, lower: FloatArray) -> FloatArray:
+    """(N, F) per face, the largest ``e^2`` it sustains given its normalised ``lambda+``, ``lambda-``."""
+    return np.minimum(_ratio(norm.slack_upper, upper), _ratio(norm.slack_lower, lower))
+
+
 def condition_numbers(matrices: FloatArray) -> FloatArray:
     """(N,) ``sigma_max / sigma_min`` of (N, n, 3) matrices (``inf`` if rank-deficient).
 
@@ -170,7 +217,9 @@ def isotropy_from_normalised(
     """The isotropic characteristics of already normalised terms (see :func:`isotropy`).
 
     ``form_extremes``: the (N, F) ``lambda+``, ``lambda-`` of the un-normalised weighted forms
-    when already known (the sizing's rows), so they are not computed again.
+    when already known (the sizing's rows, or :func:`deciding_velocity_extremes` shared by
+    several variants), so they are not computed again; by default those of
+    :func:`deciding_velocity_extremes`.
     """
     singular = norm.singular
     clean = ~singular[:, None]
@@ -183,11 +232,10 @@ def isotropy_from_normalised(
     a_iso, a_joint = _limited(_ratio(slack, np.linalg.norm(linear, axis=2)))
     b_iso, b_joint = _limited(_ratio(slack, np.linalg.norm(angular, axis=2)))
     if form_extremes is None:
-        lam_upper, lam_lower = velocity_extremes(norm, weights)
-    else:
-        lam_upper, lam_lower = (norm.per_support(extremes) for extremes in form_extremes)
-    lam_upper = np.where(clean, lam_upper, 0.0)
-    lam_lower = np.where(clean, lam_lower, 0.0)
+        form_extremes = deciding_velocity_extremes([norm], weights)
+    lam_upper, lam_lower = (
+        np.where(clean, norm.per_support(extremes), 0.0) for extremes in form_extremes
+    )
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))
     e_squared, e_joint = _limited(squared)
     e_max = np.sqrt(np.maximum(e_squared, 0.0))

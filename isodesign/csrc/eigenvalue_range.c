@@ -1,6 +1,8 @@
-/* isodesign batched symmetric eigenvalue range: Householder tridiagonalisation + implicit QL. */
+/* isodesign batched symmetric eigenvalue range: Householder tridiagonalisation + implicit QL,
+   and cheap bounds on it (Gershgorin) that tell which ranges need computing. */
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include "iso_parallel.h"
 
@@ -147,33 +149,129 @@ static inline __attribute__((always_inline)) void iso_range_group(const double* 
   }
 }
 
+#define ISO_BOUND_MARGIN 1e-12 /* relative to the largest absolute row sum */
+
+/* Bounds on the extreme eigenvalues of the symmetric n x n matrix m (lower triangle read),
+   weighted to m[a][b] * (scale[a] * scale[b]) first unless scale is NULL: b[0] <= lambda_min
+   <= b[1] and b[2] <= lambda_max <= b[3], from Gershgorin's discs (outer bounds) and the
+   diagonal (inner bounds: Rayleigh quotients of the unit vectors). Each is widened by
+   ISO_BOUND_MARGIN times the largest absolute row sum, a norm of m: thousands of times the
+   error of the eigenvalues computed by the QL iteration, so they lie inside the bounds too.
+   NaN for a matrix with a non-finite entry. */
+static inline __attribute__((always_inline)) void iso_eigen_bounds(const double* m, int n,
+                                                                   const double* scale,
+                                                                   double* b) {
+  double lowest_outer = INFINITY, lowest_inner = INFINITY;
+  double highest_outer = -INFINITY, highest_inner = -INFINITY, norm = 0.0, total = 0.0, margin;
+  int a, c;
+  for (a = 0; a < n; ++a) {
+    double diagonal = m[a * n + a] * (scale ? scale[a] * scale[a] : 1.0), radius = 0.0;
+    for (c = 0; c < n; ++c) {
+      double x;
+      if (c == a) continue;
+      x = a > c ? m[a * n + c] : m[c * n + a];
+      radius += fabs(scale ? x * (scale[a] * scale[c]) : x);
+    }
+    if (diagonal - radius < lowest_outer) lowest_outer = diagonal - radius;
+    if (diagonal < lowest_inner) lowest_inner = diagonal;
+    if (diagonal > highest_inner) highest_inner = diagonal;
+    if (diagonal + radius > highest_outer) highest_outer = diagonal + radius;
+    if (fabs(diagonal) + radius > norm) norm = fabs(diagonal) + radius;
+    total += diagonal + radius; /* NaN or infinite with any entry */
+  }
+  if (!isfinite(total)) {
+    b[0] = b[1] = b[2] = b[3] = NAN;
+    return;
+  }
+  margin = ISO_BOUND_MARGIN * norm;
+  b[0] = lowest_outer - margin;
+  b[1] = lowest_inner + margin;
+  b[2] = highest_inner - margin;
+  b[3] = highest_outer + margin;
+}
+
 typedef struct {
   const double* m;
+  const double* scale;
+  const unsigned char* where;
   int n;
-  double *lo, *hi;
+  double *lo, *hi, *bounds;
 } iso_range_batch;
 
+/* The matrices k of [start, stop) with where[k] (all when where is NULL), weighted, in groups
+   of ISO_EIGEN_GROUP: each matrix sees the same operations whatever its group. */
 static long iso_range_slice(void* context, long start, long stop) {
   iso_range_batch* t = (iso_range_batch*)context;
-  long k;
-  for (k = start; k < stop; k += ISO_EIGEN_GROUP) {
-    long size = stop - k < ISO_EIGEN_GROUP ? stop - k : ISO_EIGEN_GROUP;
+  long n2 = (long)t->n * t->n, chosen[ISO_EIGEN_GROUP], k = start;
+  double lo[ISO_EIGEN_GROUP], hi[ISO_EIGEN_GROUP];
+  double* group = (double*)malloc(sizeof(double) * ISO_EIGEN_GROUP * n2);
+  if (!group) return 1;
+  while (k < stop) {
+    int size = 0, g, a, b;
+    for (; k < stop && size < ISO_EIGEN_GROUP; ++k) {
+      const double* m = t->m + k * n2;
+      double* copy = group + size * n2;
+      if (t->where && !t->where[k]) continue;
+      for (a = 0; a < t->n; ++a)
+        for (b = 0; b < t->n; ++b)
+          copy[a * t->n + b] = t->scale ? m[a * t->n + b] * (t->scale[a] * t->scale[b])
+                                        : m[a * t->n + b];
+      chosen[size++] = k;
+    }
+    if (size == 0) break;
     if (t->n == 6)
-      iso_range_group(t->m + k * 36, 6, size, t->lo + k, t->hi + k);
+      iso_range_group(group, 6, size, lo, hi);
     else
-      iso_range_group(t->m + k * t->n * t->n, t->n, size, t->lo + k, t->hi + k);
+      iso_range_group(group, t->n, size, lo, hi);
+    for (g = 0; g < size; ++g) {
+      t->lo[chosen[g]] = lo[g];
+      t->hi[chosen[g]] = hi[g];
+    }
+  }
+  free(group);
+  return 0;
+}
+
+static long iso_bounds_slice(void* context, long start, long stop) {
+  iso_range_batch* t = (iso_range_batch*)context;
+  long n2 = (long)t->n * t->n, k;
+  for (k = start; k < stop; ++k) {
+    if (t->n == 6)
+      iso_eigen_bounds(t->m + k * 36, 6, t->scale, t->bounds + 4 * k);
+    else
+      iso_eigen_bounds(t->m + k * n2, t->n, t->scale, t->bounds + 4 * k);
   }
   return 0;
 }
 
-/* Eigenvalue extremes of count row-major symmetric n x n matrices (lower triangle read). */
-int isodesign_eigenvalue_range(const double* m, long count, int n, double* lo, double* hi,
+/* Eigenvalue extremes of count row-major symmetric n x n matrices (lower triangle read),
+   each weighted to m[a][b] * (scale[a] * scale[b]) first unless scale is NULL, computed only
+   where where[k] is non-zero (every matrix when where is NULL; lo and hi are left untouched
+   elsewhere). Non-zero if memory ran out. */
+int isodesign_eigenvalue_range(const double* m, long count, int n, const double* scale,
+                               const unsigned char* where, double* lo, double* hi,
                                int threads) {
   iso_range_batch batch;
   batch.m = m;
   batch.n = n;
+  batch.scale = scale;
+  batch.where = where;
   batch.lo = lo;
   batch.hi = hi;
-  iso_parallel_for(iso_range_slice, &batch, count, threads, 256);
+  batch.bounds = 0;
+  return iso_parallel_for(iso_range_slice, &batch, count, threads, 256) != 0;
+}
+
+/* iso_eigen_bounds of count row-major symmetric n x n matrices into bounds (count x 4). */
+int isodesign_eigenvalue_bounds(const double* m, long count, int n, const double* scale,
+                                double* bounds, int threads) {
+  iso_range_batch batch;
+  batch.m = m;
+  batch.n = n;
+  batch.scale = scale;
+  batch.where = 0;
+  batch.lo = batch.hi = 0;
+  batch.bounds = bounds;
+  iso_parallel_for(iso_bounds_slice, &batch, count, threads, 1024);
   return 0;
 }

@@ -4,8 +4,8 @@
    count), so both are compiled as one translation unit. For each configuration it evaluates
    joint_space and, for 6-joint arms, turns the flat output into the operational terms at
    once (R = A J^-1, g, the velocity forms, the conditioning of J), so no (N, K)
-   intermediate is formed, and on request the extreme eigenvalues of the weighted forms,
-   while they are still in cache (the same kernel as the stand-alone eigenvalue range). */
+   intermediate is formed, and on request bounds on the extreme eigenvalues of the weighted
+   forms, while they are still in cache (the same bounds as the stand-alone kernel). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -123,31 +123,20 @@ typedef struct {
   const double* p;
   const double* scale;
   double tolerance;
-  double *flat, *refl, *grav, *forms, *cond, *lowest, *highest;
+  double *flat, *refl, *grav, *forms, *cond, *bounds;
   unsigned char* singular;
 } iso_batch;
 
-/* Extreme eigenvalues of the n forms of one configuration, each scaled to
-   form[a][b] * (scale[a] * scale[b]) first unless scale is NULL; NaN if singular. */
-static void iso_form_range(const double* forms, const double* scale, int singular,
-                           double* lowest, double* highest) {
-  double weighted[ISO_N * ISO_M * ISO_M];
-  int i, a, b;
-  if (singular) {
-    for (i = 0; i < ISO_N; ++i) lowest[i] = highest[i] = NAN;
-    return;
-  }
-  if (scale) {
-    for (i = 0; i < ISO_N; ++i)
-      for (a = 0; a < ISO_M; ++a)
-        for (b = 0; b < ISO_M; ++b)
-          weighted[(i * ISO_M + a) * ISO_M + b] =
-              forms[(i * ISO_M + a) * ISO_M + b] * (scale[a] * scale[b]);
-    forms = weighted;
-  }
-  for (i = 0; i < ISO_N; i += ISO_EIGEN_GROUP) {
-    int size = ISO_N - i < ISO_EIGEN_GROUP ? ISO_N - i : ISO_EIGEN_GROUP;
-    iso_range_group(forms + i * ISO_M * ISO_M, ISO_M, size, lowest + i, highest + i);
+/* iso_eigen_bounds of the n forms of one configuration, each weighted to
+   form[a][b] * (scale[a] * scale[b]) unless scale is NULL: 4 values per form, NaN if singular. */
+static void iso_form_bounds(const double* forms, const double* scale, int singular,
+                            double* bounds) {
+  int i;
+  for (i = 0; i < ISO_N; ++i) {
+    if (singular)
+      bounds[4 * i] = bounds[4 * i + 1] = bounds[4 * i + 2] = bounds[4 * i + 3] = NAN;
+    else
+      iso_eigen_bounds(forms + i * ISO_M * ISO_M, ISO_M, scale, bounds + 4 * i);
   }
 }
 
@@ -178,9 +167,8 @@ static long iso_batch_slice(void* context, long start, long stop) {
       double* forms = t->forms + k * ISO_N * ISO_M * ISO_M;
       iso_operational(out, t->tolerance, t->refl + k * ISO_N * ISO_M, t->grav + k * ISO_N,
                       forms, t->cond + k, t->singular + k);
-      if (t->lowest)
-        iso_form_range(forms, t->scale, t->singular[k], t->lowest + k * ISO_N,
-                       t->highest + k * ISO_N);
+      if (t->bounds)
+        iso_form_bounds(forms, t->scale, t->singular[k], t->bounds + k * ISO_N * 4);
     }
   }
   free(iw);
@@ -189,20 +177,19 @@ static long iso_batch_slice(void* context, long start, long stop) {
 }
 
 /* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
-   with refl/grav/forms/cond/singular (n == 6 only): the operational terms; with
-   lowest/highest as well (count x n), the forms' extreme eigenvalues, scaled by scale (6
+   with refl/grav/forms/cond/singular (n == 6 only): the operational terms; with bounds as
+   well (count x n x 4), bounds on the forms' extreme eigenvalues, weighted by scale (6
    values, or NULL for none). 0 on success. */
 CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
                                          double tolerance, double* flat, double* refl,
                                          double* grav, double* forms, double* cond,
                                          unsigned char* singular, const double* scale,
-                                         double* lowest, double* highest, int threads) {
+                                         double* bounds, int threads) {
   iso_batch batch;
   batch.q = q;
   batch.p = p;
   batch.scale = scale;
-  batch.lowest = lowest;
-  batch.highest = highest;
+  batch.bounds = bounds;
   batch.tolerance = tolerance;
   batch.flat = flat;
   batch.refl = refl;

@@ -132,7 +132,7 @@ def _batch_function(library: Path) -> ctypes._CFuncPtr:
         pointer,
         ctypes.c_long,
         ctypes.c_double,
-        *[pointer] * 9,
+        *[pointer] * 8,
         ctypes.c_int,
     ]
     return batch
@@ -203,9 +203,9 @@ class CompiledModel:
         self, q: FloatArray, p: FloatArray, *buffers: np.ndarray | None, tolerance: float = 0.0
     ) -> None:
         """The driver on ``q``; ``buffers``: flat, reflected, gravity, forms, conditioning,
-        singular, form scale, lowest, highest (None: not wanted)."""
-        if len(buffers) != 9:
-            raise ValueError(f"the driver takes 9 buffers, got {len(buffers)}")
+        singular, form scale, eigenvalue bounds (None: not wanted)."""
+        if len(buffers) != 8:
+            raise ValueError(f"the driver takes 8 buffers, got {len(buffers)}")
         status = self._batch(  # type: ignore[misc]
             _address(q), _address(p), q.shape[0], tolerance, *map(_address, buffers), self.threads
         )
@@ -228,7 +228,7 @@ class CompiledModel:
         p = self._parameters(p)
         out = np.empty((q.shape[0], self.size))
         if use_driver and self._batch is not None:
-            self._run_batch(q, p, out, *[None] * 8)
+            self._run_batch(q, p, out, *[None] * 7)
             return out
         # CasADi's column-major (n, N) input and (K, N) output are NumPy's C-order (N, n)
         # and (N, K): the buffers are handed over without copies.
@@ -257,22 +257,22 @@ class CompiledModel:
     ) -> OperationalTerms:
         """Operational terms at ``q`` (N, n) [rad]; the same numbers as
         ``operational_terms(self.evaluate(q, p), tolerance)``, computed in C when compiled."""
-        return self._operational(q, p, tolerance, None, with_range=False)[0]
+        return self._operational(q, p, tolerance, None, with_bounds=False)[0]
 
-    def operational_with_form_range(
+    def operational_with_form_bounds(
         self,
         q: FloatArray,
         p: FloatArray | None = None,
         *,
         tolerance: float = SINGULARITY_TOLERANCE,
         form_scale: FloatArray | None = None,
-    ) -> tuple[OperationalTerms, tuple[FloatArray, FloatArray] | None]:
-        """:meth:`operational` and, when the driver computes them, the (N, n) smallest and
-        largest eigenvalues of the velocity forms scaled to ``M_ab * (s_a * s_b)``
-        (``form_scale``: the (6,) ``s``, None for none), NaN at singular configurations: the
-        numbers of :func:`~isodesign.dynamics.spectra.eigenvalue_range` on the scaled forms,
-        computed while each configuration's forms are in cache. None without the driver."""
-        return self._operational(q, p, tolerance, form_scale, with_range=True)
+    ) -> tuple[OperationalTerms, FloatArray | None]:
+        """:meth:`operational` and, when the driver computes them, the (N, n, 4) bounds of
+        :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on the velocity forms scaled to
+        ``M_ab * (s_a * s_b)`` (``form_scale``: the (6,) ``s``, None for none), NaN at singular
+        configurations, computed while each configuration's forms are in cache. None without
+        the driver."""
+        return self._operational(q, p, tolerance, form_scale, with_bounds=True)
 
     def _operational(
         self,
@@ -281,8 +281,8 @@ class CompiledModel:
         tolerance: float,
         form_scale: FloatArray | None,
         *,
-        with_range: bool,
-    ) -> tuple[OperationalTerms, tuple[FloatArray, FloatArray] | None]:
+        with_bounds: bool,
+    ) -> tuple[OperationalTerms, FloatArray | None]:
         q = _check_configurations(q, self.robot.dof)
         n = self.robot.dof
         if self._batch is None or n != OPERATIONAL_DOF:
@@ -297,8 +297,7 @@ class CompiledModel:
         forms = np.empty((count, n, OPERATIONAL_DOF, OPERATIONAL_DOF))
         conditioning = np.empty(count)
         singular = np.empty(count, dtype=np.bool_)
-        lowest = np.empty((count, n)) if with_range else None
-        highest = np.empty((count, n)) if with_range else None
+        bounds = np.empty((count, n, 4)) if with_bounds else None
         scale = None if form_scale is None else np.ascontiguousarray(form_scale, dtype=float)
         if scale is not None and scale.shape != (OPERATIONAL_DOF,):
             raise ValueError(f"form_scale needs {OPERATIONAL_DOF} values, got {scale.shape}")
@@ -312,12 +311,10 @@ class CompiledModel:
             conditioning,
             singular,
             scale,
-            lowest,
-            highest,
+            bounds,
             tolerance=tolerance,
         )
-        terms = OperationalTerms(q, reflected, gravity, forms, conditioning, singular)
-        return terms, None if lowest is None or highest is None else (lowest, highest)
+        return OperationalTerms(q, reflected, gravity, forms, conditioning, singular), bounds
 
 
 def _concatenate(q: FloatArray, parts: list[OperationalTerms]) -> OperationalTerms:

@@ -1,7 +1,8 @@
 """Eigenvalue and singular-value extremes of stacks of small matrices, compiled and threaded.
 
 Robot-independent: :func:`eigenvalue_range` (symmetric matrices, Householder
-tridiagonalisation and implicit QL, ``csrc/eigenvalue_range.c``) and
+tridiagonalisation and implicit QL, ``csrc/eigenvalue_range.c``), :func:`eigenvalue_bounds`
+(Gershgorin's discs and the diagonal, which tell which ranges are worth computing) and
 :func:`singular_value_range` (tall matrices, one-sided Jacobi,
 ``csrc/singular_value_range.c``) give the same numbers as LAPACK's to rounding, several times
 faster for 6 x 6 and 6 x 3 matrices. Without a C compiler they fall back to NumPy.
@@ -13,6 +14,7 @@ import ctypes
 import functools
 
 import numpy as np
+from numpy.typing import NDArray
 
 from isodesign.dynamics.terms import FloatArray
 from isodesign.errors import ModelError
@@ -22,6 +24,9 @@ SOURCES = ("eigenvalue_range.c", "singular_value_range.c")
 
 EIGEN_MAX_SIZE = 64
 """Largest m that :func:`eigenvalue_range` computes in C (NumPy above)."""
+BOUND_MARGIN = 1e-12
+""":func:`eigenvalue_bounds` widens every bound by this times the largest absolute row sum
+(``ISO_BOUND_MARGIN`` of the C kernel)."""
 SINGULAR_MAX_COLUMNS = 6
 """Largest column count k that :func:`singular_value_range` accepts."""
 SINGULAR_MAX_ROWS = 64
@@ -41,8 +46,30 @@ def _eigenvalue_function() -> ctypes._CFuncPtr | None:
         _library(),
         "isodesign_eigenvalue_range",
         c_int,
+        [pointer, ctypes.c_long, c_int, pointer, pointer, pointer, pointer, c_int],
+    )
+
+
+@functools.cache
+def _bounds_function() -> ctypes._CFuncPtr | None:
+    pointer, c_int = ctypes.c_void_p, ctypes.c_int
+    return c_function(
+        _library(),
+        "isodesign_eigenvalue_bounds",
+        c_int,
         [pointer, ctypes.c_long, c_int, pointer, pointer, c_int],
     )
+
+
+def _weights(scale: FloatArray | None, size: int) -> FloatArray | None:
+    if scale is None:
+        return None
+    weights = np.ascontiguousarray(scale, dtype=float)
+    if weights.shape != (size,):
+        raise ModelError(
+            f"scale needs {size} values for {size} x {size} matrices, got {weights.shape}"
+        )
+    return weights
 
 
 @functools.cache
@@ -57,16 +84,23 @@ def _singular_function() -> ctypes._CFuncPtr | None:
 
 
 def eigenvalue_range(
-    matrices: FloatArray, *, threads: int | None = None
+    matrices: FloatArray,
+    *,
+    scale: FloatArray | None = None,
+    where: NDArray[np.bool_] | None = None,
+    threads: int | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Smallest and largest eigenvalues of a stack of symmetric matrices.
 
     The same numbers as ``np.linalg.eigvalsh(matrices)[..., 0]`` and ``[..., -1]`` (to rounding),
     several times faster for small matrices: compiled C (tridiagonalisation and implicit QL) on
-    threads, NumPy when no C compiler is available. Only the lower triangle is read.
+    threads, NumPy when no C compiler is available. Only the lower triangle is read. A matrix's
+    result does not depend on which others are computed with it, bit for bit.
 
     Args:
-        matrices: (..., m, m) symmetric matrices, finite.
+        matrices: (..., m, m) symmetric matrices, finite where computed.
+        scale: (m,) ``s``: the eigenvalues of ``M_ab * (s_a * s_b)`` instead (None: of ``M``).
+        where: Boolean array of shape ``matrices.shape[:-2]``: compute only these (NaN elsewhere).
         threads: Threads to use (default :func:`~isodesign.native.default_threads`).
 
     Returns:
@@ -76,21 +110,97 @@ def eigenvalue_range(
     if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
         raise ModelError(f"eigenvalue_range needs (..., m, m) matrices, got {stack.shape=}")
     shape, size = stack.shape[:-2], stack.shape[-1]
+    weights = _weights(scale, size)
+    chosen = None if where is None else np.ascontiguousarray(where, dtype=np.bool_)
+    if chosen is not None and chosen.shape != shape:
+        raise ModelError(f"where needs the shape {shape}, got {chosen.shape}")
     function = _eigenvalue_function()
     if function is None or size == 0 or size > EIGEN_MAX_SIZE:
-        values = np.linalg.eigvalsh(stack)
-        return values[..., 0], values[..., -1]
-    lowest = np.empty(shape)
-    highest = np.empty(shape)
-    function(
+        weighted = stack if weights is None else stack * (weights[:, None] * weights[None, :])
+        if chosen is None:
+            values = np.linalg.eigvalsh(weighted)
+            return values[..., 0], values[..., -1]
+        lowest, highest = np.full(shape, np.nan), np.full(shape, np.nan)
+        if chosen.any():
+            values = np.linalg.eigvalsh(weighted[chosen])
+            lowest[chosen], highest[chosen] = values[..., 0], values[..., -1]
+        return lowest, highest
+    lowest = np.empty(shape) if chosen is None else np.full(shape, np.nan)
+    highest = np.empty(shape) if chosen is None else np.full(shape, np.nan)
+    failed = function(
         stack.ctypes.data,
         int(np.prod(shape)),
         size,
+        None if weights is None else weights.ctypes.data,
+        None if chosen is None else chosen.ctypes.data,
         lowest.ctypes.data,
         highest.ctypes.data,
         default_threads() if threads is None else threads,
     )
+    if failed:
+        raise MemoryError("eigenvalue_range: out of memory in the compiled kernel")
     return lowest, highest
+
+
+def eigenvalue_bounds(
+    matrices: FloatArray, *, scale: FloatArray | None = None, threads: int | None = None
+) -> FloatArray:
+    """Cheap bounds on the extreme eigenvalues of a stack of symmetric matrices.
+
+    ``b[..., 0] <= lambda_min <= b[..., 1]`` and ``b[..., 2] <= lambda_max <= b[..., 3]``: the
+    outer bounds from Gershgorin's discs, the inner ones from the diagonal (Rayleigh quotients
+    of the unit vectors), each widened by :data:`BOUND_MARGIN` times the largest absolute row
+    sum, far beyond the rounding of :func:`eigenvalue_range`, so its computed values lie inside
+    too. Only the lower triangle is read; NaN for a matrix with a non-finite entry.
+
+    Args:
+        matrices: (..., m, m) symmetric matrices.
+        scale: (m,) ``s``: bounds for ``M_ab * (s_a * s_b)`` instead (None: for ``M``).
+        threads: Threads to use (default :func:`~isodesign.native.default_threads`).
+
+    Returns:
+        The bounds, of shape ``matrices.shape[:-2] + (4,)``.
+    """
+    stack = np.ascontiguousarray(matrices, dtype=float)
+    if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
+        raise ModelError(f"eigenvalue_bounds needs (..., m, m) matrices, got {stack.shape=}")
+    shape, size = stack.shape[:-2], stack.shape[-1]
+    weights = _weights(scale, size)
+    function = _bounds_function()
+    if function is None or size == 0:
+        return _numpy_bounds(stack, weights)
+    bounds = np.empty((*shape, 4))
+    function(
+        stack.ctypes.data,
+        int(np.prod(shape)),
+        size,
+        None if weights is None else weights.ctypes.data,
+        bounds.ctypes.data,
+        default_threads() if threads is None else threads,
+    )
+    return bounds
+
+
+def _numpy_bounds(stack: FloatArray, weights: FloatArray | None) -> FloatArray:
+    lower = np.tril(stack)
+    symmetric = lower + np.swapaxes(np.tril(stack, -1), -1, -2)
+    if weights is not None:
+        symmetric = symmetric * (weights[:, None] * weights[None, :])
+    diagonal = np.diagonal(symmetric, axis1=-2, axis2=-1)
+    radius = np.abs(symmetric).sum(axis=-1) - np.abs(diagonal)
+    with np.errstate(invalid="ignore"):
+        margin = BOUND_MARGIN * (np.abs(diagonal) + radius).max(axis=-1, initial=0.0)
+        bounds = np.stack(
+            [
+                (diagonal - radius).min(axis=-1, initial=np.inf) - margin,
+                diagonal.min(axis=-1, initial=np.inf) + margin,
+                diagonal.max(axis=-1, initial=-np.inf) - margin,
+                (diagonal + radius).max(axis=-1, initial=-np.inf) + margin,
+            ],
+            axis=-1,
+        )
+    bounds[~np.isfinite(margin)] = np.nan
+    return bounds
 
 
 def singular_value_range(

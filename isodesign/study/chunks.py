@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,6 +24,9 @@ from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
 from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
+
+if TYPE_CHECKING:
+    from isodesign.analysis.normalise import NormalisedTerms
 
 __all__ = ["STATUSES"]  # the numeric summaries store the index into it
 
@@ -105,23 +108,22 @@ def _robot(design: DesignTask) -> RobotDescription:
 
 
 def _analyse_variant(
-    op: Any,
+    norm: NormalisedTerms | None,
     inside: NDArray[np.intp],
     count: int,
-    lower: NDArray[np.float64],
-    upper: NDArray[np.float64],
     weights: NDArray[np.float64],
     extremes: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> dict[str, NDArray[Any]]:
-    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed);
-    ``extremes``: the faces' velocity-form extremes, shared by the variants of a design."""
-    from isodesign.analysis.isotropy import isotropy
+    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed, with
+    the faces ``norm`` normalised under the variant's bounds); ``extremes``: the faces'
+    velocity-form extremes that decide e_max, shared by the variants of a design."""
+    from isodesign.analysis.isotropy import isotropy_from_normalised
 
     columns: dict[str, NDArray[Any]] = {k: np.full(count, np.nan) for k in SUMMARY_FLOATS}
     columns.update({k: np.zeros(count, dtype=np.int16) for k in SUMMARY_JOINTS})
     status = np.full(count, Status.OUT_OF_LIMITS.code, dtype=np.int8)
-    if op is not None:
-        result = isotropy(op, lower, upper, weights=weights, form_extremes=extremes)
+    if norm is not None:
+        result = isotropy_from_normalised(norm, weights, form_extremes=extremes)
         for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
             columns[k][inside] = getattr(result, k)
         labels = np.asarray(result.status)
@@ -173,7 +175,9 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.analysis.faces import evaluate_faces_and_extremes
+    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
+    from isodesign.analysis.isotropy import deciding_velocity_extremes
+    from isodesign.analysis.normalise import normalise
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
@@ -188,16 +192,20 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     summary: dict[str, dict[str, NDArray[Any]]] = {}
     for design in task.designs:
         robot = _robot(design)
-        # the bounds scale the forms' eigenvalues, not their vectors: one eigen-solve per design
-        op, extremes = (
-            evaluate_faces_and_extremes(robot, block.q[inside], weights)
-            if inside.size
-            else (None, None)
-        )
+        bounds = [(np.asarray(lower), np.asarray(upper)) for _, lower, upper in design.variants]
+        norms: list[NormalisedTerms | None] = [None] * len(bounds)
+        extremes = None
+        if inside.size:
+            # the torque bounds scale the forms' eigenvalues, not their vectors: the extremes
+            # are computed once per design, where any variant's e_max may need them
+            op, form_bounds = evaluate_faces_and_form_bounds(robot, block.q[inside], weights)
+            norms = [normalise(op, lo, hi) for lo, hi in bounds]
+            extremes = deciding_velocity_extremes(norms, weights, form_bounds)
+        else:
+            op = None
         labels = face_labels(robot)
-        for name, lower, upper in design.variants:
-            lo, hi = np.asarray(lower), np.asarray(upper)
-            summary[name] = _analyse_variant(op, inside, count, lo, hi, weights, extremes)
+        for (name, _, _), (lo, hi), norm in zip(design.variants, bounds, norms, strict=True):
+            summary[name] = _analyse_variant(norm, inside, count, weights, extremes)
             isotropy_rows[name] = _isotropy_rows(
                 name, block.config_id, joint_values, summary[name], fmt, labels, robot.task
             )

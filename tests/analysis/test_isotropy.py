@@ -233,3 +233,61 @@ def test_invalid_weights_are_rejected(puma, weights, message):
     op = operational_terms_pinocchio(puma, WELL_CONDITIONED)
     with pytest.raises(ConfigError, match=message):
         isotropy(op, puma.torque_lower, puma.torque_upper, weights)
+
+
+def _random_bounds(robot, rng: np.random.Generator, count: int):
+    """Asymmetric torque bounds around each joint's own, some far tighter than others."""
+    variants = []
+    for _ in range(count):
+        upper = robot.torque_upper * rng.uniform(0.2, 3.0, robot.dof)
+        variants.append((-upper * rng.uniform(0.3, 1.5, robot.dof), upper))
+    return variants
+
+
+@pytest.mark.parametrize(
+    ("robot_name", "weights"),
+    [("puma", None), ("puma", np.array([1.0, 2.0, 0.5, 0.2, 0.1, 3.0])), ("panda", None)],
+)
+def test_the_deciding_extremes_give_e_max_of_the_exact_extremes_bit_for_bit(
+    robot_name, weights, request, monkeypatch
+):
+    """Only the faces whose eigenvalues can decide e_max are solved; e_max and its limiting
+    face are those of every face solved exactly, under every variant's bounds at once."""
+    from isodesign.analysis import isotropy as isotropy_module
+    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
+    from isodesign.analysis.isotropy import deciding_velocity_extremes
+    from isodesign.description import load_robot
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        robot = request.getfixturevalue("puma") if robot_name == "puma" else load_robot("panda")
+    rng = np.random.default_rng(29)
+    limits = robot.joint_limits
+    q = rng.uniform(limits[:, 0], limits[:, 1], size=(3000, robot.dof))
+    q[:5, 4] = 0.0  # wrist singular, for the PUMA
+    faces, bounds = evaluate_faces_and_form_bounds(robot, q, weights)
+    norms = [normalise(faces, lo, hi) for lo, hi in _random_bounds(robot, rng, 4)]
+    solved = []
+    kernel = isotropy_module.eigenvalue_range
+
+    def counted(*args, where, **kwargs):
+        solved.append(int(where.sum()))
+        return kernel(*args, where=where, **kwargs)
+
+    monkeypatch.setattr(isotropy_module, "eigenvalue_range", counted)
+    deciding_velocity_extremes(norms[:1], weights, bounds)
+    deciding = deciding_velocity_extremes(norms, weights, bounds)
+    recomputed_bounds = deciding_velocity_extremes(norms, weights)
+    for mine, theirs in zip(deciding, recomputed_bounds, strict=True):
+        np.testing.assert_array_equal(mine, theirs)
+    every_face = faces.velocity_extremes(weights)
+    for norm in norms:
+        exact = isotropy_from_normalised(norm, weights, form_extremes=every_face)
+        fast = isotropy_from_normalised(norm, weights, form_extremes=deciding)
+        carried = exact.status == "ok"
+        assert carried.sum() > 1000
+        np.testing.assert_array_equal(fast.e_max[carried], exact.e_max[carried])
+        np.testing.assert_array_equal(fast.e_limit_joint[carried], exact.e_limit_joint[carried])
+        np.testing.assert_array_equal(fast.status, exact.status)
+    # the bounds spare most eigen-solves for one variant, and many for four at once
+    assert solved[0] < 0.5 * deciding[0].size and solved[1] < 0.85 * deciding[0].size

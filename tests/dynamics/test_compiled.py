@@ -20,7 +20,7 @@ from isodesign.dynamics.compiled import (
     load_joint_space,
 )
 from isodesign.dynamics.operational import operational_terms
-from isodesign.dynamics.spectra import eigenvalue_range
+from isodesign.dynamics.spectra import eigenvalue_bounds
 from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
 from isodesign.errors import ConfigError, ModelError
 
@@ -315,23 +315,21 @@ def test_cache_key_hashes_the_c_sources(
 
 
 @pytest.mark.parametrize("scale", [None, np.array([1.0, 0.5, 2.0, 0.3, 1.7, 0.9])])
-def test_driver_form_range_is_the_eigenvalue_range_of_the_scaled_forms(
+def test_driver_form_bounds_are_the_stand_alone_bounds_and_hold_the_eigenvalues(
     puma: RobotDescription, scale: np.ndarray | None
 ) -> None:
     q = _configurations(puma)
     q[3, 4] = 0.0  # a wrist singularity among them
-    op, form_range = compiled_model(puma).operational_with_form_range(q, form_scale=scale)
-    assert form_range is not None and op.singular[3]
-    forms = op.velocity_forms if scale is None else op.velocity_forms * np.outer(scale, scale)
+    op, bounds = compiled_model(puma).operational_with_form_bounds(q, form_scale=scale)
+    assert bounds is not None and op.singular[3] and bounds.shape == (q.shape[0], 6, 4)
+    assert np.isnan(bounds[3]).all()
     ok = ~op.singular
+    # bit for bit the stand-alone kernel on the same forms
+    np.testing.assert_array_equal(bounds[ok], eigenvalue_bounds(op.velocity_forms[ok], scale=scale))
+    # and around LAPACK's eigenvalues of the weighted forms, a different algorithm
+    forms = op.velocity_forms if scale is None else op.velocity_forms * np.outer(scale, scale)
     values = np.linalg.eigvalsh(forms[ok])
-    lowest, highest = form_range
-    assert np.isnan(lowest[3]).all() and np.isnan(highest[3]).all()
-    # LAPACK's eigensolver, a different algorithm, to rounding of the largest eigenvalue
-    size = np.abs(values).max(axis=-1)
-    np.testing.assert_array_less(np.abs(lowest[ok] - values[..., 0]), 1e-12 * size + 1e-300)
-    np.testing.assert_array_less(np.abs(highest[ok] - values[..., -1]), 1e-12 * size + 1e-300)
-    # and bit for bit the stand-alone kernel on the same matrices
-    stand_alone = eigenvalue_range(forms[ok])
-    np.testing.assert_array_equal(lowest[ok], stand_alone[0])
-    np.testing.assert_array_equal(highest[ok], stand_alone[1])
+    assert (bounds[ok][..., 0] <= values[..., 0]).all()
+    assert (values[..., 0] <= bounds[ok][..., 1]).all()
+    assert (bounds[ok][..., 2] <= values[..., -1]).all()
+    assert (values[..., -1] <= bounds[ok][..., 3]).all()

@@ -218,3 +218,81 @@ def test_singular_value_range_groups_give_the_same_bits_for_any_batch_size(
         alone = singular_value_range(matrices[index : index + 1], threads=1)
         assert together[0][index] == alone[0][0] and together[1][index] == alone[1][0]
     assert together[0][1] == together[1][1] == 0.0
+
+
+def _bound_test_matrices() -> np.ndarray:
+    """Random symmetric matrices and the cases where the bounds are tight or the range is tiny
+    against the norm: diagonal (inner and outer bounds meet), repeated, zero, rank one."""
+    rng = np.random.default_rng(SEED)
+    x = rng.normal(size=(400, 6, 6))
+    return np.concatenate(
+        [
+            x + np.swapaxes(x, -1, -2),
+            np.zeros((1, 6, 6)),
+            np.diag([1.0, 1.0, 2.0, 2.0, -3.0, -3.0])[None],
+            np.diag(rng.normal(size=6))[None],
+            np.outer(np.arange(6.0), np.arange(6.0))[None],
+            1e8 * np.eye(6)[None] + 1e-9 * (x[:3] + np.swapaxes(x[:3], -1, -2)),
+        ]
+    )
+
+
+@pytest.mark.parametrize("scale", [None, np.array([1.0, 0.5, 2.0, 0.3, 1.7, 0.9])])
+def test_eigenvalue_bounds_hold_lapack_and_the_kernel_values(scale: np.ndarray | None) -> None:
+    matrices = _bound_test_matrices()
+    weighted = matrices if scale is None else matrices * np.outer(scale, scale)
+    bounds = spectra.eigenvalue_bounds(matrices, scale=scale)
+    assert bounds.shape == (matrices.shape[0], 4)
+    exact = np.linalg.eigvalsh(weighted)
+    lowest, highest = eigenvalue_range(weighted)
+    for low in (exact[:, 0], lowest):
+        assert (bounds[:, 0] <= low).all() and (low <= bounds[:, 1]).all()
+    for high in (exact[:, -1], highest):
+        assert (bounds[:, 2] <= high).all() and (high <= bounds[:, 3]).all()
+    # the diagonal matrices' bounds are their eigenvalues, widened by the margin only
+    norm = np.abs(weighted[-6:-4]).sum(axis=-1).max(axis=-1)
+    width = 2 * spectra.BOUND_MARGIN * norm
+    np.testing.assert_allclose(bounds[-6:-4, 1] - bounds[-6:-4, 0], width, rtol=1e-3)
+    np.testing.assert_allclose(bounds[-6:-4, 3] - bounds[-6:-4, 2], width, rtol=1e-3)
+
+
+def test_eigenvalue_bounds_read_the_lower_triangle_and_fall_back_to_numpy(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    matrices = _bound_test_matrices()
+    upper_garbage = matrices + np.triu(np.full((6, 6), 7.0), 1)
+    compiled_bounds = spectra.eigenvalue_bounds(upper_garbage)
+    np.testing.assert_array_equal(compiled_bounds, spectra.eigenvalue_bounds(matrices))
+    monkeypatch.setattr(spectra, "_bounds_function", lambda: None)
+    np.testing.assert_allclose(
+        spectra.eigenvalue_bounds(upper_garbage), compiled_bounds, rtol=1e-12, atol=1e-300
+    )
+
+
+def test_eigenvalue_bounds_of_a_non_finite_matrix_are_nan() -> None:
+    matrices = _bound_test_matrices()[:5].copy()
+    matrices[2, 3, 1] = np.nan
+    matrices[4] = np.inf
+    bounds = spectra.eigenvalue_bounds(matrices)
+    assert np.isnan(bounds[[2, 4]]).all() and np.isfinite(bounds[[0, 1, 3]]).all()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_eigenvalue_range_where_and_scale_give_the_same_bits_as_the_whole_weighted_stack(
+    threads: int,
+) -> None:
+    rng = np.random.default_rng(SEED)
+    matrices = _bound_test_matrices()
+    scale = np.array([1.0, 0.5, 2.0, 0.3, 1.7, 0.9])
+    where = rng.random(matrices.shape[0]) < 0.3
+    lowest, highest = eigenvalue_range(matrices, scale=scale, where=where, threads=threads)
+    whole = eigenvalue_range(matrices * (scale[:, None] * scale[None, :]), threads=threads)
+    np.testing.assert_array_equal(lowest[where], whole[0][where])
+    np.testing.assert_array_equal(highest[where], whole[1][where])
+    assert np.isnan(lowest[~where]).all() and np.isnan(highest[~where]).all()
+    nothing = eigenvalue_range(matrices, where=np.zeros(matrices.shape[0], dtype=bool))
+    assert np.isnan(nothing[0]).all()
+    with pytest.raises(ModelError, match="where needs the shape"):
+        eigenvalue_range(matrices, where=where[:-1])
+    with pytest.raises(ModelError, match="scale needs 6 values"):
+        eigenvalue_range(matrices, scale=scale[:3])
