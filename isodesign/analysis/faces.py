@@ -93,7 +93,8 @@ class Faces(ConfigurationBatch):
         coupling: (N, F, n) ``c_k = h . b_k``; None when face f is actuator f alone (m = n).
         joints: Per face, the actuators (from 1) it saturates.
         task: The task whose components the rows of ``h`` are.
-        jacobian_conditioning: (N,) ``sigma_min / sigma_max`` of ``J_t``.
+        jacobian_conditioning: (N,) ``sigma_min / sigma_max`` of ``J_t`` (NaN where only the
+            singularity test was asked for and a cheap bound settled it).
         singular: (N,) rank-deficient ``J_t`` (the other arrays are NaN there).
     """
 
@@ -280,13 +281,16 @@ def evaluate_faces_and_form_bounds(
 ) -> tuple[Faces, FloatArray]:
     """:func:`evaluate_faces` and the (N, F, 4) bounds of
     :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on its forms weighted by ``weights``;
-    on the compiled non-redundant path the bounds come from the driver, in the same pass."""
+    on the compiled non-redundant path the bounds come from the driver, in the same pass, and
+    ``jacobian_conditioning`` is NaN where the singularity test did not need it."""
     from isodesign.dynamics.compiled import compiled_model
 
     task = robot.task
     scale = form_scale(weights, task)
     if non_redundant(robot, task):
-        op, bounds = compiled_model(robot).operational_with_form_bounds(q, form_scale=scale)
+        op, bounds = compiled_model(robot).operational_with_form_bounds(
+            q, form_scale=scale, exact_conditioning=False
+        )
         faces = faces_from_operational(op, task)
         if bounds is not None:
             return faces, bounds

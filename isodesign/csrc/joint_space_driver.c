@@ -66,13 +66,33 @@ static int iso_invert(const double* m, double* inv) {
   return 0;
 }
 
-/* R = A J^-1, g, Mhat_i = J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1 from one flat output. */
-static void iso_operational(const double* flat, double tolerance, double* refl, double* grav,
-                            double* forms, double* cond, unsigned char* singular) {
+/* A lower bound on sigma_min / sigma_max of the 6 x 6 J from its inverse:
+   1 / (|J|_F |J^-1|_F) <= 1 / (|J|_2 |J^-1|_2). */
+static double iso_conditioning_floor(const double* m, const double* inv) {
+  double norm = 0.0, inverse = 0.0;
+  int i;
+  for (i = 0; i < ISO_M * ISO_M; ++i) {
+    norm += m[i] * m[i];
+    inverse += inv[i] * inv[i];
+  }
+  return 1.0 / sqrt(norm * inverse);
+}
+
+/* R = A J^-1, g, Mhat_i = J^-T [Gamma_i - sum_l R_il sym(H_l)] J^-1 from one flat output.
+   With test_only, the conditioning of J is computed only where the floor of
+   iso_conditioning_floor, halved for the rounding of the inverse, cannot show it above the
+   tolerance (NaN elsewhere): the singular flags are the same. */
+static void iso_operational(const double* flat, double tolerance, int test_only, double* refl,
+                            double* grav, double* forms, double* cond, unsigned char* singular) {
   double inv[ISO_M * ISO_M], sym[ISO_M][ISO_N][ISO_N], inner[ISO_N][ISO_N], half[ISO_N][ISO_M];
-  int i, j, k, l, a, b;
-  *cond = iso_conditioning(flat + ISO_J);
-  *singular = !(*cond >= tolerance) || iso_invert(flat + ISO_J, inv);
+  int i, j, k, l, a, b, failed = iso_invert(flat + ISO_J, inv);
+  if (test_only && !failed && 0.5 * iso_conditioning_floor(flat + ISO_J, inv) >= tolerance) {
+    *cond = NAN;
+    *singular = 0;
+  } else {
+    *cond = iso_conditioning(flat + ISO_J);
+    *singular = !(*cond >= tolerance) || failed;
+  }
   if (*singular) {
     for (i = 0; i < ISO_N * ISO_M; ++i) refl[i] = NAN;
     for (i = 0; i < ISO_N; ++i) grav[i] = NAN;
@@ -123,6 +143,7 @@ typedef struct {
   const double* p;
   const double* scale;
   double tolerance;
+  int test_only;
   double *flat, *refl, *grav, *forms, *cond, *bounds;
   unsigned char* singular;
 } iso_batch;
@@ -165,8 +186,8 @@ static long iso_batch_slice(void* context, long start, long stop) {
     }
     if (t->refl) {
       double* forms = t->forms + k * ISO_N * ISO_M * ISO_M;
-      iso_operational(out, t->tolerance, t->refl + k * ISO_N * ISO_M, t->grav + k * ISO_N,
-                      forms, t->cond + k, t->singular + k);
+      iso_operational(out, t->tolerance, t->test_only, t->refl + k * ISO_N * ISO_M,
+                      t->grav + k * ISO_N, forms, t->cond + k, t->singular + k);
       if (t->bounds)
         iso_form_bounds(forms, t->scale, t->singular[k], t->bounds + k * ISO_N * 4);
     }
@@ -177,11 +198,13 @@ static long iso_batch_slice(void* context, long start, long stop) {
 }
 
 /* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
-   with refl/grav/forms/cond/singular (n == 6 only): the operational terms; with bounds as
-   well (count x n x 4), bounds on the forms' extreme eigenvalues, weighted by scale (6
-   values, or NULL for none). 0 on success. */
+   with refl/grav/forms/cond/singular (n == 6 only): the operational terms (with test_only,
+   cond only where the singularity test needs it); with bounds as well (count x n x 4),
+   bounds on the forms' extreme eigenvalues, weighted by scale (6 values, or NULL for none).
+   0 on success. */
 CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
-                                         double tolerance, double* flat, double* refl,
+                                         double tolerance, int test_only, double* flat,
+                                         double* refl,
                                          double* grav, double* forms, double* cond,
                                          unsigned char* singular, const double* scale,
                                          double* bounds, int threads) {
@@ -191,6 +214,7 @@ CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long 
   batch.scale = scale;
   batch.bounds = bounds;
   batch.tolerance = tolerance;
+  batch.test_only = test_only;
   batch.flat = flat;
   batch.refl = refl;
   batch.grav = grav;

@@ -132,6 +132,7 @@ def _batch_function(library: Path) -> ctypes._CFuncPtr:
         pointer,
         ctypes.c_long,
         ctypes.c_double,
+        ctypes.c_int,
         *[pointer] * 8,
         ctypes.c_int,
     ]
@@ -200,14 +201,26 @@ class CompiledModel:
         return self._maps[size]
 
     def _run_batch(
-        self, q: FloatArray, p: FloatArray, *buffers: np.ndarray | None, tolerance: float = 0.0
+        self,
+        q: FloatArray,
+        p: FloatArray,
+        *buffers: np.ndarray | None,
+        tolerance: float = 0.0,
+        test_only: bool = False,
     ) -> None:
         """The driver on ``q``; ``buffers``: flat, reflected, gravity, forms, conditioning,
-        singular, form scale, eigenvalue bounds (None: not wanted)."""
+        singular, form scale, eigenvalue bounds (None: not wanted); ``test_only``: the
+        conditioning only where the singularity test needs it."""
         if len(buffers) != 8:
             raise ValueError(f"the driver takes 8 buffers, got {len(buffers)}")
         status = self._batch(  # type: ignore[misc]
-            _address(q), _address(p), q.shape[0], tolerance, *map(_address, buffers), self.threads
+            _address(q),
+            _address(p),
+            q.shape[0],
+            tolerance,
+            int(test_only),
+            *map(_address, buffers),
+            self.threads,
         )
         if status != 0:
             raise ModelError(
@@ -266,13 +279,21 @@ class CompiledModel:
         *,
         tolerance: float = SINGULARITY_TOLERANCE,
         form_scale: FloatArray | None = None,
+        exact_conditioning: bool = True,
     ) -> tuple[OperationalTerms, FloatArray | None]:
         """:meth:`operational` and, when the driver computes them, the (N, n, 4) bounds of
         :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on the velocity forms scaled to
         ``M_ab * (s_a * s_b)`` (``form_scale``: the (6,) ``s``, None for none), NaN at singular
         configurations, computed while each configuration's forms are in cache. None without
-        the driver."""
-        return self._operational(q, p, tolerance, form_scale, with_bounds=True)
+        the driver.
+
+        ``exact_conditioning=False``: with the driver, ``jacobian_conditioning`` only where the
+        singularity test needs it and NaN elsewhere (the singular flags are the same): a
+        cheap bound from ``J^-1`` settles most configurations without the singular values of
+        ``J``, about a quarter of the driver's work."""
+        return self._operational(
+            q, p, tolerance, form_scale, with_bounds=True, test_only=not exact_conditioning
+        )
 
     def _operational(
         self,
@@ -282,6 +303,7 @@ class CompiledModel:
         form_scale: FloatArray | None,
         *,
         with_bounds: bool,
+        test_only: bool = False,
     ) -> tuple[OperationalTerms, FloatArray | None]:
         q = _check_configurations(q, self.robot.dof)
         n = self.robot.dof
@@ -313,6 +335,7 @@ class CompiledModel:
             scale,
             bounds,
             tolerance=tolerance,
+            test_only=test_only,
         )
         return OperationalTerms(q, reflected, gravity, forms, conditioning, singular), bounds
 

@@ -63,7 +63,8 @@ class OperationalTerms(ConfigurationBatch):
         reflected: (N, n, 6) ``R = A J^-1``; columns 0:3 act on vdot, 3:6 on wdot.
         gravity: (N, n) gravity torque [N*m].
         velocity_forms: (N, n, 6, 6) symmetric ``Mhat_i`` (before division by the bounds).
-        jacobian_conditioning: (N,) ``sigma_min(J) / sigma_max(J)``.
+        jacobian_conditioning: (N,) ``sigma_min(J) / sigma_max(J)`` (NaN where only the
+            singularity test was asked for and a cheap bound settled it).
         singular: (N,) True where the conditioning is below the singularity tolerance;
             the other arrays hold NaN there.
     """

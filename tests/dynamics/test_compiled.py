@@ -333,3 +333,24 @@ def test_driver_form_bounds_are_the_stand_alone_bounds_and_hold_the_eigenvalues(
     assert (values[..., 0] <= bounds[ok][..., 1]).all()
     assert (bounds[ok][..., 2] <= values[..., -1]).all()
     assert (values[..., -1] <= bounds[ok][..., 3]).all()
+
+
+def test_the_singularity_test_alone_flags_the_same_configurations(puma: RobotDescription) -> None:
+    """Without exact conditioning the driver skips the singular values of J where a bound
+    from J^-1 shows J well conditioned; configurations around the tolerance (the wrist angle
+    swept through 1e-12 ... 1e-6 rad) still get them, and the same flags."""
+    q = np.repeat(_configurations(puma)[:1], 40, axis=0)
+    q[:, 4] = np.concatenate([np.geomspace(1e-12, 1e-6, 30), np.linspace(0.1, 2.0, 10)])
+    model = compiled_model(puma)
+    exact, exact_bounds = model.operational_with_form_bounds(q)
+    tested, tested_bounds = model.operational_with_form_bounds(q, exact_conditioning=False)
+    assert 0 < exact.singular.sum() < q.shape[0]
+    np.testing.assert_array_equal(tested.singular, exact.singular)
+    computed = ~np.isnan(tested.jacobian_conditioning)
+    assert computed[exact.singular].all() and not computed[-10:].any()
+    np.testing.assert_array_equal(
+        tested.jacobian_conditioning[computed], exact.jacobian_conditioning[computed]
+    )
+    for name in ("reflected", "gravity", "velocity_forms"):
+        np.testing.assert_array_equal(getattr(tested, name), getattr(exact, name))
+    np.testing.assert_array_equal(tested_bounds, exact_bounds)
