@@ -35,31 +35,114 @@ MAP_METRICS = (
 )
 
 
-class PlotPreparation:
-    """A study's empty figure, made on a background thread while the sweep runs.
+class PlotWorker:
+    """A study's plots, drawn while the sweep runs.
 
-    Importing matplotlib and laying out a figure's axes, colour bars and ticks take a few
-    tenths of a second that do not depend on the results; here they overlap the sweep (whose
-    compiled dynamics run mostly outside the GIL). :meth:`figure` waits for it. Should the
-    thread fail, :meth:`figure` gives None and the plots build their figure themselves, where
-    any error surfaces.
+    Where processes can be forked (Linux), a child process draws them: it lays out the figure
+    and, once :meth:`begin` says the run has started, draws a list or random study's curves (they depend on nothing the sweep computes)
+    and a grid's maps as soon as :meth:`finish` hands it the summaries. Drawing is mostly
+    Python holding its interpreter lock, so a child process, unlike a thread, leaves the
+    sweep's own Python untouched. Elsewhere, a thread lays out the figure and the drawing
+    follows the sweep. Should the child fail, :meth:`finish` draws the plots itself, where any
+    error surfaces.
     """
 
-    def __init__(self, study: Study):
+    def __init__(self, study: Study, designs: Sequence[DesignTask], directory: Path):
+        self._study, self._designs, self._directory = study, designs, directory
         self._figure: Any = None
-        self._thread = threading.Thread(
-            target=self._prepare, args=(study,), name="isodesign-plots", daemon=True
+        self._thread: threading.Thread | None = None
+        self._child: Any = None
+        self._connection: Any = None
+        if forking_available():
+            self._fork()
+        else:
+            self._thread = threading.Thread(
+                target=self._prepare, name="isodesign-plots", daemon=True
+            )
+            self._thread.start()
+
+    def _fork(self) -> None:
+        import multiprocessing
+
+        context = multiprocessing.get_context("fork")
+        self._connection, child_end = context.Pipe()
+        self._child = context.Process(
+            target=_draw_in_child,
+            args=(child_end, self._study, self._designs, self._directory),
+            name="isodesign-plots",
+            daemon=True,
         )
-        self._thread.start()
+        self._child.start()
+        child_end.close()
 
-    def _prepare(self, study: Study) -> None:
+    def _prepare(self) -> None:
         with contextlib.suppress(Exception):
-            self._figure = empty_figure(study)
+            self._figure = empty_figure(self._study)
 
-    def figure(self) -> Any:
-        """The prepared :class:`MapFigure` or :class:`CurveFigure` (None if it failed)."""
-        self._thread.join()
-        return self._figure
+    def begin(self) -> None:
+        """Let the child write files: the run has claimed its output folder and started."""
+        if self._connection is not None:
+            with contextlib.suppress(OSError):
+                self._connection.send("begin")
+
+    def finish(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path]:
+        """The files written, once the plots of ``summaries`` are drawn."""
+        if self._child is not None:
+            drawn = self._from_child(summaries)
+            if drawn is not None:
+                return drawn
+        elif self._thread is not None:
+            self._thread.join()
+        return write_plots(self._study, self._designs, summaries, self._directory, self._figure)
+
+    def _from_child(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path] | None:
+        try:
+            self._connection.send(dict(summaries) if map_axes(self._study) else None)
+            status, paths = self._connection.recv()
+        except (EOFError, OSError, BrokenPipeError):
+            status, paths = "failed", []
+        finally:
+            self._connection.close()
+            self._child.join()
+        return [Path(p) for p in paths] if status == "ok" else None
+
+    def close(self) -> None:
+        """Stop a child still drawing (the run failed or was interrupted)."""
+        if self._child is not None and self._child.is_alive():
+            self._child.terminate()
+            self._child.join()
+
+
+def forking_available() -> bool:
+    """Whether plots can be drawn in a forked process (Linux)."""
+    import multiprocessing
+    import sys
+
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _draw_in_child(
+    connection: Any, study: Study, designs: Sequence[DesignTask], directory: Path
+) -> None:
+    """The plot process: draw, then send ``("ok", paths)`` or ``("failed", [])``."""
+    import warnings
+
+    warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
+    try:
+        figure = empty_figure(study)
+        if connection.recv() != "begin":
+            return
+        directory.mkdir(parents=True, exist_ok=True)
+        paths = None if map_axes(study) else plot_curves(study, designs, directory, figure)
+        summaries = connection.recv()
+        if paths is None:
+            paths = plot_maps(study, summaries, directory, figure)
+        connection.send(("ok", [str(path) for path in paths]))
+    except Exception:  # the parent draws the plots itself, where the error surfaces
+        with contextlib.suppress(Exception):
+            connection.send(("failed", []))
+    finally:
+        connection.close()
 
 
 def empty_figure(study: Study) -> Any:
@@ -262,7 +345,7 @@ def write_plots(
 ) -> list[Path]:
     """Maps for grids, curves for list and random studies; returns the files written.
 
-    ``figure``: the study's :func:`empty_figure`, if one was prepared (:class:`PlotPreparation`).
+    ``figure``: the study's :func:`empty_figure`, if one was prepared (:class:`PlotWorker`).
     """
     directory.mkdir(parents=True, exist_ok=True)
     if map_axes(study) is not None:

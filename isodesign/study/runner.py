@@ -26,7 +26,7 @@ from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
-from isodesign.study.plots import PlotPreparation, write_plots
+from isodesign.study.plots import PlotWorker
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
@@ -184,7 +184,6 @@ def run_study(
     """
     check_backend_options(backend, workers, scheduler)
     previous = claim_output_folder(study.name, Path(out_dir), force=force)
-    prepared_plots = PlotPreparation(study) if study.spec.output.plots else None
     timings: dict[str, float] = {}
     began = time.perf_counter()
     sizing = _size(study)
@@ -199,72 +198,81 @@ def run_study(
         (study.study_hash + "".join(d.fingerprint for d in designs)).encode()
     ).hexdigest()[:16]
 
-    # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
-    # the output directory is touched
-    runner = make_backend(backend, workers, scheduler)
     out = Path(out_dir)
-    stage = time.perf_counter()
+    # the plots start before the backend, whose threads a fork must not copy, and write
+    # nothing until it has started
+    plotter = PlotWorker(study, designs, out / "plots") if study.spec.output.plots else None
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        store = ChunkStore(out, run_key)
-        tasks = plan_tasks(study, tuple(designs))
-        resumed, compute = _run_chunks(
-            runner, store, tasks, store.prepare(resume=resume), progress, after_chunk
+        # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
+        # the output directory is touched
+        runner = make_backend(backend, workers, scheduler)
+        if plotter is not None:
+            plotter.begin()
+        stage = time.perf_counter()
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            store = ChunkStore(out, run_key)
+            tasks = plan_tasks(study, tuple(designs))
+            resumed, compute = _run_chunks(
+                runner, store, tasks, store.prepare(resume=resume), progress, after_chunk
+            )
+        finally:
+            runner.close()
+        timings["evaluate"] = time.perf_counter() - stage
+        timings["chunk_compute_summed"] = compute
+
+        stage = time.perf_counter()
+        indices = [t.index for t in tasks]
+        files = _merge_tables(study, store, variants, indices, out)
+        summaries = {name: store.summary(indices, name) for name in variants}
+        timings["merge"] = time.perf_counter() - stage
+        if sizing is not None:
+            from isodesign.sizing.table import write_sizing_tables
+
+            files.update(write_sizing_tables(sizing, out))
+        requirements = None
+        if study.spec.requirements is not None:
+            requirements = check_requirements(
+                study.spec.requirements, summaries, _why_absent(study, sizing)
+            )
+
+        stage = time.perf_counter()
+        plots = plotter.finish(summaries) if plotter is not None else []
+        timings["plots"] = time.perf_counter() - stage
+
+        files["normalised_study"] = out / "study.normalised.yaml"
+        atomic_write_text(
+            files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True)
         )
+        files["report"] = out / "report.md"
+        files["manifest"] = out / "run.json"
+        timings["total"] = time.perf_counter() - began
+        result = StudyResult(
+            out_dir=out,
+            study_hash=study.study_hash,
+            files=files,
+            plots=tuple(plots),
+            requirements=requirements,
+            sizing=sizing,
+            chunks=len(tasks),
+            chunks_resumed=resumed,
+            status_counts=_status_counts(summaries),
+            timings=timings,
+            headline=tuple(headline_rows(summaries, study)),
+        )
+        write_report(files["report"], study, result, summaries)
+        write_manifest(
+            files["manifest"],
+            study,
+            result,
+            backend=backend,
+            workers=runner.workers,
+            scheduler=runner.address,
+            command=command,
+        )
+        store.discard()
+        remove_stale(previous, {*files.values(), *plots})
+        return result
     finally:
-        runner.close()
-    timings["evaluate"] = time.perf_counter() - stage
-    timings["chunk_compute_summed"] = compute
-
-    stage = time.perf_counter()
-    indices = [t.index for t in tasks]
-    files = _merge_tables(study, store, variants, indices, out)
-    summaries = {name: store.summary(indices, name) for name in variants}
-    timings["merge"] = time.perf_counter() - stage
-    if sizing is not None:
-        from isodesign.sizing.table import write_sizing_tables
-
-        files.update(write_sizing_tables(sizing, out))
-    requirements = None
-    if study.spec.requirements is not None:
-        requirements = check_requirements(
-            study.spec.requirements, summaries, _why_absent(study, sizing)
-        )
-
-    stage = time.perf_counter()
-    plots: list[Path] = []
-    if prepared_plots is not None:
-        plots = write_plots(study, designs, summaries, out / "plots", prepared_plots.figure())
-    timings["plots"] = time.perf_counter() - stage
-
-    files["normalised_study"] = out / "study.normalised.yaml"
-    atomic_write_text(files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True))
-    files["report"] = out / "report.md"
-    files["manifest"] = out / "run.json"
-    timings["total"] = time.perf_counter() - began
-    result = StudyResult(
-        out_dir=out,
-        study_hash=study.study_hash,
-        files=files,
-        plots=tuple(plots),
-        requirements=requirements,
-        sizing=sizing,
-        chunks=len(tasks),
-        chunks_resumed=resumed,
-        status_counts=_status_counts(summaries),
-        timings=timings,
-        headline=tuple(headline_rows(summaries, study)),
-    )
-    write_report(files["report"], study, result, summaries)
-    write_manifest(
-        files["manifest"],
-        study,
-        result,
-        backend=backend,
-        workers=runner.workers,
-        scheduler=runner.address,
-        command=command,
-    )
-    store.discard()
-    remove_stale(previous, {*files.values(), *plots})
-    return result
+        if plotter is not None:
+            plotter.close()

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from matplotlib.contour import ContourSet
 from robot_support import ur10_robot_file
-from study_support import GRID_STUDY, write_study
+from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.study.loader import load_study
 from isodesign.study.map_figure import BLANK_KINDS, MapFigure
@@ -176,6 +176,7 @@ def test_a_quantity_the_task_lacks_is_said_not_defined(tmp_path, monkeypatch):
 
     plots_empty_figure = plots.empty_figure
     monkeypatch.setattr(plots, "empty_figure", recorded)
+    monkeypatch.setattr(plots, "forking_available", lambda: False)  # the figure made here
     # variants are drawn in name order on one figure: "position" last
     variants = {"full": [1] * 6, "position": {"scale": [1] * 6, "task": ["vx", "vy", "vz"]}}
     study = load_study(write_study(tmp_path, GRID_STUDY, variants=variants))
@@ -264,6 +265,9 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
         label_piece(axes, x, y, joint)
 
     monkeypatch.setattr(curve_plots, "_label_piece", recorded)
+    from isodesign.study import plots
+
+    monkeypatch.setattr(plots, "forking_available", lambda: False)  # drawn here, recorded
     result = run_study(load_study(write_study(tmp_path, study)), tmp_path / "out")
     assert [p.name for p in result.plots] == ["curves_config0.png"]
     rows = _rows(tmp_path / "out")
@@ -272,3 +276,32 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
     assert any("+" in label for label in labels) and labels <= set(drawn)
     assert curve_plots.joint_colour("1+2") == curve_plots.joint_colour("1+2")
     assert curve_plots.joint_colour("2") == curve_plots.joint_colour(2)
+
+
+@pytest.mark.parametrize("study_text", ["grid", "list"])
+def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
+    tmp_path, monkeypatch, study_text
+):
+    from isodesign.study import plots
+
+    source = GRID_STUDY if study_text == "grid" else LIST_STUDY
+    study = load_study(write_study(tmp_path, source))
+    assert plots.forking_available()
+    forked = run_study(study, tmp_path / "forked")
+    monkeypatch.setattr(plots, "forking_available", lambda: False)
+    here = run_study(study, tmp_path / "here")
+    assert forked.plots and [p.name for p in forked.plots] == [p.name for p in here.plots]
+    for mine, theirs in zip(forked.plots, here.plots, strict=True):
+        assert mine.read_bytes() == theirs.read_bytes()
+
+
+def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):
+    from isodesign.study import plots
+
+    def broken(connection, *args):
+        connection.send(("failed", []))
+        connection.close()
+
+    monkeypatch.setattr(plots, "_draw_in_child", broken)
+    result = run_study(load_study(write_study(tmp_path, LIST_STUDY)), tmp_path / "out")
+    assert result.plots and all(p.stat().st_size > 0 for p in result.plots)
