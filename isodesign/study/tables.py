@@ -1,8 +1,10 @@
 """Result tables (columns: :mod:`isodesign.analysis.columns`): chunk files, the streaming merge.
 
-Every file is written atomically (:mod:`isodesign.atomic`). Chunk results live
-in ``DIR/.chunks/<run key>/chunk-NNNNNN.npz`` until the merge, which streams them per
-variant in chunk order into the final CSV.
+Every file is written atomically (:mod:`isodesign.atomic`). Chunk results live in
+``DIR/.chunks/<run key>/`` until the merge: ``chunk-NNNNNN.rows``, the chunk's CSV rows as
+they are written, then ``chunk-NNNNNN.npz``, its numeric summaries and where each table's
+rows of each variant lie in the rows file (a chunk is finished when its ``.npz`` exists). The
+merge copies the rows per variant in chunk order into the final CSV, with no decoding.
 """
 
 from __future__ import annotations
@@ -58,13 +60,19 @@ class ChunkStore:
     def path(self, index: int) -> Path:
         return self.directory / f"chunk-{index:06d}.npz"
 
+    def rows_path(self, index: int) -> Path:
+        return self.directory / f"chunk-{index:06d}.rows"
+
     def write(self, result: ChunkResult) -> None:
-        """Store one chunk atomically."""
+        """Store one chunk atomically: its rows, then its summaries and the rows' layout."""
         arrays: dict[str, NDArray[Any]] = {}
-        for variant, rows in result.isotropy_rows.items():
-            arrays[f"iso__{variant}"] = np.frombuffer(rows, dtype=np.uint8)
-        for variant, rows in result.ab_curve_rows.items():
-            arrays[f"ab__{variant}"] = np.frombuffer(rows, dtype=np.uint8)
+        with atomic_file(self.rows_path(result.index)) as stream:
+            offset = 0
+            for table, tables in (("iso", result.isotropy_rows), ("ab", result.ab_curve_rows)):
+                for variant, rows in tables.items():
+                    stream.write(rows)
+                    arrays[f"{table}__{variant}"] = np.array([offset, offset + len(rows)])
+                    offset += len(rows)
         for variant, columns in result.summary.items():
             for column, values in columns.items():
                 arrays[f"sum__{variant}__{column}"] = values
@@ -75,7 +83,12 @@ class ChunkStore:
         """The CSV rows of ``table`` (``iso`` or ``ab``) for one variant of one chunk."""
         with np.load(self.path(index)) as data:
             key = f"{table}__{variant}"
-            return data[key].tobytes() if key in data.files else b""
+            if key not in data.files:
+                return b""
+            start, stop = (int(x) for x in data[key])
+        with open(self.rows_path(index), "rb") as stream:
+            stream.seek(start)
+            return stream.read(stop - start)
 
     def summary(self, indices: Sequence[int], variant: str) -> dict[str, NDArray[Any]]:
         """The numeric columns of one variant over the chunks ``indices``, concatenated."""
