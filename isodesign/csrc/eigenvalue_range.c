@@ -151,30 +151,55 @@ static inline __attribute__((always_inline)) void iso_range_group(const double* 
 
 #define ISO_BOUND_MARGIN 1e-12 /* relative to the largest absolute row sum */
 
+/* The Rayleigh quotient x^T w x / x^T x of the symmetric n x n w for x = column k of w
+   (one step of the power iteration from the unit vector e_k); NAN for a zero column. */
+static inline __attribute__((always_inline)) double iso_rayleigh(int n, const double* w, int k) {
+  double top = 0.0, bottom = 0.0;
+  int a, c;
+  for (a = 0; a < n; ++a) {
+    double row = 0.0;
+    for (c = 0; c < n; ++c) row += w[a * n + c] * w[c * n + k];
+    top += w[a * n + k] * row;
+    bottom += w[a * n + k] * w[a * n + k];
+  }
+  return bottom > 0.0 ? top / bottom : NAN;
+}
+
 /* Bounds on the extreme eigenvalues of the symmetric n x n matrix m (lower triangle read),
    weighted to m[a][b] * (scale[a] * scale[b]) first unless scale is NULL: b[0] <= lambda_min
-   <= b[1] and b[2] <= lambda_max <= b[3], from Gershgorin's discs (outer bounds) and the
-   diagonal (inner bounds: Rayleigh quotients of the unit vectors). Each is widened by
-   ISO_BOUND_MARGIN times the largest absolute row sum, a norm of m: thousands of times the
-   error of the eigenvalues computed by the QL iteration, so they lie inside the bounds too.
-   NaN for a matrix with a non-finite entry. */
+   <= b[1] and b[2] <= lambda_max <= b[3]. The outer bounds are Gershgorin's discs; the inner
+   ones are Rayleigh quotients, which lie between the extremes: those of the unit vectors (the
+   diagonal) and of the columns with the largest and the smallest diagonal entry. Wolkowicz and
+   Styan's bounds from the mean and the spread of the eigenvalues (trace and |m - mean I|_F)
+   tighten both (Linear Algebra Appl. 29, 1980, 471-506). Each is
+   widened by ISO_BOUND_MARGIN times the largest absolute row sum, a norm of m: thousands of
+   times the rounding of the quotients and of the QL iteration, so the eigenvalues it computes
+   lie inside too. NaN for a matrix with a non-finite entry. */
 static inline __attribute__((always_inline)) void iso_eigen_bounds(const double* m, int n,
                                                                    const double* scale,
                                                                    double* b) {
+  double w[n * n];
   double lowest_outer = INFINITY, lowest_inner = INFINITY;
   double highest_outer = -INFINITY, highest_inner = -INFINITY, norm = 0.0, total = 0.0, margin;
-  int a, c;
-  for (a = 0; a < n; ++a) {
-    double diagonal = m[a * n + a] * (scale ? scale[a] * scale[a] : 1.0), radius = 0.0;
-    for (c = 0; c < n; ++c) {
-      double x;
-      if (c == a) continue;
-      x = a > c ? m[a * n + c] : m[c * n + a];
-      radius += fabs(scale ? x * (scale[a] * scale[c]) : x);
+  int a, c, largest = 0, smallest = 0;
+  for (a = 0; a < n; ++a)
+    for (c = 0; c <= a; ++c) {
+      double x = scale ? m[a * n + c] * (scale[a] * scale[c]) : m[a * n + c];
+      w[a * n + c] = w[c * n + a] = x;
     }
+  for (a = 0; a < n; ++a) {
+    double diagonal = w[a * n + a], radius = 0.0;
+    for (c = 0; c < n; ++c)
+      if (c != a) radius += fabs(w[a * n + c]);
     if (diagonal - radius < lowest_outer) lowest_outer = diagonal - radius;
-    if (diagonal < lowest_inner) lowest_inner = diagonal;
-    if (diagonal > highest_inner) highest_inner = diagonal;
+    if (diagonal < lowest_inner) {
+      lowest_inner = diagonal;
+      smallest = a;
+    }
+    if (diagonal > highest_inner) {
+      highest_inner = diagonal;
+      largest = a;
+    }
     if (diagonal + radius > highest_outer) highest_outer = diagonal + radius;
     if (fabs(diagonal) + radius > norm) norm = fabs(diagonal) + radius;
     total += diagonal + radius; /* NaN or infinite with any entry */
@@ -182,6 +207,26 @@ static inline __attribute__((always_inline)) void iso_eigen_bounds(const double*
   if (!isfinite(total)) {
     b[0] = b[1] = b[2] = b[3] = NAN;
     return;
+  }
+  for (a = 0; a < 2; ++a) {
+    double quotient = iso_rayleigh(n, w, a ? smallest : largest);
+    if (quotient < lowest_inner) lowest_inner = quotient; /* false for NAN */
+    if (quotient > highest_inner) highest_inner = quotient;
+  }
+  if (n > 1) { /* Wolkowicz and Styan's bounds from the mean and spread of the eigenvalues */
+    double mean = 0.0, spread = 0.0, root = sqrt(n - 1.0);
+    for (a = 0; a < n; ++a) mean += w[a * n + a];
+    mean /= n;
+    for (a = 0; a < n; ++a)
+      for (c = 0; c < n; ++c) {
+        double x = w[a * n + c] - (a == c ? mean : 0.0);
+        spread += x * x;
+      }
+    spread = sqrt(spread / n);
+    if (mean - spread * root > lowest_outer) lowest_outer = mean - spread * root;
+    if (mean - spread / root < lowest_inner) lowest_inner = mean - spread / root;
+    if (mean + spread / root > highest_inner) highest_inner = mean + spread / root;
+    if (mean + spread * root < highest_outer) highest_outer = mean + spread * root;
   }
   margin = ISO_BOUND_MARGIN * norm;
   b[0] = lowest_outer - margin;

@@ -148,8 +148,9 @@ def eigenvalue_bounds(
     """Cheap bounds on the extreme eigenvalues of a stack of symmetric matrices.
 
     ``b[..., 0] <= lambda_min <= b[..., 1]`` and ``b[..., 2] <= lambda_max <= b[..., 3]``: the
-    outer bounds from Gershgorin's discs, the inner ones from the diagonal (Rayleigh quotients
-    of the unit vectors), each widened by :data:`BOUND_MARGIN` times the largest absolute row
+    outer bounds from Gershgorin's discs, the inner ones from Rayleigh quotients (of the unit
+    vectors, and of the columns with the largest and smallest diagonal entry), both tightened
+    by Wolkowicz and Styan's bounds from the eigenvalues' mean and spread, each widened by :data:`BOUND_MARGIN` times the largest absolute row
     sum, far beyond the rounding of :func:`eigenvalue_range`, so its computed values lie inside
     too. Only the lower triangle is read; NaN for a matrix with a non-finite entry.
 
@@ -182,25 +183,45 @@ def eigenvalue_bounds(
 
 
 def _numpy_bounds(stack: FloatArray, weights: FloatArray | None) -> FloatArray:
-    lower = np.tril(stack)
-    symmetric = lower + np.swapaxes(np.tril(stack, -1), -1, -2)
+    symmetric = np.tril(stack) + np.swapaxes(np.tril(stack, -1), -1, -2)
     if weights is not None:
         symmetric = symmetric * (weights[:, None] * weights[None, :])
     diagonal = np.diagonal(symmetric, axis1=-2, axis2=-1)
     radius = np.abs(symmetric).sum(axis=-1) - np.abs(diagonal)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        quotients = [
+            _rayleigh(symmetric, pick(diagonal, axis=-1)) for pick in (np.argmax, np.argmin)
+        ]
         margin = BOUND_MARGIN * (np.abs(diagonal) + radius).max(axis=-1, initial=0.0)
+        size = stack.shape[-1]
+        mean = diagonal.mean(axis=-1) if size else np.zeros(stack.shape[:-2])
+        centred = symmetric - mean[..., None, None] * np.eye(size)
+        spread = np.sqrt((centred**2).sum(axis=(-2, -1)) / max(size, 1))
+        root = np.sqrt(max(size - 1.0, 1.0))
+        near, far = (
+            (mean + spread / root, mean - spread / root),
+            (mean + spread * root, mean - spread * root),
+        )
         bounds = np.stack(
             [
-                (diagonal - radius).min(axis=-1, initial=np.inf) - margin,
-                diagonal.min(axis=-1, initial=np.inf) + margin,
-                diagonal.max(axis=-1, initial=-np.inf) - margin,
-                (diagonal + radius).max(axis=-1, initial=-np.inf) + margin,
+                np.fmax((diagonal - radius).min(axis=-1, initial=np.inf), far[1]) - margin,
+                np.fmin.reduce([diagonal.min(axis=-1, initial=np.inf), *quotients, near[1]])
+                + margin,
+                np.fmax.reduce([diagonal.max(axis=-1, initial=-np.inf), *quotients, near[0]])
+                - margin,
+                np.fmin((diagonal + radius).max(axis=-1, initial=-np.inf), far[0]) + margin,
             ],
             axis=-1,
         )
     bounds[~np.isfinite(margin)] = np.nan
     return bounds
+
+
+def _rayleigh(matrices: FloatArray, column: NDArray[np.intp]) -> FloatArray:
+    """``x^T A x / x^T x`` for ``x`` the ``column``-th column of each symmetric ``A`` (NaN if 0)."""
+    x = np.take_along_axis(matrices, column[..., None, None], axis=-1)[..., 0]
+    product = np.einsum("...ab,...b->...a", matrices, x)
+    return np.einsum("...a,...a->...", x, product) / np.einsum("...a,...a->...", x, x)
 
 
 def singular_value_range(
