@@ -26,19 +26,19 @@ import warnings
 import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import casadi as ca
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
-from isodesign.dynamics.operational import operational_terms
-from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
-from isodesign.dynamics.symbolic import (
+from isodesign.dynamics.layout import (
     OPERATIONAL_DOF,
-    build_symbolic_model,
+    joint_space_sizes,
     split_joint_space,
     structure_key,
 )
+from isodesign.dynamics.operational import operational_terms
+from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, OperationalTerms
 from isodesign.errors import ConfigError, ModelError
 from isodesign.native import (
@@ -48,6 +48,9 @@ from isodesign.native import (
     default_threads,
     ensure_library,
 )
+
+if TYPE_CHECKING:
+    import casadi as ca
 
 CHUNK = 4096
 """Configurations per mapped call of the fallback: bounds the working memory (about 17 MB for
@@ -62,6 +65,10 @@ def library_key(robot: RobotDescription, compiler_path: str) -> str:
 
 def _translation_unit(robot: RobotDescription) -> dict[str, str]:
     """The generated ``joint_space`` followed by the driver, as one translation unit."""
+    import casadi as ca
+
+    from isodesign.dynamics.symbolic import build_symbolic_model
+
     function = build_symbolic_model(robot).joint_space
     with tempfile.TemporaryDirectory(prefix="isodesign-codegen-") as build:
         generator = ca.CodeGenerator("joint_space.c", {"with_header": False})
@@ -98,28 +105,44 @@ class _WarnOnce:
 warn_fallback = _WarnOnce()
 
 
-def load_joint_space(robot: RobotDescription) -> tuple[ca.Function, Path | None]:
-    """The compiled ``joint_space`` function (compiling it on a cache miss) and its library.
+def compiled_library(robot: RobotDescription) -> Path | None:
+    """The shared library of ``robot``'s ``joint_space`` and its driver, compiled on a cache miss.
 
-    Falls back, with one warning per process, to the interpreted function when no C compiler
-    is found or compilation fails; the library path is then None.
+    None, with one warning per process that the interpreted function is used instead, when no C
+    compiler is found or compilation fails.
     """
     path = compiler()
     if path is None:
         warn_fallback("no C compiler found (set CC or install gcc)")
-        return build_symbolic_model(robot).joint_space, None
+        return None
     target = cache_directory() / f"joint_space_{library_key(robot, path)}.so"
     try:
-        library = ensure_library(target, lambda: _translation_unit(robot), path)
+        return ensure_library(target, lambda: _translation_unit(robot), path)
     except (ModelError, OSError) as error:
         warn_fallback(str(error))
-        return build_symbolic_model(robot).joint_space, None
+        return None
+
+
+def load_joint_space(robot: RobotDescription) -> tuple[ca.Function, Path | None]:
+    """The compiled ``joint_space`` function and its library (:func:`compiled_library`), or the
+    interpreted function and None."""
+    library = compiled_library(robot)
+    if library is None:
+        return interpreted_function(robot), None
     return external_function(library), library
+
+
+def interpreted_function(robot: RobotDescription) -> ca.Function:
+    from isodesign.dynamics.symbolic import build_symbolic_model
+
+    return build_symbolic_model(robot).joint_space
 
 
 @functools.cache
 def external_function(library: Path) -> ca.Function:
     """The ``joint_space`` of a compiled library, loaded once per process."""
+    import casadi as ca
+
     return ca.external("joint_space", str(library))
 
 
@@ -156,14 +179,15 @@ class CompiledModel:
 
     Attributes:
         robot: The robot whose nominal ``p`` is used when none is given.
-        function: ``joint_space`` (compiled, or interpreted as the fallback).
+        given_function: ``joint_space`` (compiled, or interpreted as the fallback); None to
+            load it from ``library`` when first needed (the driver does not need it).
         library: The shared library loaded, or None for the interpreted fallback.
         chunk: Configurations per mapped call of the fallback.
         threads: Threads per call.
     """
 
     robot: RobotDescription
-    function: ca.Function
+    given_function: ca.Function | None
     library: Path | None
     chunk: int = CHUNK
     threads: int = field(default_factory=default_threads)
@@ -183,9 +207,18 @@ class CompiledModel:
         return self.library is not None
 
     @property
+    def function(self) -> ca.Function:
+        """The CasADi ``joint_space`` (from the library when compiled)."""
+        if self.given_function is not None:
+            return self.given_function
+        if self.library is None:
+            raise ModelError(f"no joint_space function for {self.robot.name!r}")
+        return external_function(self.library)
+
+    @property
     def size(self) -> int:
         """Length K of one flat ``joint_space`` output."""
-        return int(self.function.sparsity_out(0).nnz())
+        return sum(joint_space_sizes(self.robot.dof))
 
     def _parameters(self, p: FloatArray | None) -> FloatArray:
         return self._nominal if p is None else DesignParameters(self.robot.dof).check(p)
@@ -378,7 +411,8 @@ class _Registry:
         if model is None:
             key = robot.fingerprint()
             if key not in self._by_fingerprint:
-                function, library = load_joint_space(robot)
+                library = compiled_library(robot)
+                function = None if library is not None else interpreted_function(robot)
                 self._by_fingerprint[key] = CompiledModel(robot, function, library)
             model = self._by_identity[robot] = self._by_fingerprint[key]
         return model

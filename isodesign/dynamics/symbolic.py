@@ -22,17 +22,17 @@ is a constant of the graph and is named by :func:`structure_key`.
 
 from __future__ import annotations
 
-import functools
-import hashlib
-import json
 import weakref
 from dataclasses import dataclass
-from pathlib import Path
 
 import casadi as ca
-import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.dynamics.layout import (
+    OPERATIONAL_DOF,
+    payload_inertia,
+    structure_key,
+)
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.spatial import (
     Frame,
@@ -43,56 +43,7 @@ from isodesign.dynamics.spatial import (
     motion_cross,
     motion_dot,
 )
-from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.errors import ModelError
-
-MODEL_FORMAT = "isodesign-dynamics-2"
-"""Names the graph layout (part of the compiled-code cache key, with the builders' source)."""
-
-
-@functools.cache
-def _builder_source_hash() -> str:
-    """Hash of the modules that build the graph, so editing them invalidates compiled code."""
-    digest = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        if path.name in ("symbolic.py", "spatial.py", "parameters.py"):
-            digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
-
-
-OPERATIONAL_DOF = 6
-
-
-def _payload_inertia(robot: RobotDescription) -> FloatArray:
-    """Payload inertia about its COM in the last joint frame [kg*m^2] (zero without payload)."""
-    if robot.payload is None:
-        return np.zeros((3, 3))
-    rotation = robot.joints[-1].link_frame[:3, :3]
-    return rotation @ robot.payload.inertia @ rotation.T
-
-
-def structure_key(robot: RobotDescription) -> str:
-    """A hash of everything the symbolic graph holds as constants (not ``p``, not the bounds)."""
-    data = {
-        "format": MODEL_FORMAT,
-        "builders": _builder_source_hash(),
-        "casadi": ca.__version__,
-        "gravity": robot.gravity.tolist(),
-        "tool": robot.tool_in_joint_frame.tolist(),
-        "payload_inertia": _payload_inertia(robot).tolist(),
-        "joints": [
-            {
-                "kind": j.kind,
-                "placement": j.placement.tolist(),
-                "axis": j.axis.tolist(),
-                "com": j.inertial.com.tolist(),
-                "inertia": j.inertial.inertia.tolist(),
-            }
-            for j in robot.joints
-        ],
-    }
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 def _row_major(x: ca.SX) -> ca.SX:
@@ -142,7 +93,7 @@ def _build_graph(robot: RobotDescription) -> _Graph:
         )
         if i == n - 1:
             body = body + RigidInertia.from_body(
-                payload_mass, tool, constant(_payload_inertia(robot)), f.rotation
+                payload_mass, tool, constant(payload_inertia(robot)), f.rotation
             )
         bodies.append(body)
 
@@ -299,27 +250,6 @@ class SymbolicModel:
     @property
     def dof(self) -> int:
         return self.robot.dof
-
-
-def joint_space_sizes(n: int) -> tuple[int, int, int, int, int]:
-    """Lengths of the A, J, g, Gamma, H blocks of the flat ``joint_space`` output."""
-    return n * n, OPERATIONAL_DOF * n, n, n**3, OPERATIONAL_DOF * n * n
-
-
-def split_joint_space(q: FloatArray, flat: FloatArray) -> JointSpaceTerms:
-    """Unpack an (N, K) array of flat ``joint_space`` outputs into :class:`JointSpaceTerms`."""
-    count, n = q.shape
-    sizes = joint_space_sizes(n)
-    edges = np.cumsum((0, *sizes))
-    blocks = [flat[:, edges[b] : edges[b + 1]] for b in range(len(sizes))]
-    return JointSpaceTerms(
-        q=q,
-        mass_matrix=blocks[0].reshape(count, n, n),
-        jacobian=blocks[1].reshape(count, OPERATIONAL_DOF, n),
-        gravity=blocks[2].reshape(count, n),
-        christoffel=blocks[3].reshape(count, n, n, n),
-        jacobian_hessian=blocks[4].reshape(count, OPERATIONAL_DOF, n, n),
-    )
 
 
 _FUNCTIONS: dict[str, dict[str, ca.Function]] = {}

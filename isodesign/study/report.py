@@ -25,6 +25,16 @@ def _number(value: float) -> str:
     return "n/a" if value != value else ("inf" if np.isinf(value) else f"{value:.4g}")
 
 
+def finite_median(values: NDArray[np.float64]) -> float:
+    """The median of finite ``values``, the number ``np.median`` gives, without the import of
+    ``numpy.ma`` that its NaN check makes (a few milliseconds of a short study)."""
+    middle = values.size // 2
+    if values.size % 2:
+        return float(np.partition(values, middle)[middle])
+    low, high = np.partition(values, (middle - 1, middle))[middle - 1 : middle + 1]
+    return float((low + high) / 2)
+
+
 def headline_rows(
     summaries: Mapping[str, Mapping[str, NDArray[Any]]], study: Study
 ) -> list[dict[str, Any]]:
@@ -50,7 +60,7 @@ def headline_rows(
                     "metric": metric,
                     "count": int(values.size),
                     "min": float(values.min()),
-                    "median": float(np.median(values)),
+                    "median": finite_median(values),
                     "max": float(values.max()),
                     "worst_config": int(ids[worst]),
                     "worst_joint": labels[int(columns[joint][ids[worst]])],

@@ -1,5 +1,6 @@
 """Commands that need no solver import none: ``--help``, ``validate``, and a study run without
-sizing or plots import neither cvxpy (nor Clarabel) nor, for a DH robot, pinocchio.
+sizing or plots import neither cvxpy (nor Clarabel) nor, for a DH robot, pinocchio, nor, once
+the robot's compiled dynamics are in the cache, CasADi.
 
 Each command runs in a fresh interpreter, which then reports the heavy packages it has loaded.
 """
@@ -75,3 +76,14 @@ def test_a_study_without_sizing_or_plots_imports_no_solver(tmp_path: Path) -> No
     code, loaded = _loaded_after(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 0 and (tmp_path / "out" / "isotropy.csv").exists()
     assert not loaded & set(SOLVERS)
+
+
+def test_a_study_of_a_compiled_robot_imports_no_casadi(tmp_path: Path) -> None:
+    study = yaml.safe_load((REPO / "studies" / "ci_smoke.yaml").read_text())
+    study["output"] = {"plots": False}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(study))
+    argv = ["run", str(path), "--out", str(tmp_path / "out"), "--force"]
+    _loaded_after(argv, tmp_path)  # compiles the dynamics if they are not cached yet
+    code, loaded = _loaded_after(argv, tmp_path)
+    assert code == 0 and "casadi" not in loaded and "pydantic" in loaded

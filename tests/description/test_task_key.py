@@ -12,7 +12,7 @@ from description_support import two_link_robot, write_yaml
 from isodesign.cli.app import main
 from isodesign.description import RobotDescription, load_robot
 from isodesign.description.task import Task
-from isodesign.dynamics.symbolic import structure_key
+from isodesign.dynamics.layout import structure_key
 from isodesign.errors import ConfigError
 from isodesign.study.loader import load_study
 

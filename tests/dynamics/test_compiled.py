@@ -19,9 +19,10 @@ from isodesign.dynamics.compiled import (
     library_key,
     load_joint_space,
 )
+from isodesign.dynamics.layout import split_joint_space
 from isodesign.dynamics.operational import operational_terms
 from isodesign.dynamics.spectra import eigenvalue_bounds
-from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
+from isodesign.dynamics.symbolic import build_symbolic_model
 from isodesign.errors import ConfigError, ModelError
 
 EXACT = 1e-12

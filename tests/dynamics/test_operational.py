@@ -7,8 +7,9 @@ import pytest
 from robot_support import SEED
 
 from isodesign.description.robot import RobotDescription
+from isodesign.dynamics.layout import split_joint_space
 from isodesign.dynamics.operational import operational_terms, task_inverse
-from isodesign.dynamics.symbolic import build_symbolic_model, split_joint_space
+from isodesign.dynamics.symbolic import build_symbolic_model
 from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.errors import ModelError
 

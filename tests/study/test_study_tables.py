@@ -82,3 +82,13 @@ def test_store_discards_without_resume_or_other_key(tmp_path: Path) -> None:
     store2 = ChunkStore(tmp_path, "key2")
     store2.discard()
     assert not (tmp_path / CHUNK_DIR).exists()
+
+
+@pytest.mark.parametrize("size", [1, 2, 3, 4, 5, 10, 11, 1000, 1001])
+def test_the_headline_median_is_numpys(size: int) -> None:
+    from isodesign.study.report import finite_median
+
+    rng = np.random.default_rng(size)
+    for _ in range(20):
+        values = rng.normal(size=size) * 10 ** rng.uniform(-5, 5)
+        assert finite_median(values) == float(np.median(values))
