@@ -151,21 +151,14 @@ def _relative_difference(fast: np.ndarray, reference: np.ndarray) -> float:
 
 
 def _run_path(robot: RobotDescription, q: np.ndarray) -> tuple[float, float]:
-    """Configurations/s and CPU s per configuration of the analysis as a study chunk runs it:
-    bounds on the velocity forms' eigenvalues from the driver in the same pass, then the
-    eigenvalues that decide e_max."""
-    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
-    from isodesign.analysis.isotropy import deciding_velocity_extremes, isotropy_from_normalised
-    from isodesign.analysis.normalise import normalise
+    """Configurations/s and CPU s per configuration of the batched analysis a study runs
+    (``isotropy_of_variants``: bounds on the velocity forms' eigenvalues from the driver in
+    the same pass, then only the eigenvalues that decide e_max)."""
+    from isodesign.analysis.isotropy import isotropy_of_variants
 
-    def run_path() -> object:
-        faces, bounds = evaluate_faces_and_form_bounds(robot, q, None)
-        norm = normalise(faces, robot.torque_lower, robot.torque_upper)
-        extremes = deciding_velocity_extremes([norm], None, bounds)
-        return isotropy_from_normalised(norm, form_extremes=extremes)
-
+    bounds = [(robot.torque_lower, robot.torque_upper)]
     cpu_began = time.process_time()
-    elapsed, _ = _best(run_path)
+    elapsed, _ = _best(lambda: isotropy_of_variants(robot, q, bounds))
     return q.shape[0] / elapsed, (time.process_time() - cpu_began) / REPEATS / q.shape[0]
 
 

@@ -24,6 +24,7 @@ _EXPORTS = {
     "analyse_configuration": "configuration",
     "IsotropyBatch": "isotropy",
     "isotropy_from_normalised": "isotropy",
+    "isotropy_of_variants": "isotropy",
     "ManipulabilityBatch": "manipulability",
     "dynamic_manipulability": "manipulability",
     "NormalisedTerms": "normalise",

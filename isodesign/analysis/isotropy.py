@@ -35,6 +35,7 @@ from isodesign.analysis.faces import (
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.status import Status
 from isodesign.arrays import FloatArray, IntArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import OperationalTerms
 
@@ -302,3 +303,28 @@ def isotropy(
     return isotropy_from_normalised(
         normalise(op, lower, upper), weights, form_extremes=form_extremes
     )
+
+
+def isotropy_of_variants(
+    robot: RobotDescription,
+    q: FloatArray,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    weights: FloatArray | None = None,
+) -> tuple[Faces, list[IsotropyBatch]]:
+    """The isotropy of ``robot`` at configurations ``q`` (N, n) [rad] under each pair of
+    torque bounds ``(lower, upper)`` [N*m], the batched analysis of a study.
+
+    The faces are evaluated once (with bounds on their velocity forms' eigenvalues from the
+    compiled driver, and the conditioning of J only where the singularity test needs it: NaN
+    elsewhere in ``Faces.jacobian_conditioning``) and the eigenvalues that can decide e_max
+    are solved once for all ``bounds`` (:func:`deciding_velocity_extremes`).
+
+    Returns:
+        The faces and, per pair of bounds, the :class:`IsotropyBatch`.
+    """
+    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
+
+    faces, form_bounds = evaluate_faces_and_form_bounds(robot, q, weights)
+    norms = [normalise(faces, lower, upper) for lower, upper in bounds]
+    extremes = deciding_velocity_extremes(norms, weights, form_bounds)
+    return faces, [isotropy_from_normalised(n, weights, form_extremes=extremes) for n in norms]

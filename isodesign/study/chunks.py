@@ -26,7 +26,7 @@ from isodesign.study.blocks import make_block
 from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
 
 if TYPE_CHECKING:
-    from isodesign.analysis.normalise import NormalisedTerms
+    from isodesign.analysis.isotropy import IsotropyBatch
 
 __all__ = ["STATUSES"]  # the numeric summaries store the index into it
 
@@ -107,23 +107,15 @@ def _robot(design: DesignTask) -> RobotDescription:
     return robot
 
 
-def _analyse_variant(
-    norm: NormalisedTerms | None,
-    inside: NDArray[np.intp],
-    count: int,
-    weights: NDArray[np.float64],
-    extremes: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+def _summary_columns(
+    result: IsotropyBatch | None, inside: NDArray[np.intp], count: int
 ) -> dict[str, NDArray[Any]]:
-    """Summary columns of one variant over a chunk of ``count`` rows (``inside`` analysed, with
-    the faces ``norm`` normalised under the variant's bounds); ``extremes``: the faces'
-    velocity-form extremes that decide e_max, shared by the variants of a design."""
-    from isodesign.analysis.isotropy import isotropy_from_normalised
-
+    """Summary columns of one variant over a chunk of ``count`` rows, ``result`` holding those
+    of the configurations ``inside`` the joint limits."""
     columns: dict[str, NDArray[Any]] = {k: np.full(count, np.nan) for k in SUMMARY_FLOATS}
     columns.update({k: np.zeros(count, dtype=np.int16) for k in SUMMARY_JOINTS})
     status = np.full(count, Status.OUT_OF_LIMITS.code, dtype=np.int8)
-    if norm is not None:
-        result = isotropy_from_normalised(norm, weights, form_extremes=extremes)
+    if result is not None:
         for k in (*SUMMARY_FLOATS, *SUMMARY_JOINTS):
             columns[k][inside] = getattr(result, k)
         labels = np.asarray(result.status)
@@ -175,9 +167,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.analysis.faces import evaluate_faces_and_form_bounds
-    from isodesign.analysis.isotropy import deciding_velocity_extremes
-    from isodesign.analysis.normalise import normalise
+    from isodesign.analysis.isotropy import isotropy_of_variants
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
@@ -193,19 +183,14 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     for design in task.designs:
         robot = _robot(design)
         bounds = [(np.asarray(lower), np.asarray(upper)) for _, lower, upper in design.variants]
-        norms: list[NormalisedTerms | None] = [None] * len(bounds)
-        extremes = None
+        op, results = None, [None] * len(bounds)
         if inside.size:
-            # the torque bounds scale the forms' eigenvalues, not their vectors: the extremes
-            # are computed once per design, where any variant's e_max may need them
-            op, form_bounds = evaluate_faces_and_form_bounds(robot, block.q[inside], weights)
-            norms = [normalise(op, lo, hi) for lo, hi in bounds]
-            extremes = deciding_velocity_extremes(norms, weights, form_bounds)
-        else:
-            op = None
+            # the torque bounds scale the forms' eigenvalues, not their vectors: the faces and
+            # the eigenvalues any variant's e_max may need are computed once per design
+            op, results = isotropy_of_variants(robot, block.q[inside], bounds, weights)
         labels = face_labels(robot)
-        for (name, _, _), (lo, hi), norm in zip(design.variants, bounds, norms, strict=True):
-            summary[name] = _analyse_variant(norm, inside, count, weights, extremes)
+        for (name, _, _), (lo, hi), result in zip(design.variants, bounds, results, strict=True):
+            summary[name] = _summary_columns(result, inside, count)
             isotropy_rows[name] = _isotropy_rows(
                 name, block.config_id, joint_values, summary[name], fmt, labels, robot.task
             )

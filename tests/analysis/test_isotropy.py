@@ -291,3 +291,27 @@ def test_the_deciding_extremes_give_e_max_of_the_exact_extremes_bit_for_bit(
         np.testing.assert_array_equal(fast.status, exact.status)
     # the bounds spare most eigen-solves for one variant, and many for four at once
     assert solved[0] < 0.5 * deciding[0].size and solved[1] < 0.85 * deciding[0].size
+
+
+def test_the_batched_analysis_of_variants_is_the_analysis_of_each(puma):
+    """isotropy_of_variants (the study's path: driver bounds, singularity test alone, shared
+    eigen-solves) gives every column of the analysis of each variant with every face's
+    eigenvalues solved, on exactly conditioned faces."""
+    from isodesign.analysis.faces import evaluate_faces
+    from isodesign.analysis.isotropy import isotropy_of_variants
+
+    rng = np.random.default_rng(31)
+    limits = puma.joint_limits
+    q = rng.uniform(limits[:, 0], limits[:, 1], size=(2000, puma.dof))
+    q[:3, 4] = 0.0
+    bounds = _random_bounds(puma, rng, 3)
+    weights = np.array([1.0, 1.0, 1.0, 0.5, 0.5, 0.5])
+    faces, batches = isotropy_of_variants(puma, q, bounds, weights)
+    exact_faces = evaluate_faces(puma, q)
+    np.testing.assert_array_equal(faces.singular, exact_faces.singular)
+    every_face = exact_faces.velocity_extremes(weights)
+    for (lower, upper), batch in zip(bounds, batches, strict=True):
+        norm = normalise(exact_faces, lower, upper)
+        expected = isotropy_from_normalised(norm, weights, form_extremes=every_face)
+        for name, column in expected.to_columns(units=False).items():
+            np.testing.assert_array_equal(batch.to_columns(units=False)[name], column)
