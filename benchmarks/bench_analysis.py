@@ -174,7 +174,9 @@ def main() -> None:
         robot = load_robot("puma560").with_tool(np.array([0.0, 0.0, 0.1524]))
     analyse = _analysis()
     model = compiled_model(robot)
-    print(f"PUMA 560, {os.cpu_count()} CPUs, compiled={model.compiled}, threads={model.threads}")
+    print(
+        f"PUMA 560, {os.cpu_count()} CPUs, compiled={model.compiled}, threads={model.call_threads}"
+    )
     evaluate_operational(robot, _configurations(robot, 1000))  # warm up
 
     if not args.no_sweep:
@@ -211,7 +213,7 @@ def main() -> None:
             f"(c) end-to-end analysis:  {fast_rate:,.0f} configs/s ({elapsed / count * 1e6:.2f} us)"
         )
         SUMMARY.append(
-            f"full analysis: {fast_rate:,.0f} configurations/s ({model.threads} threads), "
+            f"full analysis: {fast_rate:,.0f} configurations/s ({model.call_threads} threads), "
             f"CPU {cpu * 1e6:.2f} us/config (all threads; 2 / CPU = {2 / cpu:,.0f}/s)"
         )
         run_rate, run_cpu = _run_path(robot, q)

@@ -18,6 +18,7 @@ import platform
 import shutil
 import subprocess
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from importlib import resources
 from pathlib import Path
@@ -30,14 +31,33 @@ THREADS_ENV = "ISODESIGN_THREADS"
 COMPILER_FLAGS = ("-O3", "-fno-math-errno", "-shared", "-fPIC", "-pthread")
 
 
+_CALLER = threading.local()
+
+
 def default_threads() -> int:
-    """Threads per batched call: ``$ISODESIGN_THREADS``, else ``$OMP_NUM_THREADS`` (so worker
-    processes started with one BLAS thread also run the kernels on one), else up to 2 CPUs."""
+    """Threads per batched call: those set for the calling thread by :func:`threads_per_call`,
+    else ``$ISODESIGN_THREADS``, else ``$OMP_NUM_THREADS`` (so worker processes started with
+    one BLAS thread also run the kernels on one), else up to 2 CPUs."""
+    chosen = getattr(_CALLER, "threads", None)
+    if chosen is not None:
+        return int(chosen)
     for name in (THREADS_ENV, "OMP_NUM_THREADS"):
         value = os.environ.get(name, "")
         if value.strip().isdigit() and int(value) > 0:
             return int(value)
     return max(1, min(2, os.cpu_count() or 1))
+
+
+@contextlib.contextmanager
+def threads_per_call(count: int) -> Iterator[None]:
+    """Within the block, the calling thread's kernels run on ``count`` threads (for callers that
+    already run several batches side by side on threads)."""
+    previous = getattr(_CALLER, "threads", None)
+    _CALLER.threads = count
+    try:
+        yield
+    finally:
+        _CALLER.threads = previous
 
 
 def cache_directory() -> Path:

@@ -165,7 +165,14 @@ def run(
     out: Annotated[
         Path | None, typer.Option("--out", help="Output directory (default: results/NAME).")
     ] = None,
-    backend: Annotated[str, typer.Option("--backend", help="serial, process or dask.")] = "serial",
+    backend: Annotated[
+        str,
+        typer.Option(
+            "--backend",
+            help="threads (chunks side by side in this process), serial (one at a time), "
+            "process or dask.",
+        ),
+    ] = "threads",
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker count (default: the CPU count).")
     ] = None,

@@ -183,14 +183,14 @@ class CompiledModel:
             load it from ``library`` when first needed (the driver does not need it).
         library: The shared library loaded, or None for the interpreted fallback.
         chunk: Configurations per mapped call of the fallback.
-        threads: Threads per call.
+        threads: Threads per call (None: :func:`~isodesign.native.default_threads` at the call).
     """
 
     robot: RobotDescription
     given_function: ca.Function | None
     library: Path | None
     chunk: int = CHUNK
-    threads: int = field(default_factory=default_threads)
+    threads: int | None = None
     _maps: dict[int, tuple[object, object, FloatArray]] = field(default_factory=dict, repr=False)
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
     _batch: object | None = field(default=None, repr=False)
@@ -205,6 +205,11 @@ class CompiledModel:
     @property
     def compiled(self) -> bool:
         return self.library is not None
+
+    @property
+    def call_threads(self) -> int:
+        """Threads of the next call: ``threads``, else the caller's default."""
+        return self.threads if self.threads is not None else default_threads()
 
     @property
     def function(self) -> ca.Function:
@@ -227,7 +232,7 @@ class CompiledModel:
         if size not in self._maps:
             if len(self._maps) > 8:
                 self._maps.pop(next(iter(self._maps)))
-            buffer, run = self.function.map(size, "thread", self.threads).buffer()
+            buffer, run = self.function.map(size, "thread", self.call_threads).buffer()
             p = np.zeros((size, DesignParameters(self.robot.dof).size))
             buffer.set_arg(1, memoryview(p))
             self._maps[size] = (buffer, run, p)
@@ -253,7 +258,7 @@ class CompiledModel:
             tolerance,
             int(test_only),
             *map(_address, buffers),
-            self.threads,
+            self.call_threads,
         )
         if status != 0:
             raise ModelError(

@@ -1,4 +1,5 @@
-"""Where chunks run: in this process, in local worker processes, or on a Dask cluster.
+"""Where chunks run: in this process (side by side on threads, the default, or one at a time),
+in local worker processes, or on a Dask cluster.
 
 Each backend maps :func:`~isodesign.study.chunks.run_chunk` over tasks and yields results
 as they finish, keeping at most a few tasks per worker in flight so memory stays bounded.
@@ -17,7 +18,8 @@ from typing import Any, Protocol
 
 from isodesign.errors import ConfigError
 
-BACKENDS = ("serial", "process", "dask")
+BACKENDS = ("threads", "serial", "process", "dask")
+DEFAULT_BACKEND = "threads"
 CONNECT_TIMEOUT = "5s"
 """How long to wait for a Dask scheduler given by address."""
 IN_FLIGHT_PER_WORKER = 2
@@ -39,7 +41,7 @@ class Backend(Protocol):
 
 
 class SerialBackend:
-    """Everything in this process, in order."""
+    """Everything in this process, one chunk at a time (its kernels on threads)."""
 
     name = "serial"
 
@@ -53,6 +55,50 @@ class SerialBackend:
 
     def close(self) -> None:
         return None
+
+
+class ThreadBackend:
+    """Chunks side by side on threads of this process.
+
+    A chunk spends its time in compiled kernels and NumPy, which release the interpreter
+    lock, so chunks on threads share the cores with no process to start and no results to
+    pickle, and the Python and NumPy parts of a chunk, which a single chunk runs on one core,
+    overlap too. Each thread's kernels get their share of the kernel threads
+    (:func:`~isodesign.native.threads_per_call`), so the cores are not oversubscribed; a single
+    chunk runs on the calling thread with all of them.
+
+    Args:
+        workers: Number of threads.
+    """
+
+    name = "threads"
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.address: str | None = None
+        self._pool: Any = None
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
+        from concurrent.futures import ThreadPoolExecutor
+
+        from isodesign.native import default_threads, threads_per_call
+
+        todo = list(tasks)
+        if len(todo) < 2 or self.workers < 2:
+            yield from map(function, todo)
+            return
+        share = max(1, default_threads() // self.workers)
+
+        def shared(task: Any) -> Any:
+            with threads_per_call(share):
+                return function(task)
+
+        self._pool = ThreadPoolExecutor(self.workers, thread_name_prefix="isodesign-chunk")
+        yield from _bounded(lambda task: self._pool.submit(shared, task), todo, 2 * self.workers)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _bounded(
@@ -198,7 +244,7 @@ def make_backend(name: str, workers: int | None = None, scheduler: str | None = 
     """The backend ``name`` (one of :data:`BACKENDS`).
 
     Args:
-        name: ``serial``, ``process`` or ``dask``.
+        name: ``threads``, ``serial``, ``process`` or ``dask``.
         workers: Worker count (default: the CPU count; serial uses one).
         scheduler: Dask scheduler address (dask only).
 
@@ -210,6 +256,8 @@ def make_backend(name: str, workers: int | None = None, scheduler: str | None = 
     count = workers or os.cpu_count() or 1
     if name == "serial":
         return SerialBackend()
+    if name == "threads":
+        return ThreadBackend(count)
     if name == "process":
         return ProcessBackend(count)
     return DaskBackend(count, scheduler)

@@ -156,7 +156,7 @@ def run_study(
     study: Study,
     out_dir: str | Path,
     *,
-    backend: str = "serial",
+    backend: str = "threads",
     workers: int | None = None,
     scheduler: str | None = None,
     resume: bool = False,
@@ -170,7 +170,8 @@ def run_study(
     Args:
         study: The validated study.
         out_dir: Output directory (created).
-        backend: ``serial``, ``process`` or ``dask``.
+        backend: ``threads`` (chunks side by side in this process), ``serial`` (one at a
+            time), ``process`` or ``dask``.
         workers: Worker count (default: the CPU count).
         scheduler: Dask scheduler address; a LocalCluster is started when absent.
         resume: Keep the chunks of an interrupted run of the same study.

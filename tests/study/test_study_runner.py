@@ -248,7 +248,7 @@ def test_sizing_block_adds_the_sized_variant(
 def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
     manifest = json.loads((grid_run.out / "run.json").read_text())
     assert manifest["study"]["hash"] == grid_run.study.study_hash
-    assert manifest["backend"] == "serial" and manifest["workers"] == 1
+    assert manifest["backend"] == "threads" and manifest["workers"] >= 1
     assert {"isodesign", "numpy", "casadi", "pin", "dask", "distributed"} <= set(
         manifest["versions"]
     )
