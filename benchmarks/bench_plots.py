@@ -3,15 +3,17 @@
 For each shipped study given (default: the quick-start list study, the CI grid, the workspace
 grid and the random example), each in a fresh process (the matplotlib import is counted),
 min of ``--repeats``, the wall time of the run's plot stage, i.e. what the user waits for after
-the sweep:
+the sweep, and of the whole run (study read, sweep, tables, plots, report):
 
-(1) isodesign as it runs: the empty figure prepared on a thread while the sweep runs;
-(2) the same without that thread (everything after the sweep);
+(1) isodesign as ``isodesign run`` runs it: the plot process forked as the command starts
+    (matplotlib imported while the study is read), the figure laid out and a list or random
+    study's curves drawn while the sweep runs, the figures shared by two processes;
+(2) the same drawing in the run's own process, after the sweep;
 (3) the same drawing code with the usual habits instead of isodesign's choices: ``pyplot``
     figures with constrained layout and ``savefig`` at 110 dpi with default PNG compression,
-    no thread (the figures are still reused);
+    after the sweep (the figures are still reused);
 
-and prints the ratio (3)/(1). Usage::
+and prints the ratio (3)/(1) of the plot stages. Usage::
 
     MPLBACKEND=Agg python benchmarks/bench_plots.py [--repeats 3] [STUDY ...]
 """
@@ -34,9 +36,16 @@ STUDIES = (
 )
 
 RUN = """
-import json, sys, tempfile, types, warnings
+import json, sys, tempfile, time, types, warnings
+began = time.perf_counter()
 warnings.simplefilter("ignore")
 study_file, mode = sys.argv[1], sys.argv[2]
+from isodesign.study import plot_process
+if mode == "isodesign":
+    plot_process.prestart()  # as `isodesign run` does, first thing
+else:
+    plot_process.forking_available = lambda: False
+    plot_process.PlotWorker._prepare = lambda self: None  # everything after the sweep
 if mode == "pyplot":  # before any figure module binds isodesign.figures; imports stay lazy
     def new_figure(width, height):
         import matplotlib.pyplot as plt
@@ -48,17 +57,14 @@ if mode == "pyplot":  # before any figure module binds isodesign.figures; import
     sys.modules["isodesign.figures"] = stub
 import isodesign.study.runner as runner
 from isodesign.study.loader import load_study
-if mode != "isodesign":
-    class NoPreparation:
-        def __init__(self, study): pass
-        def figure(self): return None
-    runner.PlotPreparation = NoPreparation
 assert "matplotlib" not in sys.modules  # its import is part of what is timed
 result = runner.run_study(load_study(study_file), tempfile.mkdtemp())
-print(json.dumps({"plots": result.timings["plots"], "figures": len(result.plots)}))
+plot_process.discard()
+seconds = time.perf_counter() - began
+print(json.dumps({"plots": result.timings["plots"], "run": seconds, "figures": len(result.plots)}))
 """
 
-MODES = ("isodesign", "no_thread", "pyplot")
+MODES = ("isodesign", "in_process", "pyplot")
 
 
 def _python(code: str, *args: str) -> dict[str, float]:
@@ -79,17 +85,20 @@ def main() -> None:
     parser.add_argument("studies", nargs="*", default=list(STUDIES))
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    print(f"{'study':46} {'figures':>7} {'isodesign':>10} {'no thread':>10} {'pyplot':>8} ratio")
+    print(f"{'study':46} {'figures':>7} {'isodesign':>10} {'in process':>11} {'pyplot':>8} "
+          f"ratio   whole run: isodesign, in process")  # fmt: skip
     for study in args.studies:
-        best = {}
+        best, whole = {}, {}
         for mode in MODES:
             runs = [_python(RUN, study, mode) for _ in range(args.repeats)]
             best[mode] = min(run["plots"] for run in runs)
+            whole[mode] = min(run["run"] for run in runs)
         figures = int(runs[0]["figures"])
         ratio = best["pyplot"] / max(best["isodesign"], 1e-3)
         print(
-            f"{study:46} {figures:7d} {best['isodesign']:9.3f}s {best['no_thread']:9.3f}s "
-            f"{best['pyplot']:7.3f}s {ratio:4.1f}x"
+            f"{study:46} {figures:7d} {best['isodesign']:9.3f}s {best['in_process']:10.3f}s "
+            f"{best['pyplot']:7.3f}s {ratio:4.1f}x   {whole['isodesign']:.2f} s, "
+            f"{whole['in_process']:.2f} s"
         )
 
 

@@ -7,9 +7,14 @@ per-configuration pinocchio loop of the same analysis (``crba``, frame Jacobian,
 
 (1) start-up: ``isodesign --help``, ``validate`` of a shipped study, and whether a solver
     (cvxpy, pinocchio) was imported on the way;
-(2) 10^5 random configurations, plots off and on, serial and process backends;
-(3) 10^6 random configurations (plots off), process backend;
+(2) 10^5 random configurations, plots off and on, on the default backend (threads) and the
+    serial and process ones;
+(3) 10^6 random configurations (plots off), threads, process and serial backends;
 (4) the pinocchio loop on ``--reference`` configurations; the ratios.
+
+The commands run with Python's default of caching compiled bytecode, as a user's do (an
+environment that sets ``PYTHONDONTWRITEBYTECODE`` would otherwise recompile every module of
+the package on every start).
 
 The last lines are a compact summary to paste. Usage::
 
@@ -34,6 +39,8 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 SOLVERS = ("cvxpy", "pinocchio", "clarabel", "casadi", "matplotlib", "pandas")
 REPEATS = 2
+DEFAULT_BACKEND = "threads"
+BACKENDS = (DEFAULT_BACKEND, "serial", "process")
 
 
 def random_study(count: int, *, plots: bool) -> dict[str, object]:
@@ -49,14 +56,16 @@ def random_study(count: int, *, plots: bool) -> dict[str, object]:
 
 
 def _environment() -> dict[str, str]:
-    return {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
+    environment = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
+    environment.pop("PYTHONDONTWRITEBYTECODE", None)
+    return environment
 
 
 CPU_SECONDS: dict[str, float] = {}
 """Per command, the CPU time [s] (user + system, all threads) of its fastest run: a figure
-that load from other processes changes much less than the wall time. Only the serial backend's
-is complete: the process backend's workers are children of its fork server, which this
-process does not wait for, so their time is not counted."""
+that load from other processes changes much less than the wall time. Only the in-process
+backends' (threads, serial) is complete: the process backend's workers are children of its
+fork server, which this process does not wait for, so their time is not counted."""
 
 
 def _children_cpu() -> float:
@@ -108,8 +117,10 @@ def end_to_end(folder: Path, count: int, *, plots: bool, backend: str) -> float:
     path = folder / f"run_{count}_{int(plots)}.yaml"
     path.write_text(yaml.safe_dump(random_study(count, plots=plots)))
     command = [sys.executable, "-m", "isodesign", "run", str(path), "--quiet", "--force"]
-    command += ["--out", str(folder / "out"), "--backend", backend]
-    if backend != "serial":
+    command += ["--out", str(folder / "out")]
+    if backend != DEFAULT_BACKEND:  # the default as a user runs it, with no option
+        command += ["--backend", backend]
+    if backend == "process":
         command += ["--workers", "2"]
     seconds = _timed(command)
     CPU_SECONDS[f"{count}-{plots}-{backend}"] = CPU_SECONDS.pop(" ".join(command))
@@ -146,7 +157,7 @@ def main() -> None:
         folder = Path(scratch)
         end_to_end(folder, 1000, plots=False, backend="serial")  # compile / warm the cache
         times = {}
-        for backend in ("serial", "process"):
+        for backend in BACKENDS:
             for plots in (False, True):
                 times[backend, plots] = end_to_end(folder, args.count, plots=plots, backend=backend)
                 print(f"(2) isodesign run, {args.count:,} random, {backend}, plots "
@@ -156,31 +167,32 @@ def main() -> None:
         start_cost = small["process"] - small["serial"]
         print(f"(2) isodesign run, 1,000 random, plots off: serial {small['serial']:.2f} s, "
               f"process {small['process']:.2f} s (pool start ~{start_cost:.2f} s)")  # fmt: skip
-        million = None
+        million: dict[str, float] = {}
         if args.million:
-            million = end_to_end(folder, 1_000_000, plots=False, backend="process")
-            print(f"(3) isodesign run, 1,000,000 random, process, plots off: {million:.2f} s")
-            million_serial = end_to_end(folder, 1_000_000, plots=False, backend="serial")
-            million_cpu = CPU_SECONDS["1000000-False-serial"]
+            for backend in BACKENDS:
+                million[backend] = end_to_end(folder, 1_000_000, plots=False, backend=backend)
+                print(f"(3) isodesign run, 1,000,000 random, {backend}, plots off: "
+                      f"{million[backend]:.2f} s")  # fmt: skip
             peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-            print(f"(3) isodesign run, 1,000,000 random, serial, plots off: {million_serial:.2f} s "
-                  f"(CPU {million_cpu:.2f} s; largest child's peak RSS {peak:.0f} MiB)")  # fmt: skip
     slow, slow_cpu = pinocchio_rate(args.reference)
     print(f"(4) pinocchio loop: {slow:,.0f} configurations/s ({1e6 / slow:.0f} us)")
     for (backend, plots), seconds in times.items():
         ratio = args.count / seconds / slow
         cpu = CPU_SECONDS[f"{args.count}-{plots}-{backend}"]
         line = f"run {args.count:,} {backend} plots {'on' if plots else 'off'}: {seconds:.2f} s"
-        if backend == "serial":
+        if backend != "process":
             line += f" (CPU {cpu:.2f} s, {args.count * slow_cpu / cpu:.1f}x the loop's CPU)"
         line += f" = {ratio:.1f}x pinocchio"
         print(f"    {line}")
         summary.append(line)
     summary.append(f"process backend start on 1,000 configurations: ~{start_cost:.2f} s")
-    if million is not None:
-        summary.append(f"run 1,000,000 process plots off: {million:.2f} s")
-        summary.append(f"run 1,000,000 serial plots off: {million_serial:.2f} s "
-                       f"(CPU {million_cpu:.2f} s, peak RSS {peak:.0f} MiB)")  # fmt: skip
+    for backend, seconds in million.items():
+        line = f"run 1,000,000 {backend} plots off: {seconds:.2f} s"
+        if backend != "process":
+            line += f" (CPU {CPU_SECONDS[f'1000000-False-{backend}']:.2f} s)"
+        summary.append(line)
+    if million:
+        summary.append(f"largest child's peak RSS: {peak:.0f} MiB")
     summary.append(f"pinocchio loop: {slow:,.0f}/s (CPU {slow_cpu * 1e6:.0f} us/config)")
     print("\nsummary\n  " + "\n  ".join(summary))
 

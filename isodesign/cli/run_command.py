@@ -192,6 +192,7 @@ def run(
     ] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
+    from isodesign.study import plot_process
     from isodesign.study.loader import load_study
     from isodesign.study.runner import run_study
 
@@ -199,6 +200,8 @@ def run(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         loaded = load_study(study)
+    if not loaded.spec.output.plots:
+        plot_process.discard()
     if not quiet:
         _print_warnings(caught)
     target = output_directory(loaded, out)

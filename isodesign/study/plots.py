@@ -13,8 +13,6 @@ the closed-form analysis without its solver cross-check).
 
 from __future__ import annotations
 
-import contextlib
-import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,116 +31,6 @@ MAP_METRICS = (
     ("b_iso", "b_limit_joint", "b_iso [rad/s^2]"),
     ("e_max", "e_limit_joint", "e_max [-]"),
 )
-
-
-class PlotWorker:
-    """A study's plots, drawn while the sweep runs.
-
-    Where processes can be forked (Linux), a child process draws them: it lays out the figure
-    and, once :meth:`begin` says the run has started, draws a list or random study's curves (they depend on nothing the sweep computes)
-    and a grid's maps as soon as :meth:`finish` hands it the summaries. Drawing is mostly
-    Python holding its interpreter lock, so a child process, unlike a thread, leaves the
-    sweep's own Python untouched. Elsewhere, a thread lays out the figure and the drawing
-    follows the sweep. Should the child fail, :meth:`finish` draws the plots itself, where any
-    error surfaces.
-    """
-
-    def __init__(self, study: Study, designs: Sequence[DesignTask], directory: Path):
-        self._study, self._designs, self._directory = study, designs, directory
-        self._figure: Any = None
-        self._thread: threading.Thread | None = None
-        self._child: Any = None
-        self._connection: Any = None
-        if forking_available():
-            self._fork()
-        else:
-            self._thread = threading.Thread(
-                target=self._prepare, name="isodesign-plots", daemon=True
-            )
-            self._thread.start()
-
-    def _fork(self) -> None:
-        import multiprocessing
-
-        context = multiprocessing.get_context("fork")
-        self._connection, child_end = context.Pipe()
-        self._child = context.Process(
-            target=_draw_in_child,
-            args=(child_end, self._study, self._designs, self._directory),
-            name="isodesign-plots",
-            daemon=True,
-        )
-        self._child.start()
-        child_end.close()
-
-    def _prepare(self) -> None:
-        with contextlib.suppress(Exception):
-            self._figure = empty_figure(self._study)
-
-    def begin(self) -> None:
-        """Let the child write files: the run has claimed its output folder and started."""
-        if self._connection is not None:
-            with contextlib.suppress(OSError):
-                self._connection.send("begin")
-
-    def finish(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path]:
-        """The files written, once the plots of ``summaries`` are drawn."""
-        if self._child is not None:
-            drawn = self._from_child(summaries)
-            if drawn is not None:
-                return drawn
-        elif self._thread is not None:
-            self._thread.join()
-        return write_plots(self._study, self._designs, summaries, self._directory, self._figure)
-
-    def _from_child(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path] | None:
-        try:
-            self._connection.send(dict(summaries) if map_axes(self._study) else None)
-            status, paths = self._connection.recv()
-        except (EOFError, OSError, BrokenPipeError):
-            status, paths = "failed", []
-        finally:
-            self._connection.close()
-            self._child.join()
-        return [Path(p) for p in paths] if status == "ok" else None
-
-    def close(self) -> None:
-        """Stop a child still drawing (the run failed or was interrupted)."""
-        if self._child is not None and self._child.is_alive():
-            self._child.terminate()
-            self._child.join()
-
-
-def forking_available() -> bool:
-    """Whether plots can be drawn in a forked process (Linux)."""
-    import multiprocessing
-    import sys
-
-    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
-
-
-def _draw_in_child(
-    connection: Any, study: Study, designs: Sequence[DesignTask], directory: Path
-) -> None:
-    """The plot process: draw, then send ``("ok", paths)`` or ``("failed", [])``."""
-    import warnings
-
-    warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
-    try:
-        figure = empty_figure(study)
-        if connection.recv() != "begin":
-            return
-        directory.mkdir(parents=True, exist_ok=True)
-        paths = None if map_axes(study) else plot_curves(study, designs, directory, figure)
-        summaries = connection.recv()
-        if paths is None:
-            paths = plot_maps(study, summaries, directory, figure)
-        connection.send(("ok", [str(path) for path in paths]))
-    except Exception:  # the parent draws the plots itself, where the error surfaces
-        with contextlib.suppress(Exception):
-            connection.send(("failed", []))
-    finally:
-        connection.close()
 
 
 def empty_figure(study: Study) -> Any:
@@ -260,11 +148,17 @@ def requirement_levels(study: Study, variant: str) -> dict[str, list[tuple[str, 
     return levels
 
 
+Share = tuple[int, int]
+"""``(k, count)``: draw the figures k, k + count, k + 2 count... of a plot set (its share when
+``count`` processes draw it); ``(0, 1)`` draws them all."""
+
+
 def plot_maps(
     study: Study,
     summaries: Mapping[str, Mapping[str, NDArray[Any]]],
     directory: Path,
     figure: Any = None,
+    share: Share = (0, 1),
 ) -> list[Path]:
     """One PNG per variant: the a_iso, b_iso and e_max maps over their limiting actuators
     (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
@@ -272,7 +166,7 @@ def plot_maps(
         return []
     figure = figure or empty_figure(study)
     paths = []
-    for variant, columns in summaries.items():
+    for variant, columns in list(summaries.items())[share[0] :: share[1]]:
         maps = [
             worst_case_map(study, columns[metric], columns["status"], columns[joint])
             for metric, joint, _ in MAP_METRICS
@@ -299,7 +193,11 @@ def _map_title(study: Study, variant: str, others: tuple[int, ...]) -> str:
 
 
 def plot_curves(
-    study: Study, designs: Sequence[DesignTask], directory: Path, figure: Any = None
+    study: Study,
+    designs: Sequence[DesignTask],
+    directory: Path,
+    figure: Any = None,
+    share: Share = (0, 1),
 ) -> list[Path]:
     """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations
     (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
@@ -309,7 +207,7 @@ def plot_curves(
     limit = study.spec.output.curve_plots_limit
     count = min(study.configurations.count, 10 * max(limit, 1))
     block = study.configurations.block(0, count)
-    chosen = np.flatnonzero(block.in_limits)[:limit]
+    chosen = np.flatnonzero(block.in_limits)[:limit][share[0] :: share[1]]
     robots = [RobotDescription.from_dict(design.robot) for design in designs]
     figure = figure or empty_figure(study)
     paths = []
@@ -336,6 +234,15 @@ def plot_curves(
     return paths
 
 
+def plot_order(path: Path) -> tuple[int, str]:
+    """Where ``path`` comes in a plot set as drawn by one process: curves by configuration,
+    maps by variant name (the order of the summaries)."""
+    stem = path.stem
+    if stem.startswith("curves_config"):
+        return int(stem.removeprefix("curves_config")), ""
+    return 0, stem.removeprefix("maps_")
+
+
 def write_plots(
     study: Study,
     designs: Sequence[DesignTask],
@@ -345,7 +252,8 @@ def write_plots(
 ) -> list[Path]:
     """Maps for grids, curves for list and random studies; returns the files written.
 
-    ``figure``: the study's :func:`empty_figure`, if one was prepared (:class:`PlotWorker`).
+    ``figure``: the study's :func:`empty_figure`, if one was prepared
+    (:class:`~isodesign.study.plot_process.PlotWorker`).
     """
     directory.mkdir(parents=True, exist_ok=True)
     if map_axes(study) is not None:

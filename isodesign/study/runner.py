@@ -26,7 +26,7 @@ from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
-from isodesign.study.plots import PlotWorker
+from isodesign.study.plot_process import PlotWorker
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult

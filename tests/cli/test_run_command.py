@@ -179,3 +179,23 @@ def test_a_large_study_prints_the_worst_case(
     stdout = capsys.readouterr().out
     assert "worst over the configurations (limiting joint @ config_id)" in stdout
     assert re.search(r"base\s+\d[\d.e+-]* \(j\d @ \d+\)", stdout)
+
+
+@pytest.mark.parametrize("plots", [True, False])
+def test_the_plot_process_started_with_the_command_ends_with_it(
+    tmp_path: Path, plots: bool
+) -> None:
+    """``run`` forks its plot process before reading the study; it draws the plots, or stops at
+    once for a study without plots or with bad input, and none is left behind."""
+    import multiprocessing
+
+    from isodesign.study import plot_process
+
+    out = tmp_path / "out"
+    path = write(tmp_path, output={"plots": plots})
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    assert (out / "plots" / "maps_base.png").is_file() == plots
+    assert not plot_process._READY and not multiprocessing.active_children()
+    bad = write(tmp_path, analyses=["isotropy", "nonsense"])
+    assert main(["run", str(bad), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+    assert not plot_process._READY and not multiprocessing.active_children()

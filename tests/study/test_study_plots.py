@@ -166,7 +166,7 @@ def test_limiting_sets_of_a_redundant_task_get_their_own_legend_entries(tmp_path
 
 
 def test_a_quantity_the_task_lacks_is_said_not_defined(tmp_path, monkeypatch):
-    from isodesign.study import plots
+    from isodesign.study import plot_process, plots
 
     made = []
 
@@ -176,7 +176,7 @@ def test_a_quantity_the_task_lacks_is_said_not_defined(tmp_path, monkeypatch):
 
     plots_empty_figure = plots.empty_figure
     monkeypatch.setattr(plots, "empty_figure", recorded)
-    monkeypatch.setattr(plots, "forking_available", lambda: False)  # the figure made here
+    monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # the figure made here
     # variants are drawn in name order on one figure: "position" last
     variants = {"full": [1] * 6, "position": {"scale": [1] * 6, "task": ["vx", "vy", "vz"]}}
     study = load_study(write_study(tmp_path, GRID_STUDY, variants=variants))
@@ -265,9 +265,9 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
         label_piece(axes, x, y, joint)
 
     monkeypatch.setattr(curve_plots, "_label_piece", recorded)
-    from isodesign.study import plots
+    from isodesign.study import plot_process
 
-    monkeypatch.setattr(plots, "forking_available", lambda: False)  # drawn here, recorded
+    monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here, recorded
     result = run_study(load_study(write_study(tmp_path, study)), tmp_path / "out")
     assert [p.name for p in result.plots] == ["curves_config0.png"]
     rows = _rows(tmp_path / "out")
@@ -282,13 +282,13 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
 def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
     tmp_path, monkeypatch, study_text
 ):
-    from isodesign.study import plots
+    from isodesign.study import plot_process
 
     source = GRID_STUDY if study_text == "grid" else LIST_STUDY
     study = load_study(write_study(tmp_path, source))
-    assert plots.forking_available()
+    assert plot_process.forking_available()
     forked = run_study(study, tmp_path / "forked")
-    monkeypatch.setattr(plots, "forking_available", lambda: False)
+    monkeypatch.setattr(plot_process, "forking_available", lambda: False)
     here = run_study(study, tmp_path / "here")
     assert forked.plots and [p.name for p in forked.plots] == [p.name for p in here.plots]
     for mine, theirs in zip(forked.plots, here.plots, strict=True):
@@ -296,12 +296,13 @@ def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
 
 
 def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):
-    from isodesign.study import plots
+    from isodesign.study import plot_process
 
-    def broken(connection, *args):
+    def broken(connection):
+        connection.recv()
         connection.send(("failed", []))
         connection.close()
 
-    monkeypatch.setattr(plots, "_draw_in_child", broken)
+    monkeypatch.setattr(plot_process, "_serve", broken)
     result = run_study(load_study(write_study(tmp_path, LIST_STUDY)), tmp_path / "out")
     assert result.plots and all(p.stat().st_size > 0 for p in result.plots)

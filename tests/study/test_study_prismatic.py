@@ -151,9 +151,9 @@ def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
         return write(self, analyses, path, title=title)
 
     monkeypatch.setattr(CurveFigure, "write", recording_write)
-    from isodesign.study import plots
+    from isodesign.study import plot_process
 
-    monkeypatch.setattr(plots, "forking_available", lambda: False)  # drawn here, recorded
+    monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here, recorded
     study_path = tmp_path / "curves.yaml"
     study_path.write_text(
         yaml.safe_dump(

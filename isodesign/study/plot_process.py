@@ -1,0 +1,215 @@
+"""A study's plots drawn while the sweep runs, by a forked process.
+
+Drawing is mostly Python holding its interpreter lock, so a child process, unlike a thread,
+leaves the sweep's own Python untouched. The child can be forked as a command starts
+(:func:`prestart`): it imports matplotlib and loads the font cache while the parent reads the
+study, then lays out the study's figure, draws a list or random study's curves (they depend on
+nothing the sweep computes) once the run has started, and a grid's maps as soon as the
+summaries arrive. Where processes cannot be forked (not Linux), a thread lays out the figure
+and the drawing follows the sweep. Should the child fail, the run draws the plots itself,
+where any error surfaces.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import threading
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # imported where used: forking comes first, before the command's imports
+    from numpy.typing import NDArray
+
+    from isodesign.study.chunks import DesignTask
+    from isodesign.study.loader import Study
+
+_READY: list[tuple[Any, Any]] = []
+"""A child forked by :func:`prestart` and not yet given a study: (process, connection)."""
+
+
+def forking_available() -> bool:
+    """Whether plots can be drawn in a forked process (Linux)."""
+    import multiprocessing
+    import sys
+
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def prestart() -> None:
+    """Fork the plot process now, as the command starts, so that importing matplotlib (a
+    quarter of a second) overlaps the parent's own start-up (the next :class:`PlotWorker`
+    takes it)."""
+    if forking_available() and not _READY:
+        _READY.append(_fork())
+
+
+def discard() -> None:
+    """Stop a prestarted plot process that no run will take (a study without plots)."""
+    while _READY:
+        process, connection = _READY.pop()
+        with contextlib.suppress(OSError):
+            connection.send(None)
+        connection.close()
+        process.join()
+
+
+def _fork() -> tuple[Any, Any]:
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    connection, child_end = context.Pipe()
+    process = context.Process(target=_serve, args=(child_end,), name="isodesign-plots")
+    process.daemon = True
+    process.start()
+    child_end.close()
+    return process, connection
+
+
+class PlotWorker:
+    """The plots of one run: drawn by a (prestarted) child process, or after the sweep.
+
+    Args:
+        study: The study.
+        designs: Its designs, with the variants to draw.
+        directory: Where the PNG files go (written only after :meth:`begin`).
+    """
+
+    def __init__(self, study: Study, designs: Sequence[DesignTask], directory: Path):
+        self._study, self._designs, self._directory = study, designs, directory
+        self._figure: Any = None
+        self._thread: threading.Thread | None = None
+        self._child: Any = None
+        self._connection: Any = None
+        if forking_available():
+            self._child, self._connection = _READY.pop() if _READY else _fork()
+            try:
+                self._connection.send((study, list(designs), directory))
+            except OSError:
+                self.close()
+                self._child = None
+        if self._child is None:
+            self._thread = threading.Thread(
+                target=self._prepare, name="isodesign-plots", daemon=True
+            )
+            self._thread.start()
+
+    def _prepare(self) -> None:
+        from isodesign.study.plots import empty_figure
+
+        with contextlib.suppress(Exception):
+            self._figure = empty_figure(self._study)
+
+    def begin(self) -> None:
+        """Let the child write files: the run has claimed its output folder and started."""
+        if self._child is not None:
+            with contextlib.suppress(OSError):
+                self._connection.send("begin")
+
+    def finish(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path]:
+        """The files written, once the plots of ``summaries`` are drawn."""
+        from isodesign.study.plots import write_plots
+
+        if self._child is not None:
+            drawn = self._from_child(summaries)
+            if drawn is not None:
+                return drawn
+        elif self._thread is not None:
+            self._thread.join()
+        return write_plots(self._study, self._designs, summaries, self._directory, self._figure)
+
+    def _from_child(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path] | None:
+        from isodesign.study.plots import map_axes
+
+        try:
+            self._connection.send(dict(summaries) if map_axes(self._study) else None)
+            status, paths = self._connection.recv()
+        except (EOFError, OSError):
+            status, paths = "failed", []
+        finally:
+            self._connection.close()
+            self._child.join()
+        self._child = None
+        return [Path(p) for p in paths] if status == "ok" else None
+
+    def close(self) -> None:
+        """Stop a child still drawing (the run failed or was interrupted)."""
+        if self._child is not None:
+            if self._child.is_alive():
+                self._child.terminate()
+            self._child.join()
+            self._connection.close()
+            self._child = None
+
+
+def _warm() -> None:
+    """What every figure needs first: matplotlib, the figure modules and the font cache."""
+    from matplotlib import font_manager
+
+    import isodesign.analysis.plots
+    import isodesign.study.map_figure  # noqa: F401
+
+    font_manager.findfont(font_manager.FontProperties())
+
+
+def _serve(connection: Any) -> None:
+    """The plot process: draw one study's plots, then send ``("ok", paths)`` or
+    ``("failed", [])``; exits quietly when told ``None`` or when the parent goes away."""
+    import warnings
+
+    warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
+    try:
+        _warm()
+        from isodesign.study.plots import empty_figure, map_axes, plot_curves, plot_maps
+
+        job = connection.recv()
+        if job is None:
+            return
+        study, designs, directory = job
+        figure = empty_figure(study)
+        if connection.recv() != "begin":
+            return
+        directory.mkdir(parents=True, exist_ok=True)
+        paths = None
+        if not map_axes(study):
+            paths = _in_two(lambda share: plot_curves(study, designs, directory, figure, share))
+        summaries = connection.recv()
+        if paths is None:
+            paths = _in_two(lambda share: plot_maps(study, summaries, directory, figure, share))
+        connection.send(("ok", [str(path) for path in paths]))
+    except EOFError:
+        return
+    except Exception:  # the parent draws the plots itself, where the error surfaces
+        with contextlib.suppress(Exception):
+            connection.send(("failed", []))
+    finally:
+        connection.close()
+
+
+def _in_two(draw: Callable[[tuple[int, int]], list[Path]]) -> list[Path]:
+    """The figures ``draw`` makes, half of them in a process forked from this one with the
+    figure already laid out: two cores draw once the sweep leaves them (their order is that of
+    one process drawing them all)."""
+    import multiprocessing
+    import os
+
+    from isodesign.study.plots import plot_order
+
+    reader, writer = multiprocessing.Pipe(duplex=False)
+    pid = os.fork()
+    if pid == 0:  # the helper: draw its share, report, and leave without any clean-up
+        code = 1
+        try:
+            reader.close()
+            writer.send([str(path) for path in draw((1, 2))])
+            code = 0
+        finally:
+            os._exit(code)
+    writer.close()
+    try:
+        mine = draw((0, 2))
+        theirs = [Path(path) for path in reader.recv()]
+    finally:
+        reader.close()
+        os.waitpid(pid, 0)
+    return sorted([*mine, *theirs], key=plot_order)
