@@ -5,8 +5,8 @@ grid and the random example), each in a fresh process (the matplotlib import is 
 min of ``--repeats``, the wall time of the run's plot stage, i.e. what the user waits for after
 the sweep, and of the whole run (study read, sweep, tables, plots, report):
 
-(1) isodesign as ``isodesign run`` runs it: the plot process forked as the command starts
-    (matplotlib imported while the study is read), the figure laid out and a list or random
+(1) isodesign as ``isodesign run`` runs it: the plot process forked once the study is read
+    (matplotlib imported while the run is prepared), the figure laid out and a list or random
     study's curves drawn while the sweep runs, the figures shared by two processes;
 (2) the same drawing in the run's own process, after the sweep;
 (3) the same drawing code with the usual habits instead of isodesign's choices: ``pyplot``
@@ -41,9 +41,7 @@ began = time.perf_counter()
 warnings.simplefilter("ignore")
 study_file, mode = sys.argv[1], sys.argv[2]
 from isodesign.study import plot_process
-if mode == "isodesign":
-    plot_process.prestart()  # as `isodesign run` does, first thing
-else:
+if mode != "isodesign":
     plot_process.forking_available = lambda: False
     plot_process.PlotWorker._prepare = lambda self: None  # everything after the sweep
 if mode == "pyplot":  # before any figure module binds isodesign.figures; imports stay lazy
@@ -58,7 +56,10 @@ if mode == "pyplot":  # before any figure module binds isodesign.figures; import
 import isodesign.study.runner as runner
 from isodesign.study.loader import load_study
 assert "matplotlib" not in sys.modules  # its import is part of what is timed
-result = runner.run_study(load_study(study_file), tempfile.mkdtemp())
+study = load_study(study_file)
+if mode == "isodesign":
+    plot_process.prestart()  # as `isodesign run` does once the study is read
+result = runner.run_study(study, tempfile.mkdtemp())
 plot_process.discard()
 seconds = time.perf_counter() - began
 print(json.dumps({"plots": result.timings["plots"], "run": seconds, "figures": len(result.plots)}))

@@ -77,19 +77,6 @@ def _usage_errors() -> tuple[type[Exception], ...]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
-    arguments = sys.argv[1:] if argv is None else argv
-    if arguments[:1] == ["run"] and "--help" not in arguments:
-        from isodesign.study import plot_process
-
-        plot_process.prestart()  # first, before any thread starts and while the rest imports
-        try:
-            return _main(argv)
-        finally:
-            plot_process.discard()
-    return _main(argv)
-
-
-def _main(argv: list[str] | None) -> int:
     _register()
     try:
         # NOTE: with standalone_mode=False click returns a typer.Exit code instead of raising it.

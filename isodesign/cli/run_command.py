@@ -200,11 +200,11 @@ def run(
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         loaded = load_study(study)
-    if not loaded.spec.output.plots:
-        plot_process.discard()
     if not quiet:
         _print_warnings(caught)
     target = output_directory(loaded, out)
+    if loaded.spec.output.plots:
+        plot_process.prestart()  # before the progress bar's thread starts
     bar, update = _progress_bar(quiet)
     if bar is not None:
         bar.start()
@@ -221,6 +221,7 @@ def run(
             command=list(sys.argv),
         )
     finally:
+        plot_process.discard()
         if bar is not None:
             bar.stop()
     if not quiet:

@@ -1,9 +1,9 @@
 """A study's plots drawn while the sweep runs, by a forked process.
 
 Drawing is mostly Python holding its interpreter lock, so a child process, unlike a thread,
-leaves the sweep's own Python untouched. The child can be forked as a command starts
-(:func:`prestart`): it imports matplotlib and loads the font cache while the parent reads the
-study, then lays out the study's figure, draws a list or random study's curves (they depend on
+leaves the sweep's own Python untouched. The child can be forked ahead (:func:`prestart`): it
+imports matplotlib and loads the font cache while the parent prepares the run (a sizing
+included), then lays out the study's figure, draws a list or random study's curves (they depend on
 nothing the sweep computes) once the run has started, and a grid's maps as soon as the
 summaries arrive. Where processes cannot be forked (not Linux), a thread lays out the figure
 and the drawing follows the sweep. Should the child fail, the run draws the plots itself,
@@ -37,9 +37,9 @@ def forking_available() -> bool:
 
 
 def prestart() -> None:
-    """Fork the plot process now, as the command starts, so that importing matplotlib (a
-    quarter of a second) overlaps the parent's own start-up (the next :class:`PlotWorker`
-    takes it)."""
+    """Fork the plot process now, once the study is read, so that importing matplotlib (a
+    quarter of a second) overlaps the rest of the run's preparation, a sizing included (the
+    next :class:`PlotWorker` takes it)."""
     if forking_available() and not _READY:
         _READY.append(_fork())
 
@@ -48,8 +48,7 @@ def discard() -> None:
     """Stop a prestarted plot process that no run will take (a study without plots)."""
     while _READY:
         process, connection = _READY.pop()
-        with contextlib.suppress(OSError):
-            connection.send(None)
+        process.terminate()  # it may still be importing: no need to wait for it
         connection.close()
         process.join()
 
