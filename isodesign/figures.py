@@ -2,8 +2,10 @@
 
 A study draws its figures on every run, so their cost counts. Matplotlib's automatic layouts
 (constrained or tight) measure every text artist and draw twice; here each figure is laid out
-with fixed margins instead, drawn once on the Agg canvas, and written as a PNG with light zlib
-compression (about four times faster than the default, files about a third larger).
+with fixed margins instead, axis labels and titles sit at fixed offsets (matplotlib would
+otherwise measure every tick label to keep clear of them), each figure is drawn once on the Agg
+canvas and written as a PNG with light zlib compression (about four times faster than the
+default, files about a third larger).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import IO
 
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -35,3 +38,15 @@ def save_png(figure: Figure, target: str | Path | IO[bytes]) -> None:
     figure.savefig(
         target, format="png", dpi=PNG_DPI, pil_kwargs={"compress_level": PNG_COMPRESSION}
     )
+
+
+TITLE_PAD = 6.0
+"""Gap between an axes and its title [points], the title at a fixed height (``y=1``)."""
+
+
+def fixed_label_positions(axes: Axes) -> None:
+    """Axis labels at fixed offsets (in axes fractions) instead of clear of the tick labels,
+    which matplotlib would measure on every drawing: a tenth of a figure's cost. The offsets
+    leave room for tick labels of up to six characters."""
+    axes.xaxis.set_label_coords(0.5, -0.11)
+    axes.yaxis.set_label_coords(-0.14, 0.5)

@@ -21,7 +21,7 @@ from matplotlib.ticker import MaxNLocator
 from isodesign.analysis.ab_curve import ABCurve
 from isodesign.analysis.configuration import ConfigurationAnalysis
 from isodesign.analysis.surface import SpeedCurve
-from isodesign.figures import new_figure, save_png
+from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
 
 _COLOURS = colormaps["tab10"].colors
 _STYLES = ("-", "--", "-.", ":")
@@ -111,10 +111,11 @@ class CurveFigure:
             ("b-e (v-dot = 0)", "e (weighted speed)", "|w-dot| [rad/s^2]"),
         )
         for axes, (title, xlabel, ylabel) in zip(self.panels, labels, strict=True):
-            axes.set_title(title, fontsize=10)
+            axes.set_title(title, fontsize=10, y=1.0, pad=TITLE_PAD)
             axes.xaxis.set_major_locator(MaxNLocator(TICKS))
             axes.yaxis.set_major_locator(MaxNLocator(TICKS))
             _finish(axes, xlabel, ylabel)
+            fixed_label_positions(axes)
         self.figure.text(0.5, 0.015, NOTE, ha="center", va="bottom", fontsize=8, color="0.4")
         self._legend: Any = None
 

@@ -21,7 +21,7 @@ from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
 from isodesign.analysis.plots import TICKS, joint_colour
-from isodesign.figures import new_figure, save_png
+from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
 
 BLANK_KINDS = ("singular", "out of limits", "singular or out of limits")
 """Why a map cell has no value, in the order of its code (1, 2, 3; 0 = it has one)."""
@@ -65,7 +65,7 @@ class MapFigure:
             self.values.append(mesh)
             self.bars.append(bar)
             self.joints.append(bottom.pcolormesh(x, y, empty, shading="nearest"))
-            bottom.set_title(f"actuator limiting {metric}", fontsize=10)
+            bottom.set_title(f"actuator limiting {metric}", fontsize=10, y=1.0, pad=TITLE_PAD)
             for panel in (top, bottom):
                 self.blanks.append(
                     panel.pcolormesh(
@@ -74,6 +74,7 @@ class MapFigure:
                 )
                 panel.xaxis.set_major_locator(MaxNLocator(TICKS))
                 panel.yaxis.set_major_locator(MaxNLocator(TICKS))
+                fixed_label_positions(panel)
             bottom.set_xlabel(axis_names[1])
             if column == 0:
                 top.set_ylabel(axis_names[0])
@@ -122,9 +123,13 @@ class MapFigure:
                 blank.set_array(np.ma.masked_equal(worst.blank, 0))
             required = levels.get(metric, [])
             if finite.size or np.any(worst.blank):
-                top.set_title(metric + _requirement_note(finite, required), fontsize=10)
+                top.set_title(
+                    metric + _requirement_note(finite, required), fontsize=10, y=1.0, pad=TITLE_PAD
+                )
             else:
-                top.set_title(f"{metric}: not defined for this task", fontsize=10)
+                top.set_title(
+                    f"{metric}: not defined for this task", fontsize=10, y=1.0, pad=TITLE_PAD
+                )
             for _, level in required:
                 if finite.size and finite.min() < level < finite.max():
                     with warnings.catch_warnings():

@@ -296,3 +296,20 @@ def test_eigenvalue_range_where_and_scale_give_the_same_bits_as_the_whole_weight
         eigenvalue_range(matrices, where=where[:-1])
     with pytest.raises(ModelError, match="scale needs 6 values"):
         eigenvalue_range(matrices, scale=scale[:3])
+
+
+def test_eigenvalue_range_where_and_scale_fall_back_to_numpy(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    matrices = _bound_test_matrices()
+    scale = np.array([1.0, 0.5, 2.0, 0.3, 1.7, 0.9])
+    where = np.random.default_rng(SEED).random(matrices.shape[0]) < 0.5
+    compiled_values = eigenvalue_range(matrices, scale=scale, where=where)
+    monkeypatch.setattr(spectra, "_eigenvalue_function", lambda: None)
+    fallback = eigenvalue_range(matrices, scale=scale, where=where)
+    expected = np.linalg.eigvalsh(matrices[where] * np.outer(scale, scale))
+    size = np.maximum(np.abs(expected).max(axis=1), 1e-300)
+    for mine, theirs, column in zip(fallback, compiled_values, (0, -1), strict=True):
+        assert np.isnan(mine[~where]).all() and np.isnan(theirs[~where]).all()
+        assert (np.abs(mine[where] - expected[:, column]) / size).max() < EIGEN_TOLERANCE
+        assert (np.abs(theirs[where] - expected[:, column]) / size).max() < EIGEN_TOLERANCE
