@@ -100,7 +100,7 @@ class MapFigure:
             artist.remove()
         self._transient = []
         present = sorted({int(c) for m in maps for c in np.unique(m.joints) if c})
-        colours = _limit_colours([joint_labels[c] for c in present])
+        colours = limit_colours([joint_labels[c] for c in present])
         category = np.zeros(len(joint_labels), dtype=float)
         category[present] = np.arange(1, len(present) + 1)
         joint_cmap = ListedColormap(colours or ["white"])
@@ -152,7 +152,7 @@ class MapFigure:
         save_png(self.figure, path)
 
 
-def _limit_colours(labels: Sequence[str]) -> list[Any]:
+def limit_colours(labels: Sequence[str]) -> list[Any]:
     """A colour per limiting label: a single actuator keeps its colour of every plot, a set
     of actuators (a redundant arm's face) gets one of a second palette."""
     palette = colormaps["tab20b"].colors  # five hues of four shades: hues first

@@ -3,9 +3,9 @@
 Drawing is mostly Python holding its interpreter lock, so a child process, unlike a thread,
 leaves the sweep's own Python untouched. The child can be forked ahead (:func:`prestart`): it
 imports matplotlib and loads the font cache while the parent prepares the run (a sizing
-included), then lays out the study's figure, draws a list or random study's curves (they depend on
-nothing the sweep computes) once the run has started, and a grid's maps as soon as the
-summaries arrive. Where processes cannot be forked (not Linux), a thread lays out the figure
+included), then lays out the study's figure, draws a list study's curves (they depend on
+nothing the sweep computes) once the run has started, and a grid's maps or a random study's
+distributions as soon as the summaries arrive. Where processes cannot be forked (not Linux), a thread lays out the figure
 and the drawing follows the sweep. Should the child fail, the run draws the plots itself,
 where any error surfaces.
 """
@@ -118,10 +118,8 @@ class PlotWorker:
         return write_plots(self._study, self._designs, summaries, self._directory, self._figure)
 
     def _from_child(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path] | None:
-        from isodesign.study.plots import map_axes
-
         try:
-            self._connection.send(dict(summaries) if map_axes(self._study) else None)
+            self._connection.send(dict(summaries))
             status, paths = self._connection.recv()
         except (EOFError, OSError):
             status, paths = "failed", []
@@ -159,23 +157,37 @@ def _serve(connection: Any) -> None:
     warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
     try:
         _warm()
-        from isodesign.study.plots import empty_figure, map_axes, plot_curves, plot_maps
+        from isodesign.study.plots import (
+            curve_limit,
+            empty_figure,
+            map_axes,
+            plot_curves,
+            plot_results,
+        )
 
         job = connection.recv()
         if job is None:
             return
         study, designs, directory = job
         figure = empty_figure(study)
+        figure.figure.canvas.draw()  # the first drawing of a figure costs most: do it now
         if connection.recv() != "begin":
             return
         directory.mkdir(parents=True, exist_ok=True)
-        paths = None
-        if not map_axes(study):
-            paths = _in_two(lambda share: plot_curves(study, designs, directory, figure, share))
+        curves = []
+        if not map_axes(study) and curve_limit(study):
+            curves = _in_two(
+                lambda share: plot_curves(study, designs, directory, figure, share),
+                curve_limit(study),
+            )
         summaries = connection.recv()
-        if paths is None:
-            paths = _in_two(lambda share: plot_maps(study, summaries, directory, figure, share))
-        connection.send(("ok", [str(path) for path in paths]))
+        results = []
+        if map_axes(study) or study.configurations.kind == "random":
+            results = _in_two(
+                lambda share: plot_results(study, summaries, directory, figure, share),
+                len(summaries),
+            )
+        connection.send(("ok", [str(path) for path in curves + results]))
     except EOFError:
         return
     except Exception:  # the parent draws the plots itself, where the error surfaces
@@ -185,15 +197,17 @@ def _serve(connection: Any) -> None:
         connection.close()
 
 
-def _in_two(draw: Callable[[tuple[int, int]], list[Path]]) -> list[Path]:
-    """The figures ``draw`` makes, half of them in a process forked from this one with the
-    figure already laid out: two cores draw once the sweep leaves them (their order is that of
-    one process drawing them all)."""
+def _in_two(draw: Callable[[tuple[int, int]], list[Path]], items: int) -> list[Path]:
+    """The ``items`` figures ``draw`` makes, half of them in a process forked from this one
+    with the figure already laid out: two cores draw once the sweep leaves them (their order is
+    that of one process drawing them all)."""
     import multiprocessing
     import os
 
     from isodesign.study.plots import plot_order
 
+    if items < 2:
+        return draw((0, 1))
     reader, writer = multiprocessing.Pipe(duplex=False)
     pid = os.fork()
     if pid == 0:  # the helper: draw its share, report, and leave without any clean-up

@@ -6,9 +6,11 @@ each cell shows the *worst* (smallest) value over the other swept joints, so a d
 the guaranteed level, and its limiting actuator is the one at that worst configuration. A
 required value (the study's ``requirements``) is drawn as a contour. Cells without a value
 are coloured by why: singular, outside the joint limits, or both among the configurations of
-the cell. List and random studies get, for their first few in-limit configurations, one figure
-each with the a-b, a-e and b-e curves of every variant (:mod:`isodesign.analysis.plots`, from
-the closed-form analysis without its solver cross-check).
+the cell. List studies get, for their first few in-limit configurations, one figure each with
+the a-b, a-e and b-e curves of every variant (:mod:`isodesign.analysis.plots`, from the
+closed-form analysis without its solver cross-check). Random studies get, per variant, the
+distributions of a_iso, b_iso and e_max over the sample, stacked by limiting actuator
+(:mod:`isodesign.study.distribution_figure`), and curves only when asked for.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from isodesign.analysis.status import Status, defined_codes
+from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.atomic import atomic_file
 from isodesign.study.chunks import DesignTask, face_labels
 from isodesign.study.loader import Study
@@ -33,9 +35,28 @@ MAP_METRICS = (
 )
 
 
+DEFAULT_CURVE_PLOTS = 6
+"""Curve figures of a list study unless ``output.curve_plots_limit`` says otherwise."""
+
+
+def curve_limit(study: Study) -> int:
+    """How many configurations get curve figures: ``output.curve_plots_limit``, by default
+    :data:`DEFAULT_CURVE_PLOTS` for a list or grid study and none for a random one."""
+    limit = study.spec.output.curve_plots_limit
+    if limit is not None:
+        return limit
+    return 0 if study.configurations.kind == "random" else DEFAULT_CURVE_PLOTS
+
+
 def empty_figure(study: Study) -> Any:
-    """The study's figure before any results: a map figure for a grid, else a curve figure."""
+    """The study's figure before any results: a map figure for a grid, a distribution figure
+    for a random study, else a curve figure."""
     axes = map_axes(study)
+    labels = [(metric, label) for metric, _, label in MAP_METRICS]
+    if axes is None and study.configurations.kind == "random":
+        from isodesign.study.distribution_figure import DistributionFigure
+
+        return DistributionFigure(labels)
     if axes is None:
         from isodesign.analysis.plots import CurveFigure
 
@@ -46,12 +67,7 @@ def empty_figure(study: Study) -> Any:
     (vertical, vertical_name), (horizontal, horizontal_name) = (
         _map_axis(study, joint) for joint in axes
     )
-    return MapFigure(
-        horizontal,
-        vertical,
-        [(metric, label) for metric, _, label in MAP_METRICS],
-        (vertical_name, horizontal_name),
-    )
+    return MapFigure(horizontal, vertical, labels, (vertical_name, horizontal_name))
 
 
 def _map_axis(study: Study, joint: int) -> tuple[NDArray[np.float64], str]:
@@ -202,14 +218,17 @@ def plot_curves(
     """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations
     (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
     from isodesign.analysis.configuration import analyse_configuration
+    from isodesign.analysis.plots import CurveFigure
     from isodesign.description.robot import RobotDescription
 
-    limit = study.spec.output.curve_plots_limit
-    count = min(study.configurations.count, 10 * max(limit, 1))
+    limit = curve_limit(study)
+    if limit == 0:
+        return []
+    count = min(study.configurations.count, 10 * limit)
     block = study.configurations.block(0, count)
     chosen = np.flatnonzero(block.in_limits)[:limit][share[0] :: share[1]]
     robots = [RobotDescription.from_dict(design.robot) for design in designs]
-    figure = figure or empty_figure(study)
+    figure = figure if isinstance(figure, CurveFigure) else CurveFigure()
     paths = []
     for index in chosen:
         q = block.q[index]
@@ -234,13 +253,66 @@ def plot_curves(
     return paths
 
 
+def plot_distributions(
+    study: Study,
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+    directory: Path,
+    figure: Any = None,
+    share: Share = (0, 1),
+) -> list[Path]:
+    """One PNG per variant of a random study: the distributions of a_iso, b_iso and e_max over
+    the sample, stacked by limiting actuator (drawn on ``figure``, an :func:`empty_figure` of
+    the study, if given)."""
+    from isodesign.study.distribution_figure import DistributionFigure
+
+    if study.configurations.kind != "random":
+        return []
+    if not isinstance(figure, DistributionFigure):
+        figure = DistributionFigure([(metric, label) for metric, _, label in MAP_METRICS])
+    paths = []
+    for variant, columns in list(summaries.items())[share[0] :: share[1]]:
+        defined = defined_codes(columns["status"])
+        values = {}
+        for metric, joint, _ in MAP_METRICS:
+            ids = np.flatnonzero(defined & ~np.isnan(columns[metric]))
+            values[metric] = (columns[metric][ids], columns[joint][ids].astype(np.int64), ids)
+        counted = np.bincount(columns["status"], minlength=len(STATUSES))
+        path = directory / f"distributions_{variant}.png"
+        with atomic_file(path) as stream:
+            figure.write(
+                stream,
+                _distribution_title(study, variant, counted),
+                values,
+                face_labels(study.variant_robot(variant)),
+                requirement_levels(study, variant),
+            )
+        paths.append(path)
+    return paths
+
+
+def _distribution_title(study: Study, variant: str, counted: NDArray[np.int64]) -> str:
+    others = ", ".join(
+        f"{int(n)} {status.value.replace('_', ' ')}"
+        for status, n in zip(STATUSES, counted, strict=True)
+        if n and status != Status.OK
+    )
+    title = f"{study.name}: variant {variant}, {int(counted[Status.OK.code])} configurations"
+    return f"{title} ({others})" if others else title
+
+
+PLOT_PREFIXES = ("maps_", "distributions_")
+
+
 def plot_order(path: Path) -> tuple[int, str]:
     """Where ``path`` comes in a plot set as drawn by one process: curves by configuration,
-    maps by variant name (the order of the summaries)."""
+    then maps or distributions by variant name (the order of the summaries)."""
     stem = path.stem
     if stem.startswith("curves_config"):
-        return int(stem.removeprefix("curves_config")), ""
-    return 0, stem.removeprefix("maps_")
+        return 0, f"{int(stem.removeprefix('curves_config')):020d}"
+    for prefix in PLOT_PREFIXES:
+        if stem.startswith(prefix):
+            return 1, stem.removeprefix(prefix)
+    return 2, stem
 
 
 def write_plots(
@@ -250,12 +322,25 @@ def write_plots(
     directory: Path,
     figure: Any = None,
 ) -> list[Path]:
-    """Maps for grids, curves for list and random studies; returns the files written.
+    """Maps for grids, curves for list studies, distributions (and curves if asked for) for
+    random ones; returns the files written.
 
     ``figure``: the study's :func:`empty_figure`, if one was prepared
     (:class:`~isodesign.study.plot_process.PlotWorker`).
     """
     directory.mkdir(parents=True, exist_ok=True)
+    curves = [] if map_axes(study) is not None else plot_curves(study, designs, directory, figure)
+    return curves + plot_results(study, summaries, directory, figure)
+
+
+def plot_results(
+    study: Study,
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+    directory: Path,
+    figure: Any = None,
+    share: Share = (0, 1),
+) -> list[Path]:
+    """The plots of the sweep's results: a grid's maps, a random study's distributions."""
     if map_axes(study) is not None:
-        return plot_maps(study, summaries, directory, figure)
-    return plot_curves(study, designs, directory, figure)
+        return plot_maps(study, summaries, directory, figure, share)
+    return plot_distributions(study, summaries, directory, figure, share)

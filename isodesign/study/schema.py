@@ -226,7 +226,8 @@ class OutputOptions(_Strict):
         plots: Write PNG plots (maps for grids, curves for short lists).
         ab_curve_limit: Write the a-b curve of only the first this many configurations.
         map_axes: The two swept joints of the grid maps (default: the first two swept).
-        curve_plots_limit: Curve plots for at most this many configurations.
+        curve_plots_limit: Curve plots for at most this many configurations (default: 6 for
+            a list study, none for a random one, whose distributions are plotted instead).
     """
 
     dir: str | None = None
@@ -235,7 +236,7 @@ class OutputOptions(_Strict):
     plots: bool = True
     ab_curve_limit: Annotated[int, Field(ge=0)] | None = None
     map_axes: list[str] | None = None
-    curve_plots_limit: Annotated[int, Field(ge=0)] = 6
+    curve_plots_limit: Annotated[int, Field(ge=0)] | None = None
 
     @field_validator("float_format")
     @classmethod

@@ -306,3 +306,60 @@ def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypa
     monkeypatch.setattr(plot_process, "_serve", broken)
     result = run_study(load_study(write_study(tmp_path, LIST_STUDY)), tmp_path / "out")
     assert result.plots and all(p.stat().st_size > 0 for p in result.plots)
+
+
+RANDOM_STUDY = {
+    "name": "small_random",
+    "robot": "puma560",
+    "tool": [0, 0, 0.1524],
+    "variants": {"base": [1, 1, 1, 1, 1, 1], "plus15": [1, 1.15, 1.15, 1, 1, 1]},
+    "configurations": {"kind": "random", "count": 3000, "seed": 5},
+    "analyses": ["isotropy"],
+    "requirements": {"a_iso": {"min": 0.5}, "singular": "ignore"},
+    "output": {"chunk_size": 1000},
+}
+
+
+def test_a_random_study_plots_its_distributions_by_limiting_actuator(tmp_path, monkeypatch):
+    """Per variant, the histogram of each quantity holds every configuration of the table
+    where it is defined, split by the limiting actuator the table names; the panel titles
+    name the table's worst configuration."""
+    from isodesign.study import plot_process
+    from isodesign.study.distribution_figure import DistributionFigure
+
+    drawn = {}
+    write = DistributionFigure.write
+
+    def recorded(self, path, title, values, joint_labels, levels):
+        write(self, path, title, values, joint_labels, levels)
+        drawn[title.split("variant ")[1].split(",")[0]] = (
+            dict(self.counts),
+            [panel.get_title() for panel in self.panels],
+        )
+
+    monkeypatch.setattr(DistributionFigure, "write", recorded)
+    monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here
+    study = load_study(write_study(tmp_path, RANDOM_STUDY))
+    result = run_study(study, tmp_path / "out")
+    assert [p.name for p in result.plots] == ["distributions_base.png", "distributions_plus15.png"]
+    rows = _rows(tmp_path / "out")
+    for variant in ("base", "plus15"):
+        counts, titles = drawn[variant]
+        table = _by_variant(rows, variant)
+        for (metric, joint, label), title in zip(MAP_METRICS, titles, strict=True):
+            values = [(float(r[label]), r[joint], int(r["config_id"])) for r in table if r[label]]
+            finite = [v for v in values if np.isfinite(v[0])]
+            expected = {}
+            for _, limiting, _ in finite:
+                expected[limiting] = expected.get(limiting, 0) + 1
+            assert counts[metric] == expected, (variant, metric)
+            worst = min(values)
+            assert f"worst {worst[0]:.3g}: config {worst[2]}, joint {worst[1]}" in title
+
+
+def test_a_random_study_draws_curves_only_when_asked(tmp_path):
+    output = {"chunk_size": 1000, "curve_plots_limit": 2}
+    study = load_study(write_study(tmp_path, RANDOM_STUDY, output=output))
+    names = [p.name for p in run_study(study, tmp_path / "out").plots]
+    assert len(names) == 4 and names[2:] == ["distributions_base.png", "distributions_plus15.png"]
+    assert all(name.startswith("curves_config") for name in names[:2])
