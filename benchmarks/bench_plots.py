@@ -52,6 +52,7 @@ if mode == "pyplot":  # before any figure module binds isodesign.figures; import
         figure.savefig(target, format="png", dpi=110)
     stub = types.ModuleType("isodesign.figures")
     stub.new_figure, stub.save_png = new_figure, save_png
+    stub.TITLE_PAD, stub.fixed_label_positions = 6.0, lambda axes: None  # matplotlib places them
     sys.modules["isodesign.figures"] = stub
 import isodesign.study.runner as runner
 from isodesign.study.loader import load_study

@@ -170,7 +170,6 @@ def _serve(connection: Any) -> None:
             return
         study, designs, directory = job
         figure = empty_figure(study)
-        figure.figure.canvas.draw()  # the first drawing of a figure costs most: do it now
         if connection.recv() != "begin":
             return
         directory.mkdir(parents=True, exist_ok=True)
@@ -180,6 +179,8 @@ def _serve(connection: Any) -> None:
                 lambda share: plot_curves(study, designs, directory, figure, share),
                 curve_limit(study),
             )
+        if not connection.poll():  # the sweep is still running: draw once, its first drawing
+            figure.figure.canvas.draw()  # costs most
         summaries = connection.recv()
         results = []
         if map_axes(study) or study.configurations.kind == "random":
