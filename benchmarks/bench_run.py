@@ -10,7 +10,8 @@ per-configuration pinocchio loop of the same analysis (``crba``, frame Jacobian,
 (2) 10^5 random configurations, plots off and on, on the default backend (threads) and the
     serial and process ones;
 (3) 10^6 random configurations (plots off), threads, process and serial backends;
-(4) the pinocchio loop on ``--reference`` configurations; the ratios.
+(4) the pinocchio loop on ``--reference`` configurations (warmed up, the best of three runs);
+    the ratios.
 
 The commands run with Python's default of caching compiled bytecode, as a user's do (an
 environment that sets ``PYTHONDONTWRITEBYTECODE`` would otherwise recompile every module of
@@ -139,9 +140,14 @@ def pinocchio_rate(reference: int) -> tuple[float, float]:
         robot = load_robot("puma560").with_tool(np.array([0.0, 0.0, 0.1524]))
     limits = robot.joint_limits
     q = np.random.default_rng(560).uniform(limits[:, 0], limits[:, 1], (reference, robot.dof))
-    began, cpu = time.perf_counter(), time.process_time()
-    isotropy(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
-    return reference / (time.perf_counter() - began), (time.process_time() - cpu) / reference
+    isotropy(operational_terms_pinocchio(robot, q[:50]), robot.torque_lower, robot.torque_upper)
+    best, best_cpu = np.inf, np.inf  # warmed up, the best of three: the loop at its fastest
+    for _ in range(3):
+        began, cpu = time.perf_counter(), time.process_time()
+        isotropy(operational_terms_pinocchio(robot, q), robot.torque_lower, robot.torque_upper)
+        best = min(best, time.perf_counter() - began)
+        best_cpu = min(best_cpu, time.process_time() - cpu)
+    return reference / best, best_cpu / reference
 
 
 def main() -> None:

@@ -7,7 +7,6 @@ Each sub-command lives in its own module; this one only wires them together and 
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -76,53 +75,8 @@ def _usage_errors() -> tuple[type[Exception], ...]:
     return tuple(classes)
 
 
-RUN_VALUE_OPTIONS = ("--out", "--backend", "--workers", "--scheduler")
-PEEK_LIMIT = 1_000_000
-"""Largest study file [bytes] read ahead for ``output.plots``; a larger one is not peeked at."""
-
-
-def wants_plots(arguments: list[str]) -> bool:
-    """Whether ``arguments`` (the command line) run a study that draws plots, from a quick look at the file
-    (before anything else: the plot process starts first). In doubt, True; the run discards
-    the plot process if it turns out unneeded."""
-    if arguments[:1] != ["run"] or {"--help", "-h"} & set(arguments):
-        return False
-    rest = iter(arguments[1:])
-    for argument in rest:
-        if argument in RUN_VALUE_OPTIONS:
-            next(rest, None)
-        elif not argument.startswith("-"):
-            return _file_wants_plots(Path(argument))
-    return True
-
-
-def _file_wants_plots(path: Path) -> bool:
-    import yaml
-
-    try:
-        if path.stat().st_size > PEEK_LIMIT:
-            return True
-        data = yaml.safe_load(path.read_text())
-        output = data.get("output") if isinstance(data, dict) else None
-        return not (isinstance(output, dict) and output.get("plots") is False)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
-        return True
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
-    if wants_plots(sys.argv[1:] if argv is None else list(argv)):
-        from isodesign.study import plot_process
-
-        plot_process.prestart()  # first: matplotlib imports while this process starts up
-        try:
-            return _main(argv)
-        finally:
-            plot_process.discard()
-    return _main(argv)
-
-
-def _main(argv: list[str] | None) -> int:
     _register()
     try:
         # NOTE: with standalone_mode=False click returns a typer.Exit code instead of raising it.

@@ -204,9 +204,7 @@ def run(
         _print_warnings(caught)
     target = output_directory(loaded, out)
     if loaded.spec.output.plots:
-        plot_process.prestart()  # unless the command started it; before the bar's thread
-    else:
-        plot_process.discard()
+        plot_process.prestart()  # before the progress bar's thread starts
     bar, update = _progress_bar(quiet)
     if bar is not None:
         bar.start()

@@ -199,17 +199,3 @@ def test_the_plot_process_started_with_the_command_ends_with_it(
     bad = write(tmp_path, analyses=["isotropy", "nonsense"])
     assert main(["run", str(bad), "--out", str(tmp_path / "bad"), "--quiet"]) == 2
     assert not plot_process._READY and not multiprocessing.active_children()
-
-
-def test_the_command_line_is_read_ahead_for_plots(tmp_path: Path) -> None:
-    from isodesign.cli.app import wants_plots
-
-    with_plots, without = write(tmp_path), tmp_path / "quiet.yaml"
-    without.write_text(yaml.safe_dump({**STUDY, "output": {"plots": False}}))
-    assert wants_plots(["run", str(with_plots)])
-    assert wants_plots(["run", "--out", "x.yaml", "--backend", "serial", str(with_plots)])
-    assert not wants_plots(["run", "--out", str(with_plots), str(without), "--quiet"])
-    assert not wants_plots(["run", "--workers=2", str(without)])
-    assert wants_plots(["run", str(tmp_path / "missing.yaml")])  # in doubt: the run decides
-    assert not wants_plots(["run", str(with_plots), "--help"])
-    assert not wants_plots(["validate", str(with_plots)]) and not wants_plots([])
