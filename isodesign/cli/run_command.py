@@ -64,6 +64,11 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
     return lines
 
 
+def counted(number: int, noun: str) -> str:
+    """``1 chunk``, ``3 chunks``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
 def headline_table(result: StudyResult) -> str:
     """Worst (smallest) a_iso, b_iso and e_max per variant, with the limiting joint and where."""
     cells: dict[str, dict[str, str]] = {}
@@ -78,7 +83,8 @@ def headline_table(result: StudyResult) -> str:
     ]
     widths = [max(len(r[i]) for r in (header, *body)) for i in range(len(header))]
     lines = [
-        "  ".join(text.ljust(w) for text, w in zip(r, widths, strict=True)) for r in (header, *body)
+        "  ".join(text.ljust(w) for text, w in zip(r, widths, strict=True)).rstrip()
+        for r in (header, *body)
     ]
     return "worst over the configurations (limiting joint @ config_id):\n  " + "\n  ".join(lines)
 
@@ -227,8 +233,9 @@ def run(
     if not quiet:
         resumed = f" ({result.chunks_resumed} resumed)" if result.chunks_resumed else ""
         print(
-            f"{loaded.name}: {loaded.configurations.count} configurations x "
-            f"{len(result.status_counts)} variants in {result.chunks} chunks{resumed}, "
+            f"{loaded.name}: {counted(loaded.configurations.count, 'configuration')} x "
+            f"{counted(len(result.status_counts), 'variant')} in "
+            f"{counted(result.chunks, 'chunk')}{resumed}, "
             f"{result.timings['total']:.2f} s -> {target}"
         )
         if loaded.configurations.count <= SHOWN_ROWS:

@@ -191,7 +191,7 @@ def test_the_readme_shows_what_the_shipped_example_prints(tmp_path, capsys):
     assert err == ""
 
     def timing_and_folder_aside(lines: list[str]) -> list[str]:
-        head = re.sub(r"chunks, [\d.]+ s -> .*", "chunks, T s -> OUT", lines[0])
+        head = re.sub(r"(chunks?), [\d.]+ s -> .*", r"\1, T s -> OUT", lines[0])
         return [head, *(line.rstrip() for line in lines[1:])]
 
     assert timing_and_folder_aside(out.splitlines()) == timing_and_folder_aside(shown)

@@ -50,7 +50,7 @@ def test_run_writes_everything(tmp_path: Path, capsys: pytest.CaptureFixture[str
     out = tmp_path / "out"
     assert main(["run", str(write(tmp_path)), "--out", str(out)]) == 0
     stdout = capsys.readouterr().out
-    assert "cli_small: 9 configurations x 1 variants in 1 chunks" in stdout
+    assert "cli_small: 9 configurations x 1 variant in 1 chunk," in stdout
     assert "requirements: a_iso >= 1 m/s^2 pass" in stdout
     for name in ("isotropy.csv", "ab_curve.csv", "report.md", "run.json", "study.normalised.yaml"):
         assert (out / name).is_file(), name
