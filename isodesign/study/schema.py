@@ -9,6 +9,7 @@ where to write. :func:`parse_study_data` turns the YAML mapping into a frozen
 
 from __future__ import annotations
 
+import difflib
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -385,11 +386,22 @@ def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
     try:
         return StudyFile.model_validate(data)
     except ValidationError as error:
-        first = error.errors()[0]
+        errors = error.errors()
+        # a misspelt key is also a missing one: name the misspelling, and what was meant
+        unknown = [e for e in errors if e["type"] == "extra_forbidden"]
+        first = unknown[0] if unknown else errors[0]
         key = _location(first["loc"]) or None
         message = first["msg"].removeprefix("Value error, ")
         if first["type"] == "extra_forbidden":
             message = "unknown key (check the spelling)"
+            missing = [
+                str(e["loc"][-1])
+                for e in errors
+                if e["type"] == "missing" and e["loc"][:-1] == first["loc"][:-1]
+            ]
+            meant = difflib.get_close_matches(str(first["loc"][-1]), missing, n=1)
+            if meant:
+                message = f"unknown key (did you mean {meant[0]!r}?)"
         elif first["type"] == "missing":
             message = "required key is missing"
         elif first["type"] == "union_tag_invalid":

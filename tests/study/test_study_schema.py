@@ -24,6 +24,14 @@ CASES = [
     ({"robto": "puma560"}, r"study\.yaml: robto: unknown key"),
     ({"output": {"chunksize": 3}}, r"output\.chunksize: unknown key"),
     ({"requirements": {"a_iso": {"mn": 3}}}, r"requirements\.a_iso\.mn: unknown key"),
+    (
+        {"configurations": {"kind": "list", "valeus": [[0] * 6]}},
+        r"configurations\.valeus: unknown key \(did you mean 'values'\?\)",
+    ),
+    (
+        {"configurations": {"kind": "random", "count": 5, "sede": 1}},
+        r"configurations\.sede: unknown key \(did you mean 'seed'\?\)",
+    ),
     ({"name": None}, r"name: required key is missing"),
     ({"name": "has space"}, r"name: .*names a directory"),
     ({"tool": [0, 0]}, r"tool: .*at least 3"),
