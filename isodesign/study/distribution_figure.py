@@ -21,7 +21,12 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.plots import TICKS
 from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
-from isodesign.study.map_figure import REQUIREMENT_COLOUR, limit_colours
+from isodesign.study.map_figure import (
+    REQUIREMENT_COLOUR,
+    bottom_legend,
+    limit_colours,
+    limit_handles,
+)
 
 BINS = 40
 """Histogram bins per panel."""
@@ -116,18 +121,10 @@ class DistributionFigure:
                 self._transient.append(axes.axvline(level, color=REQUIREMENT_COLOUR, linewidth=2))
             axes.set_xlim(bins[0], bins[-1])
             axes.set_ylim(0.0, 1.05 * max(float(stacked.max()), 1.0))
-        handles = [
-            Patch(color=colours[c], label=f"joint{'s' if '+' in joint_labels[c] else ''} "
-                  f"{joint_labels[c]}")
-            for c in present
-        ]  # fmt: skip
+        handles = limit_handles(present, [colours[c] for c in present], joint_labels)
         if any(levels.values()):
             handles.append(Patch(color=REQUIREMENT_COLOUR, label="required"))
-        if handles:
-            legend = self.figure.legend(
-                handles=handles, loc="lower center", ncol=min(len(handles), 8), fontsize=9
-            )
-            self._transient.append(legend)
+        self._transient.extend(bottom_legend(self.figure, handles))
         self.figure.suptitle(title, fontsize=12)
         save_png(self.figure, path)
 

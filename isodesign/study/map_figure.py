@@ -138,18 +138,29 @@ class MapFigure:
                             self.x, self.y, shown, levels=[level], colors=REQUIREMENT_COLOUR
                         )
                     self._transient.append(contour)
-        handles = [
-            Patch(color=colour, label=f"joint{'s' if '+' in joint_labels[c] else ''} "
-                  f"{joint_labels[c]}")
-            for c, colour in zip(present, colours, strict=True)
-        ] + _legend(maps, bool(levels))  # fmt: skip
-        if handles:
-            legend = self.figure.legend(
-                handles=handles, loc="lower center", ncol=min(len(handles), 8), fontsize=9
-            )
-            self._transient.append(legend)
+        handles = limit_handles(present, colours, joint_labels) + _legend(maps, bool(levels))
+        self._transient.extend(bottom_legend(self.figure, handles))
         self.figure.suptitle(title, fontsize=12)
         save_png(self.figure, path)
+
+
+def limit_handles(
+    codes: Sequence[int], colours: Sequence[Any], labels: Sequence[str]
+) -> list[Patch]:
+    """A legend entry per limiting code: ``joint 2``, or ``joints 1+2`` for a set."""
+    return [
+        Patch(color=colour, label=f"joint{'s' if '+' in labels[c] else ''} {labels[c]}")
+        for c, colour in zip(codes, colours, strict=True)
+    ]
+
+
+def bottom_legend(figure: Any, handles: Sequence[Patch]) -> list[Any]:
+    """The figure's legend of ``handles`` along its bottom edge (none without handles)."""
+    if not handles:
+        return []
+    return [
+        figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 8), fontsize=9)
+    ]
 
 
 def limit_colours(labels: Sequence[str]) -> list[Any]:

@@ -181,21 +181,36 @@ def plot_maps(
     if map_axes(study) is None:
         return []
     figure = figure or empty_figure(study)
-    paths = []
-    for variant, columns in list(summaries.items())[share[0] :: share[1]]:
+
+    def draw(stream: Any, variant: str, columns: Mapping[str, NDArray[Any]]) -> None:
         maps = [
             worst_case_map(study, columns[metric], columns["status"], columns[joint])
             for metric, joint, _ in MAP_METRICS
         ]
-        path = directory / f"maps_{variant}.png"
+        figure.write(
+            stream,
+            _map_title(study, variant, maps[0].others),
+            maps,
+            face_labels(study.variant_robot(variant)),
+            requirement_levels(study, variant),
+        )
+
+    return _per_variant(summaries, directory / "maps", share, draw)
+
+
+def _per_variant(
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+    stem: Path,
+    share: Share,
+    draw: Any,
+) -> list[Path]:
+    """``stem_<variant>.png`` for the variants of ``share``, each written atomically by
+    ``draw(stream, variant, columns)``."""
+    paths = []
+    for variant, columns in list(summaries.items())[share[0] :: share[1]]:
+        path = stem.with_name(f"{stem.name}_{variant}.png")
         with atomic_file(path) as stream:
-            figure.write(
-                stream,
-                _map_title(study, variant, maps[0].others),
-                maps,
-                face_labels(study.variant_robot(variant)),
-                requirement_levels(study, variant),
-            )
+            draw(stream, variant, columns)
         paths.append(path)
     return paths
 
@@ -269,25 +284,23 @@ def plot_distributions(
         return []
     if not isinstance(figure, DistributionFigure):
         figure = DistributionFigure([(metric, label) for metric, _, label in MAP_METRICS])
-    paths = []
-    for variant, columns in list(summaries.items())[share[0] :: share[1]]:
+
+    def draw(stream: Any, variant: str, columns: Mapping[str, NDArray[Any]]) -> None:
         defined = defined_codes(columns["status"])
         values = {}
         for metric, joint, _ in MAP_METRICS:
             ids = np.flatnonzero(defined & ~np.isnan(columns[metric]))
             values[metric] = (columns[metric][ids], columns[joint][ids].astype(np.int64), ids)
         counted = np.bincount(columns["status"], minlength=len(STATUSES))
-        path = directory / f"distributions_{variant}.png"
-        with atomic_file(path) as stream:
-            figure.write(
-                stream,
-                _distribution_title(study, variant, counted),
-                values,
-                face_labels(study.variant_robot(variant)),
-                requirement_levels(study, variant),
-            )
-        paths.append(path)
-    return paths
+        figure.write(
+            stream,
+            _distribution_title(study, variant, counted),
+            values,
+            face_labels(study.variant_robot(variant)),
+            requirement_levels(study, variant),
+        )
+
+    return _per_variant(summaries, directory / "distributions", share, draw)
 
 
 def _distribution_title(study: Study, variant: str, counted: NDArray[np.int64]) -> str:
