@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from isodesign.cli.notices import warning_line
+from isodesign.cli.wording import counted
 from isodesign.errors import ConfigError
 from isodesign.study.backends import check_backend_options
 
@@ -62,11 +63,6 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
 
         lines += format_violations(result.requirements, study_configuration_text(study))
     return lines
-
-
-def counted(number: int, noun: str) -> str:
-    """``1 chunk``, ``3 chunks``."""
-    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 def headline_table(result: StudyResult) -> str:

@@ -16,6 +16,7 @@ from typing import Annotated
 import typer
 
 from isodesign.cli.notices import warning_line
+from isodesign.cli.wording import counted
 from isodesign.errors import ConfigError
 
 
@@ -35,11 +36,11 @@ def validate_file(path: Path) -> str:
     # a URDF robot file may leave out `joints` (the actuators then default to the URDF's)
     if isinstance(data, dict) and ("joints" in data or "dh" in data or "urdf" in data):
         robot = validate_robot_file(path)
-        return f"robot {robot.name!r}, {robot.dof} joints"
+        return f"robot {robot.name!r}, {counted(robot.dof, 'joint')}"
     if isinstance(data, dict) and ("configurations" in data or "analyses" in data):
         study = load_study(path)
         return (
-            f"study {study.name!r}, {study.configurations.count} configurations, "
+            f"study {study.name!r}, {counted(study.configurations.count, 'configuration')}, "
             f"variants {', '.join(study.variant_names)}"
         )
     raise ConfigError(

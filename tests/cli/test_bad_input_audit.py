@@ -186,7 +186,7 @@ def test_validate_urdf_robot_without_joints(
     robot = {"name": "u", "urdf": "u.urdf", "tip": "l1", "task": ["wz"]}
     (tmp_path / "r.yaml").write_text(yaml.safe_dump(robot))
     assert main(["validate", str(tmp_path / "r.yaml")]) == 0
-    assert "r.yaml: ok (robot 'u', 1 joints)" in capsys.readouterr().out
+    assert "r.yaml: ok (robot 'u', 1 joint)" in capsys.readouterr().out
 
 
 def test_validate_urdf_tip_at_the_root(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
