@@ -23,8 +23,13 @@ CSV_FLOAT_FORMAT = "%.10g"
 
 
 @contextlib.contextmanager
-def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
-    """Open a temporary file next to ``path``; rename it over ``path`` only on success."""
+def atomic_file(path: str | Path, *, durable: bool = True) -> Iterator[IO[bytes]]:
+    """Open a temporary file next to ``path``; rename it over ``path`` only on success.
+
+    ``durable=False`` skips flushing the file to the disk before the rename (an interrupted
+    process still leaves the whole file or none; a system crash may leave neither): for files
+    that are a cache, such as a run's chunks, where the flush would cost more than the writing.
+    """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(
@@ -35,7 +40,8 @@ def atomic_file(path: str | Path) -> Iterator[IO[bytes]]:
         with os.fdopen(handle, "wb") as stream:
             yield stream
             stream.flush()
-            os.fsync(stream.fileno())
+            if durable:
+                os.fsync(stream.fileno())
         os.replace(temporary, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

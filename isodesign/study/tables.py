@@ -1,6 +1,7 @@
 """Result tables (columns: :mod:`isodesign.analysis.columns`): chunk files, the streaming merge.
 
-Every file is written atomically (:mod:`isodesign.atomic`). Chunk results live in
+Every file is written atomically (:mod:`isodesign.atomic`); chunk files are not flushed to
+the disk, being a cache for resuming. Chunk results live in
 ``DIR/.chunks/<run key>/`` until the merge: ``chunk-NNNNNN.rows``, the chunk's CSV rows as
 they are written, then ``chunk-NNNNNN.npz``, its numeric summaries and where each table's
 rows of each variant lie in the rows file (a chunk is finished when its ``.npz`` exists). The
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import shutil
+import zipfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -50,12 +52,27 @@ class ChunkStore:
         return self.finished()
 
     def finished(self) -> set[int]:
-        """Indices of the chunk files present."""
+        """Indices of the chunks stored whole. Chunk files are not flushed to the disk (they
+        are a cache for resuming): one that a system crash left unreadable is removed and its
+        chunk computed again."""
         done = set()
         for file in self.directory.glob("chunk-*.npz"):
             with contextlib.suppress(ValueError):
-                done.add(int(file.stem.removeprefix("chunk-")))
+                index = int(file.stem.removeprefix("chunk-"))
+                if self._readable(index):
+                    done.add(index)
+                else:
+                    file.unlink()
         return done
+
+    def _readable(self, index: int) -> bool:
+        try:
+            with np.load(self.path(index)) as data:
+                ends = [int(data[key][1]) for key in data.files if not key.startswith("sum__")]
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+            return False
+        rows = self.rows_path(index)
+        return rows.exists() and rows.stat().st_size >= max(ends, default=0)
 
     def path(self, index: int) -> Path:
         return self.directory / f"chunk-{index:06d}.npz"
@@ -66,7 +83,7 @@ class ChunkStore:
     def write(self, result: ChunkResult) -> None:
         """Store one chunk atomically: its rows, then its summaries and the rows' layout."""
         arrays: dict[str, NDArray[Any]] = {}
-        with atomic_file(self.rows_path(result.index)) as stream:
+        with atomic_file(self.rows_path(result.index), durable=False) as stream:
             offset = 0
             for table, tables in (("iso", result.isotropy_rows), ("ab", result.ab_curve_rows)):
                 for variant, rows in tables.items():
@@ -76,7 +93,7 @@ class ChunkStore:
         for variant, columns in result.summary.items():
             for column, values in columns.items():
                 arrays[f"sum__{variant}__{column}"] = values
-        with atomic_file(self.path(result.index)) as stream:
+        with atomic_file(self.path(result.index), durable=False) as stream:
             np.savez(stream, **arrays)
 
     def rows(self, index: int, table: str, variant: str) -> bytes:

@@ -288,3 +288,28 @@ def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
         "requirement a_iso >= 1 m/s^2 not met: no design was selected, so variant 'sized' was "
         "not analysed; sizing infeasible"
     ]
+
+
+def test_chunks_a_crash_left_unreadable_are_recomputed_on_resume(
+    grid_run: GridRun, tmp_path: Path
+) -> None:
+    """Chunk files are not flushed to the disk: one truncated (as a system crash may leave
+    it), or whose rows fall short, is computed again, and the tables are the same."""
+    study, expected = grid_run.study, grid_run.tables
+    out = tmp_path / "crashed"
+    calls: list[int] = []
+
+    def stop_at_end(index: int) -> None:
+        calls.append(index)
+        if len(calls) == 7:
+            raise Interrupted
+
+    with pytest.raises(Interrupted):
+        run_study(study, out, after_chunk=stop_at_end)
+    chunks = sorted((out / CHUNK_DIR).rglob("chunk-*.npz"))
+    chunks[0].write_bytes(chunks[0].read_bytes()[:100])
+    rows = chunks[3].with_suffix(".rows")
+    rows.write_bytes(rows.read_bytes()[:-10])
+    result = run_study(study, out, resume=True)
+    assert result.chunks_resumed == 5
+    assert table_bytes(out) == expected
