@@ -10,9 +10,11 @@ default, files about a third larger).
 
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 from typing import IO
 
+from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -22,6 +24,20 @@ PNG_DPI = 100
 
 PNG_COMPRESSION = 1
 """zlib level of the PNG writer (1 fast ... 9 small)."""
+
+TICKS = 6
+"""At most this many ticks per axis: legible, and ticks are much of a figure's drawing time."""
+
+_COLOURS = colormaps["tab10"].colors
+
+
+def joint_colour(joint: int | str) -> tuple[float, float, float]:
+    """The colour of actuator ``joint`` (from 1) in every plot; a redundant arm's face, the
+    actuators ``"1+2"`` it saturates, gets one of a second palette, the same for the same set."""
+    if isinstance(joint, str) and not joint.isdigit():
+        palette = colormaps["tab20b"].colors
+        return palette[zlib.crc32(joint.encode()) % len(palette)]
+    return _COLOURS[(int(joint) - 1) % len(_COLOURS)]
 
 
 def new_figure(width: float, height: float) -> Figure:

@@ -7,13 +7,11 @@ the same axes differ by line style. Figures are drawn without pyplot on a fixed 
 
 from __future__ import annotations
 
-import zlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
@@ -21,22 +19,17 @@ from matplotlib.ticker import MaxNLocator
 from isodesign.analysis.ab_curve import ABCurve
 from isodesign.analysis.configuration import ConfigurationAnalysis
 from isodesign.analysis.surface import SpeedCurve
-from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
+from isodesign.figures import (
+    TICKS,
+    TITLE_PAD,
+    fixed_label_positions,
+    joint_colour,
+    new_figure,
+    save_png,
+)
 
-_COLOURS = colormaps["tab10"].colors
 _STYLES = ("-", "--", "-.", ":")
 NOTE = "numbers on the curves: limiting actuator"
-TICKS = 6
-"""At most this many ticks per axis: legible, and ticks are much of a figure's drawing time."""
-
-
-def joint_colour(joint: int | str) -> tuple[float, float, float]:
-    """The colour of actuator ``joint`` (from 1) in every plot; a redundant arm's face, the
-    actuators ``"1+2"`` it saturates, gets one of a second palette, the same for the same set."""
-    if isinstance(joint, str) and not joint.isdigit():
-        palette = colormaps["tab20b"].colors
-        return palette[zlib.crc32(joint.encode()) % len(palette)]
-    return _COLOURS[(int(joint) - 1) % len(_COLOURS)]
 
 
 def _label_piece(axes: Axes, x: np.ndarray, y: np.ndarray, joint: int | str) -> None:

@@ -205,8 +205,10 @@ def run(
     if not quiet:
         _print_warnings(caught)
     target = output_directory(loaded, out)
-    if loaded.spec.output.plots:
-        plot_process.prestart()  # before the progress bar's thread starts
+    if loaded.spec.output.plots:  # before the progress bar's thread starts
+        from isodesign.study.plots import curve_limit, map_axes
+
+        plot_process.prestart(curves=map_axes(loaded) is None and curve_limit(loaded) > 0)
     bar, update = _progress_bar(quiet)
     if bar is not None:
         bar.start()

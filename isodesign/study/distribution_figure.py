@@ -19,8 +19,13 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, MaxNLocator, NullLocator
 from numpy.typing import NDArray
 
-from isodesign.analysis.plots import TICKS
-from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
+from isodesign.figures import (
+    TICKS,
+    TITLE_PAD,
+    fixed_label_positions,
+    new_figure,
+    save_png,
+)
 from isodesign.study.map_figure import (
     REQUIREMENT_COLOUR,
     bottom_legend,

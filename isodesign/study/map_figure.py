@@ -20,8 +20,14 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
-from isodesign.analysis.plots import TICKS, joint_colour
-from isodesign.figures import TITLE_PAD, fixed_label_positions, new_figure, save_png
+from isodesign.figures import (
+    TICKS,
+    TITLE_PAD,
+    fixed_label_positions,
+    joint_colour,
+    new_figure,
+    save_png,
+)
 
 BLANK_KINDS = ("singular", "out of limits", "singular or out of limits")
 """Why a map cell has no value, in the order of its code (1, 2, 3; 0 = it has one)."""

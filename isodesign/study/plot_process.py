@@ -1,13 +1,14 @@
 """A study's plots drawn while the sweep runs, by a forked process.
 
 Drawing is mostly Python holding its interpreter lock, so a child process, unlike a thread,
-leaves the sweep's own Python untouched. The child can be forked ahead (:func:`prestart`): it
-imports matplotlib and loads the font cache while the parent prepares the run (a sizing
-included), then lays out the study's figure, draws a list study's curves (they depend on
-nothing the sweep computes) once the run has started, and a grid's maps or a random study's
-distributions as soon as the summaries arrive. Where processes cannot be forked (not Linux), a thread lays out the figure
-and the drawing follows the sweep. Should the child fail, the run draws the plots itself,
-where any error surfaces.
+leaves the sweep's own Python untouched. The child is forked once the study is read
+(:func:`prestart`): it imports matplotlib and loads the font cache while the parent prepares
+the run (a sizing included), lays out the study's figure, draws a list study's curves once the
+run has started (they depend on nothing the sweep computes), and a grid's maps or a random
+study's distributions as soon as the summaries arrive, two processes sharing the figures.
+Where processes cannot be forked (not Linux), a thread lays out the figure and the drawing
+follows the sweep. Should the child fail, the run draws the plots itself, where any error
+surfaces.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-if TYPE_CHECKING:  # imported where used: forking comes first, before the command's imports
+if TYPE_CHECKING:  # imported where used: the module itself stays light
     from numpy.typing import NDArray
 
     from isodesign.study.chunks import DesignTask
@@ -36,12 +37,13 @@ def forking_available() -> bool:
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def prestart() -> None:
+def prestart(*, curves: bool = True) -> None:
     """Fork the plot process now, once the study is read, so that importing matplotlib (a
     quarter of a second) overlaps the rest of the run's preparation, a sizing included (the
-    next :class:`PlotWorker` takes it)."""
+    next :class:`PlotWorker` takes it); ``curves``: whether it will draw curves (their analysis
+    modules are imported ahead too)."""
     if forking_available() and not _READY:
-        _READY.append(_fork())
+        _READY.append(_fork(curves))
 
 
 def discard() -> None:
@@ -53,12 +55,12 @@ def discard() -> None:
         process.join()
 
 
-def _fork() -> tuple[Any, Any]:
+def _fork(curves: bool = True) -> tuple[Any, Any]:
     import multiprocessing
 
     context = multiprocessing.get_context("fork")
     connection, child_end = context.Pipe()
-    process = context.Process(target=_serve, args=(child_end,), name="isodesign-plots")
+    process = context.Process(target=_serve, args=(child_end, curves), name="isodesign-plots")
     process.daemon = True
     process.start()
     child_end.close()
@@ -139,24 +141,29 @@ class PlotWorker:
             self._child = None
 
 
-def _warm() -> None:
-    """What every figure needs first: matplotlib, the figure modules and the font cache."""
+def _warm(curves: bool) -> None:
+    """What every figure needs first: matplotlib, the figure modules, the fonts, the PNG writer,
+    and for ``curves`` the analysis of a configuration."""
     from matplotlib import font_manager
+    from PIL import PngImagePlugin  # noqa: F401
 
-    import isodesign.analysis.plots
-    import isodesign.study.map_figure  # noqa: F401
+    import isodesign.study.map_figure
+    import isodesign.study.plots
 
+    if curves:
+        import isodesign.analysis.configuration
+        import isodesign.analysis.plots  # noqa: F401
     font_manager.findfont(font_manager.FontProperties())
 
 
-def _serve(connection: Any) -> None:
+def _serve(connection: Any, curves: bool = True) -> None:
     """The plot process: draw one study's plots, then send ``("ok", paths)`` or
     ``("failed", [])``; exits quietly when told ``None`` or when the parent goes away."""
     import warnings
 
     warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
     try:
-        _warm()
+        _warm(curves)
         from isodesign.study.plots import (
             curve_limit,
             empty_figure,

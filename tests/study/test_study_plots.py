@@ -298,7 +298,7 @@ def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
 def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):
     from isodesign.study import plot_process
 
-    def broken(connection):
+    def broken(connection, curves=True):
         connection.recv()
         connection.send(("failed", []))
         connection.close()
