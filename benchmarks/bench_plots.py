@@ -50,9 +50,17 @@ if mode == "pyplot":  # before any figure module binds isodesign.figures; import
         return plt.figure(figsize=(width, height), layout="constrained")
     def save_png(figure, target):
         figure.savefig(target, format="png", dpi=110)
+    def real(name):  # everything else from the real module, loaded on first use
+        import importlib.util, os, isodesign
+        path = os.path.join(os.path.dirname(isodesign.__file__), "figures.py")
+        spec = importlib.util.spec_from_file_location("isodesign_figures_as_shipped", path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return getattr(module, name)
     stub = types.ModuleType("isodesign.figures")
     stub.new_figure, stub.save_png = new_figure, save_png
-    stub.TITLE_PAD, stub.fixed_label_positions = 6.0, lambda axes: None  # matplotlib places them
+    stub.fixed_label_positions = lambda axes: None  # matplotlib places the labels
+    stub.__getattr__ = real
     sys.modules["isodesign.figures"] = stub
 import isodesign.study.runner as runner
 from isodesign.study.loader import load_study
