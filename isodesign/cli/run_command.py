@@ -242,6 +242,10 @@ def run(
             print(headline_table(result))
         for line in status_lines(result.status_counts, loaded.configurations.count):
             print(line)
+        if result.curves_not_drawn:
+            from isodesign.study.report import curves_note
+
+            print(curves_note(result.curves_not_drawn))
         if result.sizing is not None and "bom" in getattr(result.sizing, "tables", {}):
             from isodesign.sizing.catalogue.bom import bom_text
 

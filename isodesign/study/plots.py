@@ -223,6 +223,31 @@ def _map_title(study: Study, variant: str, others: tuple[int, ...]) -> str:
     return title
 
 
+def curve_configurations(study: Study) -> tuple[Any, NDArray[np.intp]]:
+    """The configuration block the curves come from and the positions in it of the ones they
+    are drawn for: the first :func:`curve_limit` in-limit configurations (its ``config_id``
+    names them)."""
+    limit = curve_limit(study)
+    count = min(study.configurations.count, 10 * max(limit, 1))
+    block = study.configurations.block(0, count)
+    return block, np.flatnonzero(block.in_limits)[:limit]
+
+
+def curves_not_drawn(
+    study: Study, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
+) -> list[int]:
+    """The config_ids chosen for curves that get none: no variant analyses them (singular, or
+    gravity alone overloads an actuator, for every variant)."""
+    if map_axes(study) is not None:
+        return []
+    block, chosen = curve_configurations(study)
+    ids = block.config_id[chosen]
+    drawn = np.zeros(ids.shape[0], dtype=bool)
+    for columns in summaries.values():
+        drawn |= columns["status"][ids] == Status.OK.code
+    return [int(cid) for cid in ids[~drawn]]
+
+
 def plot_curves(
     study: Study,
     designs: Sequence[DesignTask],
@@ -236,12 +261,10 @@ def plot_curves(
     from isodesign.analysis.plots import CurveFigure
     from isodesign.description.robot import RobotDescription
 
-    limit = curve_limit(study)
-    if limit == 0:
+    block, chosen = curve_configurations(study)
+    chosen = chosen[share[0] :: share[1]]
+    if chosen.size == 0:
         return []
-    count = min(study.configurations.count, 10 * limit)
-    block = study.configurations.block(0, count)
-    chosen = np.flatnonzero(block.in_limits)[:limit][share[0] :: share[1]]
     robots = [RobotDescription.from_dict(design.robot) for design in designs]
     figure = figure if isinstance(figure, CurveFigure) else CurveFigure()
     paths = []

@@ -25,6 +25,15 @@ def _number(value: float) -> str:
     return "n/a" if value != value else ("inf" if np.isinf(value) else f"{value:.4g}")
 
 
+def curves_note(config_ids: tuple[int, ...]) -> str:
+    """Why some configurations have no curve figure."""
+    names = ", ".join(str(cid) for cid in config_ids)
+    return (
+        f"No curve figure for config_id {names}: singular, or overloaded by gravity, for every "
+        "variant."
+    )
+
+
 def finite_median(values: NDArray[np.float64]) -> float:
     """The median of finite ``values``, the number ``np.median`` gives, without the import of
     ``numpy.ma`` that its NaN check makes (a few milliseconds of a short study)."""
@@ -168,6 +177,8 @@ def render_report(
     lines += ["", "## Plots", ""]
     if not result.plots:
         lines.append("No plots.")
+    if result.curves_not_drawn:
+        lines += [curves_note(result.curves_not_drawn), ""]
     for plot in result.plots:
         relative = plot.relative_to(result.out_dir).as_posix()
         lines += [f"![{plot.stem}]({relative})", ""]

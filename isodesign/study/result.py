@@ -29,6 +29,7 @@ class StudyResult:
         timings: Wall times [s] of the stages.
         headline: Per variant and quantity, min/median/max and the worst configuration
             (:func:`isodesign.study.report.headline_rows`).
+        curves_not_drawn: config_ids chosen for curve figures that no variant analyses.
     """
 
     out_dir: Path
@@ -42,6 +43,7 @@ class StudyResult:
     status_counts: dict[str, dict[str, int]]
     timings: dict[str, float] = field(default_factory=dict)
     headline: tuple[dict[str, Any], ...] = ()
+    curves_not_drawn: tuple[int, ...] = ()
 
     @property
     def passed(self) -> bool:

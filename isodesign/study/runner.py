@@ -27,6 +27,7 @@ from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_process import PlotWorker
+from isodesign.study.plots import curves_not_drawn
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
@@ -260,6 +261,7 @@ def run_study(
             status_counts=_status_counts(summaries),
             timings=timings,
             headline=tuple(headline_rows(summaries, study)),
+            curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
         )
         write_report(files["report"], study, result, summaries)
         write_manifest(

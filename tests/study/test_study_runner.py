@@ -198,6 +198,10 @@ def test_out_of_limits_and_requirements(tmp_path: Path) -> None:
     names = {p.name for p in result.plots}
     assert names == {"curves_config0.png"}
     assert not any("config1" in n or "config2" in n for n in names)
+    # the singular one is said to have none, in the report (the out-of-limits one is not chosen)
+    assert result.curves_not_drawn == (2,)
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "No curve figure for config_id 2: singular, or overloaded by gravity" in report
     assert result.requirements.verdicts[0].checked == 1
     strict = load_study(
         write_study(
