@@ -16,7 +16,7 @@ import typer
 from isodesign.cli.notices import warning_line
 from isodesign.cli.wording import counted
 from isodesign.errors import ConfigError
-from isodesign.study.backends import check_backend_options
+from isodesign.study.backends import DEFAULT_BACKEND, check_backend_options
 
 if TYPE_CHECKING:  # the study modules import the schemas (pydantic): not for --help
     from rich.progress import Progress
@@ -174,7 +174,7 @@ def run(
             help="threads (chunks side by side in this process), serial (one at a time), "
             "process or dask.",
         ),
-    ] = "threads",
+    ] = DEFAULT_BACKEND,
     workers: Annotated[
         int | None, typer.Option("--workers", help="Worker count (default: the CPU count).")
     ] = None,
@@ -206,9 +206,9 @@ def run(
         _print_warnings(caught)
     target = output_directory(loaded, out)
     if loaded.spec.output.plots:  # before the progress bar's thread starts
-        from isodesign.study.plots import curve_limit, map_axes
+        from isodesign.study.plots import draws_curves
 
-        plot_process.prestart(curves=map_axes(loaded) is None and curve_limit(loaded) > 0)
+        plot_process.prestart(curves=draws_curves(loaded))
     bar, update = _progress_bar(quiet)
     if bar is not None:
         bar.start()

@@ -32,6 +32,7 @@ from isodesign.study.map_figure import (
     limit_colours,
     limit_handles,
 )
+from isodesign.study.report import finite_median
 
 BINS = 40
 """Histogram bins per panel."""
@@ -169,7 +170,7 @@ def _panel_title(
         return f"{metric}: not defined for this task"
     worst = int(np.argmin(values))
     finite = values[np.isfinite(values)]
-    median = f", median {np.median(finite):.3g}" if finite.size else ""
+    median = f", median {finite_median(finite):.3g}" if finite.size else ""
     return (
         f"{metric}{median}\nworst {values[worst]:.3g}: config {int(ids[worst])}, "
         f"joint {joint_labels[int(codes[worst])]}"

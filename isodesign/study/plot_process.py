@@ -88,7 +88,6 @@ class PlotWorker:
                 self._connection.send((study, list(designs), directory))
             except OSError:
                 self.close()
-                self._child = None
         if self._child is None:
             self._thread = threading.Thread(
                 target=self._prepare, name="isodesign-plots", daemon=True
@@ -158,7 +157,7 @@ def _warm(curves: bool) -> None:
 
 def _serve(connection: Any, curves: bool = True) -> None:
     """The plot process: draw one study's plots, then send ``("ok", paths)`` or
-    ``("failed", [])``; exits quietly when told ``None`` or when the parent goes away."""
+    ``("failed", [])``; exits quietly when the parent goes away."""
     import warnings
 
     warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
@@ -166,22 +165,20 @@ def _serve(connection: Any, curves: bool = True) -> None:
         _warm(curves)
         from isodesign.study.plots import (
             curve_limit,
+            draws_curves,
+            draws_results,
             empty_figure,
-            map_axes,
             plot_curves,
             plot_results,
         )
 
-        job = connection.recv()
-        if job is None:
-            return
-        study, designs, directory = job
+        study, designs, directory = connection.recv()
         figure = empty_figure(study)
         if connection.recv() != "begin":
             return
         directory.mkdir(parents=True, exist_ok=True)
         curves = []
-        if not map_axes(study) and curve_limit(study):
+        if draws_curves(study):
             curves = _in_two(
                 lambda share: plot_curves(study, designs, directory, figure, share),
                 curve_limit(study),
@@ -190,7 +187,7 @@ def _serve(connection: Any, curves: bool = True) -> None:
             figure.figure.canvas.draw()  # costs most
         summaries = connection.recv()
         results = []
-        if map_axes(study) or study.configurations.kind == "random":
+        if draws_results(study):
             results = _in_two(
                 lambda share: plot_results(study, summaries, directory, figure, share),
                 len(summaries),

@@ -33,6 +33,8 @@ MAP_METRICS = (
     ("b_iso", "b_limit_joint", "b_iso [rad/s^2]"),
     ("e_max", "e_limit_joint", "e_max [-]"),
 )
+PANEL_LABELS = tuple((metric, label) for metric, _, label in MAP_METRICS)
+"""``(metric, axis label)`` of the three panels of a map or distribution figure."""
 
 
 DEFAULT_CURVE_PLOTS = 6
@@ -41,22 +43,32 @@ DEFAULT_CURVE_PLOTS = 6
 
 def curve_limit(study: Study) -> int:
     """How many configurations get curve figures: ``output.curve_plots_limit``, by default
-    :data:`DEFAULT_CURVE_PLOTS` for a list or grid study and none for a random one."""
+    :data:`DEFAULT_CURVE_PLOTS` for a list study and none for a random one."""
     limit = study.spec.output.curve_plots_limit
     if limit is not None:
         return limit
     return 0 if study.configurations.kind == "random" else DEFAULT_CURVE_PLOTS
 
 
+def draws_curves(study: Study) -> bool:
+    """Whether the study's plots include curve figures (never a grid's, whose plots are maps)."""
+    return map_axes(study) is None and curve_limit(study) > 0
+
+
+def draws_results(study: Study) -> bool:
+    """Whether its plots include figures of the sweep's results: a grid's maps, a random
+    study's distributions."""
+    return map_axes(study) is not None or study.configurations.kind == "random"
+
+
 def empty_figure(study: Study) -> Any:
     """The study's figure before any results: a map figure for a grid, a distribution figure
     for a random study, else a curve figure."""
     axes = map_axes(study)
-    labels = [(metric, label) for metric, _, label in MAP_METRICS]
     if axes is None and study.configurations.kind == "random":
         from isodesign.study.distribution_figure import DistributionFigure
 
-        return DistributionFigure(labels)
+        return DistributionFigure(PANEL_LABELS)
     if axes is None:
         from isodesign.analysis.plots import CurveFigure
 
@@ -67,7 +79,7 @@ def empty_figure(study: Study) -> Any:
     (vertical, vertical_name), (horizontal, horizontal_name) = (
         _map_axis(study, joint) for joint in axes
     )
-    return MapFigure(horizontal, vertical, labels, (vertical_name, horizontal_name))
+    return MapFigure(horizontal, vertical, PANEL_LABELS, (vertical_name, horizontal_name))
 
 
 def _map_axis(study: Study, joint: int) -> tuple[NDArray[np.float64], str]:
@@ -238,7 +250,7 @@ def curves_not_drawn(
 ) -> list[int]:
     """The config_ids chosen for curves that get none: no variant analyses them (singular, or
     gravity alone overloads an actuator, for every variant)."""
-    if map_axes(study) is not None:
+    if not draws_curves(study):
         return []
     block, chosen = curve_configurations(study)
     ids = block.config_id[chosen]
@@ -306,7 +318,7 @@ def plot_distributions(
     if study.configurations.kind != "random":
         return []
     if not isinstance(figure, DistributionFigure):
-        figure = DistributionFigure([(metric, label) for metric, _, label in MAP_METRICS])
+        figure = DistributionFigure(PANEL_LABELS)
 
     def draw(stream: Any, variant: str, columns: Mapping[str, NDArray[Any]]) -> None:
         defined = defined_codes(columns["status"])
@@ -365,7 +377,7 @@ def write_plots(
     (:class:`~isodesign.study.plot_process.PlotWorker`).
     """
     directory.mkdir(parents=True, exist_ok=True)
-    curves = [] if map_axes(study) is not None else plot_curves(study, designs, directory, figure)
+    curves = plot_curves(study, designs, directory, figure) if draws_curves(study) else []
     return curves + plot_results(study, summaries, directory, figure)
 
 
