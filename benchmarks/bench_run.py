@@ -37,10 +37,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from isodesign.study.backends import DEFAULT_BACKEND
+
 REPO = Path(__file__).resolve().parents[1]
 SOLVERS = ("cvxpy", "pinocchio", "clarabel", "casadi", "matplotlib", "pandas")
 REPEATS = 2
-DEFAULT_BACKEND = "threads"
 BACKENDS = (DEFAULT_BACKEND, "serial", "process")
 
 

@@ -20,6 +20,7 @@ from isodesign.errors import ConfigError
 
 BACKENDS = ("threads", "serial", "process", "dask")
 DEFAULT_BACKEND = "threads"
+"""The backend of ``isodesign run`` and :func:`~isodesign.study.runner.run_study` unless told."""
 CONNECT_TIMEOUT = "5s"
 """How long to wait for a Dask scheduler given by address."""
 IN_FLIGHT_PER_WORKER = 2
@@ -74,13 +75,14 @@ class ThreadBackend:
     name = "threads"
 
     def __init__(self, workers: int):
-        self.workers = workers
-        self.address: str | None = None
-        self._pool: Any = None
-
-    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         from concurrent.futures import ThreadPoolExecutor
 
+        self.workers = workers
+        self.address: str | None = None
+        # its threads start with the first task, not here (a fork may follow)
+        self._pool = ThreadPoolExecutor(workers, thread_name_prefix="isodesign-chunk")
+
+    def map_unordered(self, function: Callable[[Any], Any], tasks: Iterable[Any]) -> Iterator[Any]:
         from isodesign.native import default_threads, threads_per_call
 
         todo = list(tasks)
@@ -93,12 +95,10 @@ class ThreadBackend:
             with threads_per_call(share):
                 return function(task)
 
-        self._pool = ThreadPoolExecutor(self.workers, thread_name_prefix="isodesign-chunk")
         yield from _bounded(lambda task: self._pool.submit(shared, task), todo, 2 * self.workers)
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
+        self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _bounded(

@@ -21,7 +21,12 @@ from isodesign.analysis.columns import AB_CURVE_COLUMNS, isotropy_columns
 from isodesign.analysis.status import STATUSES
 from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
-from isodesign.study.backends import Backend, check_backend_options, make_backend
+from isodesign.study.backends import (
+    DEFAULT_BACKEND,
+    Backend,
+    check_backend_options,
+    make_backend,
+)
 from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
@@ -157,7 +162,7 @@ def run_study(
     study: Study,
     out_dir: str | Path,
     *,
-    backend: str = "threads",
+    backend: str = DEFAULT_BACKEND,
     workers: int | None = None,
     scheduler: str | None = None,
     resume: bool = False,
