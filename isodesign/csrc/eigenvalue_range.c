@@ -171,10 +171,10 @@ static inline __attribute__((always_inline)) double iso_rayleigh(int n, const do
    ones are Rayleigh quotients, which lie between the extremes: those of the unit vectors (the
    diagonal) and of the columns with the largest and the smallest diagonal entry. Wolkowicz and
    Styan's bounds from the mean and the spread of the eigenvalues (trace and |m - mean I|_F)
-   tighten both (Linear Algebra Appl. 29, 1980, 471-506). Each is
-   widened by ISO_BOUND_MARGIN times the largest absolute row sum, a norm of m: thousands of
-   times the rounding of the quotients and of the QL iteration, so the eigenvalues it computes
-   lie inside too. NaN for a matrix with a non-finite entry. */
+   tighten both (Linear Algebra Appl. 29, 1980, 471-506). Each is widened by ISO_BOUND_MARGIN
+   times the largest absolute row sum, a norm of m: thousands of times the rounding of the
+   quotients and of the QL iteration, so the eigenvalues it computes lie inside too. NaN for a
+   matrix with a non-finite entry. */
 static inline __attribute__((always_inline)) void iso_eigen_bounds(const double* m, int n,
                                                                    const double* scale,
                                                                    double* b) {

@@ -43,6 +43,7 @@ from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, Ope
 from isodesign.errors import ConfigError, ModelError
 from isodesign.native import (
     build_key,
+    c_function,
     cache_directory,
     compiler,
     default_threads,
@@ -146,20 +147,15 @@ def external_function(library: Path) -> ca.Function:
     return ca.external("joint_space", str(library))
 
 
-def _batch_function(library: Path) -> ctypes._CFuncPtr:
-    batch = ctypes.CDLL(str(library)).isodesign_batch
+def _batch_function(library: Path) -> ctypes._CFuncPtr | None:
     pointer = ctypes.c_void_p
-    batch.restype = ctypes.c_int
-    batch.argtypes = [
-        pointer,
-        pointer,
-        ctypes.c_long,
-        ctypes.c_double,
+    arguments = [pointer, pointer, ctypes.c_long, ctypes.c_double, ctypes.c_int]
+    return c_function(
+        ctypes.CDLL(str(library)),
+        "isodesign_batch",
         ctypes.c_int,
-        *[pointer] * 8,
-        ctypes.c_int,
-    ]
-    return batch
+        [*arguments, *[pointer] * 8, ctypes.c_int],
+    )
 
 
 def _address(array: np.ndarray | None) -> int | None:

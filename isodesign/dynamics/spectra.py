@@ -2,7 +2,7 @@
 
 Robot-independent: :func:`eigenvalue_range` (symmetric matrices, Householder
 tridiagonalisation and implicit QL, ``csrc/eigenvalue_range.c``), :func:`eigenvalue_bounds`
-(Gershgorin's discs and the diagonal, which tell which ranges are worth computing) and
+(cheap bounds that tell which ranges are worth computing) and
 :func:`singular_value_range` (tall matrices, one-sided Jacobi,
 ``csrc/singular_value_range.c``) give the same numbers as LAPACK's to rounding, several times
 faster for 6 x 6 and 6 x 3 matrices. Without a C compiler they fall back to NumPy.
@@ -61,15 +61,22 @@ def _bounds_function() -> ctypes._CFuncPtr | None:
     )
 
 
-def _weights(scale: FloatArray | None, size: int) -> FloatArray | None:
+def _square_stack(
+    matrices: FloatArray, scale: FloatArray | None, caller: str
+) -> tuple[FloatArray, FloatArray | None]:
+    """``matrices`` as a contiguous (..., m, m) stack and ``scale`` as (m,) weights, checked."""
+    stack = np.ascontiguousarray(matrices, dtype=float)
+    if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
+        raise ModelError(f"{caller} needs (..., m, m) matrices, got {stack.shape=}")
     if scale is None:
-        return None
+        return stack, None
+    size = stack.shape[-1]
     weights = np.ascontiguousarray(scale, dtype=float)
     if weights.shape != (size,):
         raise ModelError(
             f"scale needs {size} values for {size} x {size} matrices, got {weights.shape}"
         )
-    return weights
+    return stack, weights
 
 
 @functools.cache
@@ -106,11 +113,8 @@ def eigenvalue_range(
     Returns:
         ``(lowest, highest)``, each of shape ``matrices.shape[:-2]``.
     """
-    stack = np.ascontiguousarray(matrices, dtype=float)
-    if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
-        raise ModelError(f"eigenvalue_range needs (..., m, m) matrices, got {stack.shape=}")
+    stack, weights = _square_stack(matrices, scale, "eigenvalue_range")
     shape, size = stack.shape[:-2], stack.shape[-1]
-    weights = _weights(scale, size)
     chosen = None if where is None else np.ascontiguousarray(where, dtype=np.bool_)
     if chosen is not None and chosen.shape != shape:
         raise ModelError(f"where needs the shape {shape}, got {chosen.shape}")
@@ -150,9 +154,9 @@ def eigenvalue_bounds(
     ``b[..., 0] <= lambda_min <= b[..., 1]`` and ``b[..., 2] <= lambda_max <= b[..., 3]``: the
     outer bounds from Gershgorin's discs, the inner ones from Rayleigh quotients (of the unit
     vectors, and of the columns with the largest and smallest diagonal entry), both tightened
-    by Wolkowicz and Styan's bounds from the eigenvalues' mean and spread, each widened by :data:`BOUND_MARGIN` times the largest absolute row
-    sum, far beyond the rounding of :func:`eigenvalue_range`, so its computed values lie inside
-    too. Only the lower triangle is read; NaN for a matrix with a non-finite entry.
+    by Wolkowicz and Styan's bounds from the eigenvalues' mean and spread, each widened by
+    :data:`BOUND_MARGIN` times the largest absolute row sum, far beyond the rounding of
+    :func:`eigenvalue_range`, so its computed values lie inside too. Only the lower triangle is read; NaN for a matrix with a non-finite entry.
 
     Args:
         matrices: (..., m, m) symmetric matrices.
@@ -162,11 +166,8 @@ def eigenvalue_bounds(
     Returns:
         The bounds, of shape ``matrices.shape[:-2] + (4,)``.
     """
-    stack = np.ascontiguousarray(matrices, dtype=float)
-    if stack.ndim < 2 or stack.shape[-1] != stack.shape[-2]:
-        raise ModelError(f"eigenvalue_bounds needs (..., m, m) matrices, got {stack.shape=}")
+    stack, weights = _square_stack(matrices, scale, "eigenvalue_bounds")
     shape, size = stack.shape[:-2], stack.shape[-1]
-    weights = _weights(scale, size)
     function = _bounds_function()
     if function is None or size == 0:
         return _numpy_bounds(stack, weights)
