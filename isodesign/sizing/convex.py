@@ -21,6 +21,8 @@ statuses go to ``details``); docs/method.md, *Candidate rows, and what proves in
 
 from __future__ import annotations
 
+from typing import Any
+
 import cvxpy as cp
 import numpy as np
 import pandas as pd
@@ -150,6 +152,19 @@ class ConvexSizing:
             "near-singular configurations with sizing.exclude)",
             config=config,
             details={"proof": "singular configuration"},
+        )
+
+    def _proven_infeasible(
+        self,
+        levels: RequirementLevels,
+        diagnosis: tuple[int | None, int | None, str],
+        **proof: Any,
+    ) -> ConvexSolution:
+        """``infeasible`` at the joint and configuration of ``diagnosis`` (its message), with
+        the ``proof`` recorded in the details."""
+        joint, config, message = diagnosis
+        return ConvexSolution.failure(
+            "infeasible", self.n, levels, message, joint=joint, config=config, details=proof
         )
 
     def diagnose(self, levels: RequirementLevels) -> tuple[int | None, int | None, str]:
@@ -302,18 +317,11 @@ class ConvexSizing:
             return singular
         least = self.closed_form(levels)
         if not self.limits.fits(least):
-            joint, config, message = self.diagnose(levels)
-            return ConvexSolution.failure(
-                "infeasible",
-                self.n,
+            return self._proven_infeasible(
                 levels,
-                message,
-                joint=joint,
-                config=config,
-                details={
-                    "proof": "closed form: the least bound of the joint is above its cap",
-                    "least_bounds": least.tolist(),
-                },
+                self.diagnose(levels),
+                proof="closed form: the least bound of the joint is above its cap",
+                least_bounds=least.tolist(),
             )
 
         def prepare():
@@ -394,15 +402,10 @@ class ConvexSizing:
         slack = FEASIBILITY_TOLERANCE * max(abs(budget), float(weights @ baseline))
         hold = self._least_at_scale(levels, 0.0)
         if not self.limits.fits(hold) or spent(hold) > budget + slack:
-            joint, config, message = self._diagnose_budget(weights, float(budget))
-            return ConvexSolution.failure(
-                "infeasible",
-                self.n,
+            return self._proven_infeasible(
                 levels,
-                message,
-                joint=joint,
-                config=config,
-                details={"proof": "closed form: holding gravity alone breaks a cap or the budget"},
+                self._diagnose_budget(weights, float(budget)),
+                proof="closed form: holding gravity alone breaks a cap or the budget",
             )
         key_levels = (levels.a, levels.b, levels.e2, weights.tobytes())
 
