@@ -167,10 +167,8 @@ JOINT_1_UNREACHABLE = {"a_iso": 5.0, "b_iso": 20.0, "e_max": 0.0}
 reflected rotor inertia ``G^2 J(m) ~ m^(5/3.5)`` faster than its torque ``G m``."""
 
 
-def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
-    """Regression: the verdict came from IPOPT's last, degenerate iterate (tiny motors, 'joint 5
-    at configuration 21'); it must come from the design of least violation."""
-    spec = SizingSpec.model_validate(
+def _joint_1_unreachable() -> SizingSpec:
+    return SizingSpec.model_validate(
         {
             "requirements": JOINT_1_UNREACHABLE,
             "method": "nlp",
@@ -178,6 +176,12 @@ def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
             "nlp": {"gear_ratio_range": [0.5, 2.0]},
         }
     )
+
+
+def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
+    """Regression: the verdict came from IPOPT's last, degenerate iterate (tiny motors, 'joint 5
+    at configuration 21'); it must come from the design of least violation."""
+    spec = _joint_1_unreachable()
     result = size_design(spec, puma, q)
     assert result.status == "infeasible"
     assert result.limiting_joint == 1, result.message
@@ -221,14 +225,7 @@ def test_an_unproven_ipopt_failure_is_a_solver_error(puma, q, monkeypatch):
     monkeypatch.setattr(
         nlp_method, "prove_joint", lambda nlp, joint, x: JointProof(joint + 1, False, 0, ())
     )
-    spec = SizingSpec.model_validate(
-        {
-            "requirements": JOINT_1_UNREACHABLE,
-            "method": "nlp",
-            "objective": "min_mass",
-            "nlp": {"gear_ratio_range": [0.5, 2.0]},
-        }
-    )
+    spec = _joint_1_unreachable()
     result = size_design(spec, puma, q)
     assert result.status == "solver_error" and result.robot is None
     assert "not proven infeasible" in result.message

@@ -161,18 +161,23 @@ def test_without_resume_chunks_are_discarded(grid_run: GridRun, tmp_path: Path) 
     assert table_bytes(out) == expected
 
 
-def test_deleted_chunks_are_recomputed_on_resume(grid_run: GridRun, tmp_path: Path) -> None:
-    study, expected = grid_run.study, grid_run.tables
-    out = tmp_path / "holes"
+def _interrupt_before_the_merge(study, out: Path) -> None:
+    """Run the grid study into ``out`` and stop once all 7 chunks are stored, before the merge."""
     calls: list[int] = []
 
     def stop_at_end(index: int) -> None:
         calls.append(index)
         if len(calls) == 7:
-            raise Interrupted  # all chunks stored, merge never ran
+            raise Interrupted
 
     with pytest.raises(Interrupted):
         run_study(study, out, after_chunk=stop_at_end)
+
+
+def test_deleted_chunks_are_recomputed_on_resume(grid_run: GridRun, tmp_path: Path) -> None:
+    study, expected = grid_run.study, grid_run.tables
+    out = tmp_path / "holes"
+    _interrupt_before_the_merge(study, out)
     for chunk in sorted((out / CHUNK_DIR).rglob("chunk-*.npz"))[1::2]:
         chunk.unlink()
     result = run_study(study, out, resume=True)
@@ -301,15 +306,7 @@ def test_chunks_a_crash_left_unreadable_are_recomputed_on_resume(
     it), or whose rows fall short, is computed again, and the tables are the same."""
     study, expected = grid_run.study, grid_run.tables
     out = tmp_path / "crashed"
-    calls: list[int] = []
-
-    def stop_at_end(index: int) -> None:
-        calls.append(index)
-        if len(calls) == 7:
-            raise Interrupted
-
-    with pytest.raises(Interrupted):
-        run_study(study, out, after_chunk=stop_at_end)
+    _interrupt_before_the_merge(study, out)
     chunks = sorted((out / CHUNK_DIR).rglob("chunk-*.npz"))
     chunks[0].write_bytes(chunks[0].read_bytes()[:100])
     rows = chunks[3].with_suffix(".rows")
