@@ -6,9 +6,15 @@ Layers, each importing only those before it: ``description`` (robot files) -> ``
 ``figures``; ``reference`` is the independent pinocchio oracle.
 """
 
-from importlib.metadata import PackageNotFoundError, version
 
-try:
-    __version__ = version("isodesign")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0"
+def __getattr__(name: str) -> str:
+    """``__version__``, looked up when asked for: reading the installed metadata would cost
+    every command's start-up a hundredth of a second."""
+    if name != "__version__":
+        raise AttributeError(f"module 'isodesign' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("isodesign")
+    except PackageNotFoundError:  # pragma: no cover - running from a source tree
+        return "0.0.0"

@@ -79,6 +79,7 @@ class PlotWorker:
     def __init__(self, study: Study, designs: Sequence[DesignTask], directory: Path):
         self._study, self._designs, self._directory = study, designs, directory
         self._figure: Any = None
+        self._summaries: Mapping[str, Mapping[str, NDArray[Any]]] = {}
         self._thread: threading.Thread | None = None
         self._child: Any = None
         self._connection: Any = None
@@ -106,29 +107,43 @@ class PlotWorker:
             with contextlib.suppress(OSError):
                 self._connection.send("begin")
 
-    def finish(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path]:
-        """The files written, once the plots of ``summaries`` are drawn."""
+    def draw(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> None:
+        """Hand over the sweep's ``summaries``: the child draws them while the run merges its
+        tables (:meth:`finish` collects the files)."""
+        self._summaries = summaries
+        if self._child is not None:
+            try:
+                self._connection.send(dict(summaries))
+            except OSError:
+                self._release_child()
+
+    def finish(self) -> list[Path]:
+        """The files written, once the plots of the summaries given to :meth:`draw` are drawn."""
         from isodesign.study.plots import write_plots
 
         if self._child is not None:
-            drawn = self._from_child(summaries)
+            drawn = self._from_child()
             if drawn is not None:
                 return drawn
         elif self._thread is not None:
             self._thread.join()
-        return write_plots(self._study, self._designs, summaries, self._directory, self._figure)
+        return write_plots(
+            self._study, self._designs, self._summaries, self._directory, self._figure
+        )
 
-    def _from_child(self, summaries: Mapping[str, Mapping[str, NDArray[Any]]]) -> list[Path] | None:
+    def _from_child(self) -> list[Path] | None:
         try:
-            self._connection.send(dict(summaries))
             status, paths = self._connection.recv()
         except (EOFError, OSError):
             status, paths = "failed", []
-        finally:
-            self._connection.close()
-            self._child.join()
-        self._child = None
+        self._release_child()
         return [Path(p) for p in paths] if status == "ok" else None
+
+    def _release_child(self) -> None:
+        """Done with the child, whether it drew the plots or not."""
+        self._connection.close()
+        self._child.join()
+        self._child = None
 
     def close(self) -> None:
         """Stop a child still drawing (the run failed or was interrupted)."""

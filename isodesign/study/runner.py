@@ -230,8 +230,10 @@ def run_study(
 
         stage = time.perf_counter()
         indices = [t.index for t in tasks]
-        files = _merge_tables(study, store, variants, indices, out)
         summaries = {name: store.summary(indices, name) for name in variants}
+        if plotter is not None:  # drawn while the tables are merged
+            plotter.draw(summaries)
+        files = _merge_tables(study, store, variants, indices, out)
         timings["merge"] = time.perf_counter() - stage
         if sizing is not None:
             from isodesign.sizing.table import write_sizing_tables
@@ -243,14 +245,15 @@ def run_study(
                 study.spec.requirements, summaries, _why_absent(study, sizing)
             )
 
-        stage = time.perf_counter()
-        plots = plotter.finish(summaries) if plotter is not None else []
-        timings["plots"] = time.perf_counter() - stage
-
         files["normalised_study"] = out / "study.normalised.yaml"
         atomic_write_text(
             files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True)
         )
+        headline = tuple(headline_rows(summaries, study))
+
+        stage = time.perf_counter()
+        plots = plotter.finish() if plotter is not None else []
+        timings["plots"] = time.perf_counter() - stage
         files["report"] = out / "report.md"
         files["manifest"] = out / "run.json"
         timings["total"] = time.perf_counter() - began
@@ -265,7 +268,7 @@ def run_study(
             chunks_resumed=resumed,
             status_counts=_status_counts(summaries),
             timings=timings,
-            headline=tuple(headline_rows(summaries, study)),
+            headline=headline,
             curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
         )
         write_report(files["report"], study, result, summaries)

@@ -4,6 +4,7 @@ across backends, resume, atomicity, maps, sizing hook."""
 from __future__ import annotations
 
 import csv
+import importlib.metadata
 import io
 import json
 import types
@@ -20,6 +21,7 @@ from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.study.loader import Study, load_study
+from isodesign.study.manifest import PACKAGES
 from isodesign.study.requirements import format_violations
 from isodesign.study.result import StudyResult
 from isodesign.study.runner import run_study
@@ -262,6 +264,12 @@ def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
         manifest["versions"]
     )
     assert all(manifest["versions"][k] for k in ("isodesign", "numpy", "casadi"))
+    for name in PACKAGES:  # the header read gives what importlib.metadata's parser gives
+        try:
+            expected = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            expected = None
+        assert manifest["versions"][name] == expected, name
     assert {"evaluate", "merge", "total"} <= set(manifest["timings_s"])
     assert manifest["configurations"] == 126 and manifest["chunks"] == 7
     assert manifest["outputs"]["isotropy"] == "isotropy.csv"
