@@ -2,8 +2,8 @@
 
 Layers, each importing only those before it: ``description`` (robot files) -> ``dynamics``
 (symbolic, compiled, operational terms) -> ``analysis`` (faces, isotropy) -> ``sizing`` ->
-``study`` -> ``cli``; shared by all: ``arrays``, ``atomic``, ``errors``, ``native``, ``shipped``,
-``figures``; ``reference`` is the independent pinocchio oracle.
+``study`` -> ``cli``; shared by all: ``arrays``, ``atomic``, ``collector``, ``errors``, ``native``,
+``shipped``, ``figures``; ``reference`` is the independent pinocchio oracle.
 """
 
 

@@ -6,11 +6,13 @@ Each sub-command lives in its own module; this one only wires them together and 
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Annotated
 
 import typer
 
+from isodesign.collector import collector_paused
 from isodesign.errors import IsodesignError
 
 app = typer.Typer(
@@ -50,6 +52,8 @@ def _options(
 
 
 def _register() -> None:
+    if app.registered_commands:
+        return
     from isodesign.cli import analyse_command, run_command, validate_command
 
     app.command("analyse")(analyse_command.analyse)
@@ -77,10 +81,33 @@ def _usage_errors() -> tuple[type[Exception], ...]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
+    args = sys.argv[1:] if argv is None else argv
+    # the commands parallelise over configurations themselves, and BLAS's own threads, idle on
+    # batches of 6x6 matrices, would spin on the core the plot process imports matplotlib on
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    if args[:1] != ["run"]:
+        return _dispatch(args)
+    from isodesign.study import plot_process
+
+    # a study's plots need matplotlib: it is imported on the core that reading the study leaves
+    # idle (stopped if the study has no plots)
+    plot_process.prestart(curves=False)
+    with collector_paused():  # the modules of a run, imported ahead
+        _register()
+        import isodesign.study.loader
+        import isodesign.study.runner  # noqa: F401
+    try:
+        return _dispatch(args)
+    finally:
+        plot_process.discard()
+
+
+def _dispatch(args: list[str]) -> int:
+    """Run the command line ``args``; returns the exit code."""
     _register()
     try:
         # NOTE: with standalone_mode=False click returns a typer.Exit code instead of raising it.
-        code = app(args=argv, standalone_mode=False)
+        code = app(args=args, standalone_mode=False)
     except IsodesignError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -209,6 +209,8 @@ def run(
         from isodesign.study.plots import draws_curves
 
         plot_process.prestart(curves=draws_curves(loaded))
+    else:
+        plot_process.discard()
     bar, update = _progress_bar(quiet)
     if bar is not None:
         bar.start()

@@ -1,11 +1,12 @@
 """A study's plots drawn while the sweep runs, by a forked process.
 
 Drawing is mostly Python holding its interpreter lock, so a child process, unlike a thread,
-leaves the sweep's own Python untouched. The child is forked once the study is read
-(:func:`prestart`): it imports matplotlib and loads the font cache while the parent prepares
-the run (a sizing included), lays out the study's figure, draws a list study's curves once the
-run has started (they depend on nothing the sweep computes), and a grid's maps or a random
-study's distributions as soon as the summaries arrive, two processes sharing the figures.
+leaves the sweep's own Python untouched. ``isodesign run`` forks the child as it starts
+(:func:`prestart`): it imports matplotlib and loads the font cache on the core that reading
+the study leaves idle, lays out the study's figure, draws a list study's curves once the run
+has started (they depend on nothing the sweep computes), and a grid's maps or a random study's
+distributions as soon as the summaries arrive, while the run merges its tables, two processes
+sharing the figures.
 Where processes cannot be forked (not Linux), a thread lays out the figure and the drawing
 follows the sweep. Should the child fail, the run draws the plots itself, where any error
 surfaces.
@@ -38,10 +39,10 @@ def forking_available() -> bool:
 
 
 def prestart(*, curves: bool = True) -> None:
-    """Fork the plot process now, once the study is read, so that importing matplotlib (a
-    quarter of a second) overlaps the rest of the run's preparation, a sizing included (the
-    next :class:`PlotWorker` takes it); ``curves``: whether it will draw curves (their analysis
-    modules are imported ahead too)."""
+    """Fork the plot process now, so that importing matplotlib (a quarter of a second)
+    overlaps the run's start-up and preparation, a sizing included (the next
+    :class:`PlotWorker` takes it; :func:`discard` stops it if none will); ``curves``: whether
+    it will draw curves (their analysis modules are imported ahead too)."""
     if forking_available() and not _READY:
         _READY.append(_fork(curves))
 
@@ -177,7 +178,10 @@ def _serve(connection: Any, curves: bool = True) -> None:
 
     warnings.simplefilter("ignore")  # the parent reports; the child never writes to a terminal
     try:
-        _warm(curves)
+        from isodesign.collector import collector_paused
+
+        with collector_paused():
+            _warm(curves)
         from isodesign.study.plots import (
             curve_limit,
             draws_curves,

@@ -87,3 +87,18 @@ def test_a_study_of_a_compiled_robot_imports_no_casadi(tmp_path: Path) -> None:
     _loaded_after(argv, tmp_path)  # compiles the dynamics if they are not cached yet
     code, loaded = _loaded_after(argv, tmp_path)
     assert code == 0 and "casadi" not in loaded and "pydantic" in loaded
+
+
+def test_commands_keep_openblas_to_one_thread_unless_told(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The runs parallelise themselves; a user's own setting stands."""
+    from isodesign.cli.app import main
+
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    assert main(["--help"]) == 0
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "3")
+    assert main(["--help"]) == 0
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "3"
+    capsys.readouterr()
