@@ -5,9 +5,10 @@ grid and the random example), each in a fresh process (the matplotlib import is 
 min of ``--repeats``, the wall time of the run's plot stage, i.e. what the user waits for after
 the sweep, and of the whole run (study read, sweep, tables, plots, report):
 
-(1) isodesign as ``isodesign run`` runs it: the plot process forked once the study is read
-    (matplotlib imported while the run is prepared), the figure laid out and a list or random
-    study's curves drawn while the sweep runs, the figures shared by two processes;
+(1) isodesign as ``isodesign run`` runs it: the plot process forked as the command starts
+    (matplotlib imported while the study is read and the run prepared), the figure laid out
+    and a list study's curves drawn while the sweep runs, maps or distributions drawn while
+    the tables are merged, the figures shared by two processes;
 (2) the same drawing in the run's own process, after the sweep;
 (3) the same drawing code with the usual habits instead of isodesign's choices: ``pyplot``
     figures with constrained layout and ``savefig`` at 110 dpi with default PNG compression,
@@ -41,6 +42,8 @@ began = time.perf_counter()
 warnings.simplefilter("ignore")
 study_file, mode = sys.argv[1], sys.argv[2]
 from isodesign.study import plot_process
+if mode == "isodesign":
+    plot_process.prestart(curves=False)  # as `isodesign run` does as it starts
 if mode != "isodesign":
     plot_process.forking_available = lambda: False
     plot_process.PlotWorker._prepare = lambda self: None  # everything after the sweep
@@ -66,8 +69,6 @@ import isodesign.study.runner as runner
 from isodesign.study.loader import load_study
 assert "matplotlib" not in sys.modules  # its import is part of what is timed
 study = load_study(study_file)
-if mode == "isodesign":
-    plot_process.prestart()  # as `isodesign run` does once the study is read
 result = runner.run_study(study, tempfile.mkdtemp())
 plot_process.discard()
 seconds = time.perf_counter() - began

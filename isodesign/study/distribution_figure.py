@@ -19,6 +19,7 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter, MaxNLocator, NullLocator
 from numpy.typing import NDArray
 
+from isodesign.arrays import finite_median
 from isodesign.figures import (
     TICKS,
     TITLE_PAD,
@@ -32,7 +33,6 @@ from isodesign.study.map_figure import (
     limit_colours,
     limit_handles,
 )
-from isodesign.study.report import finite_median
 
 BINS = 40
 """Histogram bins per panel."""

@@ -87,7 +87,7 @@ class PlotWorker:
         if forking_available():
             self._child, self._connection = _READY.pop() if _READY else _fork()
             try:
-                self._connection.send((study, list(designs), directory))
+                self._connection.send(_job(study, designs, directory))
             except OSError:
                 self.close()
         if self._child is None:
@@ -156,19 +156,39 @@ class PlotWorker:
             self._child = None
 
 
+def _job(study: Study, designs: Sequence[DesignTask], directory: Path) -> tuple[Any, ...]:
+    """What the child is sent: the study's :class:`~isodesign.study.result_plots.PlotPlan`,
+    the pickled study and designs if it draws curves (which analyse configurations), else
+    ``None``, and the folder. A plan is plain data: for maps or distributions the child
+    imports neither the study's schema nor the analysis."""
+    import pickle
+
+    from isodesign.study.plots import plot_plan
+
+    plan = plot_plan(study, (name for design in designs for name, _, _ in design.variants))
+    curves = pickle.dumps((study, list(designs))) if plan.draws_curves else None
+    return plan, curves, directory
+
+
 def _warm(curves: bool) -> None:
     """What every figure needs first: matplotlib, the figure modules, the fonts, the PNG writer,
     and for ``curves`` the analysis of a configuration."""
     from matplotlib import font_manager
     from PIL import PngImagePlugin  # noqa: F401
 
+    import isodesign.study.distribution_figure
     import isodesign.study.map_figure
-    import isodesign.study.plots
+    import isodesign.study.result_plots  # noqa: F401
 
     if curves:
-        import isodesign.analysis.configuration
-        import isodesign.analysis.plots  # noqa: F401
+        _warm_curves()
     font_manager.findfont(font_manager.FontProperties())
+
+
+def _warm_curves() -> None:
+    import isodesign.analysis.configuration
+    import isodesign.analysis.plots
+    import isodesign.study.plots  # noqa: F401
 
 
 def _serve(connection: Any, curves: bool = True) -> None:
@@ -182,33 +202,36 @@ def _serve(connection: Any, curves: bool = True) -> None:
 
         with collector_paused():
             _warm(curves)
-        from isodesign.study.plots import (
-            curve_limit,
-            draws_curves,
-            draws_results,
-            empty_figure,
-            plot_curves,
-            plot_results,
-        )
+        from isodesign.study.result_plots import empty_result_figure, plot_results
 
-        study, designs, directory = connection.recv()
-        figure = empty_figure(study)
+        plan, curve_job, directory = connection.recv()
+        figure = empty_result_figure(plan)
+        if plan.draws_curves:
+            import pickle
+
+            with collector_paused():
+                _warm_curves()
+                study, designs = pickle.loads(curve_job)
+            from isodesign.analysis.plots import CurveFigure
+            from isodesign.study.plots import plot_curves
+
+            curve_figure = CurveFigure()
         if connection.recv() != "begin":
             return
         directory.mkdir(parents=True, exist_ok=True)
         curves = []
-        if draws_curves(study):
+        if plan.draws_curves:
             curves = _in_two(
-                lambda share: plot_curves(study, designs, directory, figure, share),
-                curve_limit(study),
+                lambda share: plot_curves(study, designs, directory, curve_figure, share),
+                plan.curves,
             )
-        if not connection.poll():  # the sweep is still running: draw once, its first drawing
-            figure.figure.canvas.draw()  # costs most
+        if figure is not None and not connection.poll():  # the sweep is still running: draw
+            figure.figure.canvas.draw()  # once, its first drawing costs most
         summaries = connection.recv()
         results = []
-        if draws_results(study):
+        if plan.draws_results:
             results = _in_two(
-                lambda share: plot_results(study, summaries, directory, figure, share),
+                lambda share: plot_results(plan, summaries, directory, figure, share),
                 len(summaries),
             )
         connection.send(("ok", [str(path) for path in curves + results]))
@@ -228,7 +251,7 @@ def _in_two(draw: Callable[[tuple[int, int]], list[Path]], items: int) -> list[P
     import multiprocessing
     import os
 
-    from isodesign.study.plots import plot_order
+    from isodesign.study.result_plots import plot_order
 
     if items < 2:
         return draw((0, 1))

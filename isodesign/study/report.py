@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import defined_codes
+from isodesign.arrays import finite_median
 from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import face_labels
 from isodesign.study.loader import SIZED_VARIANT, Study, study_configuration_text
@@ -32,16 +33,6 @@ def curves_note(config_ids: tuple[int, ...]) -> str:
         f"No curve figure for config_id {names}: singular, or overloaded by gravity, for every "
         "variant."
     )
-
-
-def finite_median(values: NDArray[np.float64]) -> float:
-    """The median of finite ``values``, the number ``np.median`` gives, without the import of
-    ``numpy.ma`` that its NaN check makes (a few milliseconds of a short study)."""
-    middle = values.size // 2
-    if values.size % 2:
-        return float(np.partition(values, middle)[middle])
-    low, high = np.partition(values, (middle - 1, middle))[middle - 1 : middle + 1]
-    return float((low + high) / 2)
 
 
 def headline_rows(

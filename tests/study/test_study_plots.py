@@ -16,7 +16,8 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.study.loader import load_study
 from isodesign.study.map_figure import BLANK_KINDS, MapFigure
-from isodesign.study.plots import MAP_METRICS, requirement_levels, worst_case_map
+from isodesign.study.plots import plot_plan, requirement_levels
+from isodesign.study.result_plots import MAP_METRICS, worst_case_map
 from isodesign.study.runner import run_study
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -58,7 +59,9 @@ def test_worst_case_map_is_the_minimum_over_the_other_joints_with_its_joint(tmp_
     run_study(study, tmp_path / "out")
     rows = _by_variant(_rows(tmp_path / "out"), "base")
     columns = _columns(rows)
-    worst = worst_case_map(study, columns["a_iso"], columns["status"], columns["a_limit_joint"])
+    worst = worst_case_map(
+        plot_plan(study).grid, columns["a_iso"], columns["status"], columns["a_limit_joint"]
+    )
     assert worst.others == (4,)
     q = np.array([[float(r[f"q{k} [rad]"]) for k in range(1, 7)] for r in rows])
     q2, q3 = np.unique(q[:, 1]), np.unique(q[:, 2])
@@ -80,7 +83,9 @@ def test_blank_cells_say_singular_or_out_of_limits(tmp_path):
     run_study(study, tmp_path / "out")
     rows = _by_variant(_rows(tmp_path / "out"), "base")
     columns = _columns(rows)
-    worst = worst_case_map(study, columns["e_max"], columns["status"], columns["e_limit_joint"])
+    worst = worst_case_map(
+        plot_plan(study).grid, columns["e_max"], columns["status"], columns["e_limit_joint"]
+    )
     assert worst.others == ()  # only the two map joints vary: no "worst over" anything
     statuses = np.array([r["status"] for r in rows]).reshape(8, 5)
     expected = np.select(
@@ -108,7 +113,7 @@ def test_map_figure_titles_contours_and_legend(tmp_path):
     rows = _by_variant(_rows(tmp_path / "out"), "base")
     columns = _columns(rows)
     maps = [
-        worst_case_map(study, columns[metric], columns["status"], columns[joint])
+        worst_case_map(plot_plan(study).grid, columns[metric], columns["status"], columns[joint])
         for metric, joint, _ in MAP_METRICS
     ]
     a_values = maps[0].values[np.isfinite(maps[0].values)]
@@ -152,7 +157,7 @@ def test_limiting_sets_of_a_redundant_task_get_their_own_legend_entries(tmp_path
     run_study(study, tmp_path / "out")
     columns = _columns(_by_variant(_rows(tmp_path / "out"), "base"))
     maps = [
-        worst_case_map(study, columns[metric], columns["status"], columns[joint])
+        worst_case_map(plot_plan(study).grid, columns[metric], columns["status"], columns[joint])
         for metric, joint, _ in MAP_METRICS
     ]
     codes = sorted({int(j) for m in maps for j in np.unique(m.joints) if j})
@@ -194,12 +199,13 @@ def test_grid_title_names_the_joints_the_worst_case_runs_over(tmp_path):
     study = load_study(write_study(tmp_path, GRID_STUDY))
     result = run_study(study, tmp_path / "out")
     assert len(result.plots) == 2
-    from isodesign.study.plots import _map_title
+    from isodesign.study.result_plots import _map_title
 
+    plan = plot_plan(study)
     assert (
-        _map_title(study, "base", (4,)) == "small_grid: variant base - each cell the worst over q5"
+        _map_title(plan, "base", (4,)) == "small_grid: variant base - each cell the worst over q5"
     )
-    assert _map_title(study, "base", ()) == "small_grid: variant base"
+    assert _map_title(plan, "base", ()) == "small_grid: variant base"
 
 
 def test_ur10_list_study_draws_its_curves(tmp_path):
@@ -293,6 +299,59 @@ def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
     assert forked.plots and [p.name for p in forked.plots] == [p.name for p in here.plots]
     for mine, theirs in zip(forked.plots, here.plots, strict=True):
         assert mine.read_bytes() == theirs.read_bytes()
+
+
+LIGHT_DRAWING = """
+import pickle, sys
+from pathlib import Path
+import isodesign.study.distribution_figure, isodesign.study.map_figure
+from isodesign.study.result_plots import plot_results
+plan, summaries, folder = pickle.loads(Path(sys.argv[1]).read_bytes())
+paths = plot_results(plan, summaries, Path(folder))
+heavy = ("pydantic", "casadi", "yaml", "isodesign.study.loader", "isodesign.analysis.faces")
+print(" ".join(p.name for p in paths))
+print(" ".join(name for name in heavy if name in sys.modules))
+"""
+
+
+@pytest.mark.parametrize("source", ["grid", "random"])
+def test_maps_and_distributions_are_drawn_from_the_plan_without_the_study_modules(tmp_path, source):
+    """What the plot process needs of a grid or random study is its plan: with it and the
+    summaries, a fresh interpreter draws the same PNGs without importing the schema (pydantic,
+    yaml) or the analysis."""
+    import pickle
+    import subprocess
+    import sys
+
+    from isodesign.study.plots import plot_plan
+
+    study = load_study(write_study(tmp_path, GRID_STUDY if source == "grid" else RANDOM_STUDY))
+    captured = {}
+
+    def keep(plan_study, designs, summaries, directory, figure=None):
+        captured.update(summaries)
+        return write_plots(plan_study, designs, summaries, directory, figure)
+
+    from isodesign.study import plot_process, plots
+
+    write_plots = plots.write_plots
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(plot_process, "forking_available", lambda: False)
+        patch.setattr(plots, "write_plots", keep)
+        drawn = run_study(study, tmp_path / "out").plots
+    job = tmp_path / "job.pickle"
+    job.write_bytes(pickle.dumps((plot_plan(study, captured), captured, tmp_path / "fresh")))
+    completed = subprocess.run(
+        [sys.executable, "-c", LIGHT_DRAWING, str(job)],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
+    names, heavy = [*completed.stdout.splitlines(), ""][:2]
+    assert names.split() == [p.name for p in drawn] and not heavy
+    for path in drawn:
+        assert (tmp_path / "fresh" / path.name).read_bytes() == path.read_bytes()
 
 
 def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):

@@ -86,7 +86,7 @@ def test_store_discards_without_resume_or_other_key(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("size", [1, 2, 3, 4, 5, 10, 11, 1000, 1001])
 def test_the_headline_median_is_numpys(size: int) -> None:
-    from isodesign.study.report import finite_median
+    from isodesign.arrays import finite_median
 
     rng = np.random.default_rng(size)
     for _ in range(20):
