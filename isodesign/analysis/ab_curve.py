@@ -22,6 +22,7 @@ from isodesign.analysis.faces import joint_value
 from isodesign.analysis.isotropy import velocity_extremes
 from isodesign.analysis.normalise import NormalisedTerms
 from isodesign.analysis.status import Status
+from isodesign.arrays import row_norms
 from isodesign.errors import ConfigError
 
 
@@ -132,8 +133,8 @@ def ab_curve(
         )
     if np.any(slack < 0.0):
         return ABCurve((), (), Status.GRAVITY_OVERLOAD, speed)
-    linear = np.linalg.norm(norm.linear[index], axis=1)
-    angular = np.linalg.norm(norm.angular[index], axis=1)
+    linear = row_norms(norm.linear[index])
+    angular = row_norms(norm.angular[index])
     corners = lower_envelope(linear, angular, slack)
     vertices = tuple(ABVertex(c.x, c.y, joint_value(norm.joints[c.constraint])) for c in corners)
     segments = tuple(

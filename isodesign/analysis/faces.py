@@ -51,7 +51,7 @@ from functools import cached_property
 
 import numpy as np
 
-from isodesign.arrays import BoolArray, FloatArray
+from isodesign.arrays import BoolArray, FloatArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import TWIST_COMPONENTS, Task
 from isodesign.dynamics.operational import task_inverse
@@ -118,12 +118,12 @@ class Faces(ConfigurationBatch):
     @cached_property
     def linear_norm(self) -> FloatArray:
         """(N, F) ``|h_v|``: the face's coefficient of a."""
-        return np.linalg.norm(self.linear, axis=-1)
+        return row_norms(self.linear)
 
     @cached_property
     def angular_norm(self) -> FloatArray:
         """(N, F) ``|h_w|``: the face's coefficient of b."""
-        return np.linalg.norm(self.angular, axis=-1)
+        return row_norms(self.angular)
 
     @property
     def labels(self) -> tuple[str, ...]:

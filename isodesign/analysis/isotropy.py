@@ -34,7 +34,7 @@ from isodesign.analysis.faces import (
 )
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.status import Status
-from isodesign.arrays import FloatArray, IntArray
+from isodesign.arrays import FloatArray, IntArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import OperationalTerms
@@ -200,13 +200,21 @@ def _kappa(matrices: FloatArray) -> FloatArray:
     return condition_numbers(matrices)
 
 
+def _cleaned(values: FloatArray, clean: np.ndarray, fill: float) -> FloatArray:
+    """(N, F, ...) ``values`` with ``fill`` at the configurations not ``clean`` ((N, 1)); the
+    array itself when every configuration is (the usual case: no copy)."""
+    if clean.all():
+        return values
+    return np.where(clean.reshape(clean.shape + (1,) * (values.ndim - 2)), values, fill)
+
+
 def _same_or_clean(
     matrices: FloatArray, rows: FloatArray, clean_rows: FloatArray, clean: np.ndarray
 ) -> FloatArray:
     """``matrices`` with singular configurations zeroed (reusing ``clean_rows`` if the same)."""
     if matrices is rows:
         return clean_rows
-    return np.where(clean[:, :, None], matrices, 0.0)
+    return _cleaned(matrices, clean, 0.0)
 
 
 def isotropy_from_normalised(
@@ -224,18 +232,18 @@ def isotropy_from_normalised(
     """
     singular = norm.singular
     clean = ~singular[:, None]
-    linear = np.where(clean[:, :, None], norm.linear, 0.0)
-    angular = np.where(clean[:, :, None], norm.angular, 0.0)
-    slack_upper = np.where(clean, norm.slack_upper, 1.0)
-    slack_lower = np.where(clean, norm.slack_lower, 1.0)
+    linear = _cleaned(norm.linear, clean, 0.0)
+    angular = _cleaned(norm.angular, clean, 0.0)
+    slack_upper = _cleaned(norm.slack_upper, clean, 1.0)
+    slack_lower = _cleaned(norm.slack_lower, clean, 1.0)
     slack = np.minimum(slack_upper, slack_lower)
 
-    a_iso, a_joint = _limited(_ratio(slack, np.linalg.norm(linear, axis=2)))
-    b_iso, b_joint = _limited(_ratio(slack, np.linalg.norm(angular, axis=2)))
+    a_iso, a_joint = _limited(_ratio(slack, row_norms(linear)))
+    b_iso, b_joint = _limited(_ratio(slack, row_norms(angular)))
     if form_extremes is None:
         form_extremes = deciding_velocity_extremes([norm], weights)
     lam_upper, lam_lower = (
-        np.where(clean, norm.per_support(extremes), 0.0) for extremes in form_extremes
+        _cleaned(norm.per_support(extremes), clean, 0.0) for extremes in form_extremes
     )
     squared = np.minimum(_ratio(slack_upper, lam_upper), _ratio(slack_lower, lam_lower))
     e_squared, e_joint = _limited(squared)

@@ -115,23 +115,26 @@ def torque_bounds(
     Raises:
         ConfigError: Shapes do not broadcast, a bound is not finite, or ``lower >= upper``.
     """
+    given_low, given_high = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     try:
-        low = np.broadcast_to(np.asarray(lower, dtype=float), (count, dof))
-        high = np.broadcast_to(np.asarray(upper, dtype=float), (count, dof))
+        low = np.broadcast_to(given_low, (count, dof))
+        high = np.broadcast_to(given_high, (count, dof))
+        # checked as given: (n,) bounds are checked once, not once per configuration
+        checked_low, checked_high = np.broadcast_arrays(given_low, given_high)
     except ValueError as error:
         raise ConfigError(
             f"torque bounds of shape {np.shape(lower)} and {np.shape(upper)} do not fit "
             f"{count} configurations of {dof} joints",
             key="torque_bounds",
         ) from error
-    if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+    if not (np.all(np.isfinite(checked_low)) and np.all(np.isfinite(checked_high))):
         raise ConfigError("torque bounds must be finite", key="torque_bounds")
-    bad = np.argwhere(low >= high)
+    bad = np.argwhere(checked_low >= checked_high)
     if bad.size:
-        joint = int(bad[0, 1]) + 1
+        first = tuple(bad[0])
         raise ConfigError(
-            f"torque lower bound must be below the upper bound (joint {joint}: "
-            f"{low[tuple(bad[0])]:g} >= {high[tuple(bad[0])]:g})",
+            f"torque lower bound must be below the upper bound (joint {int(first[-1]) + 1}: "
+            f"{checked_low[first]:g} >= {checked_high[first]:g})",
             key="torque_bounds",
         )
     return low, high

@@ -23,6 +23,7 @@ from isodesign.analysis.faces import joint_value
 from isodesign.analysis.isotropy import velocity_extremes
 from isodesign.analysis.normalise import NormalisedTerms
 from isodesign.analysis.status import Status
+from isodesign.arrays import row_norms
 
 UPPER = "upper"
 LOWER = "lower"
@@ -133,8 +134,8 @@ class IsotropicSurface:
 def _facets(norm: NormalisedTerms, index: int, weights: np.ndarray | None) -> tuple[Facet, ...]:
     one = norm.take(int(index))
     upper, lower = velocity_extremes(one, weights)
-    linear = np.linalg.norm(one.linear[0], axis=1)
-    angular = np.linalg.norm(one.angular[0], axis=1)
+    linear = row_norms(one.linear[0])
+    angular = row_norms(one.angular[0])
     facets = []
     for i, joints in enumerate(one.joints):
         for face, lam, slack in (
