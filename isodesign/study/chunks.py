@@ -79,6 +79,10 @@ class ChunkTask:
     float_format: str
 
 
+Summary = dict[str, dict[str, NDArray[Any]]]
+"""Per variant, the summary columns of some configurations (see :class:`ChunkResult`)."""
+
+
 @dataclass(frozen=True)
 class ChunkResult:
     """The rows and numbers of one chunk.
@@ -95,7 +99,7 @@ class ChunkResult:
     index: int
     isotropy_rows: dict[str, bytes]
     ab_curve_rows: dict[str, bytes]
-    summary: dict[str, dict[str, NDArray[Any]]] = field(repr=False)
+    summary: Summary = field(repr=False)
     seconds: float = 0.0
 
 

@@ -86,7 +86,10 @@ class DistributionFigure:
             artist.remove()
         self._transient = []
         self.counts = {}
-        present = sorted({int(c) for _, codes, _ in values.values() for c in np.unique(codes)})
+        counted = sum(
+            np.bincount(codes, minlength=len(joint_labels)) for _, codes, _ in values.values()
+        )
+        present = [int(code) for code in np.flatnonzero(counted)]
         colours = dict(zip(present, limit_colours([joint_labels[c] for c in present]), strict=True))
         for axes, (metric, _) in zip(self.panels, self.labels, strict=True):
             shown, codes, ids = values[metric]

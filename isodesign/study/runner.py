@@ -27,7 +27,7 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
-from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
+from isodesign.study.chunks import ChunkTask, DesignTask, Summary, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
@@ -121,22 +121,42 @@ def _run_chunks(
     finished: set[int],
     progress: ProgressCallback | None,
     after_chunk: Callable[[int], None] | None,
-) -> tuple[int, float]:
-    """Compute and store the chunks not yet finished; (chunks resumed, summed compute [s])."""
+) -> tuple[int, float, dict[int, Summary]]:
+    """Compute and store the chunks not yet finished; (chunks resumed, summed compute [s],
+    the summaries of the chunks computed, by chunk)."""
     todo = [t for t in tasks if t.index not in finished]
     done = resumed = len(tasks) - len(todo)
     compute = 0.0
+    computed: dict[int, Summary] = {}
     if progress is not None:
         progress(done, len(tasks))
     for result in runner.map_unordered(run_chunk, todo):
         store.write(result)
+        computed[result.index] = result.summary
         compute += result.seconds
         done += 1
         if progress is not None:
             progress(done, len(tasks))
         if after_chunk is not None:
             after_chunk(result.index)
-    return resumed, compute
+    return resumed, compute, computed
+
+
+def _summaries(
+    store: ChunkStore, indices: list[int], variants: list[str], computed: dict[int, Summary]
+) -> Summary:
+    """Per variant, its summary columns over the chunks ``indices`` in order: those computed
+    by this run as they came back, the resumed ones from their files."""
+    stored = [index for index in indices if index not in computed]
+    parts = {index: {name: store.summary([index], name) for name in variants} for index in stored}
+    parts.update(computed)
+    return {
+        name: {
+            column: np.concatenate([parts[index][name][column] for index in indices])
+            for column in parts[indices[0]][name]
+        }
+        for name in variants
+    }
 
 
 def _merge_tables(
@@ -220,7 +240,7 @@ def run_study(
             out.mkdir(parents=True, exist_ok=True)
             store = ChunkStore(out, run_key)
             tasks = plan_tasks(study, tuple(designs))
-            resumed, compute = _run_chunks(
+            resumed, compute, computed = _run_chunks(
                 runner, store, tasks, store.prepare(resume=resume), progress, after_chunk
             )
         finally:
@@ -230,7 +250,7 @@ def run_study(
 
         stage = time.perf_counter()
         indices = [t.index for t in tasks]
-        summaries = {name: store.summary(indices, name) for name in variants}
+        summaries = _summaries(store, indices, variants, computed)
         if plotter is not None:  # drawn while the tables are merged
             plotter.draw(summaries)
         files = _merge_tables(study, store, variants, indices, out)
