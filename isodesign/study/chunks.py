@@ -24,6 +24,7 @@ from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
 from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
+from isodesign.study.summaries import Summary
 
 if TYPE_CHECKING:
     from isodesign.analysis.isotropy import IsotropyBatch
@@ -79,10 +80,6 @@ class ChunkTask:
     float_format: str
 
 
-Summary = dict[str, dict[str, NDArray[Any]]]
-"""Per variant, the summary columns of some configurations (see :class:`ChunkResult`)."""
-
-
 @dataclass(frozen=True)
 class ChunkResult:
     """The rows and numbers of one chunk.
@@ -91,8 +88,7 @@ class ChunkResult:
         index: Chunk number.
         isotropy_rows: Per variant, the isotropy.csv rows (no header), UTF-8.
         ab_curve_rows: Per variant, the ab_curve.csv rows (no header), UTF-8.
-        summary: Per variant, numeric columns ``a_iso`` ... (float64), ``*_limit_joint``
-            (int16, 0 where undefined) and ``status`` (int8 index into :data:`STATUSES`).
+        summary: Per variant, its numeric columns (:data:`~isodesign.study.summaries.Summary`).
         seconds: Compute time in the worker [s].
     """
 

@@ -27,7 +27,7 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
-from isodesign.study.chunks import ChunkTask, DesignTask, Summary, run_chunk
+from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
@@ -36,6 +36,7 @@ from isodesign.study.plots import curves_not_drawn
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
+from isodesign.study.summaries import Summary, joined
 from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:
@@ -149,14 +150,7 @@ def _summaries(
     by this run as they came back, the resumed ones from their files."""
     stored = [index for index in indices if index not in computed]
     parts = {index: {name: store.summary([index], name) for name in variants} for index in stored}
-    parts.update(computed)
-    return {
-        name: {
-            column: np.concatenate([parts[index][name][column] for index in indices])
-            for column in parts[indices[0]][name]
-        }
-        for name in variants
-    }
+    return joined({**parts, **computed}, indices, variants)
 
 
 def _merge_tables(
