@@ -83,6 +83,7 @@ class PlotWorker:
         self._summaries: Mapping[str, Mapping[str, NDArray[Any]]] = {}
         self._thread: threading.Thread | None = None
         self._child: Any = None
+        self._exiting: Any = None
         self._connection: Any = None
         if forking_available():
             self._child, self._connection = _READY.pop() if _READY else _fork()
@@ -141,19 +142,22 @@ class PlotWorker:
         return [Path(p) for p in paths] if status == "ok" else None
 
     def _release_child(self) -> None:
-        """Done with the child, whether it drew the plots or not."""
+        """Done with the child, whether it drew the plots or not: it exits on its own (a
+        process of matplotlib's size takes a hundredth of a second to), :meth:`close` waits."""
         self._connection.close()
-        self._child.join()
-        self._child = None
+        self._exiting, self._child = self._child, None
 
     def close(self) -> None:
-        """Stop a child still drawing (the run failed or was interrupted)."""
+        """Stop a child still drawing (the run failed or was interrupted); wait for it."""
         if self._child is not None:
             if self._child.is_alive():
                 self._child.terminate()
             self._child.join()
             self._connection.close()
             self._child = None
+        if self._exiting is not None:
+            self._exiting.join()
+            self._exiting = None
 
 
 def _job(study: Study, designs: Sequence[DesignTask], directory: Path) -> tuple[Any, ...]:
