@@ -87,8 +87,15 @@ class NormalisedTerms(ConfigurationBatch):
         every value 0) stays 0, as its slack is infinite: it limits nothing.
         """
         support = self.support.reshape(self.support.shape + (1,) * (values.ndim - 2))
+        if self._every_face_present:
+            return values / support
         out = np.zeros(np.broadcast_shapes(values.shape, support.shape))
         return np.divide(values, support, out=out, where=support != 0.0)
+
+    @cached_property
+    def _every_face_present(self) -> bool:
+        """No face is absent (every support is non-zero), as for every non-redundant arm."""
+        return bool(np.all(self.support != 0.0))
 
     @property
     def slack(self) -> FloatArray:
