@@ -162,16 +162,13 @@ class PlotWorker:
 
 def _job(study: Study, designs: Sequence[DesignTask], directory: Path) -> tuple[Any, ...]:
     """What the child is sent: the study's :class:`~isodesign.study.result_plots.PlotPlan`,
-    the pickled study and designs if it draws curves (which analyse configurations), else
-    ``None``, and the folder. A plan is plain data: for maps or distributions the child
-    imports neither the study's schema nor the analysis."""
-    import pickle
-
-    from isodesign.study.plots import plot_plan
+    its :class:`~isodesign.study.curve_plots.CurvePlan` if it draws curves (else ``None``),
+    and the folder. Plans are plain data: the child never imports the study's schema, and the
+    analysis only to draw curves."""
+    from isodesign.study.plots import curve_plan, plot_plan
 
     plan = plot_plan(study, (name for design in designs for name, _, _ in design.variants))
-    curves = pickle.dumps((study, list(designs))) if plan.draws_curves else None
-    return plan, curves, directory
+    return plan, curve_plan(study, designs) if plan.draws_curves else None, directory
 
 
 def _warm(curves: bool) -> None:
@@ -192,7 +189,7 @@ def _warm(curves: bool) -> None:
 def _warm_curves() -> None:
     import isodesign.analysis.configuration
     import isodesign.analysis.plots
-    import isodesign.study.plots  # noqa: F401
+    import isodesign.study.curve_plots  # noqa: F401
 
 
 def _serve(connection: Any, curves: bool = True) -> None:
@@ -210,24 +207,21 @@ def _serve(connection: Any, curves: bool = True) -> None:
 
         plan, curve_job, directory = connection.recv()
         figure = empty_result_figure(plan)
-        if plan.draws_curves:
-            import pickle
-
+        if curve_job is not None:
             with collector_paused():
                 _warm_curves()
-                study, designs = pickle.loads(curve_job)
             from isodesign.analysis.plots import CurveFigure
-            from isodesign.study.plots import plot_curves
+            from isodesign.study.curve_plots import plot_curves
 
             curve_figure = CurveFigure()
         if connection.recv() != "begin":
             return
         directory.mkdir(parents=True, exist_ok=True)
         curves = []
-        if plan.draws_curves:
+        if curve_job is not None:
             curves = _in_two(
-                lambda share: plot_curves(study, designs, directory, curve_figure, share),
-                plan.curves,
+                lambda share: plot_curves(curve_job, directory, curve_figure, share),
+                len(curve_job.configurations),
             )
         if figure is not None and not connection.poll():  # the sweep is still running: draw
             figure.figure.canvas.draw()  # once, its first drawing costs most

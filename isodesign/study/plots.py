@@ -1,10 +1,11 @@
 """A study's plots: what they need of the study, and the curves of a few configurations.
 
 List studies get, for their first few in-limit configurations, one figure each with the a-b,
-a-e and b-e curves of every variant (:mod:`isodesign.analysis.plots`, from the closed-form
-analysis without its solver cross-check); random ones too if asked for. The figures of the
-sweep's results, a grid's maps and a random study's distributions, are drawn from the
-study's :class:`~isodesign.study.result_plots.PlotPlan` (:mod:`isodesign.study.result_plots`).
+a-e and b-e curves of every variant, random ones too if asked for; a grid gets maps, a random
+study distributions. Each is drawn from plain data built here from the study: the curves from
+a :class:`~isodesign.study.curve_plots.CurvePlan` (:mod:`isodesign.study.curve_plots`), the
+sweep's results from a :class:`~isodesign.study.result_plots.PlotPlan`
+(:mod:`isodesign.study.result_plots`).
 """
 
 from __future__ import annotations
@@ -17,14 +18,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import Status
+from isodesign.description.robot import RobotDescription
 from isodesign.study.chunks import DesignTask, face_labels
+from isodesign.study.curve_plots import CurveDesign, CurvePlan, plot_curves
 from isodesign.study.loader import Study
 from isodesign.study.result_plots import (
     MAP_METRICS,
     Levels,
     MapGrid,
     PlotPlan,
-    Share,
     empty_result_figure,
     plot_results,
 )
@@ -156,47 +158,30 @@ def curves_not_drawn(
     return [int(cid) for cid in ids[~drawn]]
 
 
-def plot_curves(
-    study: Study,
-    designs: Sequence[DesignTask],
-    directory: Path,
-    figure: Any = None,
-    share: Share = (0, 1),
-) -> list[Path]:
-    """The a-b, a-e and b-e curves of every variant, for the first few in-limit configurations
-    (drawn on ``figure``, an :func:`empty_figure` of the study, if given)."""
-    from isodesign.analysis.configuration import analyse_configuration
-    from isodesign.analysis.plots import CurveFigure
-    from isodesign.description.robot import RobotDescription
-
+def curve_plan(study: Study, designs: Sequence[DesignTask]) -> CurvePlan:
+    """What the curve figures of ``study`` need: the first :func:`curve_limit` in-limit
+    configurations with their titles, and every variant of ``designs``."""
     block, chosen = curve_configurations(study)
-    chosen = chosen[share[0] :: share[1]]
-    if chosen.size == 0:
-        return []
-    robots = [RobotDescription.from_dict(design.robot) for design in designs]
-    figure = figure if isinstance(figure, CurveFigure) else CurveFigure()
-    paths = []
-    for index in chosen:
-        q = block.q[index]
-        analyses = []
-        for robot, design in zip(robots, designs, strict=True):
-            for name, _, upper in design.variants:
-                scale = np.asarray(upper) / robot.torque_upper
-                analysis = analyse_configuration(
-                    robot, q, weights=study.weights, scale=scale, check=False
-                )
-                analyses.append((name, analysis))
-        if not any(analysis.status == Status.OK for _, analysis in analyses):
-            continue
-        cid = int(block.config_id[index])
-        path = directory / f"curves_config{cid}.png"
-        figure.write(
-            sorted(analyses, key=lambda item: item[0]),
-            path,
-            title=f"{study.name}: config_id {cid}, q = {study.robot.describe_configuration(q)}",
+    configurations = tuple(
+        (
+            int(block.config_id[index]),
+            block.q[index],
+            f"{study.name}: config_id {int(block.config_id[index])}, "
+            f"q = {study.robot.describe_configuration(block.q[index])}",
         )
-        paths.append(path)
-    return paths
+        for index in chosen
+    )
+    return CurvePlan(
+        configurations=configurations,
+        designs=tuple(
+            CurveDesign(
+                RobotDescription.from_dict(design.robot),
+                tuple((name, np.asarray(upper, dtype=float)) for name, _, upper in design.variants),
+            )
+            for design in designs
+        ),
+        weights=study.weights,
+    )
 
 
 def write_plots(
@@ -214,5 +199,5 @@ def write_plots(
     """
     directory.mkdir(parents=True, exist_ok=True)
     plan = plot_plan(study, summaries)
-    curves = plot_curves(study, designs, directory, figure) if plan.draws_curves else []
+    curves = plot_curves(curve_plan(study, designs), directory, figure) if plan.draws_curves else []
     return curves + plot_results(plan, summaries, directory, figure)

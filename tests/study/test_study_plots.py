@@ -305,31 +305,35 @@ LIGHT_DRAWING = """
 import pickle, sys
 from pathlib import Path
 import isodesign.study.distribution_figure, isodesign.study.map_figure
+from isodesign.study.curve_plots import plot_curves
 from isodesign.study.result_plots import plot_results
-plan, summaries, folder = pickle.loads(Path(sys.argv[1]).read_bytes())
-paths = plot_results(plan, summaries, Path(folder))
-heavy = ("pydantic", "casadi", "yaml", "isodesign.study.loader", "isodesign.analysis.faces")
+plan, curve_plan, summaries, folder = pickle.loads(Path(sys.argv[1]).read_bytes())
+paths = plot_curves(curve_plan, Path(folder)) if curve_plan else []
+paths += plot_results(plan, summaries, Path(folder))
+heavy = ("pydantic", "yaml", "isodesign.study.loader", "isodesign.study.chunks")
 print(" ".join(p.name for p in paths))
 print(" ".join(name for name in heavy if name in sys.modules))
+print(" ".join(name for name in ("casadi", "isodesign.analysis.faces") if name in sys.modules))
 """
 
 
-@pytest.mark.parametrize("source", ["grid", "random"])
-def test_maps_and_distributions_are_drawn_from_the_plan_without_the_study_modules(tmp_path, source):
-    """What the plot process needs of a grid or random study is its plan: with it and the
-    summaries, a fresh interpreter draws the same PNGs without importing the schema (pydantic,
-    yaml) or the analysis."""
+@pytest.mark.parametrize("source", ["grid", "random", "list"])
+def test_the_plots_are_drawn_from_the_plans_without_the_study_modules(tmp_path, source):
+    """What the plot process needs of a study is its plans: with them and the summaries, a
+    fresh interpreter draws the same PNGs without importing the schema (pydantic, yaml), and
+    imports the analysis only for curves."""
     import pickle
     import subprocess
     import sys
 
-    from isodesign.study.plots import plot_plan
+    from isodesign.study.plots import curve_plan, plot_plan
 
-    study = load_study(write_study(tmp_path, GRID_STUDY if source == "grid" else RANDOM_STUDY))
+    spec = {"grid": GRID_STUDY, "random": RANDOM_STUDY, "list": LIST_STUDY}[source]
+    study = load_study(write_study(tmp_path, spec))
     captured = {}
 
     def keep(plan_study, designs, summaries, directory, figure=None):
-        captured.update(summaries)
+        captured.update(summaries=summaries, designs=designs)
         return write_plots(plan_study, designs, summaries, directory, figure)
 
     from isodesign.study import plot_process, plots
@@ -339,8 +343,11 @@ def test_maps_and_distributions_are_drawn_from_the_plan_without_the_study_module
         patch.setattr(plot_process, "forking_available", lambda: False)
         patch.setattr(plots, "write_plots", keep)
         drawn = run_study(study, tmp_path / "out").plots
+    summaries = captured["summaries"]
+    plan = plot_plan(study, summaries)
+    curves = curve_plan(study, captured["designs"]) if plan.draws_curves else None
     job = tmp_path / "job.pickle"
-    job.write_bytes(pickle.dumps((plot_plan(study, captured), captured, tmp_path / "fresh")))
+    job.write_bytes(pickle.dumps((plan, curves, summaries, tmp_path / "fresh")))
     completed = subprocess.run(
         [sys.executable, "-c", LIGHT_DRAWING, str(job)],
         capture_output=True,
@@ -348,8 +355,9 @@ def test_maps_and_distributions_are_drawn_from_the_plan_without_the_study_module
         check=True,
         timeout=300,
     )
-    names, heavy = [*completed.stdout.splitlines(), ""][:2]
-    assert names.split() == [p.name for p in drawn] and not heavy
+    names, schema, analysis = [*completed.stdout.splitlines(), "", ""][:3]
+    assert drawn and names.split() == [p.name for p in drawn] and not schema
+    assert bool(analysis) == (source == "list")
     for path in drawn:
         assert (tmp_path / "fresh" / path.name).read_bytes() == path.read_bytes()
 
