@@ -70,11 +70,12 @@ def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:
     for block in range(
         start // RANDOM_BLOCK, (stop - 1) // RANDOM_BLOCK + 1 if stop > start else 0
     ):
-        rng = np.random.default_rng([spec["seed"], block])
-        unit = rng.random((RANDOM_BLOCK, len(low)))
         first = block * RANDOM_BLOCK
         lo, hi = max(start, first) - first, min(stop, first + RANDOM_BLOCK) - first
-        parts.append(low + (high - low) * unit[lo:hi])
+        rng = np.random.default_rng([spec["seed"], block])
+        # rows lo..hi of the block's draws: each value is one 64-bit draw, skipped exactly
+        rng.bit_generator.advance(lo * len(low))
+        parts.append(low + (high - low) * rng.random((hi - lo, len(low))))
     return np.concatenate(parts) if parts else np.zeros((0, len(low)))
 
 

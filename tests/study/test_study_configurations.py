@@ -108,6 +108,22 @@ def test_random_does_not_depend_on_chunking(tmp_path: Path) -> None:
     assert math.isclose(float(np.abs(whole - parts).max()), EXACT)
 
 
+def test_random_rows_are_those_of_their_seeded_generator_block(tmp_path: Path) -> None:
+    """Row r is row r mod RANDOM_BLOCK of ``default_rng([seed, r // RANDOM_BLOCK])``'s
+    ``random((RANDOM_BLOCK, n))``, scaled to the bounds, however the rows are asked for (a
+    chunk skips the draws before it)."""
+    count = RANDOM_BLOCK + 5000
+    configurations = random_study(tmp_path, count, 11)
+    low, high = np.array(configurations.spec["bounds"]).T
+    units = [
+        np.random.default_rng([11, block]).random((RANDOM_BLOCK, len(low))) for block in (0, 1)
+    ]
+    for start, stop in [(0, 7), (30_000, 40_000), (RANDOM_BLOCK - 3, RANDOM_BLOCK + 4)]:
+        rows = [units[row // RANDOM_BLOCK][row % RANDOM_BLOCK] for row in range(start, stop)]
+        expected = low + (high - low) * np.array(rows)
+        np.testing.assert_array_equal(configurations.block(start, stop).q, expected)
+
+
 def test_unknown_kind_in_a_block_recipe_is_a_config_error() -> None:
     with pytest.raises(ConfigError, match=r"configurations\.kind: unknown configuration kind"):
         make_block({"kind": "spiral", "limits": [(-1.0, 1.0)]}, 0, 1)
