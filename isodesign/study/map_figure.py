@@ -96,7 +96,7 @@ class MapFigure:
         joint_labels: Sequence[str],
         levels: Mapping[str, Sequence[tuple[str, float]]],
     ) -> None:
-        """Draw ``maps`` (one :class:`~isodesign.study.plots.WorstCaseMap` per column) and
+        """Draw ``maps`` (one :class:`~isodesign.study.result_plots.WorstCaseMap` per column) and
         write the PNG to ``path`` (a path or a binary stream).
 
         ``joint_labels[code]`` names the actuator (``"2"``) or actuators (``"1+2"``) of a
