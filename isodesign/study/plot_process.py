@@ -114,8 +114,10 @@ class PlotWorker:
         tables (:meth:`finish` collects the files)."""
         self._summaries = summaries
         if self._child is not None:
-            try:
-                self._connection.send(dict(summaries))
+            from isodesign.study.result_plots import drawn_columns
+
+            try:  # the columns the figures read: a third less to send
+                self._connection.send(drawn_columns(summaries))
             except OSError:
                 self._release_child()
 

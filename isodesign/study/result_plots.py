@@ -35,6 +35,12 @@ MAP_METRICS = (
 )
 PANEL_LABELS = tuple((metric, label) for metric, _, label in MAP_METRICS)
 """``(metric, axis label)`` of the three panels of a map or distribution figure."""
+DRAWN_COLUMNS = (
+    *(metric for metric, _, _ in MAP_METRICS),
+    *(j for _, j, _ in MAP_METRICS),
+    "status",
+)
+"""The summary columns the maps and distributions read."""
 
 Levels = Mapping[str, list[tuple[str, float]]]
 """Per map quantity, the required values as ``(kind, value)``, kind ``min`` or ``max``."""
@@ -91,6 +97,16 @@ class PlotPlan:
     def draws_results(self) -> bool:
         """Whether they include figures of the sweep's results: maps, or distributions."""
         return self.grid is not None or self.random
+
+
+def drawn_columns(
+    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
+) -> dict[str, dict[str, NDArray[Any]]]:
+    """Per variant, the columns of ``summaries`` the figures read (:data:`DRAWN_COLUMNS`)."""
+    return {
+        variant: {name: columns[name] for name in DRAWN_COLUMNS}
+        for variant, columns in summaries.items()
+    }
 
 
 def empty_result_figure(plan: PlotPlan) -> Any:

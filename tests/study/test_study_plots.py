@@ -284,13 +284,13 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
     assert curve_plots.joint_colour("2") == curve_plots.joint_colour(2)
 
 
-@pytest.mark.parametrize("study_text", ["grid", "list"])
+@pytest.mark.parametrize("study_text", ["grid", "list", "random"])
 def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
     tmp_path, monkeypatch, study_text
 ):
     from isodesign.study import plot_process
 
-    source = GRID_STUDY if study_text == "grid" else LIST_STUDY
+    source = {"grid": GRID_STUDY, "list": LIST_STUDY, "random": RANDOM_STUDY}[study_text]
     study = load_study(write_study(tmp_path, source))
     assert plot_process.forking_available()
     forked = run_study(study, tmp_path / "forked")
