@@ -33,7 +33,7 @@ def main(argv: list[str] | None = None) -> int:
         import isodesign.study.runner  # noqa: F401
         from isodesign.cli.commands import dispatch, register
 
-        register()
+        register(only="run")
     try:
         return dispatch(args)
     finally:

@@ -50,15 +50,20 @@ def _options(
     """Isotropic-acceleration analysis and actuator sizing of robot arms."""
 
 
-def register() -> None:
-    """Register the sub-commands (once), importing their modules."""
+def register(only: str | None = None) -> None:
+    """Register the sub-commands (once), importing their modules; ``only``: just that one (the
+    command line names it, and the others' modules need not be imported)."""
     if app.registered_commands:
         return
-    from isodesign.cli import analyse_command, run_command, validate_command
+    from importlib import import_module
 
-    app.command("analyse")(analyse_command.analyse)
-    app.command("run")(run_command.run)
-    app.command("validate")(validate_command.validate)
+    for name in COMMANDS if only is None else (only,):
+        module = import_module(f"isodesign.cli.{name}_command")
+        app.command(name)(getattr(module, name))
+
+
+COMMANDS = ("analyse", "run", "validate")
+"""The sub-commands, each the function of its name in ``isodesign.cli.<name>_command``."""
 
 
 def _usage_errors() -> tuple[type[Exception], ...]:
