@@ -51,15 +51,16 @@ def _options(
 
 
 def register(only: str | None = None) -> None:
-    """Register the sub-commands (once), importing their modules; ``only``: just that one (the
-    command line names it, and the others' modules need not be imported)."""
-    if app.registered_commands:
-        return
+    """Register the sub-commands not registered yet, importing their modules; ``only``: just
+    that one (the command line names it, and the others' modules need not be imported)."""
     from importlib import import_module
 
+    registered = {command.name for command in app.registered_commands}
     for name in COMMANDS if only is None else (only,):
-        module = import_module(f"isodesign.cli.{name}_command")
-        app.command(name)(getattr(module, name))
+        if name not in registered:
+            module = import_module(f"isodesign.cli.{name}_command")
+            app.command(name)(getattr(module, name))
+    app.registered_commands.sort(key=lambda command: COMMANDS.index(command.name or ""))
 
 
 COMMANDS = ("analyse", "run", "validate")
@@ -86,7 +87,7 @@ def _usage_errors() -> tuple[type[Exception], ...]:
 
 def dispatch(args: list[str]) -> int:
     """Run the command line ``args``; returns the exit code."""
-    register()
+    register(only=args[0] if args[:1] and args[0] in COMMANDS else None)
     try:
         # NOTE: with standalone_mode=False click returns a typer.Exit code instead of raising it.
         code = app(args=args, standalone_mode=False)

@@ -29,10 +29,12 @@ print(" ".join(name for name in {solvers!r} if name in sys.modules))
 """
 
 
-def _loaded_after(argv: list[str], cwd: Path) -> tuple[int, set[str]]:
+def _loaded_after(
+    argv: list[str], cwd: Path, names: tuple[str, ...] = HEAVY
+) -> tuple[int, set[str]]:
     environment = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": str(REPO)}
     completed = subprocess.run(
-        [sys.executable, "-c", PROBE.format(argv=argv, solvers=HEAVY)],
+        [sys.executable, "-c", PROBE.format(argv=argv, solvers=names)],
         cwd=cwd,
         env=environment,
         capture_output=True,
@@ -76,6 +78,36 @@ def test_a_study_without_sizing_or_plots_imports_no_solver(tmp_path: Path) -> No
     code, loaded = _loaded_after(["run", str(path), "--out", str(tmp_path / "out")], tmp_path)
     assert code == 0 and (tmp_path / "out" / "isotropy.csv").exists()
     assert not loaded & set(SOLVERS)
+
+
+def test_a_command_imports_only_its_own_module(tmp_path: Path) -> None:
+    """``run`` and ``validate`` register themselves alone; ``--help`` lists every command."""
+    modules = tuple(f"isodesign.cli.{name}_command" for name in ("analyse", "run", "validate"))
+    study = yaml.safe_load((REPO / "studies" / "ci_smoke.yaml").read_text())
+    study["output"] = {"plots": False}
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(study))
+    run = ["run", str(path), "--out", str(tmp_path / "out"), "--force"]
+    assert _loaded_after(run, tmp_path, modules) == (0, {modules[1]})
+    assert _loaded_after(["validate", str(path)], tmp_path, modules) == (0, {modules[2]})
+    assert _loaded_after(["--help"], tmp_path, modules) == (0, set(modules))
+
+
+def test_commands_registered_one_at_a_time_all_work_in_one_process(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from isodesign.cli.app import main
+
+    assert main(["run", "no-such-study.yaml"]) == 2
+    assert main(["validate", "puma560"]) == 0
+    assert main(["analyse", "--help"]) == 0
+    assert main(["--help"]) == 0
+    listed = capsys.readouterr().out.split("Commands:")[1].split()
+    assert [word for word in listed if word in ("analyse", "run", "validate")] == [
+        "analyse",
+        "run",
+        "validate",
+    ]
 
 
 def test_a_study_of_a_compiled_robot_imports_no_casadi(tmp_path: Path) -> None:
