@@ -1,7 +1,8 @@
-"""``isodesign validate FILE...``: check robot and study files without running anything.
+"""``isodesign validate FILE...``: check robot, study and catalogue files without running anything.
 
-A robot file has a ``joints``, ``dh`` or ``urdf`` key, a study file ``configurations`` or ``analyses``; a
-built-in robot name (``puma560``) is checked too. Each bad
+A robot file has a ``joints``, ``dh`` or ``urdf`` key, a study file ``configurations`` or
+``analyses``, a catalogue is a ``.csv`` file; a built-in robot name (``puma560``) is checked
+too. Each bad
 file gives one line ``error: FILE: key.path: what is wrong`` on stderr; exit 2 if any is bad
 (the last error is raised, so the command line prints it and sets the code).
 """
@@ -21,7 +22,7 @@ from isodesign.errors import ConfigError
 
 
 def validate_file(path: Path) -> str:
-    """Validate one robot or study file; a one-line description of it.
+    """Validate one robot, study or catalogue file; a one-line description of it.
 
     Raises:
         ConfigError: The file is invalid or of neither kind.
@@ -32,6 +33,10 @@ def validate_file(path: Path) -> str:
     if not path.exists() and str(path) in builtin_robot_names():
         robot = validate_robot_file(str(path))
         return f"built-in robot {robot.name!r}, {robot.dof} joints"
+    if path.suffix.lower() == ".csv":
+        from isodesign.sizing.catalogue.parts import check_catalogue_file
+
+        return check_catalogue_file(path)
     data = read_yaml(path)
     # a URDF robot file may leave out `joints` (the actuators then default to the URDF's)
     if isinstance(data, dict) and ("joints" in data or "dh" in data or "urdf" in data):
@@ -49,9 +54,12 @@ def validate_file(path: Path) -> str:
 
 
 def validate(
-    files: Annotated[list[Path], typer.Argument(help="Robot and study files (YAML).")],
+    files: Annotated[
+        list[Path],
+        typer.Argument(help="Robot and study files (YAML), catalogues (CSV)."),
+    ],
 ) -> None:
-    """Check robot and study files; exit 0 when all are valid, 2 otherwise."""
+    """Check robot, study and catalogue files; exit 0 when all are valid, 2 otherwise."""
     failures: list[ConfigError] = []
     for path in files:
         with warnings.catch_warnings(record=True) as caught:

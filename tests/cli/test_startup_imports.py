@@ -55,7 +55,12 @@ def test_the_probe_sees_a_solver_when_one_is_imported(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(
     "argv",
-    [["--help"], ["validate", str(REPO / "studies" / "ci_smoke.yaml")], ["validate", "puma560"]],
+    [
+        ["--help"],
+        ["validate", str(REPO / "studies" / "ci_smoke.yaml")],
+        ["validate", "puma560"],
+        ["validate", str(REPO / "configs" / "catalogues" / "strain_wave_actuators.csv")],
+    ],
 )
 def test_help_and_validate_import_no_solver(argv: list[str], tmp_path: Path) -> None:
     code, loaded = _loaded_after(argv, tmp_path)

@@ -70,3 +70,62 @@ def test_a_built_in_robot_name_is_validated(capsys: pytest.CaptureFixture[str]) 
 def test_an_unknown_name_is_a_missing_file(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["validate", "puma999"]) == 2
     assert "puma999: file not found" in capsys.readouterr().err
+
+
+def _csv(path: Path, rows: list[list[object]]) -> Path:
+    path.write_text("\n".join(",".join(str(cell) for cell in row) for row in rows) + "\n")
+    return path
+
+
+MOTOR_HEADER = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
+                "rotor_inertia [kg*m^2]", "mass [kg]", "source"]  # fmt: skip
+GEARHEAD_HEADER = ["part", "vendor", "ratio [-]", "peak_output_torque [N*m]",
+                   "max_input_speed [rad/s]", "input_inertia [kg*m^2]", "mass [kg]",
+                   "efficiency [-]", "source"]  # fmt: skip
+
+
+def test_catalogues_are_validated_by_their_columns(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The shipped actuator catalogue, a motor file and a gearhead file, told apart by their
+    columns and checked row by row as the sizing reads them."""
+    motors = _csv(tmp_path / "motors.csv", [MOTOR_HEADER, ["M1", "V", 0.5, 800, 2e-5, 0.4, "m"]])
+    gears = _csv(
+        tmp_path / "gears.csv",
+        [GEARHEAD_HEADER, ["G1", "V", 100, 120, 600, 1e-5, 0.5, 0.8, "g"],
+         ["G2", "V", 50, 60, 600, 1e-5, 0.4, 0.9, "g"]],
+    )  # fmt: skip
+    shipped = REPO / "configs" / "catalogues" / "strain_wave_actuators.csv"
+    assert main(["validate", str(shipped), str(motors), str(gears)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].endswith("ok (catalogue of 41 integrated actuators)")
+    assert out[1].endswith("ok (catalogue of 1 motor)")
+    assert out[2].endswith("ok (catalogue of 2 gearheads)")
+
+
+@pytest.mark.parametrize(
+    ("rows", "message"),
+    [
+        (
+            [GEARHEAD_HEADER, ["G1", "V", 100, 120, 600, 1e-5, 0.5, 1.2, "g"]],
+            "gears.csv: row 2, column 'efficiency [-]': must lie in (0, 1], got 1.2",
+        ),
+        (
+            [MOTOR_HEADER, ["M1", "V", 0.5, "fast", 2e-5, 0.4, "m"]],
+            "gears.csv: row 2, column 'max_speed [rad/s]': 'fast' is not a number",
+        ),
+        (
+            [["part", "vendor", "torque"]],
+            "gears.csv: row 1: neither integrated actuators (a 'gear_ratio [-]' column)",
+        ),
+        ([], "gears.csv: the catalogue file is empty"),
+    ],
+)
+def test_a_bad_catalogue_names_file_row_and_column(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], rows: list[list[object]], message: str
+) -> None:
+    path = _csv(tmp_path / "gears.csv", rows) if rows else tmp_path / "gears.csv"
+    if not rows:
+        path.write_text("")
+    assert main(["validate", str(path)]) == 2
+    assert message in capsys.readouterr().err

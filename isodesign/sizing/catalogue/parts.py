@@ -238,17 +238,55 @@ def combine(motor: dict, gearhead: dict) -> Part:
 
 def load_motors_and_gearheads(motors: str | Path, gearheads: str | Path) -> Catalogue:
     """Every motor paired with every gearhead."""
-    motor_file, gear_file = Path(motors), Path(gearheads)
-    motor_rows = _rows(motor_file, MOTOR_NUMBERS, (COST,))
-    gear_rows = _rows(gear_file, GEARHEAD_NUMBERS, (COST,))
-    for row in motor_rows:
-        _warn_units(motor_file, row, row["rotor_inertia [kg*m^2]"], 0.0)
-    for row in gear_rows:
+    motor_rows, gear_rows = _motor_rows(Path(motors)), _gearhead_rows(Path(gearheads))
+    parts = tuple(combine(m, g) for m in motor_rows for g in gear_rows)
+    return Catalogue(parts, (str(motors), str(gearheads)))
+
+
+def _motor_rows(file: Path) -> list[dict]:
+    rows = _rows(file, MOTOR_NUMBERS, (COST,))
+    for row in rows:
+        _warn_units(file, row, row["rotor_inertia [kg*m^2]"], 0.0)
+    return rows
+
+
+def _gearhead_rows(file: Path) -> list[dict]:
+    rows = _rows(file, GEARHEAD_NUMBERS, (COST,))
+    for row in rows:
         if row["efficiency [-]"] > 1:
             raise ConfigError(
                 f"must lie in (0, 1], got {row['efficiency [-]']:g}",
-                file=gear_file,
+                file=file,
                 key=f"row {row['row']}, column 'efficiency [-]'",
             )
-    parts = tuple(combine(m, g) for m in motor_rows for g in gear_rows)
-    return Catalogue(parts, (str(motor_file), str(gear_file)))
+    return rows
+
+
+def check_catalogue_file(path: str | Path) -> str:
+    """Check one catalogue file of any kind, told by its columns: integrated actuators
+    (``gear_ratio [-]``), gearheads (``ratio [-]``) or motors; a one-line description.
+
+    Raises:
+        ConfigError: A bad cell, column or file, named as the loaders name it.
+    """
+    file = Path(path)
+    if not file.is_file():
+        raise ConfigError("catalogue file not found", file=file)
+    with file.open(newline="", encoding="utf-8-sig") as stream:
+        header = {cell.strip() for cell in next(csv.reader(stream), [])}
+    if not header:
+        raise ConfigError("the catalogue file is empty", file=file)
+    if "gear_ratio [-]" in header:
+        count, kind = len(load_actuators(file).parts), "integrated actuator"
+    elif "ratio [-]" in header:
+        count, kind = len(_gearhead_rows(file)), "gearhead"
+    elif "rotor_inertia [kg*m^2]" in header:
+        count, kind = len(_motor_rows(file)), "motor"
+    else:
+        raise ConfigError(
+            "neither integrated actuators (a 'gear_ratio [-]' column), motors "
+            "('rotor_inertia [kg*m^2]') nor gearheads ('ratio [-]')",
+            file=file,
+            key="row 1",
+        )
+    return f"catalogue of {count} {kind}{'' if count == 1 else 's'}"
