@@ -28,7 +28,8 @@ def main(argv: list[str] | None = None) -> int:
     plot_process.prestart(curves=False)
     from isodesign.collector import collector_paused
 
-    with collector_paused():  # the modules of a run, imported ahead
+    # the modules of a run, imported ahead; frozen when the run is this process's command line
+    with collector_paused(freeze=argv is None):
         import isodesign.study.loader
         import isodesign.study.runner  # noqa: F401
         from isodesign.cli.commands import dispatch, register
