@@ -148,9 +148,8 @@ def _summaries(
 ) -> Summary:
     """Per variant, its summary columns over the chunks ``indices`` in order: those computed
     by this run as they came back, the resumed ones from their files."""
-    stored = [index for index in indices if index not in computed]
-    parts = {index: {name: store.summary([index], name) for name in variants} for index in stored}
-    return joined({**parts, **computed}, indices, variants)
+    stored = {index: store.summary(index, variants) for index in indices if index not in computed}
+    return joined({**stored, **computed}, indices, variants)
 
 
 def _merge_tables(

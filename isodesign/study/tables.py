@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 
 from isodesign.atomic import atomic_file
 from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
+from isodesign.study.summaries import Summary
 
 CHUNK_DIR = ".chunks"
 
@@ -107,15 +108,12 @@ class ChunkStore:
             stream.seek(start)
             return stream.read(stop - start)
 
-    def summary(self, indices: Sequence[int], variant: str) -> dict[str, NDArray[Any]]:
-        """The numeric columns of one variant over the chunks ``indices``, concatenated."""
+    def summary(self, index: int, variants: Sequence[str]) -> Summary:
+        """The numeric columns of one stored chunk, per variant of ``variants`` (joined over
+        chunks by :func:`~isodesign.study.summaries.joined`)."""
         names = (*SUMMARY_FLOATS, *SUMMARY_JOINTS, "status")
-        parts: dict[str, list[NDArray[Any]]] = {name: [] for name in names}
-        for index in indices:
-            with np.load(self.path(index)) as data:
-                for name in names:
-                    parts[name].append(data[f"sum__{variant}__{name}"])
-        return {name: np.concatenate(values) for name, values in parts.items()}
+        with np.load(self.path(index)) as data:
+            return {v: {name: data[f"sum__{v}__{name}"] for name in names} for v in variants}
 
     def discard(self) -> None:
         """Remove every chunk (after a successful merge)."""

@@ -10,6 +10,7 @@ import pytest
 from isodesign.analysis.columns import isotropy_columns
 from isodesign.atomic import atomic_file, atomic_write_text
 from isodesign.study.chunks import ChunkResult
+from isodesign.study.summaries import joined
 from isodesign.study.tables import CHUNK_DIR, ChunkStore, merge_table
 
 
@@ -64,7 +65,7 @@ def test_store_resume_and_merge_order(tmp_path: Path) -> None:
     merge_table(tmp_path / "t.csv", ("variant", "config_id"), store, "iso", ["a", "b"], [0, 1, 2])
     lines = (tmp_path / "t.csv").read_text().splitlines()
     assert lines == ["variant,config_id"] + [f"{v},{i}" for v in "ab" for i in range(6)]
-    summary = store.summary([0, 1, 2], "b")
+    summary = joined({i: store.summary(i, ["b"]) for i in range(3)}, [0, 1, 2], ["b"])["b"]
     np.testing.assert_array_equal(summary["a_iso"], [0, 0, 1, 1, 2, 2])
     assert store.rows(0, "ab", "a") == b""
 
