@@ -43,7 +43,7 @@ warnings.simplefilter("ignore")
 study_file, mode = sys.argv[1], sys.argv[2]
 from isodesign.study import plot_process
 if mode == "isodesign":
-    plot_process.prestart(curves=False)  # as `isodesign run` does as it starts
+    plot_process.prestart()  # as `isodesign run` does as it starts
 if mode != "isodesign":
     plot_process.forking_available = lambda: False
     plot_process.PlotWorker._prepare = lambda self: None  # everything after the sweep

@@ -25,7 +25,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # a study's plots need matplotlib: it is imported on the core that reading the study leaves
     # idle (stopped if the study has no plots)
-    plot_process.prestart(curves=False)
+    plot_process.prestart()
     from isodesign.collector import collector_paused
 
     # the modules of a run, imported ahead; frozen when the run is this process's command line

@@ -206,9 +206,7 @@ def run(
         _print_warnings(caught)
     target = output_directory(loaded, out)
     if loaded.spec.output.plots:  # before the progress bar's thread starts
-        from isodesign.study.plots import draws_curves
-
-        plot_process.prestart(curves=draws_curves(loaded))
+        plot_process.prestart()
     else:
         plot_process.discard()
     bar, update = _progress_bar(quiet)

@@ -38,13 +38,12 @@ def forking_available() -> bool:
     return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def prestart(*, curves: bool = True) -> None:
+def prestart() -> None:
     """Fork the plot process now, so that importing matplotlib (a quarter of a second)
     overlaps the run's start-up and preparation, a sizing included (the next
-    :class:`PlotWorker` takes it; :func:`discard` stops it if none will); ``curves``: whether
-    it will draw curves (their analysis modules are imported ahead too)."""
+    :class:`PlotWorker` takes it; :func:`discard` stops it if none will)."""
     if forking_available() and not _READY:
-        _READY.append(_fork(curves))
+        _READY.append(_fork())
 
 
 def discard() -> None:
@@ -56,12 +55,12 @@ def discard() -> None:
         process.join()
 
 
-def _fork(curves: bool = True) -> tuple[Any, Any]:
+def _fork() -> tuple[Any, Any]:
     import multiprocessing
 
     context = multiprocessing.get_context("fork")
     connection, child_end = context.Pipe()
-    process = context.Process(target=_serve, args=(child_end, curves), name="isodesign-plots")
+    process = context.Process(target=_serve, args=(child_end,), name="isodesign-plots")
     process.daemon = True
     process.start()
     child_end.close()
@@ -173,9 +172,9 @@ def _job(study: Study, designs: Sequence[DesignTask], directory: Path) -> tuple[
     return plan, curve_plan(study, designs) if plan.draws_curves else None, directory
 
 
-def _warm(curves: bool) -> None:
-    """What every figure needs first: matplotlib, the figure modules, the fonts, the PNG writer,
-    and for ``curves`` the analysis of a configuration."""
+def _warm() -> None:
+    """What every figure needs first: matplotlib, the figure modules, the fonts, the PNG writer
+    (the analysis of a configuration only once a study's curves are asked for)."""
     from matplotlib import font_manager
     from PIL import PngImagePlugin  # noqa: F401
 
@@ -183,8 +182,6 @@ def _warm(curves: bool) -> None:
     import isodesign.study.map_figure
     import isodesign.study.result_plots  # noqa: F401
 
-    if curves:
-        _warm_curves()
     font_manager.findfont(font_manager.FontProperties())
 
 
@@ -194,7 +191,7 @@ def _warm_curves() -> None:
     import isodesign.study.curve_plots  # noqa: F401
 
 
-def _serve(connection: Any, curves: bool = True) -> None:
+def _serve(connection: Any) -> None:
     """The plot process: draw one study's plots, then send ``("ok", paths)`` or
     ``("failed", [])``; exits quietly when the parent goes away."""
     import warnings
@@ -204,7 +201,7 @@ def _serve(connection: Any, curves: bool = True) -> None:
         from isodesign.collector import collector_paused
 
         with collector_paused():
-            _warm(curves)
+            _warm()
         from isodesign.study.result_plots import empty_result_figure, plot_results
 
         plan, curve_job, directory = connection.recv()

@@ -365,7 +365,7 @@ def test_the_plots_are_drawn_from_the_plans_without_the_study_modules(tmp_path, 
 def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):
     from isodesign.study import plot_process
 
-    def broken(connection, curves=True):
+    def broken(connection):
         connection.recv()
         connection.send(("failed", []))
         connection.close()
