@@ -10,13 +10,13 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
 
 from isodesign.description.robot import FloatArray, RobotDescription
 from isodesign.dynamics.terms import JointSpaceTerms
+from isodesign.versions import installed_version
 
 MODEL_FORMAT = "isodesign-dynamics-2"
 """Names the graph layout (part of the compiled-code cache key, with the builders' source)."""
@@ -52,7 +52,7 @@ def structure_key(robot: RobotDescription) -> str:
     data = {
         "format": MODEL_FORMAT,
         "builders": _builder_source_hash(),
-        "casadi": version("casadi"),
+        "casadi": installed_version("casadi"),
         "gravity": robot.gravity.tolist(),
         "tool": robot.tool_in_joint_frame.tolist(),
         "payload_inertia": payload_inertia(robot).tolist(),

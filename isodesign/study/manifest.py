@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 import platform
 import sys
-from importlib.metadata import PackageNotFoundError, distribution
+from importlib.metadata import PackageNotFoundError
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from isodesign.atomic import atomic_write_text
 from isodesign.study.loader import Study
+from isodesign.versions import installed_version
 
 if TYPE_CHECKING:
     from isodesign.study.result import StudyResult
@@ -40,20 +41,6 @@ def versions() -> dict[str, str | None]:
         except PackageNotFoundError:
             found[name] = None
     return found
-
-
-def installed_version(name: str) -> str | None:
-    """The ``Version`` field of an installed distribution's metadata, read from its header
-    alone: ``importlib.metadata.version`` parses the whole file, long description included,
-    and would take a run's last 20 ms."""
-    found = distribution(name)
-    text = found.read_text("METADATA") or found.read_text("PKG-INFO") or ""
-    header = text.split("\n\n", 1)[0]
-    for line in header.splitlines():
-        key, _, value = line.partition(":")
-        if key.strip().lower() == "version":
-            return value.strip()
-    return None
 
 
 def manifest_data(
