@@ -25,7 +25,8 @@ from typing import Literal
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, Inertial, JointKind
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import Inertial, JointKind
 from isodesign.errors import ModelError
 
 Z_AXIS = np.array([0.0, 0.0, 1.0])

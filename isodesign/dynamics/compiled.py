@@ -30,7 +30,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.layout import (
     OPERATIONAL_DOF,
     joint_space_sizes,

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.versions import installed_version
 

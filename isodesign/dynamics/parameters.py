@@ -24,7 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 
 GROUPS = ("rotor_inertia", "gear_ratio", "link_mass", "carried_mass", "payload_mass")

@@ -27,7 +27,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.layout import (
     OPERATIONAL_DOF,
     payload_inertia,

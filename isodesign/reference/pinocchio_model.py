@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 
 TOOL_FRAME = "isodesign_tool"
 

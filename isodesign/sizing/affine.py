@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.faces import velocity_weights
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.compiled import compiled_model, evaluate_operational
 from isodesign.dynamics.operational import task_inverse
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 
 FEASIBILITY_TOLERANCE = 1e-9
 """Relative slack under which a closed-form requirement counts as exceeding a cap or budget."""

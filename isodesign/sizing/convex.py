@@ -27,7 +27,7 @@ import cvxpy as cp
 import numpy as np
 import pandas as pd
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
 from isodesign.sizing import clarabel
 from isodesign.sizing.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale

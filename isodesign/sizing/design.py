@@ -6,7 +6,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, Inertial, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import Inertial, RobotDescription
 from isodesign.errors import ModelError
 
 NEGLIGIBLE_MASS = 1e-9

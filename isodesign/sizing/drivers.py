@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 
 DOMINANT_RATIO = 10.0
 """A joint's bound this many times its median requirement counts as dominated..."""

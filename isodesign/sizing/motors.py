@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 
 INERTIA_EXPONENT = 5.0 / 3.5
 """Rotor inertia over rated torque exponent of the Budinger et al. (2012) scaling laws."""

@@ -44,7 +44,7 @@ import casadi as ca
 import numpy as np
 
 from isodesign.analysis.faces import as_faces, weighted_forms
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
 from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.motors import MotorFamily

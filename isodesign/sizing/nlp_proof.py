@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 import cvxpy as cp
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 
 if TYPE_CHECKING:
     from isodesign.sizing.nlp import NlpSizing

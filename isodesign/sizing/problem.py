@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.design import baseline_bounds
 from isodesign.sizing.requirements import RequirementLevels

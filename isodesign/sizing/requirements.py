@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.faces import Faces, as_faces
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import BoolArray, ConfigurationBatch, OperationalTerms
 from isodesign.errors import ConfigError
 

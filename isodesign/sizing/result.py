@@ -8,7 +8,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import pandas as pd
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.comparison import compare_designs
 from isodesign.sizing.design import sized_robot

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
 
 UPPER, LOWER = 0, 1

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.sizing.objectives import METHODS, check_arm, resolve
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.result import SizingResult

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.compiled import compiled_model
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.sizing.requirements import RequirementLevels
 
 FOUND = ("optimal", "optimal_inaccurate")

@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from isodesign.arrays import FloatArray
 from isodesign.atomic import atomic_write_csv
-from isodesign.description.robot import FloatArray
 from isodesign.sizing.drivers import Drivers
 
 SIZING_COLUMNS = (

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.requirements import (
     RequirementCoefficients,

@@ -15,7 +15,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.sizing.catalogue.parts import Part
 from isodesign.sizing.catalogue.rows import JointRows
 from isodesign.sizing.catalogue.search import SearchOutcome

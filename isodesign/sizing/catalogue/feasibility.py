@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.catalogue.rows import JointRows
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.analysis.faces import weighted_forms
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
 from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.affine import AffineTerms

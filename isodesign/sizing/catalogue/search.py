@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray
+from isodesign.arrays import FloatArray
 from isodesign.sizing.catalogue.feasibility import JointCheck
 
 TIE = 1e-12

@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.description.robot import FloatArray, RobotDescription
+from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.feasibility import JointCheck
