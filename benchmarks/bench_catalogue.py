@@ -24,10 +24,10 @@ from isodesign.description import load_robot
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.sizing.catalogue.parts import load_actuators
+from isodesign.sizing.coefficients import requirement_coefficients
 from isodesign.sizing.problem import requirement_levels
-from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "studies" / "examples" / "robots" / "ur5.yaml"

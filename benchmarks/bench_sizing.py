@@ -15,10 +15,10 @@ import numpy as np
 
 from isodesign.description import load_robot
 from isodesign.dynamics.compiled import evaluate_operational
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
+from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
+from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 REQUIREMENTS = {"a_iso": 2.0, "b_iso": 5.0, "e_max": 0.5}
 MIN_CONDITIONING = 0.05

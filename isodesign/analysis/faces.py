@@ -20,7 +20,7 @@ for all ``|vdot| <= a``, ``|wdot| <= b`` and speeds ``theta^T W theta <= e^2``, 
 depend on the torque bounds and the right-hand sides are linear in them: the analysis divides
 each face by its support ``sum_k |c_k| (tau_hi,k - tau_lo,k) / 2``
 (:func:`isodesign.analysis.normalise.normalise`), the sizing keeps them as LP rows
-(:mod:`isodesign.sizing.requirements`).
+(:mod:`isodesign.sizing.coefficients`).
 
 **m = n** (a non-redundant arm, the paper's case): face ``i`` is actuator ``i`` alone
 (``c = e_i``), ``h`` is row ``i`` of ``R = A J_t^-1`` and ``M = Mhat_i``

@@ -54,7 +54,7 @@ def output_directory(study: Study, out: Path | None) -> Path:
 def _violations(study: Study, result: StudyResult) -> list[str]:
     lines = []
     if result.sizing is not None and result.sizing.robot is None:
-        from isodesign.sizing.summary import reasons
+        from isodesign.sizing.outcome.summary_text import reasons
 
         lines += reasons(result.sizing)
     if result.requirements is not None:
@@ -252,7 +252,7 @@ def run(
             print("selected drives (bom.csv):")
             print(bom_text(result.sizing.tables["bom"], result.sizing.manifest))
         if result.sizing is not None:
-            from isodesign.sizing.summary import terminal_lines
+            from isodesign.sizing.outcome.summary_text import terminal_lines
 
             for line in terminal_lines(result.sizing):
                 print(line, file=sys.stderr if line.startswith("warning:") else sys.stdout)

@@ -154,12 +154,12 @@ def objective_form(method: str, objective: str) -> Callable[..., Any]:
 
 
 register_method(
-    Method("convex", "isodesign.sizing.convex_method:size_convex", "an LP in the torque bounds")
+    Method("convex", "isodesign.sizing.convex.method:size_convex", "an LP in the torque bounds")
 )
 register_method(
     Method(
         "nlp",
-        "isodesign.sizing.nlp_method:size_nlp",
+        "isodesign.sizing.nlp.method:size_nlp",
         "motors and gear ratios under IPOPT",
         serves="non-redundant",
     )
@@ -176,8 +176,8 @@ register_objective(
     Objective(
         "min_cost",
         {
-            "convex": "isodesign.sizing.convex_method:min_cost",
-            "nlp": "isodesign.sizing.nlp:cost_objective",
+            "convex": "isodesign.sizing.convex.method:min_cost",
+            "nlp": "isodesign.sizing.nlp.program:cost_objective",
             "catalogue": "isodesign.sizing.catalogue.selection:part_cost",
         },
         description="the cheapest bounds (cost per N*m of joint-side bound) meeting the requirements",
@@ -186,7 +186,7 @@ register_objective(
 register_objective(
     Objective(
         "max_scale",
-        {"convex": "isodesign.sizing.convex_method:max_scale"},
+        {"convex": "isodesign.sizing.convex.method:max_scale"},
         takes_budget=True,
         description="the largest uniform scale of (a, b, e^2) for a budget of added torque or cost",
     )
@@ -195,7 +195,7 @@ register_objective(
     Objective(
         "min_mass",
         {
-            "nlp": "isodesign.sizing.nlp:mass_objective",
+            "nlp": "isodesign.sizing.nlp.program:mass_objective",
             "catalogue": "isodesign.sizing.catalogue.selection:part_mass",
         },
         description="the lightest motors meeting the requirements",

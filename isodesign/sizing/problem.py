@@ -15,9 +15,9 @@ import numpy as np
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
+from isodesign.sizing.coefficients import RequirementLevels
 from isodesign.sizing.design import baseline_bounds
-from isodesign.sizing.requirements import RequirementLevels
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 
 def requirement_levels(spec: SizingSpec) -> RequirementLevels:

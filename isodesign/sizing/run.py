@@ -12,9 +12,9 @@ import numpy as np
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.objectives import METHODS, check_arm, resolve
+from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.result import SizingResult
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 
 def size_design(

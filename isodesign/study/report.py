@@ -146,7 +146,7 @@ def render_report(
         if failures:
             lines += ["", "```", *failures, "```"]
     if result.sizing is not None:
-        from isodesign.sizing.summary import markdown_lines
+        from isodesign.sizing.outcome.summary_text import markdown_lines
 
         lines += ["", "## Sizing", "", *markdown_lines(result.sizing)]
         if "bom" in getattr(result.sizing, "tables", {}):

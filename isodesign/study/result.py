@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 from isodesign.study.requirements import RequirementReport
 
 if TYPE_CHECKING:
-    from isodesign.sizing.result import SizingResult
+    from isodesign.sizing.outcome.result import SizingResult
 
 
 @dataclass(frozen=True)

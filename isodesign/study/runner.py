@@ -40,7 +40,7 @@ from isodesign.study.summaries import Summary, joined
 from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:
-    from isodesign.sizing.result import SizingResult
+    from isodesign.sizing.outcome.result import SizingResult
 
 ProgressCallback = Callable[[int, int], None]
 """Called with (chunks done, chunks in total) after every chunk."""
@@ -249,7 +249,7 @@ def run_study(
         files = _merge_tables(study, store, variants, indices, out)
         timings["merge"] = time.perf_counter() - stage
         if sizing is not None:
-            from isodesign.sizing.table import write_sizing_tables
+            from isodesign.sizing.outcome.sizing_table import write_sizing_tables
 
             files.update(write_sizing_tables(sizing, out))
         requirements = None

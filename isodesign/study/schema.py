@@ -32,7 +32,7 @@ from isodesign.description.schema import (
     INERTIA_SYMMETRY_TOLERANCE,
 )
 from isodesign.errors import ConfigError
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
 """Per-configuration quantities a requirement can bound."""

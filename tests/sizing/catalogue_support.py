@@ -20,7 +20,7 @@ from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 from isodesign.sizing.catalogue.parts import Part, load_actuators
-from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
+from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
 
 HEADER = [
     "part",

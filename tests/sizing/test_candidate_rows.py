@@ -10,9 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.rows import RowSet, envelope_rows, lines
+from isodesign.sizing.candidate_rows import RowSet, envelope_rows, lines
+from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
+from isodesign.sizing.convex.per_joint import ConvexSizing
 
 AGREEMENT = 1e-6
 
@@ -79,7 +79,9 @@ def test_candidate_rows_give_the_full_lp_optimum(
     """``without_envelope``: start from no rows at all, so only the added-back violated rows
     make the answer (the loop alone is exact)."""
     if without_envelope:
-        with mock.patch("isodesign.sizing.convex.envelope_rows", lambda *_: RowSet.empty()):
+        with mock.patch(
+            "isodesign.sizing.convex.per_joint.envelope_rows", lambda *_: RowSet.empty()
+        ):
             _compare(seed, count, dof, a, b, e, capped, shared, budget_form)
     else:
         _compare(seed, count, dof, a, b, e, capped, shared, budget_form)

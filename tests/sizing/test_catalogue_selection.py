@@ -18,10 +18,10 @@ from robot_support import random_arm
 
 from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.design import sized_robot
+from isodesign.sizing.outcome.verify import verify_design
 from isodesign.sizing.problem import requirement_levels
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
-from isodesign.sizing.verify import verify_design
+from isodesign.sizing.sizing_block import SizingSpec
 
 REQUIREMENTS = {"a_iso": 2.0, "b_iso": 8.0, "e_max": 0.5}
 

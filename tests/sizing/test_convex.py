@@ -10,11 +10,11 @@ from hypothesis import strategies as st
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.terms import OperationalTerms
 from isodesign.errors import ConfigError
-from isodesign.sizing.comparison import achievable_scale
-from isodesign.sizing.convex import ConvexSizing
+from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
+from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.design import sized_robot
-from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
-from isodesign.sizing.verify import verify_design
+from isodesign.sizing.outcome.comparison import achievable_scale
+from isodesign.sizing.outcome.verify import verify_design
 
 CLOSED_FORM_TOLERANCE = 1e-6
 """Relative agreement of the LP optimum with the closed form."""

@@ -9,10 +9,10 @@ from isodesign.reference.pinocchio_model import build_pinocchio_model
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.design import sized_robot
-from isodesign.sizing.nlp import NlpSizing
+from isodesign.sizing.nlp.program import NlpSizing
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 AFFINE_TOLERANCE = 1e-9
 """Relative agreement of the affine basis with a direct evaluation of the modified robot."""
@@ -219,8 +219,8 @@ def test_cut_loop_ends_optimal_and_feasible(puma, q):
 
 def test_an_unproven_ipopt_failure_is_a_solver_error(puma, q, monkeypatch):
     """Without the per-joint proof, IPOPT's least-violation design is no verdict."""
-    from isodesign.sizing import nlp_method
-    from isodesign.sizing.nlp_proof import JointProof
+    from isodesign.sizing.nlp import method as nlp_method
+    from isodesign.sizing.nlp.proof import JointProof
 
     monkeypatch.setattr(
         nlp_method, "prove_joint", lambda nlp, joint, x: JointProof(joint + 1, False, 0, ())
@@ -235,7 +235,7 @@ def test_an_unproven_ipopt_failure_is_a_solver_error(puma, q, monkeypatch):
 def test_the_per_joint_proof_never_refutes_a_feasible_joint(puma, q):
     """Soundness: where a design exists (the requirements the robot's own motors meet), no
     joint is 'proven' infeasible, whatever design seeds the bound."""
-    from isodesign.sizing.nlp_proof import prove_joint
+    from isodesign.sizing.nlp.proof import prove_joint
 
     spec = SizingSpec.model_validate(
         {

@@ -9,7 +9,7 @@ from pydantic import ValidationError
 from isodesign.sizing import objectives
 from isodesign.sizing.objectives import Method, Objective, register_method, register_objective
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 
 @pytest.fixture

@@ -8,15 +8,15 @@ from robot_support import random_arm
 
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError
-from isodesign.sizing.design import sized_robot
-from isodesign.sizing.facets import FacetSizing
-from isodesign.sizing.objectives import check_arm
-from isodesign.sizing.requirements import (
+from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,
 )
-from isodesign.sizing.verify import verify_design
+from isodesign.sizing.convex.facets import FacetSizing
+from isodesign.sizing.design import sized_robot
+from isodesign.sizing.objectives import check_arm
+from isodesign.sizing.outcome.verify import verify_design
 
 SEED = 20261216
 LEVELS = RequirementLevels(a=3.0, b=10.0, e=0.4)

@@ -7,7 +7,7 @@ import pytest
 
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
-from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
+from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
 
 SAMPLES = 4000
 SAMPLE_TOLERANCE = 1e-12

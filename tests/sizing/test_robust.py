@@ -8,15 +8,15 @@ import pytest
 import yaml
 
 from isodesign.dynamics.compiled import evaluate_operational
-from isodesign.sizing import clarabel
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import (
+from isodesign.sizing.coefficients import (
     RequirementCoefficients,
     RequirementLevels,
     requirement_coefficients,
 )
+from isodesign.sizing.convex import clarabel
+from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 from isodesign.study.loader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")

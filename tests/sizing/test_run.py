@@ -11,11 +11,11 @@ import pytest
 
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
+from isodesign.sizing.coefficients import requirement_coefficients
+from isodesign.sizing.outcome.sizing_table import SIZING_COLUMNS, write_sizing_tables
 from isodesign.sizing.problem import requirement_levels
-from isodesign.sizing.requirements import requirement_coefficients
 from isodesign.sizing.run import size_design
-from isodesign.sizing.spec import SizingSpec
-from isodesign.sizing.table import SIZING_COLUMNS, write_sizing_tables
+from isodesign.sizing.sizing_block import SizingSpec
 
 REQUIREMENTS = {"a_iso": 5.0, "b_iso": 20.0, "e_max": 0.5}
 VERIFY_TOLERANCE = 1e-6

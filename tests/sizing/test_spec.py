@@ -7,8 +7,8 @@ import pytest
 from pydantic import ValidationError
 
 from isodesign.errors import ConfigError
-from isodesign.sizing.motors import INERTIA_EXPONENT, MAX_MOTOR_SHARE, MotorFamily
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.nlp.motors import INERTIA_EXPONENT, MAX_MOTOR_SHARE, MotorFamily
+from isodesign.sizing.sizing_block import SizingSpec
 
 BASE = {"requirements": {"a_iso": 5.0}}
 

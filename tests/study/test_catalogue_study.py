@@ -16,8 +16,8 @@ from isodesign.description.schema import DrivesNotStatedNotice
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
+from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
+from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
 

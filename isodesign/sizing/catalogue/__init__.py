@@ -1,2 +1,18 @@
-"""Exact selection of catalogue drives (integrated actuators, or motors with gearheads) that
-meet isotropic-acceleration requirements at every configuration, with a bill of materials."""
+"""The catalogue sizing method: exact selection of catalogue drives (integrated actuators, or
+motors with gearheads) that meet isotropic-acceleration requirements at every configuration,
+with a bill of materials.
+
+Package map:
+
+- :mod:`~isodesign.sizing.catalogue.selection`: the method's entry (:func:`size_catalogue`)
+  and its objective forms.
+- :mod:`~isodesign.sizing.catalogue.catalogue_keys`: the catalogue keys of the ``sizing:``
+  block and loading the catalogue they name.
+- :mod:`~isodesign.sizing.catalogue.parts`: catalogue files read into parts.
+- :mod:`~isodesign.sizing.catalogue.joint_requirements`: one joint's requirement as an exact
+  function of its drive and the drives beyond it.
+- :mod:`~isodesign.sizing.catalogue.feasibility`: exact feasibility of a joint's parts.
+- :mod:`~isodesign.sizing.catalogue.search`: the exact branch and bound, tip to base.
+- :mod:`~isodesign.sizing.catalogue.bom`: the bill of materials and the diagnosis of an
+  infeasible catalogue.
+"""

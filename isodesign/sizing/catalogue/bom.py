@@ -17,10 +17,10 @@ import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.sizing.catalogue.joint_requirements import JointRows
 from isodesign.sizing.catalogue.parts import Part
-from isodesign.sizing.catalogue.rows import JointRows
 from isodesign.sizing.catalogue.search import SearchOutcome
-from isodesign.sizing.requirements import (
+from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,

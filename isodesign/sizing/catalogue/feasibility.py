@@ -1,6 +1,6 @@
 """Exact feasibility of a joint's candidate parts, with bounds that spare most eigenvalues.
 
-Two tests on :class:`~isodesign.sizing.catalogue.rows.JointRows`:
+Two tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows`:
 
 * :meth:`JointCheck.feasible` — given the masses carried beyond the joint, which parts meet
   the requirement at every configuration. Norms and gravity are exact and cheap; the velocity
@@ -17,7 +17,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.dynamics.spectra import eigenvalue_range
-from isodesign.sizing.catalogue.rows import JointRows
+from isodesign.sizing.catalogue.joint_requirements import JointRows
 
 
 class JointCheck:

@@ -21,16 +21,16 @@ from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
+from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec_catalogue
 from isodesign.sizing.catalogue.feasibility import JointCheck
+from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
-from isodesign.sizing.catalogue.rows import joint_rows
 from isodesign.sizing.catalogue.search import JointCandidates, select
-from isodesign.sizing.catalogue.spec import check_catalogue, load_spec_catalogue
 from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.outcome.result import MotorChoice, SizingResult
+from isodesign.sizing.outcome.solution import ConvexSolution
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.result import MotorChoice, SizingResult
-from isodesign.sizing.solution import ConvexSolution
-from isodesign.sizing.spec import SizingSpec
+from isodesign.sizing.sizing_block import SizingSpec
 
 
 def catalogue_for(

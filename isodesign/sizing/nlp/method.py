@@ -1,6 +1,6 @@
 """The ``nlp`` sizing method: motors, gear ratios and carried motor masses under IPOPT.
 
-Warm-started from the convex (fixed-inertia) optimum; :class:`isodesign.sizing.nlp.NlpSizing`
+Warm-started from the convex (fixed-inertia) optimum; :class:`isodesign.sizing.nlp.program.NlpSizing`
 holds the problem and its solution loop.
 """
 
@@ -12,19 +12,19 @@ import numpy as np
 
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.affine import affine_terms
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.nlp import NlpSizing
-from isodesign.sizing.nlp_proof import prove_joint
+from isodesign.sizing.coefficients import requirement_coefficients
+from isodesign.sizing.convex.per_joint import ConvexSizing
+from isodesign.sizing.nlp.program import NlpSizing
+from isodesign.sizing.nlp.proof import prove_joint
+from isodesign.sizing.outcome.result import MotorChoice, SizingResult
+from isodesign.sizing.outcome.solution import ConvexSolution
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import requirement_coefficients
-from isodesign.sizing.result import MotorChoice, SizingResult
-from isodesign.sizing.solution import ConvexSolution
 
 SOLVER = "IPOPT (CasADi, exact derivatives)"
 
 
 def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str | None]:
-    """``infeasible`` only with a per-joint proof (:mod:`isodesign.sizing.nlp_proof`); otherwise
+    """``infeasible`` only with a per-joint proof (:mod:`isodesign.sizing.nlp.proof`); otherwise
     the search failed: ``solver_error``."""
     violation, _, _ = nlp.exact(x)
     per_joint = np.nanmax(violation, axis=(0, 2))
@@ -50,7 +50,7 @@ def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str 
 
 
 def size_nlp(problem: SizingProblem) -> SizingResult:
-    """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp`)."""
+    """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp.program`)."""
     started = time.perf_counter()
     if problem.spec.exclude is not None:
         op = evaluate_operational(problem.robot, problem.q)

@@ -13,9 +13,9 @@ requirement is linear in ``tau`` and in ``(a, b, e^2)``:
 for a Pareto sweep). ``max_scale`` maximises ``t`` with ``(a, b, e^2) = t (a*, b*, e*^2)`` given a
 budget (a parameter) on added torque or cost above the robot's own bounds.
 
-The LP is solved on the candidate rows of :mod:`isodesign.sizing.rows`, divided by each joint's
+The LP is solved on the candidate rows of :mod:`isodesign.sizing.candidate_rows`, divided by each joint's
 largest requirement, with violated rows added back until none is; ``infeasible`` needs a proof
-from :mod:`isodesign.sizing.closed_form`, which also answers when Clarabel fails (the solver's
+from :mod:`isodesign.sizing.convex.closed_form`, which also answers when Clarabel fails (the solver's
 statuses go to ``details``); docs/method.md, *Candidate rows, and what proves infeasibility*.
 """
 
@@ -29,11 +29,7 @@ import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
-from isodesign.sizing import clarabel
-from isodesign.sizing.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
-from isodesign.sizing.problem import SizingProblem, joint_values
-from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.rows import (
+from isodesign.sizing.candidate_rows import (
     RowSet,
     envelope_rows,
     largest_requirement,
@@ -41,7 +37,11 @@ from isodesign.sizing.rows import (
     row_units,
     violated_rows,
 )
-from isodesign.sizing.solution import ConvexSolution
+from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
+from isodesign.sizing.convex import clarabel
+from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
+from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.problem import SizingProblem, joint_values
 
 ROW_TOLERANCE = 1e-8
 """A row whose requirement exceeds the LP's bound by more than this (relative) is added back."""

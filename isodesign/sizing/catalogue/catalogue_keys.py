@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from isodesign.sizing.catalogue.parts import Catalogue
 
 SizingSpec = Any
-"""The ``sizing:`` block (:class:`isodesign.sizing.spec.SizingSpec`, which imports this module)."""
+"""The ``sizing:`` block (:class:`isodesign.sizing.sizing_block.SizingSpec`, which imports this module)."""
 
 FOREIGN_KEYS = (
     "cost",

@@ -8,10 +8,10 @@ the requirement, so the rows of the LP read, for every configuration and face,
 
     \\sum_k |c_k| \\tau_k \\ge \\pm \\gamma + a |h_v| + b |h_\\omega| + e^2 \\lambda^\\pm,
 
-still linear in ``tau`` and in ``(a, b, e^2)``: the same LP as :mod:`isodesign.sizing.convex`,
+still linear in ``tau`` and in ``(a, b, e^2)``: the same LP as :mod:`isodesign.sizing.convex.per_joint`,
 whose per-joint shortcuts (candidate envelope, closed form) do not apply. Every row is posed
 (each divided by the size of its own left-hand side); caps, lower bounds, shared motors and
-the objective are those of :class:`~isodesign.sizing.convex.ConvexSizing`.
+the objective are those of :class:`~isodesign.sizing.convex.per_joint.ConvexSizing`.
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
-from isodesign.sizing import clarabel
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.requirements import RequirementLevels
-from isodesign.sizing.solution import ConvexSolution
+from isodesign.sizing.coefficients import RequirementLevels
+from isodesign.sizing.convex import clarabel
+from isodesign.sizing.convex.per_joint import ConvexSizing
+from isodesign.sizing.outcome.solution import ConvexSolution
 
 COUPLED_FACES = (
     "no design within the caps and budget meets the requirements; the faces of this task "

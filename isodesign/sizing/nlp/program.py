@@ -2,7 +2,7 @@
 
 Variables per joint: the motor-side rated torque ``m_i`` [N*m] and the gear ratio ``|G_i|``.
 The joint-side bound is ``tau_i = |G_i| m_i``; the rotor inertia ``J_i(m_i)`` and motor mass
-``M_i(m_i)`` follow the motor family (:mod:`isodesign.sizing.motors`); the reflected inertia
+``M_i(m_i)`` follow the motor family (:mod:`isodesign.sizing.nlp.motors`); the reflected inertia
 ``d_i = G_i^2 J_i`` and the mass motor i+1 adds to link i enter the dynamics through the exact
 affine basis of :mod:`isodesign.sizing.affine`. Constraints, for every configuration ``k``,
 joint ``i`` and face (docs/method.md, *Motors that grow, and gears*):
@@ -47,11 +47,11 @@ from isodesign.analysis.faces import as_faces, weighted_forms
 from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
 from isodesign.sizing.affine import AffineTerms
-from isodesign.sizing.motors import MotorFamily
+from isodesign.sizing.candidate_rows import envelope_rows
+from isodesign.sizing.coefficients import requirement_coefficients
+from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import requirement_coefficients
-from isodesign.sizing.rows import envelope_rows
 
 CONVERGED = 1e-9
 """Largest relative violation (over all configurations) accepted as converged [-]."""

@@ -29,7 +29,7 @@ import numpy as np
 from isodesign.arrays import FloatArray
 
 if TYPE_CHECKING:
-    from isodesign.sizing.nlp import NlpSizing
+    from isodesign.sizing.nlp.program import NlpSizing
 
 PROOF_MARGIN = 1e-4
 """A cell is refuted only when its least demand exceeds its torque by this (relative)."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.arrays import FloatArray
-from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
+from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 
 UPPER, LOWER = 0, 1
 """Faces: ``tau >= g + ...`` (upper bound) and ``tau >= -g + ...`` (lower bound)."""

@@ -28,7 +28,7 @@ from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
 from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.affine import AffineTerms
-from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.coefficients import RequirementLevels
 
 
 @dataclass(frozen=True, eq=False)

@@ -15,7 +15,7 @@ import numpy as np
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import OperationalTerms
-from isodesign.sizing.requirements import (
+from isodesign.sizing.coefficients import (
     RequirementCoefficients,
     RequirementLevels,
     requirement_coefficients,

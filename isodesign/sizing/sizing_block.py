@@ -22,8 +22,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
-from isodesign.sizing.catalogue.spec import CatalogueFiles, check_catalogue_keys
-from isodesign.sizing.motors import MotorFamily
+from isodesign.sizing.catalogue.catalogue_keys import CatalogueFiles, check_catalogue_keys
+from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import check_combination, check_method, check_objective
 
 

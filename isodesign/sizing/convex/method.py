@@ -11,13 +11,13 @@ import time
 import numpy as np
 import pandas as pd
 
-from isodesign.sizing.convex import ConvexSizing
-from isodesign.sizing.facets import FacetSizing
+from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
+from isodesign.sizing.convex.facets import FacetSizing
+from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.outcome.result import SizingResult
+from isodesign.sizing.outcome.solution import ConvexSolution
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import requirement_coefficients, sizing_faces
-from isodesign.sizing.result import SizingResult
-from isodesign.sizing.solution import ConvexSolution
 
 SOLVER = "CLARABEL (cvxpy)"
 

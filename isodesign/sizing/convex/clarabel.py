@@ -9,8 +9,8 @@ import warnings
 import cvxpy as cp
 
 from isodesign.arrays import FloatArray
-from isodesign.sizing.requirements import RequirementLevels
-from isodesign.sizing.solution import ConvexSolution
+from isodesign.sizing.coefficients import RequirementLevels
+from isodesign.sizing.outcome.solution import ConvexSolution
 
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 """Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""

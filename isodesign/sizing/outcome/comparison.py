@@ -7,7 +7,7 @@ import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
-from isodesign.sizing.requirements import (
+from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,

@@ -11,15 +11,15 @@ import pandas as pd
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import OperationalTerms
-from isodesign.sizing.comparison import compare_designs
+from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.design import sized_robot
-from isodesign.sizing.drivers import Drivers, dominance_warning, driving_configurations
+from isodesign.sizing.outcome.comparison import compare_designs
+from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
+from isodesign.sizing.outcome.singular import singular_joint
+from isodesign.sizing.outcome.sizing_table import design_table
+from isodesign.sizing.outcome.solution import FOUND, ConvexSolution
+from isodesign.sizing.outcome.verify import Verification, verify_design
 from isodesign.sizing.problem import SizingProblem
-from isodesign.sizing.requirements import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.singular import singular_joint
-from isodesign.sizing.solution import FOUND, ConvexSolution
-from isodesign.sizing.table import design_table
-from isodesign.sizing.verify import Verification, verify_design
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from isodesign.arrays import FloatArray
-from isodesign.sizing.requirements import RequirementLevels
+from isodesign.sizing.coefficients import RequirementLevels
 
 FOUND = ("optimal", "optimal_inaccurate")
 """Statuses that carry a design."""

@@ -20,7 +20,7 @@ import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.atomic import atomic_write_csv
-from isodesign.sizing.drivers import Drivers
+from isodesign.sizing.outcome.drivers import Drivers
 
 SIZING_COLUMNS = (
     "joint",

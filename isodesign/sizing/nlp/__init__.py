@@ -1,0 +1,16 @@
+"""The nonlinear sizing method: motor torques, gear ratios and carried motor masses under
+IPOPT (CasADi), for a non-redundant arm.
+
+Package map:
+
+- :mod:`~isodesign.sizing.nlp.method`: the method's entry (:func:`size_nlp`): warm start from
+  the convex optimum, the solve, the proof behind an ``infeasible`` verdict.
+- :mod:`~isodesign.sizing.nlp.program`: :class:`NlpSizing`, the NLP over an active set of rows
+  with eigenvector cuts, its outer loop and feasibility restoration, and its objective forms.
+- :mod:`~isodesign.sizing.nlp.proof`: per-joint convex bounds, cell by cell, that prove no
+  motor and gear can satisfy a joint.
+- :mod:`~isodesign.sizing.nlp.motors`: motor families (rotor inertia and mass as power laws of
+  the rated torque), also read by the ``sizing.nlp`` keys of the block.
+
+Nothing is imported here, so validating ``sizing.nlp.motors`` does not import CasADi.
+"""
