@@ -21,11 +21,6 @@ AB_CURVE_COLUMNS = ("variant", "config_id", "vertex", "b [rad/s^2]", "a [m/s^2]"
 """Columns of ab_curve.csv (long form: one row per curve vertex, from b = 0 to a = 0)."""
 
 
-def unit_of(field: str) -> str:
-    """The header of an isotropy field (``a_iso`` -> ``a_iso [m/s^2]``)."""
-    return ISOTROPY_COLUMNS[field]
-
-
 def isotropy_columns(dof: int, prismatic: Sequence[bool] = ()) -> tuple[str, ...]:
     """Columns of isotropy.csv for an arm of ``dof`` joints (``prismatic[i]``: joint i+1 in m)."""
     sliding = list(prismatic) or [False] * dof

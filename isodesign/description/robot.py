@@ -110,14 +110,6 @@ class Actuator:
         """Rotor inertia seen at the joint, ``G^2 J_m`` [kg*m^2] (a mass [kg] if prismatic)."""
         return self.gear_ratio**2 * self.rotor_inertia
 
-    @property
-    def motor_torque_lower(self) -> float:
-        return self.torque_lower / abs(self.gear_ratio)
-
-    @property
-    def motor_torque_upper(self) -> float:
-        return self.torque_upper / abs(self.gear_ratio)
-
 
 @dataclass(frozen=True, eq=False)
 class Joint:

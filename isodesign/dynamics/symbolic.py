@@ -183,20 +183,6 @@ def _christoffel_from_derivatives(d: dict[tuple[int, int, int], ca.SX]) -> ca.SX
     return gamma
 
 
-def christoffel_by_differentiation(a: ca.SX, q: ca.SX) -> ca.SX:
-    """Christoffel symbols by automatic differentiation of ``A`` (a check of the closed form)."""
-    n = q.shape[0]
-    d = ca.jacobian(ca.vec(a), q)  # row i + j n holds dA_ij/dq
-    gamma = ca.SX(n, n * n)
-    for i in range(n):
-        for j in range(n):
-            for k in range(j, n):
-                value = 0.5 * (d[i + j * n, k] + d[i + k * n, j] - d[j + k * n, i])
-                gamma[i, j * n + k] = value
-                gamma[i, k * n + j] = value
-    return gamma
-
-
 def _jacobian_hessian(jac: ca.SX, q: ca.SX) -> ca.SX:
     rows, n = jac.shape
     d = ca.jacobian(ca.vec(jac), q)  # row l + j rows holds dJ_lj/dq (l the Jacobian row)

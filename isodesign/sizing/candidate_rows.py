@@ -70,15 +70,6 @@ def lines(
     return intercept, slope
 
 
-def row_values(
-    coefficients: RequirementCoefficients, rows: RowSet, levels: RequirementLevels
-) -> tuple[FloatArray, FloatArray]:
-    """(R,) intercepts and slopes of ``rows``."""
-    intercept, slope = lines(coefficients, levels)
-    index = (rows.face, rows.config, rows.joint)
-    return intercept[index], slope[index]
-
-
 def envelope_rows(coefficients: RequirementCoefficients, levels: RequirementLevels) -> RowSet:
     """Per joint, the rows on the Pareto front of (intercept, slope) over both faces."""
     intercept, slope = lines(coefficients, levels)

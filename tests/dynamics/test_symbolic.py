@@ -193,7 +193,7 @@ def test_rejects_an_arm_without_joints() -> None:
 def test_closed_form_christoffel_equals_differentiated_mass_matrix(
     payload_arm: RobotDescription,
 ) -> None:
-    from isodesign.dynamics.symbolic import christoffel_by_differentiation
+    from isodesign.reference.christoffel import christoffel_by_differentiation
 
     model = build_symbolic_model(payload_arm)
     q = ca.SX.sym("q", payload_arm.dof)
