@@ -34,6 +34,7 @@ from isodesign._lazy import lazy_exports
 _EXPORTS = {
     "ConvexSizing": "convex.per_joint",
     "ConvexSolution": "outcome.solution",
+    "SizingSolution": "outcome.solution",
     "METHODS": "objectives",
     "OBJECTIVES": "objectives",
     "RequirementCoefficients": "coefficients",

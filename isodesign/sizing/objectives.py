@@ -9,7 +9,7 @@ here (or from the module of a new method) and write its forms; the validation me
 
 The form a method expects:
 
-- ``convex``: ``form(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution``.
+- ``convex``: ``form(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution``.
 - ``nlp``: ``form(nlp: NlpSizing, motor, tau) -> CasADi expression`` (the objective, about 1 at
   the robot's own motors).
 """

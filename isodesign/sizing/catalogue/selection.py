@@ -28,7 +28,7 @@ from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.search import JointCandidates, select
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.sizing_block import SizingSpec
 
@@ -134,7 +134,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     )
     singular = np.flatnonzero(affine.base.singular)
     if singular.size:
-        solution = ConvexSolution.failure(
+        solution = SizingSolution.failure(
             "infeasible", n, levels,
             f"configuration {int(ids[singular[0]])} is singular: no drive meets a requirement "
             "there",
@@ -160,18 +160,18 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
             joint, config, message = infeasible_message(
                 outcome, rows, speeds, allowed, parts, carries, ids
             )
-            solution = ConvexSolution.failure(
+            solution = SizingSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
             )
         else:
-            solution = ConvexSolution.failure(
+            solution = SizingSolution.failure(
                 outcome.status, n, levels,
                 f"the search stopped after {outcome.nodes} partial selections without a proof "
                 "(raise sizing.max_nodes)",
             )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     chosen = [parts[i] for i in outcome.choice]
-    solution = ConvexSolution(
+    solution = SizingSolution(
         status="optimal",
         torque_bound=np.array([p.torque_bound for p in chosen]),
         levels=levels,

@@ -10,7 +10,7 @@ import cvxpy as cp
 
 from isodesign.arrays import FloatArray
 from isodesign.sizing.coefficients import RequirementLevels
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 
 SOLVER_SETTINGS = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10}
 """Clarabel tolerances (tighter than its defaults: the tests compare bounds to 1e-6 relative)."""
@@ -42,11 +42,11 @@ def solved_solution(
     wall: float,
     status: str | None = None,
     **fields,
-) -> ConvexSolution:
+) -> SizingSolution:
     """The solution of a solved ``problem``: its status (``status`` if already read), Clarabel's
     iterations and solve time."""
     stats = problem.solver_stats
-    return ConvexSolution(
+    return SizingSolution(
         status=status or solved_status(problem),
         torque_bound=bound,
         levels=levels,

@@ -24,7 +24,7 @@ from isodesign.errors import ConfigError
 from isodesign.sizing.coefficients import RequirementLevels
 from isodesign.sizing.convex import clarabel
 from isodesign.sizing.convex.per_joint import ConvexSizing
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 
 COUPLED_FACES = (
     "no design within the caps and budget meets the requirements; the faces of this task "
@@ -65,12 +65,12 @@ class FacetSizing(ConvexSizing):
             lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1) / scale),
         ]
 
-    def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> ConvexSolution:
+    def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> SizingSolution:
         wall, error = clarabel.timed_solve(problem)
         status = "solver_error" if error is not None else clarabel.solved_status(problem)
         if status not in FOUND:
             message = error or (COUPLED_FACES if status == "infeasible" else str(problem.status))
-            return ConvexSolution.failure(status, self.n, levels, message)
+            return SizingSolution.failure(status, self.n, levels, message)
         return clarabel.solved_solution(
             problem,
             np.asarray(tau.value, dtype=float),
@@ -81,7 +81,7 @@ class FacetSizing(ConvexSizing):
             **found,
         )
 
-    def min_cost(self, levels: RequirementLevels) -> ConvexSolution:
+    def min_cost(self, levels: RequirementLevels) -> SizingSolution:
         """The cheapest bounds meeting ``levels`` at every configuration and face."""
         singular = self._singular_problem(levels)
         if singular is not None:
@@ -100,14 +100,14 @@ class FacetSizing(ConvexSizing):
         a.value, b.value, e2.value = levels.a, levels.b, levels.e2
         solution = self._solution(problem, tau, levels, message="minimum cost bounds found")
         if solution.found:
-            return ConvexSolution(
+            return SizingSolution(
                 **{**vars(solution), "objective": float(self.cost @ solution.torque_bound)}
             )
         return solution
 
     def max_scale(
         self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
-    ) -> ConvexSolution:
+    ) -> SizingSolution:
         """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere within ``budget``."""
         weights, singular = self._budget_weights(levels, budget_cost)
         if singular is not None:
@@ -126,7 +126,7 @@ class FacetSizing(ConvexSizing):
         if not solution.found:
             return solution
         scale = float(t.value)
-        return ConvexSolution(
+        return SizingSolution(
             **{
                 **vars(solution),
                 "levels": levels.scaled(max(scale, 0.0)),

@@ -16,18 +16,18 @@ from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import SizingResult
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 
 SOLVER = "CLARABEL (cvxpy)"
 
 
-def min_cost(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
+def min_cost(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution:
     """The cheapest bounds meeting the requirements everywhere."""
     return sizing.min_cost(problem.levels)
 
 
-def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> ConvexSolution:
+def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution:
     """The largest requirement scale the budget buys."""
     budget, weights = problem.budget()
     return sizing.max_scale(problem.levels, budget, weights)

@@ -40,7 +40,7 @@ from isodesign.sizing.candidate_rows import (
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.convex import clarabel
 from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem, joint_values
 
 ROW_TOLERANCE = 1e-8
@@ -131,7 +131,7 @@ class ConvexSizing:
 
     def _budget_weights(
         self, levels: RequirementLevels, budget_cost: FloatArray | None
-    ) -> tuple[FloatArray, ConvexSolution | None]:
+    ) -> tuple[FloatArray, SizingSolution | None]:
         """``max_scale``'s checks: the budget's weights, and the answer if a configuration is
         singular (else None)."""
         if self.baseline is None:
@@ -139,11 +139,11 @@ class ConvexSizing:
         weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
         return weights, self._singular_problem(levels)
 
-    def _singular_problem(self, levels: RequirementLevels) -> ConvexSolution | None:
+    def _singular_problem(self, levels: RequirementLevels) -> SizingSolution | None:
         if not np.any(self.coefficients.singular):
             return None
         config = int(self.config_ids[np.flatnonzero(self.coefficients.singular)[0]])
-        return ConvexSolution.failure(
+        return SizingSolution.failure(
             "infeasible",
             self.n,
             levels,
@@ -159,11 +159,11 @@ class ConvexSizing:
         levels: RequirementLevels,
         diagnosis: tuple[int | None, int | None, str],
         **proof: Any,
-    ) -> ConvexSolution:
+    ) -> SizingSolution:
         """``infeasible`` at the joint and configuration of ``diagnosis`` (its message), with
         the ``proof`` recorded in the details."""
         joint, config, message = diagnosis
-        return ConvexSolution.failure(
+        return SizingSolution.failure(
             "infeasible", self.n, levels, message, joint=joint, config=config, details=proof
         )
 
@@ -310,7 +310,7 @@ class ConvexSizing:
         }
 
     # ----- min cost --------------------------------------------------------------------------
-    def min_cost(self, levels: RequirementLevels) -> ConvexSolution:
+    def min_cost(self, levels: RequirementLevels) -> SizingSolution:
         """The cheapest bounds meeting ``levels`` at every configuration."""
         singular = self._singular_problem(levels)
         if singular is not None:
@@ -352,7 +352,7 @@ class ConvexSizing:
             reason = f"the LP optimum differs from the closed form by {gap:.2g} relative"
         else:
             reason = f"Clarabel returned {attempts[-1]['clarabel_status']}"
-        return ConvexSolution(
+        return SizingSolution(
             status="optimal",
             torque_bound=least,
             levels=levels,
@@ -388,7 +388,7 @@ class ConvexSizing:
 
     def max_scale(
         self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
-    ) -> ConvexSolution:
+    ) -> SizingSolution:
         """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere, adding at most
         ``budget`` of ``budget_cost @ (tau - baseline)`` (ones: added joint-side torque [N*m])."""
         weights, singular = self._budget_weights(levels, budget_cost)
@@ -438,14 +438,14 @@ class ConvexSizing:
 
         scale = largest_scale(feasible)
         if not np.isfinite(scale):
-            return ConvexSolution.failure(
+            return SizingSolution.failure(
                 "solver_error",
                 self.n,
                 levels,
                 f"the scale is unbounded: the requirements cost nothing ({reason})",
                 details=self._details(attempts),
             )
-        return ConvexSolution(
+        return SizingSolution(
             status="optimal",
             torque_bound=self._least_at_scale(levels, scale),
             levels=levels.scaled(scale),

@@ -17,7 +17,7 @@ from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.nlp.program import NlpSizing
 from isodesign.sizing.nlp.proof import prove_joint
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
-from isodesign.sizing.outcome.solution import ConvexSolution
+from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 
 SOLVER = "IPOPT (CasADi, exact derivatives)"
@@ -103,7 +103,7 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
         motor_torque_at_range_limit=[int(j) + 1 for j in np.flatnonzero(motor_limit)],
         gear_ratio_at_range_limit=[int(j) + 1 for j in np.flatnonzero(gear_limit)],
     )
-    solution = ConvexSolution(
+    solution = SizingSolution(
         status=status,
         torque_bound=tau if found else np.full(n, np.nan),
         levels=levels,

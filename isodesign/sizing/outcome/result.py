@@ -17,7 +17,7 @@ from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.outcome.singular import singular_joint
 from isodesign.sizing.outcome.sizing_table import design_table
-from isodesign.sizing.outcome.solution import FOUND, ConvexSolution
+from isodesign.sizing.outcome.solution import FOUND, SizingSolution
 from isodesign.sizing.outcome.verify import Verification, verify_design
 from isodesign.sizing.problem import SizingProblem
 
@@ -96,7 +96,7 @@ class SizingResult:
     def from_solution(
         cls,
         problem: SizingProblem,
-        solution: ConvexSolution,
+        solution: SizingSolution,
         *,
         manifest: dict[str, object],
         started: float,

@@ -14,8 +14,9 @@ FOUND = ("optimal", "optimal_inaccurate")
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class ConvexSolution:
-    """The outcome of one solve (the convex LP, or the NLP in the same terms).
+class SizingSolution:
+    """The outcome of one solve of any sizing method (the convex LPs, the NLP, the catalogue
+    search), in the same terms; :attr:`found` says whether it carries a design.
 
     Attributes:
         status: ``optimal``, ``optimal_inaccurate``, ``infeasible`` (proven) or
@@ -48,6 +49,7 @@ class ConvexSolution:
 
     @property
     def found(self) -> bool:
+        """Whether the status carries a design (:data:`FOUND`)."""
         return self.status in FOUND
 
     @classmethod
@@ -61,7 +63,7 @@ class ConvexSolution:
         joint: int | None = None,
         config: int | None = None,
         details: dict[str, object] | None = None,
-    ) -> ConvexSolution:
+    ) -> SizingSolution:
         """No design: ``status`` ``infeasible`` or ``solver_error`` for an ``n``-joint arm."""
         return cls(
             status=status,
@@ -72,3 +74,7 @@ class ConvexSolution:
             limiting_config=config,
             details={} if details is None else details,
         )
+
+
+ConvexSolution = SizingSolution
+"""The former name of :class:`SizingSolution` (it was never the convex method's alone)."""
