@@ -9,6 +9,8 @@ Package map:
 - :mod:`~isodesign.sizing.sizing_block`: the study's ``sizing:`` block, validated.
 - :mod:`~isodesign.sizing.objectives`: the table of methods (with the arms each serves) and of
   objectives: add one there.
+- :mod:`~isodesign.sizing.contracts`: what a registered method entry and each method's
+  objective forms must be (protocols).
 - :mod:`~isodesign.sizing.problem`: the block applied to a robot and its configurations.
 - :mod:`~isodesign.sizing.coefficients`: the per-configuration required-torque coefficients
   and the requirement levels ``(a, b, e)``.

@@ -7,11 +7,11 @@ validating a study imports no solver. To add an objective, register one :class:`
 here (or from the module of a new method) and write its forms; the validation messages of
 ``sizing.method`` / ``sizing.objective`` and :func:`isodesign.sizing.run.size_design` follow.
 
-The form a method expects:
-
-- ``convex``: ``form(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution``.
-- ``nlp``: ``form(nlp: NlpSizing, motor, tau) -> CasADi expression`` (the objective, about 1 at
-  the robot's own motors).
+What an entry and each method's forms must be is stated in :mod:`isodesign.sizing.contracts`
+(:class:`~isodesign.sizing.contracts.SizingMethod`, and per method
+:class:`~isodesign.sizing.contracts.ConvexObjective`,
+:class:`~isodesign.sizing.contracts.NlpObjective`,
+:class:`~isodesign.sizing.contracts.CatalogueObjective`).
 """
 
 from __future__ import annotations

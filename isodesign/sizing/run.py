@@ -11,6 +11,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.sizing.contracts import SizingMethod
 from isodesign.sizing.objectives import METHODS, check_arm, resolve
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem
@@ -47,4 +48,5 @@ def size_design(
         spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
     )
     check_arm(spec.method, robot)
-    return resolve(METHODS[spec.method].entry)(problem)
+    method: SizingMethod = resolve(METHODS[spec.method].entry)
+    return method(problem)

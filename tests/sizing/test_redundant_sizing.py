@@ -122,3 +122,22 @@ def test_an_nlp_study_of_the_panda_fails_validation_naming_the_method(tmp_path, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err, err
     assert "panda_nlp.yaml: sizing.method: method nlp needs a non-redundant 6-joint arm" in err
+
+
+def test_only_the_per_joint_sizing_has_a_closed_form(arm7, q, puma):
+    """Both convex sizings keep the contract; the closed form is the per-joint one's alone."""
+    from isodesign.sizing.convex.linear_sizing import ClosedForm, LinearSizing
+    from isodesign.sizing.convex.per_joint import ConvexSizing
+
+    coupled = FacetSizing(
+        requirement_coefficients(sizing_faces(arm7, q)), gear_ratios=arm7.gear_ratios
+    )
+    q6 = np.random.default_rng(SEED).uniform(-np.pi, np.pi, size=(10, puma.dof))
+    per_joint = ConvexSizing(
+        requirement_coefficients(sizing_faces(puma, q6)), gear_ratios=puma.gear_ratios
+    )
+    assert isinstance(coupled, LinearSizing) and isinstance(per_joint, LinearSizing)
+    assert isinstance(per_joint, ClosedForm) and not isinstance(coupled, ClosedForm)
+    np.testing.assert_allclose(
+        per_joint.closed_form(LEVELS), per_joint.min_cost(LEVELS).torque_bound, rtol=1e-6
+    )

@@ -26,6 +26,7 @@ from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.search import JointCandidates, select
+from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
@@ -118,7 +119,8 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     catalogue = catalogue_for(spec, problem.study_dir, robot)
     parts = catalogue.parts
     carries = not spec.motors_in_links
-    objective = objective_form("catalogue", spec.objective)(parts)
+    form: CatalogueObjective = objective_form("catalogue", spec.objective)
+    objective = form(parts)
     allowed = allowed_parts(spec, catalogue, n)
     affine = affine_terms(robot, problem.q)
     problem, keep = problem.excluding(affine.base.jacobian_conditioning)

@@ -5,6 +5,9 @@ Package map:
 
 - :mod:`~isodesign.sizing.convex.method`: the method's entry (:func:`size_convex`) and its
   objective forms ``min_cost`` and ``max_scale``.
+- :mod:`~isodesign.sizing.convex.linear_sizing`: :class:`LinearSizing`, the contract every
+  convex sizing keeps (``min_cost``, ``max_scale``, ``diagnose``) and what their LPs share;
+  :class:`ClosedForm`, the capability only the per-joint sizing has.
 - :mod:`~isodesign.sizing.convex.per_joint`: :class:`ConvexSizing`, the LPs when each
   requirement row involves one joint (candidate rows, closed form, diagnosis).
 - :mod:`~isodesign.sizing.convex.facets`: :class:`FacetSizing`, the LPs when faces couple

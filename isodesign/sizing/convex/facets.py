@@ -11,7 +11,8 @@ the requirement, so the rows of the LP read, for every configuration and face,
 still linear in ``tau`` and in ``(a, b, e^2)``: the same LP as :mod:`isodesign.sizing.convex.per_joint`,
 whose per-joint shortcuts (candidate envelope, closed form) do not apply. Every row is posed
 (each divided by the size of its own left-hand side); caps, lower bounds, shared motors and
-the objective are those of :class:`~isodesign.sizing.convex.per_joint.ConvexSizing`.
+the objective are those every convex sizing shares
+(:class:`~isodesign.sizing.convex.linear_sizing.LinearSizing`).
 """
 
 from __future__ import annotations
@@ -20,26 +21,23 @@ import cvxpy as cp
 import numpy as np
 
 from isodesign.arrays import FloatArray
-from isodesign.errors import ConfigError
 from isodesign.sizing.coefficients import RequirementLevels
 from isodesign.sizing.convex import clarabel
-from isodesign.sizing.convex.per_joint import ConvexSizing
-from isodesign.sizing.outcome.solution import SizingSolution
+from isodesign.sizing.convex.linear_sizing import Diagnosis, LinearSizing
+from isodesign.sizing.outcome.solution import FOUND, SizingSolution
 
 COUPLED_FACES = (
     "no design within the caps and budget meets the requirements; the faces of this task "
     "couple several joints each, so no single joint is responsible"
 )
-FOUND = ("optimal", "optimal_inaccurate")
 
 
-class FacetSizing(ConvexSizing):
-    """:class:`ConvexSizing` on coefficients whose faces couple joints (every row posed)."""
+class FacetSizing(LinearSizing):
+    """The sizing LPs on coefficients whose faces couple joints (every row posed; arguments of
+    :class:`LinearSizing`). It has no per-joint closed form."""
 
-    def closed_form(self, levels: RequirementLevels) -> FloatArray:
-        raise ConfigError("coupled faces have no per-joint closed form", key="sizing")
-
-    def diagnose(self, levels: RequirementLevels) -> tuple[int | None, int | None, str]:
+    def diagnose(self, levels: RequirementLevels) -> Diagnosis:
+        """No single joint: the faces couple several (:data:`COUPLED_FACES`)."""
         return None, None, COUPLED_FACES
 
     def _units(self, levels: RequirementLevels) -> FloatArray:
@@ -93,8 +91,7 @@ class FacetSizing(ConvexSizing):
             constraints = self._common_constraints(x, u)
             if self.regular.count:
                 constraints += self._facet_rows(x, u, a, b, e2)
-            weights = self.cost * u
-            problem = cp.Problem(cp.Minimize((weights / np.sum(weights)) @ x), constraints)
+            problem = cp.Problem(self._cost_objective(x, u), constraints)
             self._min_cost = (problem, cp.multiply(u, x), (a, b, e2))
         problem, tau, (a, b, e2) = self._min_cost
         a.value, b.value, e2.value = levels.a, levels.b, levels.e2
@@ -115,10 +112,10 @@ class FacetSizing(ConvexSizing):
         u = self._units(levels)
         x = cp.Variable(self.n, name="torque_bound_over_unit")
         t = cp.Variable(nonneg=True, name="scale")
-        constraints = [*self._common_constraints(x, u), x >= self.baseline / u]
-        spend = weights * u
-        total = float(np.sum(spend))
-        constraints.append((spend / total) @ x <= (budget + float(weights @ self.baseline)) / total)
+        constraints = [
+            *self._common_constraints(x, u),
+            *self._budget_constraints(x, u, weights, budget),
+        ]
         if self.regular.count:
             constraints += self._facet_rows(x, u, t * levels.a, t * levels.b, t * levels.e2)
         problem = cp.Problem(cp.Maximize(t), constraints)

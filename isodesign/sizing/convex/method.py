@@ -12,7 +12,9 @@ import numpy as np
 import pandas as pd
 
 from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
+from isodesign.sizing.contracts import ConvexObjective
 from isodesign.sizing.convex.facets import FacetSizing
+from isodesign.sizing.convex.linear_sizing import LinearSizing
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import SizingResult
@@ -22,12 +24,12 @@ from isodesign.sizing.problem import SizingProblem
 SOLVER = "CLARABEL (cvxpy)"
 
 
-def min_cost(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution:
+def min_cost(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
     """The cheapest bounds meeting the requirements everywhere."""
     return sizing.min_cost(problem.levels)
 
 
-def max_scale(sizing: ConvexSizing, problem: SizingProblem) -> SizingSolution:
+def max_scale(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
     """The largest requirement scale the budget buys."""
     budget, weights = problem.budget()
     return sizing.max_scale(problem.levels, budget, weights)
@@ -40,9 +42,10 @@ def size_convex(problem: SizingProblem) -> SizingResult:
     problem, keep = problem.excluding(op.jacobian_conditioning)
     op = op if np.all(keep) else op.take(np.flatnonzero(keep))
     coefficients = requirement_coefficients(op, problem.weights)
-    method = ConvexSizing if coefficients.coupling is None else FacetSizing
+    method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
     sizing = method.from_problem(problem, coefficients)
-    solution = objective_form("convex", problem.spec.objective)(sizing, problem)
+    form: ConvexObjective = objective_form("convex", problem.spec.objective)
+    solution = form(sizing, problem)
     tables: dict[str, pd.DataFrame] = {}
     if problem.spec.pareto is not None:
         tables["pareto"] = sizing.pareto(problem.levels, list(problem.spec.pareto.scales))

@@ -25,10 +25,8 @@ from typing import Any
 
 import cvxpy as cp
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
-from isodesign.errors import ConfigError
 from isodesign.sizing.candidate_rows import (
     RowSet,
     envelope_rows,
@@ -39,9 +37,9 @@ from isodesign.sizing.candidate_rows import (
 )
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.convex import clarabel
-from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, JointLimits, largest_scale
+from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, largest_scale
+from isodesign.sizing.convex.linear_sizing import Diagnosis, LinearSizing
 from isodesign.sizing.outcome.solution import SizingSolution
-from isodesign.sizing.problem import SizingProblem, joint_values
 
 ROW_TOLERANCE = 1e-8
 """A row whose requirement exceeds the LP's bound by more than this (relative) is added back."""
@@ -51,71 +49,16 @@ CLOSED_FORM_AGREEMENT = 1e-6
 """Relative cost difference above which a ``min_cost`` LP optimum is not trusted."""
 
 
-class ConvexSizing:
-    """The sizing LPs over a fixed set of configurations, built once and re-solved.
+class ConvexSizing(LinearSizing):
+    """The sizing LPs when every requirement row involves one joint: solved on the candidate
+    rows, with a closed form (see the module docstring; arguments of :class:`LinearSizing`)."""
 
-    Args:
-        coefficients: Required-torque coefficients (fixed inertias) at N configurations.
-        gear_ratios: (n,) gear ratios [-] (shared motors have equal ``tau_i / |G_i|``).
-        cost: (n,) cost per N*m of joint-side bound; ones if None.
-        caps: (n,) largest allowed bound [N*m] per joint (NaN or None entries: no cap).
-        lower_bounds: (n,) smallest allowed bound [N*m] per joint (NaN/None: none).
-        shared_motors: Groups of 0-based joints that use one motor type.
-        baseline: (n,) present bounds [N*m] from which ``max_scale`` adds torque.
-        config_ids: (N,) the names of the configurations in messages (default 0..N-1).
-    """
-
-    def __init__(
-        self,
-        coefficients: RequirementCoefficients,
-        *,
-        gear_ratios: FloatArray,
-        cost: FloatArray | None = None,
-        caps: FloatArray | None = None,
-        lower_bounds: FloatArray | None = None,
-        shared_motors: tuple[tuple[int, ...], ...] = (),
-        baseline: FloatArray | None = None,
-        config_ids: np.ndarray | None = None,
-    ):
-        n = coefficients.dof
-        self.coefficients = coefficients
-        regular = ~coefficients.singular
-        self.regular = coefficients.take(regular)
-        ids = np.arange(coefficients.count) if config_ids is None else np.asarray(config_ids)
-        self.config_ids = ids
-        self.regular_ids = ids[regular]
-        self.n = n
-        self.cost = np.ones(n) if cost is None else np.asarray(cost, dtype=float)
-        self.limits = JointLimits(
-            gear_ratios=np.abs(np.asarray(gear_ratios, dtype=float)),
-            caps=joint_values(caps, n, np.inf),
-            lower_bounds=joint_values(lower_bounds, n, 0.0),
-            shared_motors=tuple(tuple(g) for g in shared_motors),
-        )
-        self.caps, self.lower_bounds = self.limits.caps, self.limits.lower_bounds
-        self.shared_motors = self.limits.shared_motors
-        self.baseline = None if baseline is None else np.asarray(baseline, dtype=float)
+    def __init__(self, coefficients: RequirementCoefficients, **limits: Any):
+        super().__init__(coefficients, **limits)
         self.rows = RowSet.empty()
         self._directions: set[tuple[float, float, float]] = set()
         self._built: dict[tuple, tuple] = {}
-        self._min_cost: tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]] | None = None
         self._max_scale: dict[tuple, tuple] = {}
-
-    @classmethod
-    def from_problem(
-        cls, problem: SizingProblem, coefficients: RequirementCoefficients
-    ) -> ConvexSizing:
-        """The LPs of ``problem`` (on top of its robot's own bounds) at ``coefficients``."""
-        return cls(
-            coefficients,
-            gear_ratios=problem.robot.gear_ratios,
-            cost=problem.cost,
-            caps=problem.caps,
-            lower_bounds=problem.lower_bounds,
-            shared_motors=problem.shared_motors,
-            baseline=problem.baseline,
-            config_ids=problem.config_ids,
-        )
 
     @property
     def full_rows(self) -> int:
@@ -129,35 +72,10 @@ class ConvexSizing:
         required = np.max(self.regular.required_symmetric(levels), axis=0, initial=0.0)
         return self.limits.least_bounds(required)
 
-    def _budget_weights(
-        self, levels: RequirementLevels, budget_cost: FloatArray | None
-    ) -> tuple[FloatArray, SizingSolution | None]:
-        """``max_scale``'s checks: the budget's weights, and the answer if a configuration is
-        singular (else None)."""
-        if self.baseline is None:
-            raise ConfigError("max_scale needs the baseline bounds (the robot's own)")
-        weights = np.ones(self.n) if budget_cost is None else np.asarray(budget_cost, dtype=float)
-        return weights, self._singular_problem(levels)
-
-    def _singular_problem(self, levels: RequirementLevels) -> SizingSolution | None:
-        if not np.any(self.coefficients.singular):
-            return None
-        config = int(self.config_ids[np.flatnonzero(self.coefficients.singular)[0]])
-        return SizingSolution.failure(
-            "infeasible",
-            self.n,
-            levels,
-            f"configuration {config} is kinematically singular: no finite torque gives an "
-            "isotropic acceleration or speed there (remove it from the study, or leave out "
-            "near-singular configurations with sizing.exclude)",
-            config=config,
-            details={"proof": "singular configuration"},
-        )
-
     def _proven_infeasible(
         self,
         levels: RequirementLevels,
-        diagnosis: tuple[int | None, int | None, str],
+        diagnosis: Diagnosis,
         **proof: Any,
     ) -> SizingSolution:
         """``infeasible`` at the joint and configuration of ``diagnosis`` (its message), with
@@ -167,7 +85,7 @@ class ConvexSizing:
             "infeasible", self.n, levels, message, joint=joint, config=config, details=proof
         )
 
-    def diagnose(self, levels: RequirementLevels) -> tuple[int | None, int | None, str]:
+    def diagnose(self, levels: RequirementLevels) -> Diagnosis:
         """The joint (1-based) and configuration whose requirement exceeds a cap."""
         required = self.regular.required_symmetric(levels)
         joint_need = np.maximum(np.max(required, axis=0, initial=0.0), self.lower_bounds)
@@ -200,28 +118,6 @@ class ConvexSizing:
             self._directions.add(direction)
             self.rows = self.rows.union(envelope_rows(self.regular, levels))
 
-    def _floors(self) -> FloatArray:
-        floors = (
-            self.lower_bounds
-            if self.baseline is None
-            else np.maximum(self.lower_bounds, self.baseline)
-        )
-        return floors
-
-    def _common_constraints(self, x: cp.Variable, u: FloatArray) -> list[cp.Constraint]:
-        """Lower bounds, caps and shared motors on ``tau = u x``, each row divided by its
-        right-hand side's scale."""
-        constraints: list[cp.Constraint] = [x >= self.lower_bounds / u]
-        capped = np.flatnonzero(np.isfinite(self.caps))
-        if capped.size:
-            constraints.append(x[capped] <= self.caps[capped] / u[capped])
-        motor = u / self.limits.gear_ratios
-        for group in self.shared_motors:
-            first = group[0]
-            for other in group[1:]:
-                constraints.append(x[other] * (motor[other] / motor[first]) == x[first])
-        return constraints
-
     def _build_min_cost(
         self, levels: RequirementLevels
     ) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
@@ -243,8 +139,7 @@ class ConvexSizing:
                 + b * (terms["angular"] / scale)
                 + e2 * (terms["velocity"] / scale)
             )
-        weights = self.cost * u
-        problem = cp.Problem(cp.Minimize((weights / np.sum(weights)) @ x), constraints)
+        problem = cp.Problem(self._cost_objective(x, u), constraints)
         return problem, tau, (a, b, e2)
 
     def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
@@ -255,10 +150,10 @@ class ConvexSizing:
         tau = cp.multiply(u, x)
         t = cp.Variable(nonneg=True, name="scale")
         budget = cp.Parameter(nonneg=True, name="budget")
-        spend = weights * u
-        total = float(np.sum(spend))
-        constraints = [*self._common_constraints(x, u), x >= self.baseline / u]
-        constraints.append((spend / total) @ x <= (budget + float(weights @ self.baseline)) / total)
+        constraints = [
+            *self._common_constraints(x, u),
+            *self._budget_constraints(x, u, weights, budget),
+        ]
         if len(self.rows):
             j = terms["joint"]
             slope = (
@@ -361,24 +256,6 @@ class ConvexSizing:
             details=self._details(attempts, fallback="closed_form", lp_failure=reason),
         )
 
-    def pareto(self, levels: RequirementLevels, scales: list[float]) -> pd.DataFrame:
-        """Requirement scale against cost: ``min_cost`` re-solved (DPP) at ``levels.scaled(s)``."""
-        rows = []
-        for s in scales:
-            solution = self.min_cost(levels.scaled(float(s)))
-            row = {
-                "scale [-]": float(s),
-                "a_iso [m/s^2]": solution.levels.a,
-                "b_iso [rad/s^2]": solution.levels.b,
-                "e_max [-]": solution.levels.e,
-                "cost": solution.objective,
-                "status": solution.status,
-            }
-            for i in range(self.n):
-                row[f"torque_bound_{i + 1} [N*m]"] = solution.torque_bound[i]
-            rows.append(row)
-        return pd.DataFrame(rows)
-
     # ----- max scale -------------------------------------------------------------------------
     def _least_at_scale(self, levels: RequirementLevels, t: float) -> FloatArray:
         """The least bounds (at least the baseline) meeting ``levels.scaled(t)`` everywhere."""
@@ -389,8 +266,7 @@ class ConvexSizing:
     def max_scale(
         self, levels: RequirementLevels, budget: float, budget_cost: FloatArray | None = None
     ) -> SizingSolution:
-        """The largest ``t`` such that ``levels.scaled(t)`` is met everywhere, adding at most
-        ``budget`` of ``budget_cost @ (tau - baseline)`` (ones: added joint-side torque [N*m])."""
+        """The largest scale within ``budget`` (:meth:`LinearSizing.max_scale`)."""
         weights, singular = self._budget_weights(levels, budget_cost)
         if singular is not None:
             return singular
@@ -455,9 +331,7 @@ class ConvexSizing:
             details=self._details(attempts, fallback="bisection", lp_failure=reason),
         )
 
-    def _diagnose_budget(
-        self, weights: FloatArray, budget: float
-    ) -> tuple[int | None, int | None, str]:
+    def _diagnose_budget(self, weights: FloatArray, budget: float) -> Diagnosis:
         assert self.baseline is not None
         hold = np.abs(self.regular.gravity)
         need = self.limits.least_bounds(
