@@ -25,7 +25,7 @@ from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
-from isodesign.sizing.catalogue.search import JointCandidates, select
+from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
@@ -111,7 +111,7 @@ def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
 
 def size_catalogue(problem: SizingProblem) -> SizingResult:
     """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere."""
-    from isodesign.sizing.catalogue.bom import bill_of_materials, infeasible_message
+    from isodesign.sizing.catalogue.bom import infeasible_message
 
     started = time.perf_counter()
     spec, robot, levels = problem.spec, problem.robot, problem.levels
@@ -126,7 +126,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     problem, keep = problem.excluding(affine.base.jacobian_conditioning)
     if not np.all(keep):
         affine = affine_terms(robot, problem.q)
-    q, ids = problem.q, problem.config_ids
+    ids = problem.config_ids
     manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
     manifest.update(
         catalogue=list(catalogue.files),
@@ -173,6 +173,26 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
             )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     chosen = [parts[i] for i in outcome.choice]
+    return _selected(
+        problem, chosen, outcome, speeds, manifest, started=started, search_time=search_time
+    )
+
+
+def _selected(
+    problem: SizingProblem,
+    chosen: list[Part],
+    outcome: SearchOutcome,
+    speeds: FloatArray,
+    manifest: dict[str, object],
+    *,
+    started: float,
+    search_time: float,
+) -> SizingResult:
+    """The result of the selection ``chosen`` found in ``search_time`` [s]: the selected robot
+    re-analysed, with its bill of materials as the table of record."""
+    from isodesign.sizing.catalogue.bom import bill_of_materials
+
+    levels, carries = problem.levels, not problem.spec.motors_in_links
     solution = SizingSolution(
         status="optimal",
         torque_bound=np.array([p.torque_bound for p in chosen]),
@@ -196,7 +216,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     if result.robot is None:
         return result
     tables, totals = bill_of_materials(
-        result.robot, q, levels, problem.weights, chosen, speeds, ids
+        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids
     )
     result.tables.update(tables)
     result.manifest.update(totals)

@@ -239,70 +239,13 @@ class NlpSizing:
         x = ca.exp(y)
         s = ca.SX.sym("s", n) if phase1 else ca.DM.ones(n) * -SAFETY
         motor, _, tau, _, _ = self.design(x)
-        pi_delta = self.pi(x) - self.affine.nominal
-        a, b, e2 = self.levels.a, self.levels.b, self.levels.e2
-        base, basis = self.affine.base, self.affine
-        keys = list(rows.cuts)
-        k_idx = np.array([k for k, _, _ in keys])
-        j_idx = np.array([j for _, j, _ in keys])
-        sign = np.array([1.0 if f == 0 else -1.0 for _, _, f in keys])
-        g_terms = []
-        if keys:
-            rv0 = base.reflected[k_idx, j_idx, :3]
-            rw0 = base.reflected[k_idx, j_idx, 3:]
-            bv = np.moveaxis(basis.reflected[:, k_idx, j_idx, :3], 0, -1)  # (R, 3, P)
-            bw = np.moveaxis(basis.reflected[:, k_idx, j_idx, 3:], 0, -1)
-            rv = ca.reshape(
-                ca.DM(rv0.reshape(-1)) + ca.DM(bv.reshape(-1, bv.shape[-1])) @ pi_delta, 3, -1
-            )
-            rw = ca.reshape(
-                ca.DM(rw0.reshape(-1)) + ca.DM(bw.reshape(-1, bw.shape[-1])) @ pi_delta, 3, -1
-            )
-            norm_v = ca.sqrt(ca.sum1(rv**2)).T
-            norm_w = ca.sqrt(ca.sum1(rw**2)).T
-            gravity = (
-                ca.DM(base.gravity[k_idx, j_idx])
-                + ca.DM(basis.gravity[:, k_idx, j_idx].T) @ pi_delta
-            )
-            demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity
-            tau_rows = tau[j_idx.tolist()]
-            g_terms.append(s[j_idx.tolist()] - demand / tau_rows + 1.0)
-            cut_rows, cut_vectors = [], []
-            for r, key in enumerate(keys):
-                for u in rows.cuts[key]:
-                    cut_rows.append(r)
-                    cut_vectors.append(u)
-            if cut_rows and e2 > 0:
-                cr = np.array(cut_rows)
-                u = np.array(cut_vectors)
-                kk, jj = k_idx[cr], j_idx[cr]
-                c0 = np.einsum("rj,rjk,rk->r", u, self.q_base[kk, jj], u)
-                c1 = np.einsum("rj,prjk,rk->rp", u, self.q_basis[:, kk, jj], u)
-                velocity = ca.DM(c0) + ca.DM(c1) @ pi_delta
-                cut_demand = demand[cr.tolist()] + e2 * ca.DM(sign[cr]) * velocity
-                g_terms.append(s[jj.tolist()] - cut_demand / tau_rows[cr.tolist()] + 1.0)
+        g_terms = self._requirement_rows(rows, self.pi(x) - self.affine.nominal, s, tau)
         count = sum(t.shape[0] for t in g_terms)
         lbg, ubg = [np.zeros(count)], [np.full(count, np.inf)]
-        capped = np.flatnonzero(np.isfinite(self.caps))
-        if capped.size:
-            g_terms.append(
-                (tau[capped.tolist()] - ca.DM(self.caps[capped])) / ca.DM(self.caps[capped])
-            )
-            lbg.append(np.full(capped.size, -np.inf))
-            ubg.append(np.zeros(capped.size))
-        floored = np.flatnonzero(self.lower > 0)
-        if floored.size:
-            g_terms.append(
-                (tau[floored.tolist()] - ca.DM(self.lower[floored])) / ca.DM(self.lower[floored])
-            )
-            lbg.append(np.zeros(floored.size))
-            ubg.append(np.full(floored.size, np.inf))
-        for group in self.groups:
-            for other in group[1:]:
-                offset = float(np.log(self.motor0[other] / self.motor0[group[0]]))
-                g_terms.append(y[other] - y[group[0]] + offset)  # log of the motor torques
-                lbg.append(np.zeros(1))
-                ubg.append(np.zeros(1))
+        for term, lower, upper in self._limit_rows(y, tau):
+            g_terms.append(term)
+            lbg.append(lower)
+            ubg.append(upper)
         objective = objective_form("nlp", self.spec.objective)(self, motor, tau)
         lbx, ubx = self.variable_bounds()
         y_lo, y_hi = np.log(lbx), np.log(ubx)
@@ -317,6 +260,94 @@ class NlpSizing:
             start, _, _ = self.exact(np.exp(y0))
             y0 = np.append(y0, np.maximum(np.nanmax(start, axis=(0, 2)), 0.0) + 1.0)
         problem = {"x": variables, "f": objective, "g": ca.vertcat(*g_terms)}
+        result, stats = self._ipopt(
+            problem, y0, (y_lo, y_hi), (np.concatenate(lbg), np.concatenate(ubg))
+        )
+        x_out = np.clip(np.exp(result[: 2 * n]), lbx, ubx)
+        if phase1:
+            x_out = np.append(x_out, result[2 * n :])
+        return x_out, stats
+
+    def _requirement_rows(self, rows: _Rows, pi_delta, s, tau) -> list:
+        """The relative requirement rows ``s_j - demand / tau_j + 1 >= 0`` of the active set
+        (norms and gravity), and of each eigenvector cut (with its velocity term)."""
+        a, b, e2 = self.levels.a, self.levels.b, self.levels.e2
+        base, basis = self.affine.base, self.affine
+        keys = list(rows.cuts)
+        if not keys:
+            return []
+        k_idx = np.array([k for k, _, _ in keys])
+        j_idx = np.array([j for _, j, _ in keys])
+        sign = np.array([1.0 if f == 0 else -1.0 for _, _, f in keys])
+        rv0 = base.reflected[k_idx, j_idx, :3]
+        rw0 = base.reflected[k_idx, j_idx, 3:]
+        bv = np.moveaxis(basis.reflected[:, k_idx, j_idx, :3], 0, -1)  # (R, 3, P)
+        bw = np.moveaxis(basis.reflected[:, k_idx, j_idx, 3:], 0, -1)
+        rv = ca.reshape(
+            ca.DM(rv0.reshape(-1)) + ca.DM(bv.reshape(-1, bv.shape[-1])) @ pi_delta, 3, -1
+        )
+        rw = ca.reshape(
+            ca.DM(rw0.reshape(-1)) + ca.DM(bw.reshape(-1, bw.shape[-1])) @ pi_delta, 3, -1
+        )
+        norm_v = ca.sqrt(ca.sum1(rv**2)).T
+        norm_w = ca.sqrt(ca.sum1(rw**2)).T
+        gravity = (
+            ca.DM(base.gravity[k_idx, j_idx]) + ca.DM(basis.gravity[:, k_idx, j_idx].T) @ pi_delta
+        )
+        demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity
+        tau_rows = tau[j_idx.tolist()]
+        terms = [s[j_idx.tolist()] - demand / tau_rows + 1.0]
+        cut_rows = [r for r, key in enumerate(keys) for _ in rows.cuts[key]]
+        if cut_rows and e2 > 0:
+            cr = np.array(cut_rows)
+            u = np.array([u for key in keys for u in rows.cuts[key]])
+            kk, jj = k_idx[cr], j_idx[cr]
+            c0 = np.einsum("rj,rjk,rk->r", u, self.q_base[kk, jj], u)
+            c1 = np.einsum("rj,prjk,rk->rp", u, self.q_basis[:, kk, jj], u)
+            velocity = ca.DM(c0) + ca.DM(c1) @ pi_delta
+            cut_demand = demand[cr.tolist()] + e2 * ca.DM(sign[cr]) * velocity
+            terms.append(s[jj.tolist()] - cut_demand / tau_rows[cr.tolist()] + 1.0)
+        return terms
+
+    def _limit_rows(self, y, tau) -> list[tuple[object, FloatArray, FloatArray]]:
+        """(row, lower, upper) of the caps and lower bounds on ``tau`` (relative) and of the
+        shared motors (equal motor torques, in logarithms)."""
+        limits: list[tuple[object, FloatArray, FloatArray]] = []
+        capped = np.flatnonzero(np.isfinite(self.caps))
+        if capped.size:
+            cap = ca.DM(self.caps[capped])
+            limits.append(
+                (
+                    (tau[capped.tolist()] - cap) / cap,
+                    np.full(capped.size, -np.inf),
+                    np.zeros(capped.size),
+                )
+            )
+        floored = np.flatnonzero(self.lower > 0)
+        if floored.size:
+            floor = ca.DM(self.lower[floored])
+            limits.append(
+                (
+                    (tau[floored.tolist()] - floor) / floor,
+                    np.zeros(floored.size),
+                    np.full(floored.size, np.inf),
+                )
+            )
+        for group in self.groups:
+            for other in group[1:]:
+                offset = float(np.log(self.motor0[other] / self.motor0[group[0]]))
+                limits.append((y[other] - y[group[0]] + offset, np.zeros(1), np.zeros(1)))
+        return limits
+
+    def _ipopt(
+        self,
+        problem: dict[str, object],
+        start: FloatArray,
+        bounds: tuple[FloatArray, FloatArray],
+        row_bounds: tuple[FloatArray, FloatArray],
+    ) -> tuple[FloatArray, dict[str, object]]:
+        """IPOPT on ``problem`` from ``start``: the variables found and IPOPT's stats (with the
+        solve's wall time)."""
         options = {
             "ipopt.print_level": 0,
             "print_time": False,
@@ -329,19 +360,11 @@ class NlpSizing:
         solver = ca.nlpsol("sizing", "ipopt", problem, options)
         began = time.perf_counter()
         solution = solver(
-            x0=y0,
-            lbx=y_lo,
-            ubx=y_hi,
-            lbg=np.concatenate(lbg),
-            ubg=np.concatenate(ubg),
+            x0=start, lbx=bounds[0], ubx=bounds[1], lbg=row_bounds[0], ubg=row_bounds[1]
         )
         stats = dict(solver.stats())
         stats["solve_time"] = time.perf_counter() - began
-        result = np.asarray(solution["x"], dtype=float).reshape(-1)
-        x_out = np.clip(np.exp(result[: 2 * n]), lbx, ubx)
-        if phase1:
-            x_out = np.append(x_out, result[2 * n :])
-        return x_out, stats
+        return np.asarray(solution["x"], dtype=float).reshape(-1), stats
 
     # ----- feasibility restoration ---------------------------------------------------------
     def restore(self, x: FloatArray) -> FloatArray | None:

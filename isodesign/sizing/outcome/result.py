@@ -40,6 +40,23 @@ class MotorChoice:
     motor_mass: FloatArray | None = None
     at_variable_limit: np.ndarray | None = None
 
+    def drive_train(
+        self, robot: RobotDescription
+    ) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray]:
+        """(n,) gear ratios [-] (with the robot's signs), rotor inertias [kg*m^2], motor masses
+        [kg] (NaN where not sized) and the joints at a variable limit, the robot's own where
+        not chosen."""
+        n = robot.dof
+        gear = (
+            robot.gear_ratios
+            if self.gear_ratio is None
+            else np.sign(robot.gear_ratios) * np.abs(self.gear_ratio)
+        )
+        rotors = robot.rotor_inertias if self.rotor_inertia is None else self.rotor_inertia
+        masses = np.full(n, np.nan) if self.motor_mass is None else self.motor_mass
+        limited = np.zeros(n, bool) if self.at_variable_limit is None else self.at_variable_limit
+        return gear, rotors, masses, limited
+
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class SizingResult:
@@ -118,45 +135,13 @@ class SizingResult:
             known: The terms and coefficients at ``problem.q`` with the robot's own inertias,
                 reused by the re-verification when the design keeps them (``motors`` None).
         """
-        robot, q, n = problem.robot, problem.q, problem.dof
+        n = problem.dof
         motors = MotorChoice() if motors is None else motors
+        train = motors.drive_train(problem.robot)
+        gear, rotors, masses, _ = train
+        solution = _with_singular_joint(problem, solution)
+        manifest = _solution_manifest(manifest, solution)
         tables = {} if tables is None else dict(tables)
-        gear = (
-            robot.gear_ratios
-            if motors.gear_ratio is None
-            else np.sign(robot.gear_ratios) * np.abs(motors.gear_ratio)
-        )
-        rotors = robot.rotor_inertias if motors.rotor_inertia is None else motors.rotor_inertia
-        masses = np.full(n, np.nan) if motors.motor_mass is None else motors.motor_mass
-        limited = (
-            np.zeros(n, bool) if motors.at_variable_limit is None else motors.at_variable_limit
-        )
-        if (
-            not solution.found
-            and solution.limiting_joint is None
-            and "singular" in solution.message
-        ):
-            assert solution.limiting_config is not None
-            joint = singular_joint(robot, q[problem.index_of(solution.limiting_config)])
-            solution = replace(
-                solution,
-                limiting_joint=joint,
-                message=f"{solution.message}; joint {joint} would need unbounded torque first",
-            )
-        manifest = {
-            **manifest,
-            **solution.details,
-            "status": solution.status,
-            "objective_value": float(solution.objective)
-            if np.isfinite(solution.objective)
-            else None,
-            "scale": solution.scale,
-            "iterations": solution.iterations,
-            "solve_time_s": solution.solve_time,
-            "message": solution.message,
-            "limiting_joint": solution.limiting_joint,
-            "limiting_config": solution.limiting_config,
-        }
         common = {
             "torque_bound": solution.torque_bound,
             "gear_ratio": gear,
@@ -179,36 +164,8 @@ class SizingResult:
                 limiting_config=solution.limiting_config,
                 **common,
             )
-        design = sized_robot(
-            robot,
-            torque_bound=solution.torque_bound,
-            gear_ratio=gear,
-            rotor_inertia=rotors,
-            carried_mass=motors.carried_mass,
-        )
-        verification = verify_design(
-            design,
-            q,
-            solution.levels,
-            weights=problem.weights,
-            known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
-        )
-        tolerance = problem.spec.binding_tolerance
-        drivers = driving_configurations(
-            verification.required, verification.conditioning, problem.config_ids
-        )
-        exclude = problem.spec.exclude
-        warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
-        warnings = () if warning is None else (warning,)
-        binding = np.sum(verification.margin <= tolerance, axis=0).astype(int)
-        status, message = solution.status, solution.message
-        if not verification.met:
-            config, joint = verification.worst
-            status = "not_verified"
-            message = (
-                f"re-analysis misses the requirement at configuration {config}, joint {joint} "
-                f"(relative margin {verification.worst_margin:.3g})"
-            )
+        design, verification = _sized_and_verified(problem, solution, motors, known)
+        drivers, warnings, binding, status, message = _verdict(problem, solution, verification)
         manifest.update(
             status=status,
             message=message,
@@ -218,37 +175,13 @@ class SizingResult:
             warnings=list(warnings),
             total_time_s=time.perf_counter() - started,
         )
-        if problem.spec.compare_with_scale is not None:
-            scale = np.asarray(problem.spec.compare_with_scale, dtype=float)
-            designs = {"base": robot, "scaled": robot.with_torque_scale(scale), "optimal": design}
-            reference = solution.levels if reference_levels is None else reference_levels
-            comparison = compare_designs(designs, q, reference, weights=problem.weights)
-            tables["comparison"] = comparison
-            manifest["comparison"] = comparison.to_dict(orient="records")
-        if "pareto" in tables:
-            manifest["pareto"] = tables["pareto"].to_dict(orient="records")
-        table = design_table(
-            bound=solution.torque_bound,
-            gear=gear,
-            rotors=rotors,
-            binding=binding,
-            cost=problem.cost,
-            caps=problem.caps,
-            lower_bounds=problem.lower_bounds,
-            masses=masses,
-            nominal=problem.baseline,
-            groups=problem.shared_motors,
-            margin=verification.margin,
-            at_variable_limit=limited,
-            above_nominal=problem.spec.budget is not None,
-            tolerance=tolerance,
-            drivers=drivers,
-        )
+        reference = solution.levels if reference_levels is None else reference_levels
+        _add_extra_tables(problem, design, reference, tables, manifest)
         return cls(
             status=status,
             robot=design,
             binding_configs=binding,
-            table=table,
+            table=_design_table(problem, solution, train, binding, verification, drivers),
             manifest=manifest,
             message=message,
             verification=verification,
@@ -256,3 +189,132 @@ class SizingResult:
             warnings=warnings,
             **common,
         )
+
+
+def _with_singular_joint(problem: SizingProblem, solution: SizingSolution) -> SizingSolution:
+    """``solution``, naming the joint a singular configuration overloads first when the
+    method found the configuration but not the joint."""
+    if solution.found or solution.limiting_joint is not None or "singular" not in solution.message:
+        return solution
+    assert solution.limiting_config is not None
+    q = problem.q[problem.index_of(solution.limiting_config)]
+    joint = singular_joint(problem.robot, q)
+    return replace(
+        solution,
+        limiting_joint=joint,
+        message=f"{solution.message}; joint {joint} would need unbounded torque first",
+    )
+
+
+def _solution_manifest(manifest: dict[str, object], solution: SizingSolution) -> dict[str, object]:
+    """The method's entries of run.json with the solution's."""
+    return {
+        **manifest,
+        **solution.details,
+        "status": solution.status,
+        "objective_value": float(solution.objective) if np.isfinite(solution.objective) else None,
+        "scale": solution.scale,
+        "iterations": solution.iterations,
+        "solve_time_s": solution.solve_time,
+        "message": solution.message,
+        "limiting_joint": solution.limiting_joint,
+        "limiting_config": solution.limiting_config,
+    }
+
+
+def _verdict(
+    problem: SizingProblem, solution: SizingSolution, verification: Verification
+) -> tuple[Drivers, tuple[str, ...], np.ndarray, str, str]:
+    """What the re-analysis says of a design: its drivers, warnings, (n,) binding counts, and
+    the status and message (``not_verified`` where it misses a requirement)."""
+    drivers = driving_configurations(
+        verification.required, verification.conditioning, problem.config_ids
+    )
+    exclude = problem.spec.exclude
+    warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
+    warnings = () if warning is None else (warning,)
+    binding = np.sum(verification.margin <= problem.spec.binding_tolerance, axis=0).astype(int)
+    if verification.met:
+        return drivers, warnings, binding, solution.status, solution.message
+    config, joint = verification.worst
+    message = (
+        f"re-analysis misses the requirement at configuration {config}, joint {joint} "
+        f"(relative margin {verification.worst_margin:.3g})"
+    )
+    return drivers, warnings, binding, "not_verified", message
+
+
+def _sized_and_verified(
+    problem: SizingProblem,
+    solution: SizingSolution,
+    motors: MotorChoice,
+    known: tuple[OperationalTerms, RequirementCoefficients] | None,
+) -> tuple[RobotDescription, Verification]:
+    """The sized robot and its re-analysis (reusing ``known`` when the inertias are the
+    robot's own)."""
+    gear, rotors, _, _ = motors.drive_train(problem.robot)
+    design = sized_robot(
+        problem.robot,
+        torque_bound=solution.torque_bound,
+        gear_ratio=gear,
+        rotor_inertia=rotors,
+        carried_mass=motors.carried_mass,
+    )
+    verification = verify_design(
+        design,
+        problem.q,
+        solution.levels,
+        weights=problem.weights,
+        known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
+    )
+    return design, verification
+
+
+def _add_extra_tables(
+    problem: SizingProblem,
+    design: RobotDescription,
+    reference: RequirementLevels,
+    tables: dict[str, pd.DataFrame],
+    manifest: dict[str, object],
+) -> None:
+    """Add the ``comparison`` table (the robot as it is, with ``compare_with_scale`` bounds,
+    and the sized design at the ``reference`` levels) when asked for, and record the extra
+    tables in ``manifest``."""
+    if problem.spec.compare_with_scale is not None:
+        robot = problem.robot
+        scale = np.asarray(problem.spec.compare_with_scale, dtype=float)
+        designs = {"base": robot, "scaled": robot.with_torque_scale(scale), "optimal": design}
+        comparison = compare_designs(designs, problem.q, reference, weights=problem.weights)
+        tables["comparison"] = comparison
+        manifest["comparison"] = comparison.to_dict(orient="records")
+    if "pareto" in tables:
+        manifest["pareto"] = tables["pareto"].to_dict(orient="records")
+
+
+def _design_table(
+    problem: SizingProblem,
+    solution: SizingSolution,
+    drive_train: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
+    binding: np.ndarray,
+    verification: Verification,
+    drivers: Drivers,
+) -> pd.DataFrame:
+    """``sizing.csv`` of a verified design."""
+    gear, rotors, masses, limited = drive_train
+    return design_table(
+        bound=solution.torque_bound,
+        gear=gear,
+        rotors=rotors,
+        binding=binding,
+        cost=problem.cost,
+        caps=problem.caps,
+        lower_bounds=problem.lower_bounds,
+        masses=masses,
+        nominal=problem.baseline,
+        groups=problem.shared_motors,
+        margin=verification.margin,
+        at_variable_limit=limited,
+        above_nominal=problem.spec.budget is not None,
+        tolerance=problem.spec.binding_tolerance,
+        drivers=drivers,
+    )
