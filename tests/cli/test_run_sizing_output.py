@@ -46,7 +46,7 @@ def test_a_sized_design_is_printed_and_reported(tmp_path, capsys):
     lines = out.splitlines()
     start = lines.index("sizing (convex, min_cost): optimal, re-verified at 3 configurations")
     header = lines[start + 1].split()
-    assert header[:3] == ["joint", "bound", "[N*m]"] and "binding" in header
+    assert header[:3] == ["joint", "bound", "[N*m]"] and "driving" in header
     for joint in range(1, 7):
         row = lines[start + 1 + joint].split()
         before = np.minimum(robot.torque_upper, -robot.torque_lower)[joint - 1]
@@ -55,10 +55,10 @@ def test_a_sized_design_is_printed_and_reported(tmp_path, capsys):
         assert float(row[1]) == pytest.approx(before, rel=1e-3)
         assert row[2] == "->" and float(row[3]) == pytest.approx(after, rel=1e-3)
         assert float(row[4]) == pytest.approx(100 * (after / before - 1), rel=1e-2, abs=0.01)
-        assert row[6] == str(table["binding_config"][joint - 1])
+        assert row[6] == str(table["driving_config"][joint - 1])
         assert row[-1] == "no"
     report = (tmp_path / "out" / "report.md").read_text()
-    assert "| joint | bound [N*m] | change | binding config |" in report
+    assert "| joint | bound [N*m] | change | driving config |" in report
     assert "analysed as variant `sized`" in report
 
 

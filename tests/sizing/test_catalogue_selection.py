@@ -265,7 +265,7 @@ def test_configurations_are_named_by_their_config_id(puma, puma_q, tmp_path):
     ids = 100 + 2 * np.arange(puma_q.shape[0])
     path, allowed = stepped_catalogue(tmp_path / "stepped.csv", puma, puma_q, levels)
     chosen = size_design(catalogue_spec(path, allowed), puma, puma_q, config_ids=ids)
-    assert set(chosen.tables["bom"]["binding_config"]) <= set(ids.tolist())
+    assert set(chosen.tables["bom"]["driving_config"]) <= set(ids.tolist())
     weak, allowed = stepped_catalogue(
         tmp_path / "weak.csv", puma, puma_q, levels, factors=(0.5, 0.7, 0.9)
     )

@@ -84,7 +84,7 @@ def test_scaled_motors_verified_by_reanalysis(puma, q, objective):
     np.testing.assert_allclose(result.robot.rotor_inertias, result.rotor_inertia, rtol=1e-15)
     # Every joint not held by a range limit is binding somewhere.
     free = ~result.table["at_variable_limit"].to_numpy()
-    assert np.all(result.binding_configs[free] >= 1)
+    assert np.all(result.binding_config_count[free] >= 1)
     # Joint speeds at the required operational speed stay within omega_max / |G|.
     reference = build_pinocchio_model(result.robot)
     for config in q:

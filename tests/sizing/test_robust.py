@@ -58,11 +58,11 @@ def test_20000_random_configurations_solve_to_the_closed_form(random_study):
     # the configurations that drive the answer are named, with kappa(J) and the median ratio
     drivers = result.manifest["drivers"]
     for joint, entry in enumerate(drivers):
-        assert entry["binding_config"] == int(np.argmax(required[:, joint]))
+        assert entry["driving_config"] == int(np.argmax(required[:, joint]))
         assert entry["over_median"] == pytest.approx(
             closed[joint] / np.median(required[:, joint]), rel=1e-6
         )
-    kappa = pinocchio_kappa(study.robot, q[[d["binding_config"] for d in drivers]])
+    kappa = pinocchio_kappa(study.robot, q[[d["driving_config"] for d in drivers]])
     np.testing.assert_allclose([d["kappa_J"] for d in drivers], kappa, rtol=1e-6)
     assert result.manifest["lp_rows"] < result.manifest["full_rows"] / 100
     (warning,) = result.warnings

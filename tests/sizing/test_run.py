@@ -44,8 +44,8 @@ def test_min_cost_result_table_and_reanalysis(puma, puma_q, tmp_path):
     # Joints neither at a bound nor driven by a shared partner bind at >= 1 configuration.
     motor = result.table["motor_torque_bound [N*m]"].to_numpy()
     np.testing.assert_allclose(motor[3:], motor[3], rtol=1e-6)
-    driver = 3 + int(np.argmax(result.binding_configs[3:]))
-    assert np.all(result.binding_configs[:3] >= 1) and result.binding_configs[driver] >= 1
+    driver = 3 + int(np.argmax(result.binding_config_count[3:]))
+    assert np.all(result.binding_config_count[:3] >= 1) and result.binding_config_count[driver] >= 1
     for key in ("objective", "solver", "status", "iterations", "solve_time_s", "objective_value"):
         assert key in result.manifest
     assert result.manifest["solver"].startswith("CLARABEL")
@@ -104,7 +104,7 @@ def test_paper_budget_spent_optimally(puma, puma_q):
     assert result.manifest["budget"] == pytest.approx(budget, rel=1e-12)
     assert np.sum(result.torque_bound - puma.torque_upper) == pytest.approx(budget, rel=1e-7)
     at_baseline = result.table["at_lower_bound"].to_numpy()
-    assert np.all(result.binding_configs[~at_baseline] >= 1)
+    assert np.all(result.binding_config_count[~at_baseline] >= 1)
     table = result.tables["comparison"].set_index("design")
     assert list(table.index) == ["base", "scaled", "optimal"]
     assert table.loc["optimal", "scale [-]"] == pytest.approx(result.scale, rel=VERIFY_TOLERANCE)

@@ -35,7 +35,7 @@ BOM_COLUMNS = (
     "torque_bound [N*m]",
     "required_torque [N*m]",
     "margin [-]",
-    "binding_config",
+    "driving_config",
     "max_joint_speed [rad/s]",
     "required_joint_speed [rad/s]",
     "mass [kg]",
@@ -72,7 +72,7 @@ def bill_of_materials(
             "torque_bound [N*m]": bound,
             "required_torque [N*m]": worst,
             "margin [-]": bound / worst - 1.0,
-            "binding_config": np.asarray(config_ids)[np.argmax(required, axis=0)],
+            "driving_config": np.asarray(config_ids)[np.argmax(required, axis=0)],
             "max_joint_speed [rad/s]": [p.speed_limit for p in chosen],
             "required_joint_speed [rad/s]": speeds,
             "mass [kg]": [p.mass for p in chosen],
@@ -110,7 +110,7 @@ def bom_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
             "torque_bound [N*m]",
             "required_torque [N*m]",
             "margin [-]",
-            "binding_config",
+            "driving_config",
             "mass [kg]",
         ]
     ].copy()

@@ -49,7 +49,7 @@ class Drivers:
         return [
             {
                 "joint": j + 1,
-                "binding_config": int(self.config[j]),
+                "driving_config": int(self.config[j]),
                 "kappa_J": float(self.kappa[j]),
                 "over_median": float(self.over_median[j]),
             }

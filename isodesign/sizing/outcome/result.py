@@ -71,7 +71,8 @@ class SizingResult:
         gear_ratio: (n,) gear ratios [-] (signs of the robot's).
         rotor_inertia: (n,) motor-side rotor inertias [kg*m^2].
         motor_mass: (n,) motor masses [kg] (NaN unless the NLP sized them).
-        binding_configs: (n,) configurations at which each joint's requirement is active.
+        binding_config_count: (n,) how many configurations bind each joint (its requirement
+            within ``binding_tolerance`` of the bound there).
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
         table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design and for
@@ -92,7 +93,7 @@ class SizingResult:
     gear_ratio: FloatArray
     rotor_inertia: FloatArray
     motor_mass: FloatArray
-    binding_configs: np.ndarray
+    binding_config_count: np.ndarray
     objective: float
     scale: float | None
     table: pd.DataFrame | None
@@ -156,7 +157,7 @@ class SizingResult:
             return cls(
                 status=solution.status,
                 robot=None,
-                binding_configs=np.zeros(n, int),
+                binding_config_count=np.zeros(n, int),
                 table=None,
                 manifest=manifest,
                 message=solution.message,
@@ -180,7 +181,7 @@ class SizingResult:
         return cls(
             status=status,
             robot=design,
-            binding_configs=binding,
+            binding_config_count=binding,
             table=_design_table(problem, solution, train, binding, verification, drivers),
             manifest=manifest,
             message=message,

@@ -1,8 +1,9 @@
 """``sizing.csv`` and its companions: the columns, the table of a design, the one writer.
 
-Per joint: the bound and motor, how many configurations bind it, caps and lower bounds, and the
-configuration with its largest requirement (``binding_config``, a study ``config_id``) with
-``kappa(J)`` there and that requirement over the joint's median.
+Per joint: the bound and motor, how many configurations bind it (``binding_config_count``:
+its requirement within ``binding_tolerance`` of the bound), caps and lower bounds, and the one
+configuration with its largest requirement, which drives the bound (``driving_config``, a study
+``config_id``), with ``kappa(J)`` there and that requirement over the joint's median.
 
 ``sizing.csv`` has one row per joint of the sized design. A sizing that found no design
 writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
@@ -28,7 +29,7 @@ SIZING_COLUMNS = (
     "motor_torque_bound [N*m]",
     "gear_ratio [-]",
     "rotor_inertia [kg*m^2]",
-    "binding_configs",
+    "binding_config_count",
     "cost",
     "motor_mass [kg]",
     "cap [N*m]",
@@ -40,9 +41,9 @@ SIZING_COLUMNS = (
     "nominal_torque_bound [N*m]",
     "added_torque [N*m]",
     "worst_margin [-]",
-    "binding_config",
-    "kappa_J_at_binding [-]",
-    "binding_over_median [-]",
+    "driving_config",
+    "kappa_J_at_driving [-]",
+    "driving_over_median [-]",
 )
 """The columns of ``sizing.csv``, in order."""
 SIZING_FILE = "sizing.csv"
@@ -78,7 +79,7 @@ def design_table(
         "motor_torque_bound [N*m]": bound / np.abs(gear),
         "gear_ratio [-]": gear,
         "rotor_inertia [kg*m^2]": rotors,
-        "binding_configs": binding,
+        "binding_config_count": binding,
         "cost": cost,
         "motor_mass [kg]": masses,
         "cap [N*m]": np.where(np.isfinite(caps), caps, np.nan),
@@ -91,9 +92,9 @@ def design_table(
         "nominal_torque_bound [N*m]": nominal,
         "added_torque [N*m]": bound - nominal,
         "worst_margin [-]": np.min(margin, axis=0),
-        "binding_config": drivers.config,
-        "kappa_J_at_binding [-]": drivers.kappa,
-        "binding_over_median [-]": drivers.over_median,
+        "driving_config": drivers.config,
+        "kappa_J_at_driving [-]": drivers.kappa,
+        "driving_over_median [-]": drivers.over_median,
     }
     assert tuple(columns) == SIZING_COLUMNS
     return pd.DataFrame(columns)

@@ -14,7 +14,7 @@ SIZED_HEADER = (
     "joint",
     "bound [N*m]",
     "change",
-    "binding config",
+    "driving config",
     "kappa(J) there",
     "x median",
     "at cap",
@@ -40,7 +40,7 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
     table = getattr(result, "table", None)
     if "bom" in getattr(result, "tables", {}):
         return []
-    needed = {"torque_bound [N*m]", "nominal_torque_bound [N*m]", "at_cap", "binding_config"}
+    needed = {"torque_bound [N*m]", "nominal_torque_bound [N*m]", "at_cap", "driving_config"}
     if getattr(result, "robot", None) is None or table is None or not needed <= set(table):
         return []
     rows = []
@@ -55,9 +55,9 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
                 str(int(row["joint"])),
                 f"{_number(before)} -> {_number(after)}",
                 _change(before, after),
-                str(int(row["binding_config"])),
-                _number(float(row.get("kappa_J_at_binding [-]", np.nan))),
-                _number(float(row.get("binding_over_median [-]", np.nan))),
+                str(int(row["driving_config"])),
+                _number(float(row.get("kappa_J_at_driving [-]", np.nan))),
+                _number(float(row.get("driving_over_median [-]", np.nan))),
                 at_cap,
             )
         )
