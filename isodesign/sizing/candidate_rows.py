@@ -75,15 +75,15 @@ def envelope_rows(coefficients: RequirementCoefficients, levels: RequirementLeve
     intercept, slope = lines(coefficients, levels)
     count, n = coefficients.count, coefficients.dof
     chosen = []
-    for joint in range(n):
-        c = intercept[:, :, joint].reshape(-1)
-        d = slope[:, :, joint].reshape(-1)
+    for j in range(n):
+        c = intercept[:, :, j].reshape(-1)
+        d = slope[:, :, j].reshape(-1)
         order = np.lexsort((-c, -d))  # slope descending, then intercept descending
         best_before = np.maximum.accumulate(c[order])
         keep = np.ones(order.size, dtype=bool)
         keep[1:] = c[order][1:] > best_before[:-1]
         flat = order[keep]
-        chosen.append((flat % count, np.full(flat.size, joint), flat // count))
+        chosen.append((flat % count, np.full(flat.size, j), flat // count))
     if not chosen or count == 0:
         return RowSet.empty()
     config, joint, face = (
@@ -123,7 +123,7 @@ def violated_rows(
     return RowSet(config[joints], joints.astype(np.int64), face[joints])
 
 
-def row_terms(coefficients: RequirementCoefficients, rows: RowSet) -> dict[str, FloatArray]:
+def row_terms(coefficients: RequirementCoefficients, rows: RowSet) -> dict[str, np.ndarray]:
     """Per row: its joint and the constant coefficients of its requirement (gravity with the
     face's sign, linear, angular, the face's velocity extreme)."""
     upper = rows.face == UPPER
@@ -140,7 +140,7 @@ def row_terms(coefficients: RequirementCoefficients, rows: RowSet) -> dict[str, 
 
 
 def row_units(
-    terms: dict[str, FloatArray], levels: RequirementLevels, floors: FloatArray
+    terms: dict[str, np.ndarray], levels: RequirementLevels, floors: FloatArray
 ) -> FloatArray:
     """Per joint, its largest row requirement [N*m] (at least ``floors``): rows divided by it
     have O(1) coefficients however many decades the requirements span."""

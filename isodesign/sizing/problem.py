@@ -101,7 +101,9 @@ class SizingProblem:
             robot=robot,
             q=configurations,
             levels=requirement_levels(spec),
-            weights=spec.velocity_weights if spec.velocity_weights is not None else weights,
+            weights=weights
+            if spec.velocity_weights is None
+            else np.asarray(spec.velocity_weights, dtype=float),
             cost=joint_values(spec.cost, n, 1.0),
             caps=joint_values(spec.caps, n, np.inf),
             lower_bounds=joint_values(spec.lower_bounds, n, 0.0),

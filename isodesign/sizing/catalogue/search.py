@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -90,7 +91,7 @@ def select(
     least = [float(c.objective[0]) if c.parts.size else math.inf for c in candidates]
     # rest[j]: the least objective joints 0..j-1 can add
     rest = np.concatenate([[0.0], np.cumsum(least)])
-    best: dict[str, object] = {"objective": math.inf, "choice": None}
+    best: dict[str, Any] = {"objective": math.inf, "choice": None}
     seen: dict[tuple[int, tuple[float, ...]], float] = {}
     stats = {"nodes": 0, "checks": 0}
     dead: list[tuple[int, tuple[float, ...]]] = []

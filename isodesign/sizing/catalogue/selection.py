@@ -88,7 +88,7 @@ def candidates(
     for j in range(n - 1, -1, -1):
         keep = allowed[j][speed[allowed[j]] >= speeds[j]]
         keep = keep[np.lexsort((keep, objective[keep]))]
-        beyond = [result[k] for k in range(j + 1, n)]
+        beyond = [c for c in result[j + 1 :] if c is not None]
         if carries_masses:
             low = np.array([np.min(c.mass) if c.parts.size else 0.0 for c in beyond])
             high = np.array([np.max(c.mass) if c.parts.size else 0.0 for c in beyond])

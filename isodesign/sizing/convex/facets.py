@@ -45,6 +45,7 @@ class FacetSizing(LinearSizing):
         c = self.regular
         size = np.abs(c.gravity) + levels.a * c.linear + levels.b * c.angular
         size = size + levels.e2 * np.maximum(c.velocity_upper, c.velocity_lower)
+        assert c.coupling is not None
         share = np.max(size[:, :, None] * np.abs(c.coupling), axis=(0, 1), initial=0.0)
         unit = np.maximum(share, self._floors())
         top = float(np.max(unit, initial=0.0))
@@ -53,6 +54,7 @@ class FacetSizing(LinearSizing):
     def _facet_rows(self, x: cp.Variable, u: FloatArray, a, b, e2) -> list[cp.Constraint]:
         """Both faces of every (configuration, face) pair, each over its offered torque's size."""
         c = self.regular
+        assert c.coupling is not None
         offered = np.abs(c.coupling).reshape(-1, self.n) * u
         scale = offered.sum(axis=1)
         lhs = (offered / scale[:, None]) @ x
@@ -122,6 +124,7 @@ class FacetSizing(LinearSizing):
         solution = self._solution(problem, cp.multiply(u, x), levels)
         if not solution.found:
             return solution
+        assert t.value is not None
         scale = float(t.value)
         return SizingSolution(
             **{

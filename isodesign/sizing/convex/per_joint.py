@@ -113,7 +113,11 @@ class ConvexSizing(LinearSizing):
         top = max(levels.a, levels.b, levels.e2)
         if top <= 0:
             return
-        direction = tuple(round(v / top, 12) for v in (levels.a, levels.b, levels.e2))
+        direction = (
+            round(levels.a / top, 12),
+            round(levels.b / top, 12),
+            round(levels.e2 / top, 12),
+        )
         if direction not in self._directions:
             self._directions.add(direction)
             self.rows = self.rows.union(envelope_rows(self.regular, levels))
@@ -173,7 +177,7 @@ class ConvexSizing(LinearSizing):
         None, and the attempts made (rows, Clarabel's status, iterations).
         """
         self._add_envelope(levels)
-        attempts: list[dict[str, object]] = []
+        attempts: list[dict[str, Any]] = []
         for _ in range(MAX_ROUNDS):
             problem, tau, scale = prepare()
             wall, error = clarabel.timed_solve(problem)
@@ -196,7 +200,7 @@ class ConvexSizing(LinearSizing):
         attempts[-1]["clarabel_status"] += f"; rows still violated after {MAX_ROUNDS} rounds"
         return None, attempts
 
-    def _details(self, attempts: list[dict[str, object]], **more: object) -> dict[str, object]:
+    def _details(self, attempts: list[dict[str, Any]], **more: object) -> dict[str, object]:
         return {
             "lp_rows": len(self.rows),
             "full_rows": self.full_rows,
@@ -271,6 +275,7 @@ class ConvexSizing(LinearSizing):
         if singular is not None:
             return singular
         baseline = self.baseline
+        assert baseline is not None
 
         def spent(bound: FloatArray) -> float:
             return float(weights @ (bound - baseline))

@@ -20,6 +20,8 @@ motor may remove at most :data:`MAX_MOTOR_SHARE` of the link's recorded mass.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -56,21 +58,19 @@ class MotorFamily(BaseModel):
     mass_coefficient: float = Field(default=MASS_COEFFICIENT, ge=0.0)
     motors_in_links: bool = True
 
-    def rotor_inertia(
-        self, torque: FloatArray, nominal_torque: FloatArray, nominal_inertia: FloatArray
-    ):
+    def rotor_inertia(self, torque: Any, nominal_torque: Any, nominal_inertia: Any) -> Any:
         """Rotor inertia [kg*m^2] at motor-side rated ``torque`` [N*m] (numpy or CasADi)."""
         if not self.scaling:
             return nominal_inertia + 0 * torque
         return nominal_inertia * (torque / nominal_torque) ** self.inertia_exponent
 
-    def mass(self, torque: FloatArray, nominal_torque: FloatArray):
+    def mass(self, torque: Any, nominal_torque: Any) -> Any:
         """Motor mass [kg] at motor-side rated ``torque`` [N*m] (numpy or CasADi)."""
         if not self.scaling:
             return self.mass_coefficient * nominal_torque**self.mass_exponent + 0 * torque
         return self.mass_coefficient * torque**self.mass_exponent
 
-    def added_mass(self, torque: FloatArray, nominal_torque: FloatArray):
+    def added_mass(self, torque: Any, nominal_torque: Any) -> Any:
         """Mass [kg] the motor adds to the link that carries it: ``M(T) - M(T_0)`` when the
         link data include the present motor (``motors_in_links``), else ``M(T)``."""
         if not self.motors_in_links:

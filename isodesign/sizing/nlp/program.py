@@ -39,6 +39,7 @@ may need far smaller gear ratios than the robot's, or be unreachable.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -219,7 +220,7 @@ class NlpSizing:
     # ----- one NLP over the active set -----------------------------------------------------
     def _solve(
         self, rows: _Rows, x0: FloatArray, *, phase1: bool = False
-    ) -> tuple[FloatArray, dict[str, object]]:
+    ) -> tuple[FloatArray, dict[str, Any]]:
         """One IPOPT solve over the active set ``rows`` from ``x0``.
 
         IPOPT works on ``y = log x``: motor torques may span ``1e-3 .. 1e3`` of the robot's and
@@ -341,14 +342,14 @@ class NlpSizing:
 
     def _ipopt(
         self,
-        problem: dict[str, object],
+        problem: dict[str, Any],
         start: FloatArray,
         bounds: tuple[FloatArray, FloatArray],
         row_bounds: tuple[FloatArray, FloatArray],
-    ) -> tuple[FloatArray, dict[str, object]]:
+    ) -> tuple[FloatArray, dict[str, Any]]:
         """IPOPT on ``problem`` from ``start``: the variables found and IPOPT's stats (with the
         solve's wall time)."""
-        options = {
+        options: dict[str, Any] = {
             "ipopt.print_level": 0,
             "print_time": False,
             "ipopt.sb": "yes",
@@ -398,14 +399,15 @@ class NlpSizing:
 
     def _outer(
         self, x: FloatArray, *, phase1: bool
-    ) -> tuple[str, FloatArray, float, dict[str, object], list[dict[str, object]]]:
+    ) -> tuple[str, FloatArray, float, dict[str, Any], list[dict[str, Any]]]:
         """Outer rounds (cuts and active set) of the sizing NLP, or of its feasibility problem.
 
         Returns (status, x, largest exact relative violation, last IPOPT stats, per-round log).
         """
         rows = _Rows()
-        log: list[dict[str, object]] = []
-        status, violation_max, stats = "solver_error", np.inf, {}
+        log: list[dict[str, Any]] = []
+        status, violation_max = "solver_error", np.inf
+        stats: dict[str, Any] = {}
         for _ in range(self.spec.nlp.max_rounds):
             violation, upper, lower = self.exact(x)
             self._grow(rows, violation, upper, lower)
@@ -441,7 +443,7 @@ class NlpSizing:
             status = "optimal_inaccurate"
         return status, x, violation_max, stats, log
 
-    def solve(self, warm: FloatArray) -> tuple[str, FloatArray, dict[str, object]]:
+    def solve(self, warm: FloatArray) -> tuple[str, FloatArray, dict[str, Any]]:
         """Sizing from the warm start ``warm`` (variables ``[m/m0, |G|/|G0|]``).
 
         1. The warm start is made feasible if raising torques at fixed gears can do so

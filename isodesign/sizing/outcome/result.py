@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
-from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.outcome.comparison import compare_designs
@@ -121,7 +122,7 @@ class SizingResult:
         tables: dict[str, pd.DataFrame] | None = None,
         motors: MotorChoice | None = None,
         reference_levels: RequirementLevels | None = None,
-        known: tuple[OperationalTerms, RequirementCoefficients] | None = None,
+        known: tuple[Faces, RequirementCoefficients] | None = None,
     ) -> SizingResult:
         """Re-verify ``solution`` by re-analysis, count binding configurations, build tables.
 
@@ -143,7 +144,7 @@ class SizingResult:
         solution = _with_singular_joint(problem, solution)
         manifest = _solution_manifest(manifest, solution)
         tables = {} if tables is None else dict(tables)
-        common = {
+        common: dict[str, Any] = {
             "torque_bound": solution.torque_bound,
             "gear_ratio": gear,
             "rotor_inertia": rotors,
@@ -249,7 +250,7 @@ def _sized_and_verified(
     problem: SizingProblem,
     solution: SizingSolution,
     motors: MotorChoice,
-    known: tuple[OperationalTerms, RequirementCoefficients] | None,
+    known: tuple[Faces, RequirementCoefficients] | None,
 ) -> tuple[RobotDescription, Verification]:
     """The sized robot and its re-analysis (reusing ``known`` when the inertias are the
     robot's own)."""

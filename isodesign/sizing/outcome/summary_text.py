@@ -43,7 +43,7 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
     needed = {"torque_bound [N*m]", "nominal_torque_bound [N*m]", "at_cap", "driving_config"}
     if getattr(result, "robot", None) is None or table is None or not needed <= set(table):
         return []
-    rows = []
+    rows: list[tuple[str, ...]] = []
     for _, row in table.iterrows():
         before, after = float(row["nominal_torque_bound [N*m]"]), float(row["torque_bound [N*m]"])
         cap = row.get("cap [N*m]", np.nan)

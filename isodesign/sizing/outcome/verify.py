@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
-from isodesign.dynamics.terms import OperationalTerms
 from isodesign.sizing.coefficients import (
     RequirementCoefficients,
     RequirementLevels,
@@ -89,7 +89,7 @@ def verify_design(
     *,
     weights: FloatArray | None = None,
     tolerance: float = VERIFY_TOLERANCE,
-    known: tuple[OperationalTerms, RequirementCoefficients] | None = None,
+    known: tuple[Faces, RequirementCoefficients] | None = None,
 ) -> Verification:
     """Re-analyse ``robot`` (the sized design) at ``q`` against ``levels``.
 
