@@ -11,7 +11,7 @@ from catalogue_support import HEADER, write_catalogue
 from isodesign.errors import ConfigError
 from isodesign.sizing.catalogue.parts import load_actuators, load_motors_and_gearheads
 
-SHIPPED = Path(__file__).resolve().parents[2] / "configs" / "catalogues"
+SHIPPED = Path(__file__).resolve().parents[3] / "configs" / "catalogues"
 GOOD = ["A-100", "V", 70.0, 3.14, 100.0, 4.7e-5, 0.87, 10.0, "datasheet A"]
 MOTORS = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
           "rotor_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip

@@ -243,7 +243,7 @@ def test_selection_equals_enumeration_on_the_ur5(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the notice that the URDF arm states no drives
         robot = load_robot(
-            Path(__file__).resolve().parents[2] / "studies" / "examples" / "robots" / "ur5.yaml"
+            Path(__file__).resolve().parents[3] / "studies" / "examples" / "robots" / "ur5.yaml"
         )
     q = well_conditioned(robot, 10, seed=31)
     levels = requirement_levels(catalogue_spec("unused.csv"))
