@@ -3,7 +3,7 @@
 # The paper does not state its configurations. These two were found by searching the AKB model
 # (a 235k-point grid over q2, q3, q5, then refined) for the paper's reported condition numbers and
 # limiting-actuator story; q1 and q6 change nothing (gravity is along joint 1, the tool lies on
-# joint 6's axis). The README compares every reported number with isodesign's.
+# joint 6's axis). docs/paper-reproduction.md compares every reported number with isodesign's.
 #   config_id 0, well conditioned:   q = [0, 33, -24, 0, 87, 0] deg   (figures 10, 11, 13)
 #   config_id 1, poorly conditioned: q = [0, 33, 90, 0, 5.43, 0] deg  (figure 12, near the wrist
 #                                    singularity q5 = 0)

@@ -112,6 +112,15 @@ class Command:
     exit_code: int
 
 
+def _expanded(words: list[str]) -> tuple[str, ...]:
+    """Words with a ``*`` expanded against the repository root, as the shell would there."""
+    out: list[str] = []
+    for word in words:
+        matches = sorted(str(p.relative_to(REPO)) for p in REPO.glob(word)) if "*" in word else []
+        out += matches or [word]
+    return tuple(out)
+
+
 def commands(block: Block) -> list[Command]:
     """The ``isodesign`` commands of a ```bash block (setup and test commands left out)."""
     found = []
@@ -121,7 +130,7 @@ def commands(block: Block) -> list[Command]:
             continue
         expected = re.search(r"\bexit (\d)\b", comment)
         for part in re.split(r"&&|;", code):
-            words = tuple(shlex.split(part))
+            words = _expanded(shlex.split(part))
             if not words or any(words[: len(s)] == s for s in SKIPPED_COMMANDS):
                 continue
             assert words[0] == "isodesign", (

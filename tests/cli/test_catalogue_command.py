@@ -179,10 +179,10 @@ def test_selection_prints_the_bom(tmp_path, capsys):
     assert (tmp_path / "o" / "bom.csv").is_file()
 
 
-def test_the_readme_shows_what_the_shipped_example_prints(tmp_path, capsys):
-    """The README's catalogue example is the run's output (timing and folder aside), and the
+def test_the_document_shows_what_the_shipped_example_prints(tmp_path, capsys):
+    """The catalogue document's example is the run's output (timing and folder aside), and the
     robot file's missing drives are not noted: the selection supplies them."""
-    readme = (REPO / "README.md").read_text()
+    readme = (REPO / "docs" / "catalogue-selection.md").read_text()
     command = "$ isodesign run studies/examples/ur5_catalogue_drives.yaml\n"
     shown = readme[readme.index(command) + len(command) :].split("```")[0].splitlines()
     example = REPO / "studies" / "examples" / "ur5_catalogue_drives.yaml"
@@ -191,7 +191,7 @@ def test_the_readme_shows_what_the_shipped_example_prints(tmp_path, capsys):
     assert err == ""
 
     def timing_and_folder_aside(lines: list[str]) -> list[str]:
-        head = re.sub(r"(chunks?), [\d.]+ s -> .*", r"\1, T s -> OUT", lines[0])
+        head = re.sub(r"(chunks?), (?:[\d.]+|…) s -> .*", r"\1, T s -> OUT", lines[0])
         return [head, *(line.rstrip() for line in lines[1:])]
 
     assert timing_and_folder_aside(out.splitlines()) == timing_and_folder_aside(shown)
