@@ -11,7 +11,7 @@ The rules, stated once for tests/test_readme.py and tests/test_docs.py:
   cannot hold a command nobody checks. A command must exit 0 unless its comment says
   ``# exit N``.
 - A ```text block is the output of the last ``isodesign`` command of the ```bash block before
-  it (one must come before it). A ```console block is a transcript: ``$ isodesign ...`` lines,
+  it (a ```bash or ```python block must come before it; prose between them is allowed). A ```console block is a transcript: ``$ isodesign ...`` lines,
   each followed by its output. Output lines are matched in order against the real output,
   ``...``/``…`` lines standing for lines left out: a shown line matches a real line when its
   words appear in it and its numbers appear in it in order, each equal to the real figure as
@@ -24,7 +24,8 @@ The rules, stated once for tests/test_readme.py and tests/test_docs.py:
   ``isodesign`` steps must name real commands and options). Validation is ``isodesign
   validate`` of the block written to a scratch file, its relative paths made absolute against
   the repository (``studies/`` for a study's robot, as a study there would read it).
-- A ```python block is executed from the repository root.
+- A ```python block is executed from the repository root; a ```text block after it is what it
+  prints, compared as above.
 - ``<!-- test: slow -->`` on the line before a block marks it slow (``-m slow``).
 """
 
@@ -346,7 +347,7 @@ def check_yaml(block: Block, scratch: Path) -> None:
 
 
 def outputs_after(blocks: list[Block], block: Block) -> list[Block]:
-    """The ```text blocks right after a ```bash block."""
+    """The ```text blocks right after a ```bash or ```python block."""
     after = blocks[blocks.index(block) + 1 :]
     shown = []
     for other in after:
@@ -373,18 +374,24 @@ def check_console(block: Block, scratch: Path) -> None:
         assert_shows(shown, run(command, scratch / f"c{i}"), f"{block.id}: {command.words}")
 
 
-def check_python(block: Block, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Execute a ```python block from the repository root."""
+def check_python(blocks: list[Block], block: Block, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Execute a ```python block from the repository root; a ```text block after it is what it
+    prints."""
     monkeypatch.chdir(REPO)
-    exec(compile(block.text, block.id, "exec"), {"__name__": "__readme__"})
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        exec(compile(block.text, block.id, "exec"), {"__name__": "__example__"})
+    for shown in outputs_after(blocks, block):
+        assert_shows(shown.text, printed.getvalue(), shown.id)
 
 
 def check_text_placement(blocks: list[Block]) -> None:
-    """Every ```text block is the output of a ```bash block (so none goes unchecked)."""
+    """Every ```text block is the output of a ```bash or ```python block (so none goes
+    unchecked)."""
     for before, block in zip([None, *blocks], blocks, strict=False):
         if block.language == "text":
-            assert before is not None and before.language in {"bash", "text"}, (
-                f"{block.id}: an output block that follows no ```bash block"
+            assert before is not None and before.language in {"bash", "python", "text"}, (
+                f"{block.id}: an output block that follows no ```bash or ```python block"
             )
 
 

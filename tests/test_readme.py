@@ -47,8 +47,8 @@ def test_yaml_block_is_valid(block, tmp_path):
 
 
 @pytest.mark.parametrize("block", of("python"))
-def test_python_block_runs(block, monkeypatch):
-    check_python(block, monkeypatch)
+def test_python_block_runs_and_prints_what_follows_it(block, monkeypatch):
+    check_python(BLOCKS, block, monkeypatch)
 
 
 def test_every_block_is_checked():
