@@ -143,7 +143,7 @@ def commands(block: Block) -> list[Command]:
 
 
 def run(command: Command, scratch: Path) -> str:
-    """Run one command from the repository root; its stdout and stderr together."""
+    """Run one command from the repository root; its stdout and stderr as one stream."""
     args = list(command.words[1:])
     if args[:1] == ["run"]:
         if "--out" in args:
@@ -153,16 +153,17 @@ def run(command: Command, scratch: Path) -> str:
         args += ["--out", str(scratch / f"out{len(list(scratch.iterdir()))}")]
     if args[:1] == ["validate"] or args[-1:] == ["--help"]:
         return _in_process(command, args)
-    env = {**os.environ, "MPLBACKEND": "Agg", "COLUMNS": "200"}
+    env = {**os.environ, "MPLBACKEND": "Agg", "COLUMNS": "200", "PYTHONUNBUFFERED": "1"}
     done = subprocess.run(
         [sys.executable, "-m", "isodesign", *args],
         cwd=REPO,
-        capture_output=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
         text=True,
         env=env,
         timeout=300,
     )
-    output = done.stdout + done.stderr
+    output = done.stdout
     assert done.returncode == command.exit_code, (
         f"`{shlex.join(command.words)}` exited {done.returncode}, the example expects "
         f"{command.exit_code}:\n{output}"
@@ -175,10 +176,10 @@ def _in_process(command: Command, args: list[str]) -> str:
     a fresh interpreter per call would only repeat the imports)."""
     from isodesign.cli.app import main
 
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    both = io.StringIO()  # one stream, as a terminal interleaves them
+    with contextlib.redirect_stdout(both), contextlib.redirect_stderr(both):
         code = main(args)
-    output = out.getvalue() + err.getvalue()
+    output = both.getvalue()
     assert code == command.exit_code, (
         f"`{shlex.join(command.words)}` exited {code}, the example expects "
         f"{command.exit_code}:\n{output}"
