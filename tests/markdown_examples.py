@@ -386,6 +386,23 @@ def check_python(blocks: list[Block], block: Block, monkeypatch: pytest.MonkeyPa
         assert_shows(shown.text, printed.getvalue(), shown.id)
 
 
+RUNNABLE = ("bash", "console", "yaml", "python")
+
+
+def check_block(
+    blocks: list[Block], block: Block, scratch: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Check one runnable block by its language (``blocks``: all of its file, in order)."""
+    if block.language == "bash":
+        check_bash(blocks, block, scratch)
+    elif block.language == "console":
+        check_console(block, scratch)
+    elif block.language == "yaml":
+        check_yaml(block, scratch)
+    else:
+        check_python(blocks, block, monkeypatch)
+
+
 def check_text_placement(blocks: list[Block]) -> None:
     """Every ```text block is the output of a ```bash or ```python block (so none goes
     unchecked)."""

@@ -13,12 +13,10 @@ import re
 import pytest
 from markdown_examples import (
     REPO,
-    check_bash,
-    check_console,
+    RUNNABLE,
+    check_block,
     check_languages,
-    check_python,
     check_text_placement,
-    check_yaml,
     code_blocks,
     parametrised,
 )
@@ -27,28 +25,12 @@ README = REPO / "README.md"
 BLOCKS = code_blocks(README)
 
 
-def of(language: str) -> list:
-    return parametrised([block for block in BLOCKS if block.language == language])
-
-
-@pytest.mark.parametrize("block", of("bash"))
-def test_bash_block_runs_and_prints_what_follows_it(block, tmp_path):
-    check_bash(BLOCKS, block, tmp_path)
-
-
-@pytest.mark.parametrize("block", of("console"))
-def test_console_transcript_is_what_the_commands_print(block, tmp_path):
-    check_console(block, tmp_path)
-
-
-@pytest.mark.parametrize("block", of("yaml"))
-def test_yaml_block_is_valid(block, tmp_path):
-    check_yaml(block, tmp_path)
-
-
-@pytest.mark.parametrize("block", of("python"))
-def test_python_block_runs_and_prints_what_follows_it(block, monkeypatch):
-    check_python(BLOCKS, block, monkeypatch)
+@pytest.mark.parametrize(
+    "block", parametrised([block for block in BLOCKS if block.language in RUNNABLE])
+)
+def test_example_runs_and_shows_what_it_prints(block, tmp_path, monkeypatch):
+    """Commands print what follows them, yaml is valid as what it is, Python runs."""
+    check_block(BLOCKS, block, tmp_path, monkeypatch)
 
 
 def test_every_block_is_checked():
