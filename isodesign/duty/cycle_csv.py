@@ -59,12 +59,13 @@ def _joint_columns(path: Path, header: list[str], robot: RobotDescription) -> di
     for kind, joints in found.items():
         if kind != "q" and not joints:
             continue
-        if joints and max(joints) != robot.dof:
+        last = max(joints, default=0)
+        if last > robot.dof or (kind == "q" and last < robot.dof):
             raise ConfigError(
-                f"{kind}1..{kind}{max(joints)} give {max(joints)} joints, robot "
+                f"columns {kind}1..{kind}{last} give {last} joints, robot "
                 f"{robot.name!r} has {robot.dof}",
                 file=path,
-                key=f"{kind}{max(joints)}",
+                key=f"{kind}{last}" if last else kind,
             )
         for joint, sliding in enumerate(robot.prismatic, start=1):
             expected = joint_column(kind, joint, bool(sliding))

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.arrays import FloatArray
+from isodesign.duty.trajectory import cycle_integral
 from isodesign.errors import ConfigError
 
 
@@ -88,10 +89,10 @@ def electrical_statistics(
 ) -> ElectricalStatistics:
     """The statistics of ``currents`` over the cycle sampled at ``t`` with trapezoidal ``weights``."""
     worst = int(np.argmax(np.abs(currents.voltage)))
-    mean_loss = float(weights @ currents.copper_loss / weights.sum())
+    mean_loss = float(cycle_integral(weights, currents.copper_loss) / weights.sum())
     return ElectricalStatistics(
         peak_current=float(np.max(np.abs(currents.current))),
-        rms_current=float(np.sqrt(weights @ currents.current**2 / weights.sum())),
+        rms_current=float(np.sqrt(cycle_integral(weights, currents.current**2) / weights.sum())),
         mean_copper_loss=mean_loss,
         voltage_margin=float(electrical.bus_voltage - abs(currents.voltage[worst])),
         voltage_margin_time=float(t[worst]),

@@ -27,6 +27,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.duty.torques import CycleTorques
+from isodesign.duty.trajectory import cycle_integral
 from isodesign.errors import ConfigError
 
 
@@ -74,7 +75,7 @@ class CycleStatistics:
 
 def weighted_rms(values: FloatArray, weights: FloatArray) -> FloatArray:
     """Root-mean-square over the cycle of each column of ``values`` (N, n) [same unit]."""
-    return np.sqrt(weights @ np.square(values) / weights.sum())
+    return np.sqrt(cycle_integral(weights, np.square(values)) / weights.sum())
 
 
 def cubic_mean_torque(torque: FloatArray, speed: FloatArray, weights: FloatArray) -> FloatArray:
@@ -83,7 +84,7 @@ def cubic_mean_torque(torque: FloatArray, speed: FloatArray, weights: FloatArray
     speed_weights = np.abs(speed) * weights[:, None]
     moved = speed_weights.sum(axis=0)
     by_speed = np.sum(cubes * speed_weights, axis=0) / np.where(moved > 0, moved, 1.0)
-    by_time = weights @ cubes / weights.sum()
+    by_time = cycle_integral(weights, cubes) / weights.sum()
     return np.cbrt(np.where(moved > 0, by_speed, by_time))
 
 
@@ -107,9 +108,9 @@ def cycle_statistics(
     peak_index = np.argmax(np.abs(tau), axis=0)
     rms = weighted_rms(tau, weights)
     cubic = cubic_mean_torque(tau, speed, weights)
-    positive = weights @ np.maximum(power, 0.0)
-    regenerated = weights @ np.maximum(-power, 0.0)
-    mean_speed = weights @ np.abs(speed) / weights.sum()
+    positive = cycle_integral(weights, np.maximum(power, 0.0))
+    regenerated = cycle_integral(weights, np.maximum(-power, 0.0))
+    mean_speed = cycle_integral(weights, np.abs(speed)) / weights.sum()
     joints = tuple(
         JointCycleStatistics(
             joint=names[j],

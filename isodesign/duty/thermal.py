@@ -23,13 +23,14 @@ Temperatures are in degrees Celsius (differences in K).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import accumulate
 
 import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
 
+BLOCK_SPAN = 20.0
+"""Time constants per block of the unrolled recursion (``e^20``: far from overflow)."""
 SERIES_BELOW = 1e-3
 """Below this ``h / tau`` the weight ``b`` is summed from its series (no cancellation)."""
 
@@ -88,22 +89,36 @@ class ThermalResponse:
         return float(np.max(self.temperature))
 
 
-def _step_weights(steps: FloatArray, tau: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``e^{-h/tau}``, ``a`` and ``b`` of the module docstring for each step ``h``."""
+def _step_weights(steps: FloatArray, tau: float) -> tuple[FloatArray, FloatArray]:
+    """``a`` and ``b`` of the module docstring for each step ``h``."""
     x = steps / tau
-    decay = np.exp(-x)
     a = -np.expm1(-x)
     series = x / 2 - x**2 / 6 + x**3 / 24 - x**4 / 120
     b = np.where(x < SERIES_BELOW, series, 1.0 - a / np.where(x > 0, x, 1.0))
-    return decay, a, b
+    return a, b
 
 
 def _rise_from_zero(t: FloatArray, power: FloatArray, thermal: WindingThermal) -> FloatArray:
-    """(N,) rise over one pass of the samples starting from ``theta = 0`` [K]."""
-    decay, a, b = _step_weights(np.diff(t), thermal.time_constant)
+    """(N,) rise over one pass of the samples starting from ``theta = 0`` [K].
+
+    The recursion ``theta_{k+1} = e^{-h_k/tau} theta_k + u_k`` is unrolled over blocks of at most
+    :data:`BLOCK_SPAN` time constants, ``theta_k = e^{-r_k/tau} (theta_0 + sum_{j<k} u_j
+    e^{r_{j+1}/tau})`` with ``r`` the time since the block's start, so that it runs as NumPy
+    cumulative sums without overflow (the terms are >= 0: no cancellation)."""
+    tau = thermal.time_constant
+    a, b = _step_weights(np.diff(t), tau)
     inputs = thermal.thermal_resistance * (power[:-1] * (a - b) + power[1:] * b)
-    steps = zip(decay.tolist(), inputs.tolist(), strict=True)
-    return np.array(list(accumulate(steps, lambda rise, s: s[0] * rise + s[1], initial=0.0)))
+    elapsed = t - t[0]
+    rise = np.zeros(t.size)
+    first = 0
+    while first < t.size - 1:
+        last = int(np.searchsorted(elapsed, elapsed[first] + BLOCK_SPAN * tau, side="right")) - 1
+        last = max(last, first + 1)
+        since = (elapsed[first + 1 : last + 1] - elapsed[first]) / tau
+        grown = np.cumsum(inputs[first:last] * np.exp(since))
+        rise[first + 1 : last + 1] = np.exp(-since) * (rise[first] + grown)
+        first = last
+    return rise
 
 
 def _check(t: FloatArray, power: FloatArray) -> tuple[FloatArray, FloatArray]:

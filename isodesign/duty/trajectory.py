@@ -8,6 +8,7 @@ closing interval is ``[t_{N-2}, t_{N-1}]`` and no sample is counted twice across
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,7 +83,7 @@ class Trajectory:
         """T = t_{N-1} - t_0 [s], the duration of one repetition."""
         return float(self.t[-1] - self.t[0])
 
-    @property
+    @functools.cached_property
     def weights(self) -> FloatArray:
         """(N,) trapezoidal quadrature weights [s] of :func:`cycle_weights`."""
         return cycle_weights(self.t)
@@ -96,3 +97,12 @@ def cycle_weights(t: FloatArray) -> FloatArray:
     weights[:-1] += 0.5 * steps
     weights[1:] += 0.5 * steps
     return weights
+
+
+def cycle_integral(weights: FloatArray, values: FloatArray) -> FloatArray:
+    """``sum_k w_k values_k`` over the samples (axis 0) of (N,) or (N, n) ``values``: the integral
+    over the cycle (an element-wise sum: a BLAS product threads, which costs more than it saves
+    on a shared machine)."""
+    values = np.asarray(values)
+    column = weights if values.ndim == 1 else weights[:, None]
+    return np.sum(column * values, axis=0)

@@ -16,7 +16,7 @@ from duty_support import (
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from isodesign.duty.statistics import cycle_statistics, cubic_mean_torque
+from isodesign.duty.statistics import cubic_mean_torque, cycle_statistics
 from isodesign.duty.torques import cycle_torques
 from isodesign.duty.trajectory import Trajectory, cycle_weights
 from isodesign.errors import ConfigError

@@ -125,7 +125,7 @@ def test_friction_is_added_to_the_rigid_body_torque() -> None:
 def test_a_cycle_of_the_wrong_joint_count_is_refused() -> None:
     q, qd, qdd = random_motion(5, 4, SEED)
     trajectory = Trajectory("short", np.arange(4.0), q, qd, qdd, None)
-    with pytest.raises(ConfigError, match="5 joints.*has 6"):
+    with pytest.raises(ConfigError, match=r"5 joints.*has 6"):
         cycle_torques(puma(), trajectory)
 
 
