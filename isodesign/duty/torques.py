@@ -275,5 +275,7 @@ def cycle_torques(
     rigid = inverse_dynamics(robot).evaluate(
         trajectory.q, trajectory.qd, trajectory.qdd, trajectory.payload, parameters
     )
-    losses = np.zeros_like(rigid) if friction is None else friction.torque(trajectory.qd)
+    if friction is None:
+        return CycleTorques(trajectory, rigid, np.zeros_like(rigid))
+    losses = friction.torque(trajectory.qd)
     return CycleTorques(trajectory, rigid + losses, losses)
