@@ -11,8 +11,10 @@ generated cycle reads back as it was.
 from __future__ import annotations
 
 import csv
+import io
 import re
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -30,21 +32,41 @@ _UNITS = {"q": ("rad", "m"), "qd": ("rad/s", "m/s"), "qdd": ("rad/s^2", "m/s^2")
 _JOINT_COLUMN = re.compile(r"^(qdd|qd|q)(\d+)\s*\[(.*)\]$")
 
 
+@dataclass(frozen=True, eq=False)
+class _Table:
+    """A cycle file as read: its header, its columns, the text of its lines and the line
+    number of each data row (blank lines are skipped)."""
+
+    header: list[str]
+    frame: object
+    text_lines: list[str]
+    lines: list[int]
+
+
 def joint_column(kind: str, joint: int, prismatic: bool) -> str:
     """The header of joint ``joint``'s (from 1) ``q``, ``qd`` or ``qdd`` column."""
     return f"{kind}{joint} [{_UNITS[kind][int(prismatic)]}]"
 
 
-def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
+def _read_table(path: Path) -> _Table:
+    import pandas as pd
+
     try:
-        with open(path, newline="") as stream:
-            rows = list(csv.reader(stream))
-    except OSError as error:
-        raise ConfigError(f"cannot read the cycle: {error.strerror}", file=path) from None
-    rows = [row for row in rows if any(cell.strip() for cell in row)]
-    if len(rows) < 3:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as error:
+        reason = getattr(error, "strerror", None) or str(error)
+        raise ConfigError(f"cannot read the cycle: {reason}", file=path) from None
+    text_lines = text.splitlines()
+    lines = [number for number, line in enumerate(text_lines, start=1) if line.strip()]
+    if len(lines) < 3:
         raise ConfigError("a cycle needs a header row and at least 2 samples", file=path)
-    return [cell.strip() for cell in rows[0]], rows[1:]
+    try:
+        frame = pd.read_csv(io.StringIO(text), skip_blank_lines=True)
+    except (ValueError, pd.errors.ParserError) as error:
+        detail = str(error).strip().splitlines()[-1]
+        raise ConfigError(f"not a CSV table: {detail}", file=path) from None
+    frame.columns = [str(name).strip() for name in frame.columns]
+    return _Table(list(frame.columns), frame, text_lines, lines[1:])
 
 
 def _joint_columns(path: Path, header: list[str], robot: RobotDescription) -> dict[str, int]:
@@ -82,27 +104,28 @@ def _joint_columns(path: Path, header: list[str], robot: RobotDescription) -> di
     return columns
 
 
-def _numbers(path: Path, rows: list[list[str]], name: str, index: int) -> FloatArray:
-    values = np.empty(len(rows))
-    for row_number, row in enumerate(rows):
-        cell = row[index].strip() if index < len(row) else ""
-        try:
-            values[row_number] = float(cell)
-        except ValueError:
-            values[row_number] = np.nan
-        if not np.isfinite(values[row_number]):
-            raise ConfigError(
-                f"line {row_number + 2}: {cell!r} is not a finite number", file=path, key=name
-            )
+def _numbers(path: Path, table: _Table, name: str) -> FloatArray:
+    """Column ``name`` as finite floats, else a ConfigError naming the first bad line."""
+    import pandas as pd
+
+    index = table.header.index(name)
+    column = table.frame.iloc[:, index]  # type: ignore[attr-defined]
+    values = pd.to_numeric(column, errors="coerce").to_numpy(dtype=float, na_value=np.nan)
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        line = table.lines[int(bad[0])]
+        cells = next(csv.reader([table.text_lines[line - 1]]))
+        cell = cells[index].strip() if index < len(cells) else ""
+        raise ConfigError(f"line {line}: {cell!r} is not a finite number", file=path, key=name)
     return values
 
 
-def _check_times(path: Path, t: FloatArray) -> None:
+def _check_times(path: Path, t: FloatArray, lines: list[int]) -> None:
     steps = np.diff(t)
     if np.any(steps <= 0):
         row = int(np.flatnonzero(steps <= 0)[0]) + 1
         raise ConfigError(
-            f"line {row + 2}: time {t[row]:g} s is not after the previous row's {t[row - 1]:g} s "
+            f"line {lines[row]}: time {t[row]:g} s is not after the previous row's {t[row - 1]:g} s "
             "(times must be strictly increasing)",
             file=path,
             key=TIME_COLUMN,
@@ -128,18 +151,19 @@ def read_logged_cycle(
             not a finite number, or times not strictly increasing (file, column and line named).
     """
     path = Path(path)
-    header, rows = _read_rows(path)
+    table = _read_table(path)
+    header, lines = table.header, table.lines
     if TIME_COLUMN not in header:
         raise ConfigError(f"missing column {TIME_COLUMN!r}", file=path, key=TIME_COLUMN)
     columns = _joint_columns(path, header, robot)
-    t = _numbers(path, rows, TIME_COLUMN, header.index(TIME_COLUMN))
-    _check_times(path, t)
+    t = _numbers(path, table, TIME_COLUMN)
+    _check_times(path, t, lines)
 
     def block(kind: str) -> FloatArray | None:
         names = [joint_column(kind, j, bool(s)) for j, s in enumerate(robot.prismatic, start=1)]
         if names[0] not in columns:
             return None
-        return np.column_stack([_numbers(path, rows, c, columns[c]) for c in names])
+        return np.column_stack([_numbers(path, table, c) for c in names])
 
     q = block("q")
     assert q is not None
@@ -153,7 +177,7 @@ def read_logged_cycle(
         qdd = differentiate(t, qd, f"{path}: qd")
     payload = None
     if PAYLOAD_COLUMN in header:
-        payload = _numbers(path, rows, PAYLOAD_COLUMN, header.index(PAYLOAD_COLUMN))
+        payload = _numbers(path, table, PAYLOAD_COLUMN)
         if np.any(payload < 0):
             raise ConfigError("payload masses must be >= 0 kg", file=path, key=PAYLOAD_COLUMN)
     return Trajectory(name or path.stem, t, q, qd, qdd, payload)

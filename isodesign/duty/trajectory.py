@@ -56,9 +56,10 @@ class Trajectory:
             raise ConfigError("a trajectory needs at least 2 samples in a 1-D time array", key="t")
         if not np.all(np.diff(self.t) > 0):
             raise ConfigError("sample times must be strictly increasing", key="t")
+        dof = self.q.shape[1] if self.q.ndim == 2 else -1
         for field_name in ("q", "qd", "qdd"):
             shape = getattr(self, field_name).shape
-            if len(shape) != 2 or shape != (count, self.q.shape[1]):
+            if dof < 1 or shape != (count, dof):
                 raise ConfigError(
                     f"{field_name} has shape {shape}, (N, n) with N = {count} is needed",
                     key=field_name,

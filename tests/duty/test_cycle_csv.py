@@ -137,3 +137,10 @@ def test_too_few_joint_columns_are_refused(tmp_path: Path) -> None:
     path = write(tmp_path / "few.csv", ["t [s]", "q1 [rad]"], [[0, 0], [1, 0]])
     with pytest.raises(ConfigError, match="give 1 joints, robot 'random' has 2"):
         read_logged_cycle(path, random_arm(SEED, dof=2))
+
+
+def test_line_numbers_count_blank_lines(tmp_path: Path) -> None:
+    path = tmp_path / "blank.csv"
+    path.write_text("t [s],q1 [rad]\n0,0\n\n1,0\n1,0\n")
+    with pytest.raises(ConfigError, match="line 5: time 1 s"):
+        read_logged_cycle(path, pendulum())
