@@ -97,17 +97,9 @@ def rating_checks(
         checks.append(
             RatingCheck(joint, "voltage", needed, data.bus_voltage, needed / data.bus_voltage)
         )
-    if thermal is not None and thermal[0].max_temperature is not None:
-        data_t, response = thermal
-        allowed = data_t.max_temperature - data_t.ambient_temperature
-        rise = response.peak_temperature - data_t.ambient_temperature
-        checks.append(
-            RatingCheck(
-                joint,
-                "winding_temperature",
-                response.peak_temperature,
-                data_t.max_temperature,
-                rise / allowed if allowed > 0 else float("inf"),
-            )
-        )
+    limit = None if thermal is None else thermal[0].max_temperature
+    if thermal is not None and limit is not None:
+        ambient, peak = thermal[0].ambient_temperature, thermal[1].peak_temperature
+        utilisation = (peak - ambient) / (limit - ambient)
+        checks.append(RatingCheck(joint, "winding_temperature", peak, limit, utilisation))
     return tuple(checks)

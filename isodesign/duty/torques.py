@@ -192,7 +192,7 @@ class InverseDynamics:
         tau = np.empty((count, n))
         if self._driver is not None:
             addresses = [a.ctypes.data for a in arrays]
-            failures = self._driver(  # type: ignore[misc]
+            failures = self._driver(  # type: ignore[operator]
                 *addresses,
                 None if masses is None else masses.ctypes.data,
                 parameters.ctypes.data,
