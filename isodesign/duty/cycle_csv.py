@@ -137,9 +137,10 @@ def read_logged_cycle(
 ) -> Trajectory:
     """The cycle logged in the CSV file ``path`` (see the module docstring).
 
-    Missing velocities and accelerations are differentiated
-    (:func:`~isodesign.duty.differentiation.differentiate`: a cubic spline, with a warning if the
-    result looks noisy); joint values beyond a full turn get a :class:`UnitWarning` (degrees?).
+    Missing velocities are the derivative of a cubic spline through the positions, missing
+    accelerations that of a spline through the velocities (logged or derived;
+    :func:`~isodesign.duty.differentiation.differentiate`, with a warning if a derivative looks
+    noisy); joint values beyond a full turn get a :class:`UnitWarning` (degrees?).
 
     Args:
         path: The file.
