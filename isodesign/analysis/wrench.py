@@ -1,0 +1,220 @@
+"""Wrench capability: the force and moment the operational point can apply (docs/method.md,
+*Loads at the operational point*).
+
+An applied wrench ``w = [f; m]`` (what the operational point exerts on its surroundings, base
+axes, over the task's components) costs the joint torque ``J_t^T w``: ``tau = A qdd + b + g +
+J_t^T w``. Normalised by the half-widths ``h``, actuator i gains
+
+.. math::
+
+    e_{f,i} = J_{v,t}[:, i] / h_i, \\qquad e_{m,i} = J_{\\omega,t}[:, i] / h_i,
+
+which depend on no mass. Holding every ``|f| <= F`` at rest (``qdd = 0``, ``m = 0``) needs
+``F |e_f,i| <= min(s_i^+, s_i^-)`` for every actuator, so
+
+.. math::
+
+    f_{iso} = \\min_i \\frac{\\min(s_i^+, s_i^-)}{|e_{f,i}|}, \\qquad
+    m_{iso} = \\min_i \\frac{\\min(s_i^+, s_i^-)}{|e_{m,i}|},
+
+for any number of joints and any task (statics need no inverse of ``J``). Requirements that
+combine wrenches with accelerations and speed are the rows of :mod:`isodesign.analysis.requirement_rows`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from isodesign.analysis.normalise import torque_bounds
+from isodesign.analysis.status import Status
+from isodesign.arrays import FloatArray, IntArray, row_norms
+from isodesign.description.robot import RobotDescription
+from isodesign.description.task import Task
+from isodesign.dynamics.terms import ConfigurationBatch, JointSpaceTerms
+from isodesign.errors import ConfigError
+
+WRENCH_COLUMNS = {
+    "f_iso": "f_iso [N]",
+    "f_limit_joint": "f_limit_joint",
+    "m_iso": "m_iso [N*m]",
+    "m_limit_joint": "m_limit_joint",
+}
+"""Field name -> table header of the wrench capability's columns."""
+
+
+@dataclass(frozen=True, eq=False)
+class WrenchMap(ConfigurationBatch):
+    """The joint torques of a unit wrench at the operational point, at N configurations.
+
+    Attributes:
+        q: (N, n) configurations [rad].
+        force: (N, n, m_v) ``J_v,t^T``: joint torque per unit force over the task's linear
+            components [N*m/N] (a prismatic joint's force per force [-]).
+        moment: (N, n, m_w) ``J_w,t^T`` over the task's angular components [N*m/(N*m)].
+        gravity: (N, n) gravity torque ``g`` [N*m].
+        task: The task whose components the wrench has.
+    """
+
+    q: FloatArray
+    force: FloatArray
+    moment: FloatArray
+    gravity: FloatArray
+    task: Task
+
+    def torque(self, force: FloatArray, moment: FloatArray) -> FloatArray:
+        """(N, n) joint torque ``J_t^T w`` [N*m] of a wrench (m_v,) force [N], (m_w,) moment [N*m]."""
+        return np.einsum("nik,k->ni", self.force, np.asarray(force, dtype=float)) + np.einsum(
+            "nik,k->ni", self.moment, np.asarray(moment, dtype=float)
+        )
+
+
+def wrench_map(js: JointSpaceTerms, task: Task) -> WrenchMap:
+    """The :class:`WrenchMap` of joint-space terms for ``task``."""
+    rows = np.asarray(task.rows)
+    transposed = np.swapaxes(js.jacobian[:, rows, :], 1, 2)
+    return WrenchMap(
+        q=js.q,
+        force=transposed[:, :, list(task.linear_rows)],
+        moment=transposed[:, :, list(task.angular_rows)],
+        gravity=js.gravity,
+        task=task,
+    )
+
+
+def evaluate_wrench_map(
+    robot: RobotDescription, q: FloatArray, task: Task | None = None
+) -> WrenchMap:
+    """The :class:`WrenchMap` of ``robot`` at configurations ``q`` (N, n) [rad] (compiled model)."""
+    from isodesign.dynamics.compiled import compiled_model
+
+    return wrench_map(compiled_model(robot).evaluate(q), robot.task if task is None else task)
+
+
+@dataclass(frozen=True, eq=False)
+class NormalisedWrench(ConfigurationBatch):
+    """The wrench map and gravity of each actuator divided by its torque half-width.
+
+    Attributes:
+        q: (N, n) configurations [rad].
+        force: (N, n, m_v) rows ``e_f,i`` [1/N].
+        moment: (N, n, m_w) rows ``e_m,i`` [1/(N*m)].
+        slack_upper: (N, n) ``1 - g_tilde_i`` [-].
+        slack_lower: (N, n) ``1 + g_tilde_i`` [-].
+        task: The task.
+    """
+
+    q: FloatArray
+    force: FloatArray
+    moment: FloatArray
+    slack_upper: FloatArray
+    slack_lower: FloatArray
+    task: Task
+
+    @property
+    def slack(self) -> FloatArray:
+        """(N, n) ``min(s+, s-)`` [-]."""
+        return np.minimum(self.slack_upper, self.slack_lower)
+
+
+def normalise_wrench(wrench: WrenchMap, lower: FloatArray, upper: FloatArray) -> NormalisedWrench:
+    """Divide ``wrench`` by the torque half-widths and shift gravity by the bounds' centre.
+
+    Raises:
+        ConfigError: Bounds of the wrong shape, not finite or with ``lower >= upper``.
+    """
+    low, high = torque_bounds(lower, upper, wrench.count, wrench.dof)
+    return normalised_wrench(wrench, 0.5 * (high - low), 0.5 * (high + low))
+
+
+def normalised_wrench(
+    wrench: WrenchMap, half_width: FloatArray, centre: FloatArray
+) -> NormalisedWrench:
+    """``wrench`` normalised by (N, n) torque half-widths and centres [N*m], already validated."""
+    gravity = (wrench.gravity - centre) / half_width
+    scale = (1.0 / half_width)[:, :, None]
+    return NormalisedWrench(
+        q=wrench.q,
+        force=wrench.force * scale,
+        moment=wrench.moment * scale,
+        slack_upper=1.0 - gravity,
+        slack_lower=1.0 + gravity,
+        task=wrench.task,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class WrenchCapability:
+    """The largest force and moment every direction of which the arm holds at rest.
+
+    Values are NaN (limiting joint 0) for a part the task lacks; with status
+    ``"gravity_overload"`` they are 0 and the limiting joint is the most overloaded one. A
+    joint whose torque no force reaches never limits (``inf`` if none does).
+
+    Attributes:
+        f_iso: (N,) isotropic force [N].
+        f_limit_joint: (N,) its limiting actuator, from 1.
+        m_iso: (N,) isotropic moment [N*m].
+        m_limit_joint: (N,) its limiting actuator.
+        status: (N,) ``"ok"`` or ``"gravity_overload"``.
+    """
+
+    f_iso: FloatArray
+    f_limit_joint: IntArray
+    m_iso: FloatArray
+    m_limit_joint: IntArray
+    status: NDArray[np.str_]
+
+    def to_columns(self, *, units: bool = True) -> dict[str, np.ndarray]:
+        """Plain numpy columns keyed by header (``f_iso [N]``) or field name."""
+        return {
+            (header if units else name): getattr(self, name)
+            for name, header in WRENCH_COLUMNS.items()
+        }
+
+
+def isotropic_limit(slack: FloatArray, coefficient: FloatArray) -> tuple[FloatArray, IntArray]:
+    """(N,) ``min_r slack / coefficient`` over rows with a positive coefficient, and its row from
+    1 (0 where no row limits: the value is then ``inf``)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(coefficient > 0.0, slack / coefficient, np.inf)
+    index = np.argmin(ratio, axis=1)
+    value = np.take_along_axis(ratio, index[:, None], axis=1)[:, 0]
+    return value, np.where(np.isfinite(value), index + 1, 0).astype(np.int64)
+
+
+def wrench_capability(
+    wrench: WrenchMap | NormalisedWrench,
+    lower: FloatArray | None = None,
+    upper: FloatArray | None = None,
+) -> WrenchCapability:
+    """``f_iso`` and ``m_iso`` with their limiting actuators at N configurations.
+
+    Args:
+        wrench: The wrench map (then ``lower``, ``upper`` are needed) or its normalised form.
+        lower: Joint-side lower torque bounds [N*m], (n,) or (N, n).
+        upper: Joint-side upper torque bounds [N*m], (n,) or (N, n).
+
+    Raises:
+        ConfigError: Invalid or missing bounds.
+    """
+    if isinstance(wrench, WrenchMap):
+        if lower is None or upper is None:
+            raise ConfigError("a wrench map needs its torque bounds", key="torque_bounds")
+        wrench = normalise_wrench(wrench, lower, upper)
+    slack = wrench.slack
+    overload = slack.min(axis=1) < 0.0
+    worst = (np.argmin(slack, axis=1) + 1).astype(np.int64)
+    values = []
+    for rows in (wrench.force, wrench.moment):
+        if rows.shape[2] == 0:
+            values.append((np.full(wrench.count, np.nan), np.zeros(wrench.count, np.int64)))
+            continue
+        value, joint = isotropic_limit(slack, row_norms(rows))
+        value[overload], joint[overload] = 0.0, worst[overload]
+        values.append((value, joint))
+    status = np.where(overload, Status.GRAVITY_OVERLOAD.value, Status.OK.value).astype("<U16")
+    (f_iso, f_joint), (m_iso, m_joint) = values
+    return WrenchCapability(f_iso, f_joint, m_iso, m_joint, status)
