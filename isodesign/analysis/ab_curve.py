@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.analysis.envelope import lower_envelope
+from isodesign.analysis.envelope import height_at, lower_envelope
 from isodesign.analysis.faces import joint_value
 from isodesign.analysis.isotropy import velocity_extremes
 from isodesign.analysis.normalise import NormalisedTerms
@@ -84,12 +84,7 @@ class ABCurve:
         """Largest isotropic a [m/s^2] with isotropic angular acceleration ``b`` [rad/s^2]."""
         if not self.vertices:
             return np.full(np.shape(b), np.nan)
-        bs = np.array([v.b for v in self.vertices])
-        as_ = np.array([v.a for v in self.vertices])
-        if len(bs) > 1 and bs[-1] == bs[-2]:  # vertical last piece: a drops to 0 at b_iso
-            bs, as_ = bs[:-1], as_[:-1]
-        value = np.interp(b, bs, as_, right=0.0)
-        return np.where(np.asarray(b) > self.b_iso, np.nan, value)
+        return height_at([v.b for v in self.vertices], [v.a for v in self.vertices], b)
 
     def to_dict(self) -> list[dict[str, float | int | str]]:
         """The vertices as ``[{"b": ..., "a": ..., "limit_joint": ...}, ...]``."""

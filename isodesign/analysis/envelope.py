@@ -98,3 +98,14 @@ def _deduplicated(vertices: list[EnvelopeVertex]) -> tuple[EnvelopeVertex, ...]:
             continue
         kept.append(vertex)
     return tuple(kept)
+
+
+def height_at(xs: FloatArray, ys: FloatArray, x: float | np.ndarray) -> np.ndarray:
+    """The boundary through ``vertices`` (x increasing, y decreasing to 0) at ``x``: linear
+    between vertices, 0 beyond the last one's x up to it, NaN beyond it."""
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    end = xs[-1]
+    if len(xs) > 1 and xs[-1] == xs[-2]:  # vertical last piece: y drops to 0 at the end
+        xs, ys = xs[:-1], ys[:-1]
+    value = np.interp(x, xs, ys, right=0.0)
+    return np.where(np.asarray(x) > end, np.nan, value)
