@@ -1,6 +1,8 @@
 """The ellipsoid-expansion analysis: the faces of the admissible set (``faces``, any arm and
 task: the one place of the analysis formula), normalisation, isotropic accelerations, curves,
-surface, checks; ``status`` (the one status type) and ``columns`` (the tables' columns).
+surface, checks; loads at the operational point (``wrench``, ``requirement_rows``, ``trade_off``,
+``payload``, ``bearing_loads``); ``status`` (the one status type) and ``columns`` (the tables'
+columns).
 
 Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
 workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy``, ``ab_curve``
@@ -34,6 +36,21 @@ _EXPORTS = {
     "IsotropicSurface": "surface",
     "SpeedCurve": "surface",
     "isotropic_surface": "surface",
+    "BearingLoads": "bearing_loads",
+    "bearing_loads": "bearing_loads",
+    "PayloadLimit": "payload",
+    "max_payload": "payload",
+    "CapabilityRows": "requirement_rows",
+    "Requirement": "requirement_rows",
+    "capability_rows": "requirement_rows",
+    "evaluate_capability_rows": "requirement_rows",
+    "TradeOffCurve": "trade_off",
+    "trade_off_curve": "trade_off",
+    "wrench_curves": "trade_off",
+    "WrenchCapability": "wrench",
+    "WrenchMap": "wrench",
+    "evaluate_wrench_map": "wrench",
+    "wrench_capability": "wrench",
     "plot_ab_curves": "plots",
     "plot_isotropy_curves": "plots",
 }

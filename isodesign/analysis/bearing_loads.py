@@ -194,24 +194,37 @@ def bearing_loads(
         origin = origin + offset
         frames.append((rotation, origin))
         axes_world.append(axis)
-        force, moment = np.zeros((count, 3)), np.zeros((count, 3))
-        for body in bodies:
-            arm = rotation @ body.centre
-            centre_acc = linear + np.cross(omega_dot, arm) + np.cross(omega, np.cross(omega, arm))
-            inertia = rotation @ body.inertia @ np.swapaxes(rotation, 1, 2)
-            spin = np.einsum("nij,nj->ni", inertia, omega)
-            inertial_force = body.mass * centre_acc
-            force = force + inertial_force
-            moment = moment + (
-                np.einsum("nij,nj->ni", inertia, omega_dot)
-                + np.cross(omega, spin)
-                + np.cross(arm, inertial_force)
-            )
+        force, moment = _link_wrench(bodies, rotation, linear, omega, omega_dot)
         link_force.append(force)
         link_moment.append(moment)
     return _inward(
         robot, frames, link_force, link_moment, axes_world, applied, config, acceleration
     )
+
+
+def _link_wrench(
+    bodies: list[_Body],
+    rotation: FloatArray,
+    linear: FloatArray,
+    omega: FloatArray,
+    omega_dot: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """(N, 3) rate of change of the link's momentum: force, and moment about its joint origin
+    (``linear``: the origin's acceleration, gravity included)."""
+    force, moment = np.zeros_like(linear), np.zeros_like(linear)
+    for body in bodies:
+        arm = rotation @ body.centre
+        centre_acc = linear + np.cross(omega_dot, arm) + np.cross(omega, np.cross(omega, arm))
+        inertia = rotation @ body.inertia @ np.swapaxes(rotation, 1, 2)
+        spin = np.einsum("nij,nj->ni", inertia, omega)
+        inertial_force = body.mass * centre_acc
+        force = force + inertial_force
+        moment = moment + (
+            np.einsum("nij,nj->ni", inertia, omega_dot)
+            + np.cross(omega, spin)
+            + np.cross(arm, inertial_force)
+        )
+    return force, moment
 
 
 def _inward(
