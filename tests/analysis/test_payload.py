@@ -8,13 +8,14 @@ direct evaluation of the robot with that payload (no interpolation in the payloa
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from loads_support import margin, reference
 from robot_support import random_arm
 
-from isodesign.analysis.payload import max_payload, payload_terms
+from isodesign.analysis.payload import max_payload, max_payloads, payload_terms
 from isodesign.analysis.requirement_rows import Requirement, evaluate_capability_rows
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.description.task import parse_task
@@ -120,7 +121,7 @@ def test_the_terms_are_affine_in_the_payload_mass(panda: RobotDescription) -> No
     mass = 3.7
     loaded = panda.with_payload(Payload(mass, mass * gyration))
     direct = compiled_model(loaded).evaluate(q)
-    interpolated = terms.at(mass)
+    interpolated = terms.joint_space(np.full(len(q), mass))
     for name in ("mass_matrix", "gravity", "christoffel", "jacobian", "jacobian_hessian"):
         expected = getattr(direct, name)
         assert np.allclose(
@@ -158,3 +159,37 @@ def test_bad_input_is_a_config_error(panda: RobotDescription) -> None:
     with pytest.raises(ConfigError) as error:
         max_payload(panda, np.zeros(6), Requirement(a_iso=1.0))
     assert error.value.key == "q"
+
+
+def test_the_batch_is_the_configurations_one_by_one(puma_loaded: RobotDescription) -> None:
+    q = configurations(puma_loaded, 10)
+    requirement = Requirement(a_iso=1.0, f_iso=20.0, e_max=0.2)
+    batch = max_payloads(puma_loaded, q, requirement)
+    assert batch.to_columns()["max_payload [kg]"] is batch.max_payload
+    for k, config in enumerate(q):
+        one = max_payload(puma_loaded, config, requirement)
+        assert one.status == batch.status[k]
+        assert np.allclose(one.max_payload, batch.max_payload[k], rtol=1e-11, equal_nan=True)
+        assert one.limit_joint == batch.limit(k).limit_joint
+
+
+def test_interpolated_faces_are_the_faces_of_the_interpolated_terms(
+    puma_loaded: RobotDescription,
+) -> None:
+    q = configurations(puma_loaded, 5)
+    terms = payload_terms(puma_loaded, q, np.diag([1e-3, 2e-3, 3e-3]))
+    assert terms.faces is not None
+    masses = np.linspace(0.5, 12.0, len(q))
+    low, high = puma_loaded.torque_lower, puma_loaded.torque_upper
+    fast = terms.rows(masses, low, high)
+    exact = replace(terms, faces=None).rows(masses, low, high)
+    for name in (
+        "linear",
+        "angular",
+        "force",
+        "moment",
+        "speed_upper",
+        "speed_lower",
+        "slack_upper",
+    ):
+        assert np.allclose(getattr(fast, name), getattr(exact, name), rtol=1e-10, atol=1e-13)
