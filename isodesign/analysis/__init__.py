@@ -36,6 +36,7 @@ _EXPORTS = {
     "IsotropicSurface": "surface",
     "SpeedCurve": "surface",
     "isotropic_surface": "surface",
+    "BearingLimits": "bearing_loads",
     "BearingLoads": "bearing_loads",
     "bearing_loads": "bearing_loads",
     "PayloadLimit": "payload",

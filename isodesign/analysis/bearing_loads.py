@@ -92,6 +92,50 @@ class BearingLoads(ConfigurationBatch):
         return columns
 
 
+@dataclass(frozen=True, eq=False)
+class BearingLimits:
+    """The largest loads each joint's output bearing is rated for (``inf``: not limited).
+
+    Attributes:
+        max_axial_load: (n,) largest axial force [N].
+        max_radial_load: (n,) largest radial force [N].
+        max_tilting_moment: (n,) largest tilting moment [N*m].
+
+    Raises:
+        ConfigError: A limit that is not positive (the key names it).
+    """
+
+    max_axial_load: FloatArray
+    max_radial_load: FloatArray
+    max_tilting_moment: FloatArray
+
+    def __post_init__(self) -> None:
+        for name in ("max_axial_load", "max_radial_load", "max_tilting_moment"):
+            values = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            if np.any(np.isnan(values)) or np.any(values <= 0.0):
+                raise ConfigError(
+                    f"bearing limits must be positive, got {values.tolist()}", key=name
+                )
+            object.__setattr__(self, name, values)
+
+    def utilisation(self, loads: BearingLoads) -> FloatArray:
+        """(N, n, 3) each load over its limit (axial, radial, tilting) [-]; above 1 is overloaded.
+
+        Raises:
+            ConfigError: Limits for another number of joints.
+        """
+        limits = np.stack([self.max_axial_load, self.max_radial_load, self.max_tilting_moment], -1)
+        if limits.shape != (loads.dof, 3):
+            raise ConfigError(
+                f"bearing limits for {limits.shape[0]} joints, the arm has {loads.dof}",
+                key="max_axial_load",
+            )
+        values = np.stack(
+            [np.abs(loads.axial_force), loads.radial_force, loads.tilting_moment], axis=-1
+        )
+        return values / limits
+
+
 def _perpendicular(vectors: FloatArray, axes: FloatArray) -> FloatArray:
     along = np.einsum("nik,ik->ni", vectors, axes)
     rest = vectors - along[:, :, None] * axes[None]

@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 from robot_support import random_arm
 
-from isodesign.analysis.bearing_loads import bearing_loads
+from isodesign.analysis.bearing_loads import BearingLimits, bearing_loads
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import build_pinocchio_model
@@ -106,3 +106,18 @@ def test_bad_input_names_its_key() -> None:
         with pytest.raises(ConfigError) as error:
             bearing_loads(robot, **kwargs)
         assert error.value.key == key
+
+
+def test_utilisation_is_each_load_over_its_limit() -> None:
+    robot = robots()["puma"]
+    loads = bearing_loads(robot, np.zeros((2, 6)), wrench=[0.0, 0.0, -50.0, 0.0, 0.0, 0.0])
+    limits = BearingLimits(np.full(6, 1e3), np.full(6, 2e3), np.full(6, 50.0))
+    ratio = limits.utilisation(loads)
+    assert ratio.shape == (2, 6, 3)
+    assert np.allclose(ratio[..., 0], np.abs(loads.axial_force) / 1e3)
+    assert np.allclose(ratio[..., 2], loads.tilting_moment / 50.0)
+    with pytest.raises(ConfigError) as error:
+        BearingLimits(np.full(6, 1e3), np.full(6, -1.0), np.full(6, 50.0))
+    assert error.value.key == "max_radial_load"
+    with pytest.raises(ConfigError):
+        BearingLimits(np.full(5, 1e3), np.full(5, 1e3), np.full(5, 1.0)).utilisation(loads)

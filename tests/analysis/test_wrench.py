@@ -319,3 +319,27 @@ def test_a_requirement_on_a_part_the_task_lacks_names_its_key(panda: RobotDescri
     with pytest.raises(ConfigError) as error:
         Requirement(a_iso=float("nan"))
     assert error.value.key == "a_iso"
+
+
+def test_gravity_overload_gives_zero_at_the_most_overloaded_joint(
+    puma_loaded: RobotDescription,
+) -> None:
+    q = configurations(puma_loaded, 5, SEED + 4)
+    weak = puma_loaded.with_torque_scale(np.full(6, 0.05))
+    wrench = evaluate_wrench_map(weak, q)
+    capability = wrench_capability(wrench, weak.torque_lower, weak.torque_upper)
+    half = 0.5 * (weak.torque_upper - weak.torque_lower)
+    slack = 1.0 - np.abs(wrench.gravity / half)
+    overloaded = slack.min(axis=1) < 0.0
+    assert overloaded.any()
+    assert np.all(capability.status[overloaded] == "gravity_overload")
+    assert np.all(capability.f_iso[overloaded] == 0.0) and np.all(
+        capability.m_iso[overloaded] == 0.0
+    )
+    worst = np.argmin(slack, axis=1) + 1
+    assert np.array_equal(capability.f_limit_joint[overloaded], worst[overloaded])
+    rows = evaluate_capability_rows(weak, q)
+    value, _ = rows.isotropic("f_iso")
+    assert np.all(value[overloaded & ~rows.singular] == 0.0)
+    columns = capability.to_columns()
+    assert list(columns) == ["f_iso [N]", "f_limit_joint", "m_iso [N*m]", "m_limit_joint"]
