@@ -171,9 +171,15 @@ def bottom_legend(figure: Any, handles: Sequence[Patch]) -> list[Any]:
 
 def limit_colours(labels: Sequence[str]) -> list[Any]:
     """A colour per limiting label: a single actuator keeps its colour of every plot, a set
-    of actuators (a redundant arm's face) gets one of a second palette."""
+    of actuators (a redundant arm's face) gets one of a second palette, and beyond its 20
+    shades (a 7-joint arm on a 3-D task has 21 faces of five actuators) evenly spaced hues."""
     palette = colormaps["tab20b"].colors  # five hues of four shades: hues first
-    extra = iter(palette[k] for shade in (0, 2, 1, 3) for k in range(shade, len(palette), 4))
+    shades = [palette[k] for shade in (0, 2, 1, 3) for k in range(shade, len(palette), 4)]
+    missing = sum(not label.isdigit() for label in labels) - len(shades)
+    if missing > 0:
+        hues = colormaps["turbo"](np.linspace(0.05, 0.95, missing))
+        shades += [tuple(float(v) for v in hue[:3]) for hue in hues]
+    extra = iter(shades)
     return [joint_colour(int(label)) if label.isdigit() else next(extra) for label in labels]
 
 

@@ -430,3 +430,38 @@ def test_a_random_study_draws_curves_only_when_asked(tmp_path):
     names = [p.name for p in run_study(study, tmp_path / "out").plots]
     assert len(names) == 4 and names[2:] == ["distributions_base.png", "distributions_plus15.png"]
     assert all(name.startswith("curves_config") for name in names[:2])
+
+
+def test_every_set_of_limiting_actuators_gets_its_own_colour():
+    """A 7-joint arm on a 3-D task has 21 five-actuator faces, more than the 20 shades of the
+    palette for sets: every set still gets a colour, and no two the same."""
+    from itertools import combinations
+
+    from isodesign.study.map_figure import limit_colours
+
+    for joints, size in ((7, 5), (9, 4)):
+        labels = ["+".join(map(str, c)) for c in combinations(range(1, joints + 1), size)]
+        colours = limit_colours(["2", *labels])
+        assert len(colours) == len(labels) + 1
+        assert len({tuple(np.round(c[:3], 6)) for c in colours}) == len(labels) + 1
+
+
+PANDA_RANDOM = {
+    "name": "panda_random",
+    "robot": "panda",
+    "payload": {"mass": 3.0},
+    "variants": {"position": {"scale": [1] * 7, "task": ["vx", "vy", "vz"]}},
+    "configurations": {"kind": "random", "count": 200, "seed": 7},
+    "analyses": ["isotropy"],
+}
+
+
+def test_a_panda_sample_limited_by_more_than_twenty_faces_gets_its_plots_and_report(tmp_path):
+    study = load_study(write_study(tmp_path, PANDA_RANDOM))
+    result = run_study(study, tmp_path / "out")
+    rows = _rows(tmp_path / "out")
+    labels = {r[joint] for r in rows for joint in ("a_limit_joint", "e_limit_joint") if r[joint]}
+    assert len(labels) > 20
+    assert [p.name for p in result.plots] == ["distributions_position.png"]
+    assert result.plots[0].read_bytes().startswith(PNG_SIGNATURE)
+    assert (tmp_path / "out" / "report.md").exists() and (tmp_path / "out" / "run.json").exists()
