@@ -41,13 +41,13 @@ import json, sys, tempfile, time, types, warnings
 began = time.perf_counter()
 warnings.simplefilter("ignore")
 study_file, mode = sys.argv[1], sys.argv[2]
-from isodesign.study import plot_process
+from isodesign.plots import process as plot_process
 if mode == "isodesign":
     plot_process.prestart()  # as `isodesign run` does as it starts
 if mode != "isodesign":
     plot_process.forking_available = lambda: False
     plot_process.PlotWorker._prepare = lambda self: None  # everything after the sweep
-if mode == "pyplot":  # before any figure module binds isodesign.figures; imports stay lazy
+if mode == "pyplot":  # before any figure module binds isodesign.plots.base; imports stay lazy
     def new_figure(width, height):
         import matplotlib.pyplot as plt
         return plt.figure(figsize=(width, height), layout="constrained")
@@ -55,16 +55,16 @@ if mode == "pyplot":  # before any figure module binds isodesign.figures; import
         figure.savefig(target, format="png", dpi=110)
     def real(name):  # everything else from the real module, loaded on first use
         import importlib.util, os, isodesign
-        path = os.path.join(os.path.dirname(isodesign.__file__), "figures.py")
-        spec = importlib.util.spec_from_file_location("isodesign_figures_as_shipped", path)
+        path = os.path.join(os.path.dirname(isodesign.__file__), "plots", "base.py")
+        spec = importlib.util.spec_from_file_location("isodesign_plots_base_as_shipped", path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         return getattr(module, name)
-    stub = types.ModuleType("isodesign.figures")
+    stub = types.ModuleType("isodesign.plots.base")
     stub.new_figure, stub.save_png = new_figure, save_png
     stub.fixed_label_positions = lambda axes: None  # matplotlib places the labels
     stub.__getattr__ = real
-    sys.modules["isodesign.figures"] = stub
+    sys.modules["isodesign.plots.base"] = stub
 import isodesign.study.runner as runner
 from isodesign.study.loader import load_study
 assert "matplotlib" not in sys.modules  # its import is part of what is timed

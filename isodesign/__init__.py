@@ -1,9 +1,10 @@
 """isodesign: size robot-arm actuators with Bowling & Khatib's isotropic-acceleration model.
 
 Layers, each importing only those before it: ``description`` (robot files) -> ``dynamics``
-(symbolic, compiled, operational terms) -> ``analysis`` (faces, isotropy) -> ``sizing`` ->
-``study`` -> ``cli``; shared by all: ``arrays``, ``atomic``, ``collector``, ``errors``, ``native``,
-``shipped``, ``versions``, ``figures``; ``reference`` is the independent pinocchio oracle.
+(symbolic, compiled, operational terms) -> ``analysis`` (faces, isotropy) -> ``plots`` (every
+figure, drawn from plain-data plans, and the plot process) -> ``sizing`` -> ``study`` -> ``cli``;
+shared by all: ``arrays``, ``atomic``, ``collector``, ``errors``, ``native``, ``shipped``,
+``versions``; ``reference`` is the independent pinocchio oracle.
 """
 
 

@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
         from isodesign.cli.commands import dispatch
 
         return dispatch(args)
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     # a study's plots need matplotlib: it is imported on the core that reading the study leaves
     # idle (stopped if the study has no plots)

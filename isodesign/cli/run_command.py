@@ -194,7 +194,7 @@ def run(
     ] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
     from isodesign.study.loader import load_study
     from isodesign.study.runner import run_study
 

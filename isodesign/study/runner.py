@@ -21,6 +21,7 @@ from isodesign.analysis.columns import AB_CURVE_COLUMNS, isotropy_columns
 from isodesign.analysis.status import STATUSES
 from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
+from isodesign.plots.process import PlotWorker
 from isodesign.study.backends import (
     DEFAULT_BACKEND,
     Backend,
@@ -31,8 +32,7 @@ from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
 from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
-from isodesign.study.plot_process import PlotWorker
-from isodesign.study.plots import curves_not_drawn
+from isodesign.study.plot_plans import curves_not_drawn, plot_plans
 from isodesign.study.report import headline_rows, write_report
 from isodesign.study.requirements import check_requirements
 from isodesign.study.result import StudyResult
@@ -221,7 +221,9 @@ def run_study(
     out = Path(out_dir)
     # the plots start before the backend, whose threads a fork must not copy, and write
     # nothing until it has started
-    plotter = PlotWorker(study, designs, out / "plots") if study.spec.output.plots else None
+    plotter = None
+    if study.spec.output.plots:
+        plotter = PlotWorker(*plot_plans(study, designs), out / "plots")
     try:
         # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
         # the output directory is touched

@@ -6,7 +6,7 @@ import numpy as np
 from analysis_support import WELL_CONDITIONED, WRIST_SINGULAR
 
 from isodesign.analysis.configuration import analyse_configuration
-from isodesign.analysis.plots import plot_ab_curves, plot_isotropy_curves
+from isodesign.plots.curve_figure import plot_ab_curves, plot_isotropy_curves
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"

@@ -189,7 +189,7 @@ def test_the_plot_process_started_with_the_command_ends_with_it(
     once for a study without plots or with bad input, and none is left behind."""
     import multiprocessing
 
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     out = tmp_path / "out"
     path = write(tmp_path, output={"plots": plots})

@@ -14,10 +14,11 @@ from matplotlib.contour import ContourSet
 from robot_support import ur10_robot_file
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
+from isodesign.plots.map_figure import BLANK_KINDS, MapFigure
+from isodesign.plots.plans import MAP_METRICS
+from isodesign.plots.worst_case import worst_case_map
 from isodesign.study.loader import load_study
-from isodesign.study.map_figure import BLANK_KINDS, MapFigure
-from isodesign.study.plots import plot_plan, requirement_levels
-from isodesign.study.result_plots import MAP_METRICS, worst_case_map
+from isodesign.study.plot_plans import plot_plan, requirement_levels
 from isodesign.study.runner import run_study
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -171,16 +172,17 @@ def test_limiting_sets_of_a_redundant_task_get_their_own_legend_entries(tmp_path
 
 
 def test_a_quantity_the_task_lacks_is_said_not_defined(tmp_path, monkeypatch):
-    from isodesign.study import plot_process, plots
+    from isodesign.plots import plot_set
+    from isodesign.plots import process as plot_process
 
     made = []
 
-    def recorded(study):
-        made.append(plots_empty_figure(study))
+    def recorded(plan):
+        made.append(plots_empty_figure(plan))
         return made[-1]
 
-    plots_empty_figure = plots.empty_figure
-    monkeypatch.setattr(plots, "empty_figure", recorded)
+    plots_empty_figure = plot_set.empty_figure
+    monkeypatch.setattr(plot_set, "empty_figure", recorded)
     monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # the figure made here
     # variants are drawn in name order on one figure: "position" last
     variants = {"full": [1] * 6, "position": {"scale": [1] * 6, "task": ["vx", "vy", "vz"]}}
@@ -199,7 +201,7 @@ def test_grid_title_names_the_joints_the_worst_case_runs_over(tmp_path):
     study = load_study(write_study(tmp_path, GRID_STUDY))
     result = run_study(study, tmp_path / "out")
     assert len(result.plots) == 2
-    from isodesign.study.result_plots import _map_title
+    from isodesign.plots.draw_results import _map_title
 
     plan = plot_plan(study)
     assert (
@@ -226,8 +228,8 @@ def test_ur10_list_study_draws_its_curves(tmp_path):
 @pytest.mark.parametrize("variants", [1, 3])
 def test_curve_figure_legend_lists_every_variant(tmp_path, variants):
     from isodesign.analysis.configuration import analyse_configuration
-    from isodesign.analysis.plots import CurveFigure
     from isodesign.description import load_robot
+    from isodesign.plots.curve_figure import CurveFigure
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the published link-3 moments (docs/method.md)
@@ -261,7 +263,7 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
         },
         "analyses": ["isotropy", "ab_curve"],
     }
-    from isodesign.analysis import plots as curve_plots
+    from isodesign.plots import curve_figure as curve_plots
 
     drawn: list[str] = []
     label_piece = curve_plots._label_piece
@@ -271,7 +273,7 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
         label_piece(axes, x, y, joint)
 
     monkeypatch.setattr(curve_plots, "_label_piece", recorded)
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here, recorded
     result = run_study(load_study(write_study(tmp_path, study)), tmp_path / "out")
@@ -288,7 +290,7 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
 def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
     tmp_path, monkeypatch, study_text
 ):
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     source = {"grid": GRID_STUDY, "list": LIST_STUDY, "random": RANDOM_STUDY}[study_text]
     study = load_study(write_study(tmp_path, source))
@@ -304,13 +306,15 @@ def test_plots_drawn_by_the_child_process_are_the_ones_drawn_in_process(
 LIGHT_DRAWING = """
 import pickle, sys
 from pathlib import Path
-import isodesign.study.distribution_figure, isodesign.study.map_figure
-from isodesign.study.curve_plots import plot_curves
-from isodesign.study.result_plots import plot_results
+import isodesign.plots.distribution_figure, isodesign.plots.map_figure
+import isodesign.plots.plot_set, isodesign.plots.process
+from isodesign.plots.draw_curves import plot_curves
+from isodesign.plots.draw_results import plot_results
 plan, curve_plan, summaries, folder = pickle.loads(Path(sys.argv[1]).read_bytes())
 paths = plot_curves(curve_plan, Path(folder)) if curve_plan else []
 paths += plot_results(plan, summaries, Path(folder))
-heavy = ("pydantic", "yaml", "isodesign.study.loader", "isodesign.study.chunks")
+heavy = ("pydantic", "yaml", "isodesign.study.loader", "isodesign.study.chunks",
+         "isodesign.study.plot_plans")
 print(" ".join(p.name for p in paths))
 print(" ".join(name for name in heavy if name in sys.modules))
 print(" ".join(name for name in ("casadi", "isodesign.analysis.faces") if name in sys.modules))
@@ -326,26 +330,24 @@ def test_the_plots_are_drawn_from_the_plans_without_the_study_modules(tmp_path, 
     import subprocess
     import sys
 
-    from isodesign.study.plots import curve_plan, plot_plan
-
     spec = {"grid": GRID_STUDY, "random": RANDOM_STUDY, "list": LIST_STUDY}[source]
     study = load_study(write_study(tmp_path, spec))
     captured = {}
 
-    def keep(plan_study, designs, summaries, directory, figure=None):
-        captured.update(summaries=summaries, designs=designs)
-        return write_plots(plan_study, designs, summaries, directory, figure)
+    def keep(plan, curves, summaries, directory, figure=None):
+        captured.update(plan=plan, curves=curves, summaries=summaries)
+        return write_plots(plan, curves, summaries, directory, figure)
 
-    from isodesign.study import plot_process, plots
+    from isodesign.plots import plot_set
+    from isodesign.plots import process as plot_process
 
-    write_plots = plots.write_plots
+    write_plots = plot_set.write_plots
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(plot_process, "forking_available", lambda: False)
-        patch.setattr(plots, "write_plots", keep)
+        patch.setattr(plot_set, "write_plots", keep)
         drawn = run_study(study, tmp_path / "out").plots
-    summaries = captured["summaries"]
-    plan = plot_plan(study, summaries)
-    curves = curve_plan(study, captured["designs"]) if plan.draws_curves else None
+    plan, curves, summaries = captured["plan"], captured["curves"], captured["summaries"]
+    assert plan.draws_curves == (curves is not None)
     job = tmp_path / "job.pickle"
     job.write_bytes(pickle.dumps((plan, curves, summaries, tmp_path / "fresh")))
     completed = subprocess.run(
@@ -363,7 +365,7 @@ def test_the_plots_are_drawn_from_the_plans_without_the_study_modules(tmp_path, 
 
 
 def test_a_failing_plot_process_leaves_the_drawing_to_the_run(tmp_path, monkeypatch):
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     def broken(connection):
         connection.recv()
@@ -391,8 +393,8 @@ def test_a_random_study_plots_its_distributions_by_limiting_actuator(tmp_path, m
     """Per variant, the histogram of each quantity holds every configuration of the table
     where it is defined, split by the limiting actuator the table names; the panel titles
     name the table's worst configuration."""
-    from isodesign.study import plot_process
-    from isodesign.study.distribution_figure import DistributionFigure
+    from isodesign.plots import process as plot_process
+    from isodesign.plots.distribution_figure import DistributionFigure
 
     drawn = {}
     write = DistributionFigure.write
@@ -437,7 +439,7 @@ def test_every_set_of_limiting_actuators_gets_its_own_colour():
     palette for sets: every set still gets a colour, and no two the same."""
     from itertools import combinations
 
-    from isodesign.study.map_figure import limit_colours
+    from isodesign.plots.base import limit_colours
 
     for joints, size in ((7, 5), (9, 4)):
         labels = ["+".join(map(str, c)) for c in combinations(range(1, joints + 1), size)]

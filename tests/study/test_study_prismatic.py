@@ -141,7 +141,7 @@ def test_the_headline_names_face_sets_and_skips_what_the_task_lacks(tmp_path: Pa
 def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from isodesign.analysis.plots import CurveFigure, joint_colour
+    from isodesign.plots.curve_figure import CurveFigure, joint_colour
 
     titles = []
     write = CurveFigure.write
@@ -151,7 +151,7 @@ def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
         return write(self, analyses, path, title=title)
 
     monkeypatch.setattr(CurveFigure, "write", recording_write)
-    from isodesign.study import plot_process
+    from isodesign.plots import process as plot_process
 
     monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here, recorded
     study_path = tmp_path / "curves.yaml"
@@ -175,7 +175,8 @@ def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
 
 
 def test_maps_over_a_slider_are_in_metres(tmp_path: Path) -> None:
-    from isodesign.study.plots import empty_figure
+    from isodesign.plots.plot_set import empty_figure
+    from isodesign.study.plot_plans import plot_plan
 
     study_path = tmp_path / "grid.yaml"
     study_path.write_text(
@@ -196,7 +197,7 @@ def test_maps_over_a_slider_are_in_metres(tmp_path: Path) -> None:
             }
         )
     )
-    figure = empty_figure(load_study(study_path))
+    figure = empty_figure(plot_plan(load_study(study_path)))
     bottom = figure.panels[1, 0]
     assert (bottom.get_ylabel(), bottom.get_xlabel()) == ("q2 [deg]", "q3 [m]")
     assert np.allclose(figure.x, [0.0, 0.1, 0.2]) and np.allclose(figure.y, [10, 80, 150])

@@ -1,17 +1,12 @@
-"""A study's plots: what they need of the study, and the curves of a few configurations.
-
-List studies get, for their first few in-limit configurations, one figure each with the a-b,
-a-e and b-e curves of every variant, random ones too if asked for; a grid gets maps, a random
-study distributions. Each is drawn from plain data built here from the study: the curves from
-a :class:`~isodesign.study.curve_plots.CurvePlan` (:mod:`isodesign.study.curve_plots`), the
-sweep's results from a :class:`~isodesign.study.result_plots.PlotPlan`
-(:mod:`isodesign.study.result_plots`).
+"""The plans of a study's plots, built from the study: what its figures need of it, as plain
+data for :mod:`isodesign.plots` (a :class:`~isodesign.plots.plans.PlotPlan` for the maps or
+distributions of the sweep's results, a :class:`~isodesign.plots.plans.CurvePlan` for the
+curves of a few configurations).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,17 +14,9 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import Status
 from isodesign.description.robot import RobotDescription
+from isodesign.plots.plans import MAP_METRICS, CurveDesign, CurvePlan, Levels, MapGrid, PlotPlan
 from isodesign.study.chunks import DesignTask, face_labels
-from isodesign.study.curve_plots import CurveDesign, CurvePlan, plot_curves
 from isodesign.study.loader import Study
-from isodesign.study.result_plots import (
-    MAP_METRICS,
-    Levels,
-    MapGrid,
-    PlotPlan,
-    empty_result_figure,
-    plot_results,
-)
 
 DEFAULT_CURVE_PLOTS = 6
 """Curve figures of a list study unless ``output.curve_plots_limit`` says otherwise."""
@@ -61,17 +48,6 @@ def plot_plan(study: Study, variants: Iterable[str] = ()) -> PlotPlan:
 def draws_curves(study: Study) -> bool:
     """Whether the study's plots include curve figures (never a grid's, whose plots are maps)."""
     return plot_plan(study).draws_curves
-
-
-def empty_figure(study: Study) -> Any:
-    """The study's figure before any results: a map figure for a grid, a distribution figure
-    for a random study, else a curve figure."""
-    figure = empty_result_figure(plot_plan(study))
-    if figure is None:
-        from isodesign.analysis.plots import CurveFigure
-
-        return CurveFigure()
-    return figure
 
 
 def _map_grid(study: Study) -> MapGrid | None:
@@ -184,20 +160,8 @@ def curve_plan(study: Study, designs: Sequence[DesignTask]) -> CurvePlan:
     )
 
 
-def write_plots(
-    study: Study,
-    designs: Sequence[DesignTask],
-    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
-    directory: Path,
-    figure: Any = None,
-) -> list[Path]:
-    """Maps for grids, curves for list studies, distributions (and curves if asked for) for
-    random ones; returns the files written.
-
-    ``figure``: the study's :func:`empty_figure`, if one was prepared
-    (:class:`~isodesign.study.plot_process.PlotWorker`).
-    """
-    directory.mkdir(parents=True, exist_ok=True)
-    plan = plot_plan(study, summaries)
-    curves = plot_curves(curve_plan(study, designs), directory, figure) if plan.draws_curves else []
-    return curves + plot_results(plan, summaries, directory, figure)
+def plot_plans(study: Study, designs: Sequence[DesignTask]) -> tuple[PlotPlan, CurvePlan | None]:
+    """The plans of the plots of ``study`` for the variants of ``designs``: its
+    :func:`plot_plan`, and its :func:`curve_plan` if it draws curves (else ``None``)."""
+    plan = plot_plan(study, (name for design in designs for name, _, _ in design.variants))
+    return plan, curve_plan(study, designs) if plan.draws_curves else None

@@ -2,7 +2,7 @@
 
 Each piece of a curve is coloured and labelled by its limiting actuator; variants drawn on
 the same axes differ by line style. Figures are drawn without pyplot on a fixed layout
-(:mod:`isodesign.figures`); the functions write a file and return its path.
+(:mod:`isodesign.plots.base`); the functions write a file and return its path.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from matplotlib.ticker import MaxNLocator
 from isodesign.analysis.ab_curve import ABCurve
 from isodesign.analysis.configuration import ConfigurationAnalysis
 from isodesign.analysis.surface import SpeedCurve
-from isodesign.figures import (
+from isodesign.plots.base import (
     TICKS,
     TITLE_PAD,
     fixed_label_positions,

@@ -20,18 +20,16 @@ from matplotlib.ticker import FuncFormatter, MaxNLocator, NullLocator
 from numpy.typing import NDArray
 
 from isodesign.arrays import finite_median
-from isodesign.figures import (
+from isodesign.plots.base import (
+    REQUIREMENT_COLOUR,
     TICKS,
     TITLE_PAD,
-    fixed_label_positions,
-    new_figure,
-    save_png,
-)
-from isodesign.study.map_figure import (
-    REQUIREMENT_COLOUR,
     bottom_legend,
+    fixed_label_positions,
     limit_colours,
     limit_handles,
+    new_figure,
+    save_png,
 )
 
 BINS = 40

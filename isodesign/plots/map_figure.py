@@ -14,17 +14,19 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib import colormaps
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
-from isodesign.figures import (
+from isodesign.plots.base import (
+    REQUIREMENT_COLOUR,
     TICKS,
     TITLE_PAD,
+    bottom_legend,
     fixed_label_positions,
-    joint_colour,
+    limit_colours,
+    limit_handles,
     new_figure,
     save_png,
 )
@@ -32,7 +34,6 @@ from isodesign.figures import (
 BLANK_KINDS = ("singular", "out of limits", "singular or out of limits")
 """Why a map cell has no value, in the order of its code (1, 2, 3; 0 = it has one)."""
 BLANK_COLOURS = ("0.6", "#f2c6c6", "#c9b6d9")
-REQUIREMENT_COLOUR = "#e8390e"
 
 
 class MapFigure:
@@ -96,7 +97,7 @@ class MapFigure:
         joint_labels: Sequence[str],
         levels: Mapping[str, Sequence[tuple[str, float]]],
     ) -> None:
-        """Draw ``maps`` (one :class:`~isodesign.study.result_plots.WorstCaseMap` per column) and
+        """Draw ``maps`` (one :class:`~isodesign.plots.worst_case.WorstCaseMap` per column) and
         write the PNG to ``path`` (a path or a binary stream).
 
         ``joint_labels[code]`` names the actuator (``"2"``) or actuators (``"1+2"``) of a
@@ -148,39 +149,6 @@ class MapFigure:
         self._transient.extend(bottom_legend(self.figure, handles))
         self.figure.suptitle(title, fontsize=12)
         save_png(self.figure, path)
-
-
-def limit_handles(
-    codes: Sequence[int], colours: Sequence[Any], labels: Sequence[str]
-) -> list[Patch]:
-    """A legend entry per limiting code: ``joint 2``, or ``joints 1+2`` for a set."""
-    return [
-        Patch(color=colour, label=f"joint{'s' if '+' in labels[c] else ''} {labels[c]}")
-        for c, colour in zip(codes, colours, strict=True)
-    ]
-
-
-def bottom_legend(figure: Any, handles: Sequence[Patch]) -> list[Any]:
-    """The figure's legend of ``handles`` along its bottom edge (none without handles)."""
-    if not handles:
-        return []
-    return [
-        figure.legend(handles=handles, loc="lower center", ncol=min(len(handles), 8), fontsize=9)
-    ]
-
-
-def limit_colours(labels: Sequence[str]) -> list[Any]:
-    """A colour per limiting label: a single actuator keeps its colour of every plot, a set
-    of actuators (a redundant arm's face) gets one of a second palette, and beyond its 20
-    shades (a 7-joint arm on a 3-D task has 21 faces of five actuators) evenly spaced hues."""
-    palette = colormaps["tab20b"].colors  # five hues of four shades: hues first
-    shades = [palette[k] for shade in (0, 2, 1, 3) for k in range(shade, len(palette), 4)]
-    missing = sum(not label.isdigit() for label in labels) - len(shades)
-    if missing > 0:
-        hues = colormaps["turbo"](np.linspace(0.05, 0.95, missing))
-        shades += [tuple(float(v) for v in hue[:3]) for hue in hues]
-    extra = iter(shades)
-    return [joint_colour(int(label)) if label.isdigit() else next(extra) for label in labels]
 
 
 def _requirement_note(finite: NDArray[np.float64], levels: Sequence[tuple[str, float]]) -> str:

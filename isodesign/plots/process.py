@@ -16,15 +16,14 @@ from __future__ import annotations
 
 import contextlib
 import threading
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # imported where used: the module itself stays light
     from numpy.typing import NDArray
 
-    from isodesign.study.chunks import DesignTask
-    from isodesign.study.loader import Study
+    from isodesign.plots.plans import CurvePlan, PlotPlan
 
 _READY: list[tuple[Any, Any]] = []
 """A child forked by :func:`prestart` and not yet given a study: (process, connection)."""
@@ -71,13 +70,13 @@ class PlotWorker:
     """The plots of one run: drawn by a (prestarted) child process, or after the sweep.
 
     Args:
-        study: The study.
-        designs: Its designs, with the variants to draw.
+        plan: The study's plot plan (:func:`isodesign.study.plot_plans.plot_plans`).
+        curves: Its curve plan if it draws curves, else ``None``.
         directory: Where the PNG files go (written only after :meth:`begin`).
     """
 
-    def __init__(self, study: Study, designs: Sequence[DesignTask], directory: Path):
-        self._study, self._designs, self._directory = study, designs, directory
+    def __init__(self, plan: PlotPlan, curves: CurvePlan | None, directory: Path):
+        self._plan, self._curves, self._directory = plan, curves, directory
         self._figure: Any = None
         self._summaries: Mapping[str, Mapping[str, NDArray[Any]]] = {}
         self._thread: threading.Thread | None = None
@@ -87,7 +86,8 @@ class PlotWorker:
         if forking_available():
             self._child, self._connection = _READY.pop() if _READY else _fork()
             try:
-                self._connection.send(_job(study, designs, directory))
+                # plans are plain data: the child never imports the study's schema
+                self._connection.send((plan, curves, directory))
             except OSError:
                 self.close()
         if self._child is None:
@@ -97,10 +97,10 @@ class PlotWorker:
             self._thread.start()
 
     def _prepare(self) -> None:
-        from isodesign.study.plots import empty_figure
+        from isodesign.plots.plot_set import empty_figure
 
         with contextlib.suppress(Exception):
-            self._figure = empty_figure(self._study)
+            self._figure = empty_figure(self._plan)
 
     def begin(self) -> None:
         """Let the child write files: the run has claimed its output folder and started."""
@@ -113,7 +113,7 @@ class PlotWorker:
         tables (:meth:`finish` collects the files)."""
         self._summaries = summaries
         if self._child is not None:
-            from isodesign.study.result_plots import drawn_columns
+            from isodesign.plots.plans import drawn_columns
 
             try:  # the columns the figures read: a third less to send
                 self._connection.send(drawn_columns(summaries))
@@ -122,7 +122,7 @@ class PlotWorker:
 
     def finish(self) -> list[Path]:
         """The files written, once the plots of the summaries given to :meth:`draw` are drawn."""
-        from isodesign.study.plots import write_plots
+        from isodesign.plots.plot_set import write_plots
 
         if self._child is not None:
             drawn = self._from_child()
@@ -130,9 +130,7 @@ class PlotWorker:
                 return drawn
         elif self._thread is not None:
             self._thread.join()
-        return write_plots(
-            self._study, self._designs, self._summaries, self._directory, self._figure
-        )
+        return write_plots(self._plan, self._curves, self._summaries, self._directory, self._figure)
 
     def _from_child(self) -> list[Path] | None:
         try:
@@ -161,34 +159,23 @@ class PlotWorker:
             self._exiting = None
 
 
-def _job(study: Study, designs: Sequence[DesignTask], directory: Path) -> tuple[Any, ...]:
-    """What the child is sent: the study's :class:`~isodesign.study.result_plots.PlotPlan`,
-    its :class:`~isodesign.study.curve_plots.CurvePlan` if it draws curves (else ``None``),
-    and the folder. Plans are plain data: the child never imports the study's schema, and the
-    analysis only to draw curves."""
-    from isodesign.study.plots import curve_plan, plot_plan
-
-    plan = plot_plan(study, (name for design in designs for name, _, _ in design.variants))
-    return plan, curve_plan(study, designs) if plan.draws_curves else None, directory
-
-
 def _warm() -> None:
     """What every figure needs first: matplotlib, the figure modules, the fonts, the PNG writer
     (the analysis of a configuration only once a study's curves are asked for)."""
     from matplotlib import font_manager
     from PIL import PngImagePlugin  # noqa: F401
 
-    import isodesign.study.distribution_figure
-    import isodesign.study.map_figure
-    import isodesign.study.result_plots  # noqa: F401
+    import isodesign.plots.distribution_figure
+    import isodesign.plots.draw_results
+    import isodesign.plots.map_figure  # noqa: F401
 
     font_manager.findfont(font_manager.FontProperties())
 
 
 def _warm_curves() -> None:
     import isodesign.analysis.configuration
-    import isodesign.analysis.plots
-    import isodesign.study.curve_plots  # noqa: F401
+    import isodesign.plots.curve_figure
+    import isodesign.plots.draw_curves  # noqa: F401
 
 
 def _serve(connection: Any) -> None:
@@ -202,15 +189,15 @@ def _serve(connection: Any) -> None:
 
         with collector_paused():
             _warm()
-        from isodesign.study.result_plots import empty_result_figure, plot_results
+        from isodesign.plots.draw_results import empty_result_figure, plot_results
 
         plan, curve_job, directory = connection.recv()
         figure = empty_result_figure(plan)
         if curve_job is not None:
             with collector_paused():
                 _warm_curves()
-            from isodesign.analysis.plots import CurveFigure
-            from isodesign.study.curve_plots import plot_curves
+            from isodesign.plots.curve_figure import CurveFigure
+            from isodesign.plots.draw_curves import plot_curves
 
             curve_figure = CurveFigure()
         if connection.recv() != "begin":
@@ -248,7 +235,7 @@ def _in_two(draw: Callable[[tuple[int, int]], list[Path]], items: int) -> list[P
     import multiprocessing
     import os
 
-    from isodesign.study.result_plots import plot_order
+    from isodesign.plots.plot_set import plot_order
 
     if items < 2:
         return draw((0, 1))
