@@ -66,7 +66,7 @@ if mode == "pyplot":  # before any figure module binds isodesign.plots.base; imp
     stub.__getattr__ = real
     sys.modules["isodesign.plots.base"] = stub
 import isodesign.study.runner as runner
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 assert "matplotlib" not in sys.modules  # its import is part of what is timed
 study = load_study(study_file)
 result = runner.run_study(study, tempfile.mkdtemp())

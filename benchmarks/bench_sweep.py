@@ -24,8 +24,8 @@ from pathlib import Path
 import psutil
 import yaml
 
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 MIB = 1024.0**2
 

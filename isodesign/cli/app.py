@@ -30,8 +30,6 @@ def main(argv: list[str] | None = None) -> int:
 
     # the modules of a run, imported ahead; frozen when the run is this process's command line
     with collector_paused(freeze=argv is None):
-        import isodesign.study.loader
-        import isodesign.study.runner  # noqa: F401
         from isodesign.cli.commands import dispatch, register
 
         register(only="run")

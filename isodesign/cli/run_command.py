@@ -21,9 +21,9 @@ from isodesign.study.backends import DEFAULT_BACKEND, check_backend_options
 if TYPE_CHECKING:  # the study modules import the schemas (pydantic): not for --help
     from rich.progress import Progress
 
-    from isodesign.study.loader import Study
-    from isodesign.study.result import StudyResult
     from isodesign.study.runner import ProgressCallback
+    from isodesign.study.study_file_reader import Study
+    from isodesign.study.study_result import StudyResult
 
 EXIT_REQUIREMENT_VIOLATED = 1
 
@@ -58,8 +58,8 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
 
         lines += reasons(result.sizing)
     if result.requirements is not None:
-        from isodesign.study.loader import study_configuration_text
-        from isodesign.study.requirements import format_violations
+        from isodesign.study.requirements_gate import format_violations
+        from isodesign.study.study_file_reader import study_configuration_text
 
         lines += format_violations(result.requirements, study_configuration_text(study))
     return lines
@@ -195,8 +195,8 @@ def run(
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
     from isodesign.plots import process as plot_process
-    from isodesign.study.loader import load_study
     from isodesign.study.runner import run_study
+    from isodesign.study.study_file_reader import load_study
 
     check_backend_options(backend, workers, scheduler)
     with warnings.catch_warnings(record=True) as caught:

@@ -28,7 +28,7 @@ def validate_file(path: Path) -> str:
         ConfigError: The file is invalid or of neither kind.
     """
     from isodesign.description import builtin_robot_names, validate_robot_file
-    from isodesign.study.loader import load_study, read_yaml  # the schemas: pydantic
+    from isodesign.study.study_file_reader import load_study, read_yaml  # the schemas: pydantic
 
     if not path.exists() and str(path) in builtin_robot_names():
         robot = validate_robot_file(str(path))

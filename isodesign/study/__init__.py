@@ -17,12 +17,12 @@ from __future__ import annotations
 from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
-    "Study": "loader",
-    "load_study": "loader",
-    "StudyResult": "result",
+    "Study": "study_file_reader",
+    "load_study": "study_file_reader",
+    "StudyResult": "study_result",
     "run_study": "runner",
-    "RequirementReport": "requirements",
-    "check_requirements": "requirements",
+    "RequirementReport": "requirements_gate",
+    "check_requirements": "requirements_gate",
 }
 
 __all__ = sorted(_EXPORTS)

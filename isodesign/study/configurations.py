@@ -21,7 +21,7 @@ from isodesign.description.robot import RobotDescription
 from isodesign.description.units import UnitWarning, degrees_hint
 from isodesign.errors import ConfigError
 from isodesign.study.blocks import ConfigurationBlock, make_block
-from isodesign.study.schema import (
+from isodesign.study.study_file_schema import (
     DEFAULT_MAX_POINTS,
     GridAxis,
     GridConfigurations,
@@ -81,7 +81,7 @@ def build_configurations(
 
     Raises:
         ConfigError: Joint counts that do not match, non-finite values, or a sweep above
-            :data:`~isodesign.study.schema.DEFAULT_MAX_POINTS` without ``allow_large``.
+            :data:`~isodesign.study.study_file_schema.DEFAULT_MAX_POINTS` without ``allow_large``.
     """
     n = robot.dof
     limits = [

@@ -10,11 +10,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from isodesign.atomic import atomic_write_text
-from isodesign.study.loader import Study
+from isodesign.study.study_file_reader import Study
 from isodesign.versions import installed_version
 
 if TYPE_CHECKING:
-    from isodesign.study.result import StudyResult
+    from isodesign.study.study_result import StudyResult
 
 PACKAGES = (
     "isodesign",

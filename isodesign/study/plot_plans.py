@@ -16,7 +16,7 @@ from isodesign.analysis.status import Status
 from isodesign.description.robot import RobotDescription
 from isodesign.plots.plans import MAP_METRICS, CurveDesign, CurvePlan, Levels, MapGrid, PlotPlan
 from isodesign.study.chunks import DesignTask, face_labels
-from isodesign.study.loader import Study
+from isodesign.study.study_file_reader import Study
 
 DEFAULT_CURVE_PLOTS = 6
 """Curve figures of a list study unless ``output.curve_plots_limit`` says otherwise."""

@@ -13,11 +13,11 @@ from isodesign.analysis.status import defined_codes
 from isodesign.arrays import finite_median
 from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import face_labels
-from isodesign.study.loader import SIZED_VARIANT, Study, study_configuration_text
-from isodesign.study.requirements import UNITS, format_violations
+from isodesign.study.requirements_gate import UNITS, format_violations
+from isodesign.study.study_file_reader import SIZED_VARIANT, Study, study_configuration_text
 
 if TYPE_CHECKING:
-    from isodesign.study.result import StudyResult
+    from isodesign.study.study_result import StudyResult
 
 HEADLINE = (("a_iso", "a_limit_joint"), ("b_iso", "b_limit_joint"), ("e_max", "e_limit_joint"))
 

@@ -1,7 +1,7 @@
 """Run a validated study: chunks on a backend, streamed tables, plots, report, manifest.
 
 The order of work keeps bad input and interruptions harmless: the study is validated
-(:func:`~isodesign.study.loader.load_study`) and the sizing solved before the output directory
+(:func:`~isodesign.study.study_file_reader.load_study`) and the sizing solved before the output directory
 is touched; chunk results are stored atomically as they finish; the final tables are merged
 from the chunks into temporary files and renamed.
 """
@@ -28,15 +28,15 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
+from isodesign.study.chunk_summaries import Summary, joined
 from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
-from isodesign.study.loader import Study, result_variant
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_plans import curves_not_drawn, plot_plans
 from isodesign.study.report import headline_rows, write_report
-from isodesign.study.requirements import check_requirements
-from isodesign.study.result import StudyResult
-from isodesign.study.summaries import Summary, joined
+from isodesign.study.requirements_gate import check_requirements
+from isodesign.study.study_file_reader import Study, result_variant
+from isodesign.study.study_result import StudyResult
 from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:

@@ -14,7 +14,7 @@ from isodesign.description import RobotDescription, load_robot
 from isodesign.description.task import Task
 from isodesign.dynamics.layout import structure_key
 from isodesign.errors import ConfigError
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

@@ -17,7 +17,7 @@ from isodesign.sizing.requirements import (
 )
 from isodesign.sizing.run import size_design
 from isodesign.sizing.spec import SizingSpec
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

@@ -122,7 +122,7 @@ def test_wrong_joint_counts_raise_config_error(puma, puma_q):
 
 
 def test_plus15_study_validates_and_its_sizing_is_optimal():
-    loader = pytest.importorskip("isodesign.study.loader")
+    loader = pytest.importorskip("isodesign.study.study_file_reader")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         study = loader.load_study(STUDY)

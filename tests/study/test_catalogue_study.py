@@ -18,8 +18,8 @@ from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.requirements import RequirementLevels, requirement_coefficients
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "studies" / "examples" / "ur5_catalogue_drives.yaml"

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = Path(__file__).with_name("golden_tables.json")

@@ -10,8 +10,8 @@ from study_support import GRID_STUDY, write_study
 
 from isodesign.errors import ConfigError
 from isodesign.study.backends import SerialBackend, check_backend_options
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings(
     "ignore:.*triangle inequality", "ignore::DeprecationWarning"

@@ -11,8 +11,8 @@ import pytest
 import yaml
 from robot_support import write_scara
 
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 LINK = {"mass": 2.0, "com": [0.0, 0.0, 0.05], "inertia": [0.02, 0.02, 0.01, 0.0, 0.0, 0.0]}
 DRIVE = {"gear_ratio": 100.0, "rotor_inertia": 1e-5, "motor_torque_bound": 2.0}
@@ -89,8 +89,8 @@ def test_a_scara_study_runs_on_its_file_task(tmp_path: Path) -> None:
 
 
 def test_a_violated_requirement_prints_the_slider_in_metres(tmp_path: Path) -> None:
-    from isodesign.study.loader import study_configuration_text
-    from isodesign.study.requirements import format_violations
+    from isodesign.study.requirements_gate import format_violations
+    from isodesign.study.study_file_reader import study_configuration_text
 
     study_path = tmp_path / "gate.yaml"
     study_path.write_text(

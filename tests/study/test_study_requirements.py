@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from isodesign.study.chunks import STATUSES
-from isodesign.study.requirements import check_requirements, format_violations
-from isodesign.study.schema import Requirements
+from isodesign.study.requirements_gate import check_requirements, format_violations
+from isodesign.study.study_file_schema import Requirements
 
 OK, SINGULAR, OVERLOAD, OUT = (
     STATUSES.index(s) for s in ("ok", "singular", "gravity_overload", "out_of_limits")

@@ -20,11 +20,11 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
-from isodesign.study.loader import Study, load_study
 from isodesign.study.manifest import PACKAGES
-from isodesign.study.requirements import format_violations
-from isodesign.study.result import StudyResult
+from isodesign.study.requirements_gate import format_violations
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import Study, load_study
+from isodesign.study.study_result import StudyResult
 from isodesign.study.tables import CHUNK_DIR
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")

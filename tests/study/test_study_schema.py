@@ -9,7 +9,7 @@ import pytest
 from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.errors import ConfigError
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

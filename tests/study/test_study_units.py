@@ -14,7 +14,7 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 
 from isodesign.cli.app import main
 from isodesign.description.units import UnitWarning, degrees_hint, joints_beyond_a_turn
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

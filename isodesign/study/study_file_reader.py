@@ -27,7 +27,7 @@ from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
-from isodesign.study.schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
+from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
 """Name of the extra variant holding the design found by the study's ``sizing`` block."""

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from isodesign.study.requirements import RequirementReport
+from isodesign.study.requirements_gate import RequirementReport
 
 if TYPE_CHECKING:
     from isodesign.sizing.result import SizingResult

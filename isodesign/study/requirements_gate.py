@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import STATUSES, Status, defined_codes
-from isodesign.study.schema import Requirements
+from isodesign.study.study_file_schema import Requirements
 
 WORST_SHOWN = 5
 """Violations listed per requirement (worst first)."""
