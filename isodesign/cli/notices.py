@@ -7,7 +7,7 @@ import warnings
 
 def warning_line(warning: warnings.WarningMessage) -> str:
     """``notice: ...`` for a stated default or simplification, ``warning: ...`` otherwise."""
-    from isodesign.description.schema import RobotFileNotice  # loaded by then: it warned
+    from isodesign.description.robot_file_schema import RobotFileNotice  # loaded by then: it warned
 
     kind = "notice" if issubclass(warning.category, RobotFileNotice) else "warning"
     return f"{kind}: {warning.message}"

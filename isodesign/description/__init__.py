@@ -10,15 +10,15 @@ from isodesign._lazy import lazy_exports
 
 _EXPORTS = {
     "builtin_robot_names": "builtin",
-    "load_robot": "loader",
-    "validate_robot_file": "loader",
+    "load_robot": "robot_file_reader",
+    "validate_robot_file": "robot_file_reader",
     "Actuator": "robot",
     "Inertial": "robot",
     "Joint": "robot",
     "Payload": "robot",
     "RobotDescription": "robot",
-    "InertiaWarning": "schema",
-    "RobotFileNotice": "schema",
+    "InertiaWarning": "robot_file_schema",
+    "RobotFileNotice": "robot_file_schema",
     "Task": "task",
 }
 

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 from isodesign.description.robot import RobotDescription
 
 if TYPE_CHECKING:  # the schema imports pydantic: not for the joint-value hint
-    from isodesign.description.schema import DHJointSpec, RobotFileSpec
+    from isodesign.description.robot_file_schema import DHJointSpec, RobotFileSpec
 
 ANGLE_LIMIT = 2.0 * math.pi + 1e-9
 """Largest angle [rad] not taken as a sign of degrees: one full turn (a joint range of

@@ -23,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from isodesign.description.robot import Inertial, Joint, JointKind
-from isodesign.description.schema import (
+from isodesign.description.robot_file_schema import (
     DrivesNotStatedNotice,
     RobotFileNotice,
     RobotFileSpec,

@@ -19,9 +19,9 @@ import numpy as np
 import yaml
 
 from isodesign.description import Payload, RobotDescription, load_robot
-from isodesign.description.loader import resolve_task
 from isodesign.description.robot import TORQUE_SCALE_RANGE
-from isodesign.description.schema import DrivesNotStatedNotice
+from isodesign.description.robot_file_reader import resolve_task
+from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError

@@ -27,7 +27,7 @@ from pydantic import (
     model_validator,
 )
 
-from isodesign.description.schema import (
+from isodesign.description.robot_file_schema import (
     INERTIA_EIGENVALUE_TOLERANCE,
     INERTIA_SYMMETRY_TOLERANCE,
 )

@@ -7,7 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from isodesign.description.schema import TRIANGLE_TOLERANCE, to_number, violates_triangle_inequality
+from isodesign.description.robot_file_schema import (
+    TRIANGLE_TOLERANCE,
+    to_number,
+    violates_triangle_inequality,
+)
 
 
 @pytest.mark.parametrize(

@@ -14,7 +14,7 @@ from description_support import random_configurations
 from robot_support import PANDA_URDF_SUFFIX, Z1_URDF_SUFFIX, example_robot_urdf
 
 from isodesign.description import load_robot
-from isodesign.description.schema import RobotFileNotice
+from isodesign.description.robot_file_schema import RobotFileNotice
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from isodesign.description.schema import DrivesNotStatedNotice
+from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
