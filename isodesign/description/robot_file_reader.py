@@ -3,10 +3,10 @@
 Errors are :class:`~isodesign.errors.ConfigError` with the file and the dotted key path
 (list entries counted from 1: ``joints.3.mass``). What loads but deserves a word is a warning:
 a physically inconsistent but positive inertia an
-:class:`~isodesign.description.schema.InertiaWarning` (for a built-in file only through
+:class:`~isodesign.description.robot_file_schema.InertiaWarning` (for a built-in file only through
 :func:`validate_robot_file`: its comments state it), a value in a likely wrong unit a
 :class:`~isodesign.description.units.UnitWarning`, a default or a locked URDF joint a
-:class:`~isodesign.description.schema.RobotFileNotice`.
+:class:`~isodesign.description.robot_file_schema.RobotFileNotice`.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import yaml
 from isodesign.description.builtin import builtin_robot_names, builtin_robot_path, is_builtin_file
 from isodesign.description.dh import DHRow, dh_joint_frames
 from isodesign.description.robot import Inertial, Joint, Payload, RobotDescription
-from isodesign.description.schema import (
+from isodesign.description.robot_file_schema import (
     DHJointSpec,
     InertiaWarning,
     RobotFileSpec,
