@@ -34,7 +34,7 @@ from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_plans import curves_not_drawn, plot_plans
 from isodesign.study.report import headline_rows, write_report
-from isodesign.study.requirements_gate import check_requirements
+from isodesign.study.requirements_gate import RequirementReport, check_requirements
 from isodesign.study.study_file_reader import Study, result_variant
 from isodesign.study.study_result import StudyResult
 from isodesign.study.tables import ChunkStore, merge_table
@@ -204,26 +204,17 @@ def run_study(
     """
     check_backend_options(backend, workers, scheduler)
     previous = claim_output_folder(study.name, Path(out_dir), force=force)
-    timings: dict[str, float] = {}
     began = time.perf_counter()
     sizing = _size(study)
-    timings["sizing"] = time.perf_counter() - began
-
-    designs = _designs(study)
-    if sizing is not None and sizing.robot is not None:
-        variant = result_variant(study.spec.sizing)
-        designs.append(_design(sizing.robot, [(variant, np.ones(study.robot.dof))]))
-    variants = sorted(name for d in designs for name, _, _ in d.variants)
-    run_key = hashlib.sha256(
-        (study.study_hash + "".join(d.fingerprint for d in designs)).encode()
-    ).hexdigest()[:16]
+    timings = {"sizing": time.perf_counter() - began}
+    designs = _designs_with_sizing(study, sizing)
 
     out = Path(out_dir)
     # the plots start before the backend, whose threads a fork must not copy, and write
     # nothing until it has started
-    plotter = None
-    if study.spec.output.plots:
-        plotter = PlotWorker(*plot_plans(study, designs), out / "plots")
+    plotter = (
+        PlotWorker(*plot_plans(study, designs), out / "plots") if study.spec.output.plots else None
+    )
     try:
         # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
         # the output directory is touched
@@ -231,46 +222,22 @@ def run_study(
         if plotter is not None:
             plotter.begin()
         stage = time.perf_counter()
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-            store = ChunkStore(out, run_key)
-            tasks = plan_tasks(study, tuple(designs))
-            resumed, compute, computed = _run_chunks(
-                runner, store, tasks, store.prepare(resume=resume), progress, after_chunk
-            )
-        finally:
-            runner.close()
-        timings["evaluate"] = time.perf_counter() - stage
-        timings["chunk_compute_summed"] = compute
+        store, tasks, (resumed, compute, computed) = _evaluate(
+            runner, study, designs, out, resume=resume, progress=progress, after_chunk=after_chunk
+        )
+        timings.update(evaluate=time.perf_counter() - stage, chunk_compute_summed=compute)
 
         stage = time.perf_counter()
-        indices = [t.index for t in tasks]
-        summaries = _summaries(store, indices, variants, computed)
-        if plotter is not None:  # drawn while the tables are merged
-            plotter.draw(summaries)
-        files = _merge_tables(study, store, variants, indices, out)
+        summaries, files = _merge(study, store, designs, tasks, computed, plotter, out)
         timings["merge"] = time.perf_counter() - stage
-        if sizing is not None:
-            from isodesign.sizing.table import write_sizing_tables
-
-            files.update(write_sizing_tables(sizing, out))
-        requirements = None
-        if study.spec.requirements is not None:
-            requirements = check_requirements(
-                study.spec.requirements, summaries, _why_absent(study, sizing)
-            )
-
-        files["normalised_study"] = out / "study.normalised.yaml"
-        atomic_write_text(
-            files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True)
-        )
+        files.update(_write_sizing_and_normalised_study(study, sizing, out))
+        requirements = _gate(study, summaries, sizing)
         headline = tuple(headline_rows(summaries, study))
 
         stage = time.perf_counter()
         plots = plotter.finish() if plotter is not None else []
         timings["plots"] = time.perf_counter() - stage
-        files["report"] = out / "report.md"
-        files["manifest"] = out / "run.json"
+        files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
             out_dir=out,
@@ -286,19 +253,116 @@ def run_study(
             headline=headline,
             curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
         )
-        write_report(files["report"], study, result, summaries)
-        write_manifest(
-            files["manifest"],
-            study,
-            result,
-            backend=backend,
-            workers=runner.workers,
-            scheduler=runner.address,
-            command=command,
-        )
+        _write_report_and_manifest(study, result, summaries, runner, backend, command)
         store.discard()
         remove_stale(previous, {*files.values(), *plots})
         return result
     finally:
         if plotter is not None:
             plotter.close()
+
+
+def _designs_with_sizing(study: Study, sizing: SizingResult | None) -> list[DesignTask]:
+    """The study's designs (:func:`_designs`), and the sized design as its result variant when
+    the sizing found one."""
+    designs = _designs(study)
+    if sizing is not None and sizing.robot is not None:
+        variant = result_variant(study.spec.sizing)
+        designs.append(_design(sizing.robot, [(variant, np.ones(study.robot.dof))]))
+    return designs
+
+
+def _run_key(study: Study, designs: list[DesignTask]) -> str:
+    """What the stored chunks of a run belong to: the study and the designs analysed."""
+    return hashlib.sha256(
+        (study.study_hash + "".join(d.fingerprint for d in designs)).encode()
+    ).hexdigest()[:16]
+
+
+def _evaluate(
+    runner: Backend,
+    study: Study,
+    designs: list[DesignTask],
+    out: Path,
+    *,
+    resume: bool,
+    progress: ProgressCallback | None,
+    after_chunk: Callable[[int], None] | None,
+) -> tuple[ChunkStore, list[ChunkTask], tuple[int, float, dict[int, Summary]]]:
+    """Every chunk of the study computed (or resumed) on ``runner`` into the store in ``out``,
+    which is closed after: the store, the chunks and what :func:`_run_chunks` returns."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        store = ChunkStore(out, _run_key(study, designs))
+        tasks = plan_tasks(study, tuple(designs))
+        return (
+            store,
+            tasks,
+            _run_chunks(runner, store, tasks, store.prepare(resume=resume), progress, after_chunk),
+        )
+    finally:
+        runner.close()
+
+
+def _merge(
+    study: Study,
+    store: ChunkStore,
+    designs: list[DesignTask],
+    tasks: list[ChunkTask],
+    computed: dict[int, Summary],
+    plotter: PlotWorker | None,
+    out: Path,
+) -> tuple[Summary, dict[str, Path]]:
+    """The sweep's summaries, handed to ``plotter`` to draw while the chunks' tables are merged
+    into the final ones: the summaries and the tables written."""
+    variants = sorted(name for d in designs for name, _, _ in d.variants)
+    indices = [t.index for t in tasks]
+    summaries = _summaries(store, indices, variants, computed)
+    if plotter is not None:
+        plotter.draw(summaries)
+    return summaries, _merge_tables(study, store, variants, indices, out)
+
+
+def _gate(
+    study: Study, summaries: Summary, sizing: SizingResult | None
+) -> RequirementReport | None:
+    """The requirements' verdicts, if the study states requirements."""
+    if study.spec.requirements is None:
+        return None
+    return check_requirements(study.spec.requirements, summaries, _why_absent(study, sizing))
+
+
+def _write_sizing_and_normalised_study(
+    study: Study, sizing: SizingResult | None, out: Path
+) -> dict[str, Path]:
+    """The sizing's tables, if the study has a sizing, and study.normalised.yaml (the study as
+    validated, every default filled in), by role."""
+    files: dict[str, Path] = {}
+    if sizing is not None:
+        from isodesign.sizing.table import write_sizing_tables
+
+        files.update(write_sizing_tables(sizing, out))
+    files["normalised_study"] = out / "study.normalised.yaml"
+    atomic_write_text(files["normalised_study"], yaml.safe_dump(study.normalised, sort_keys=True))
+    return files
+
+
+def _write_report_and_manifest(
+    study: Study,
+    result: StudyResult,
+    summaries: Summary,
+    runner: Backend,
+    backend: str,
+    command: list[str] | None,
+) -> None:
+    """report.md and run.json, the backend's workers and scheduler recorded."""
+    write_report(result.files["report"], study, result, summaries)
+    write_manifest(
+        result.files["manifest"],
+        study,
+        result,
+        backend=backend,
+        workers=runner.workers,
+        scheduler=runner.address,
+        command=command,
+    )
