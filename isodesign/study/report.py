@@ -19,6 +19,10 @@ from isodesign.study.study_file_reader import SIZED_VARIANT, Study, study_config
 if TYPE_CHECKING:
     from isodesign.study.study_result import StudyResult
 
+Summaries = Mapping[str, Mapping[str, NDArray[Any]]]
+"""Per variant, the sweep's summary columns."""
+
+
 HEADLINE = (("a_iso", "a_limit_joint"), ("b_iso", "b_limit_joint"), ("e_max", "e_limit_joint"))
 
 
@@ -35,9 +39,7 @@ def curves_note(config_ids: tuple[int, ...]) -> str:
     )
 
 
-def headline_rows(
-    summaries: Mapping[str, Mapping[str, NDArray[Any]]], study: Study
-) -> list[dict[str, Any]]:
+def headline_rows(summaries: Summaries, study: Study) -> list[dict[str, Any]]:
     """Per variant and quantity: min, median, max over the analysed configurations and the
     worst one, with the limiting joints there as the tables write them (``2`` or ``1+2``).
 
@@ -77,16 +79,32 @@ def _overrides(study: Study, name: str) -> str:
     return f" (tool {robot.tool.tolist()} m{payload})"
 
 
-def render_report(
-    study: Study, result: StudyResult, summaries: Mapping[str, Mapping[str, NDArray[Any]]]
-) -> str:
+def render_report(study: Study, result: StudyResult, summaries: Summaries) -> str:
     """The Markdown text of report.md."""
+    lines = [f"# Study `{study.name}`", ""]
+    if study.spec.description:
+        lines += [study.spec.description.strip(), ""]
+    lines += _what_was_run(study, result, summaries)
+    lines += _headline(study, summaries)
+    lines += _requirements(study, result)
+    if result.sizing is not None:
+        lines += _sizing(result, summaries)
+    lines += _plots(result)
+    lines += [
+        "",
+        "## Files",
+        "",
+        *(f"- `{p.relative_to(result.out_dir).as_posix()}`" for p in result.files.values()),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _what_was_run(study: Study, result: StudyResult, summaries: Summaries) -> list[str]:
+    """The robot, configurations, variants, weights, analyses and rows by status."""
     spec = study.spec
     configurations = study.configurations
-    lines = [f"# Study `{study.name}`", ""]
-    if spec.description:
-        lines += [spec.description.strip(), ""]
-    lines += [
+    return [
         "## What was run",
         "",
         f"- Robot: {study.robot.name} (`{spec.robot}`), {study.robot.dof} joints, "
@@ -111,6 +129,12 @@ def render_report(
             for v, counts in result.status_counts.items()
         ),
         "",
+    ]
+
+
+def _headline(study: Study, summaries: Summaries) -> list[str]:
+    """Per variant and quantity, min, median, max and the worst configuration."""
+    lines = [
         "## Headline",
         "",
         "Over the configurations with status ok or gravity_overload (worst = smallest value).",
@@ -127,45 +151,58 @@ def render_report(
             f"| {row['variant']} | {label} | {_number(row['min'])} | {_number(row['median'])} | "
             f"{_number(row['max'])} | {row['worst_config']} | {row['worst_joint']} |"
         )
-    lines += ["", "## Requirements", ""]
+    return lines
+
+
+def _requirements(study: Study, result: StudyResult) -> list[str]:
+    """The gate's verdicts and the worst violations, or that none were stated."""
+    lines = ["", "## Requirements", ""]
     if result.requirements is None:
-        lines.append("No requirements stated.")
-    else:
+        return [*lines, "No requirements stated."]
+    lines += [
+        "| requirement | verdict | checked | violated | worst value |",
+        "|---|---|---|---|---|",
+    ]
+    for v in result.requirements.verdicts:
+        verdict = "pass" if v.passed else "**FAIL**"
+        if v.absent_variants:
+            verdict += f" (no {', '.join(f'`{name}`' for name, _ in v.absent_variants)})"
+        lines.append(
+            f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
+        )
+    failures = format_violations(result.requirements, study_configuration_text(study))
+    if failures:
+        lines += ["", "```", *failures, "```"]
+    return lines
+
+
+def _sizing(result: StudyResult, summaries: Summaries) -> list[str]:
+    """The sizing's outcome, and the drives selected or where the sized design is."""
+    from isodesign.sizing.summary import markdown_lines
+
+    lines = ["", "## Sizing", "", *markdown_lines(result.sizing)]
+    if "bom" in getattr(result.sizing, "tables", {}):
+        from isodesign.sizing.catalogue.bom import bom_text
+
         lines += [
-            "| requirement | verdict | checked | violated | worst value |",
-            "|---|---|---|---|---|",
+            "",
+            "The selected drives (`bom.csv`), analysed as variant `selected`:",
+            "",
+            "```",
+            bom_text(result.sizing.tables["bom"], result.sizing.manifest),
+            "```",
         ]
-        for v in result.requirements.verdicts:
-            verdict = "pass" if v.passed else "**FAIL**"
-            if v.absent_variants:
-                verdict += f" (no {', '.join(f'`{name}`' for name, _ in v.absent_variants)})"
-            lines.append(
-                f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
-            )
-        failures = format_violations(result.requirements, study_configuration_text(study))
-        if failures:
-            lines += ["", "```", *failures, "```"]
-    if result.sizing is not None:
-        from isodesign.sizing.summary import markdown_lines
+    elif "sizing" in result.files and SIZED_VARIANT in summaries:
+        lines += [
+            "",
+            f"The sized design is in `sizing.csv` and analysed as variant `{SIZED_VARIANT}`.",
+        ]
+    return lines
 
-        lines += ["", "## Sizing", "", *markdown_lines(result.sizing)]
-        if "bom" in getattr(result.sizing, "tables", {}):
-            from isodesign.sizing.catalogue.bom import bom_text
 
-            lines += [
-                "",
-                "The selected drives (`bom.csv`), analysed as variant `selected`:",
-                "",
-                "```",
-                bom_text(result.sizing.tables["bom"], result.sizing.manifest),
-                "```",
-            ]
-        elif "sizing" in result.files and SIZED_VARIANT in summaries:
-            lines += [
-                "",
-                f"The sized design is in `sizing.csv` and analysed as variant `{SIZED_VARIANT}`.",
-            ]
-    lines += ["", "## Plots", ""]
+def _plots(result: StudyResult) -> list[str]:
+    """Every plot shown, and a note on the chosen configurations that got no curves."""
+    lines = ["", "## Plots", ""]
     if not result.plots:
         lines.append("No plots.")
     if result.curves_not_drawn:
@@ -173,21 +210,9 @@ def render_report(
     for plot in result.plots:
         relative = plot.relative_to(result.out_dir).as_posix()
         lines += [f"![{plot.stem}]({relative})", ""]
-    lines += [
-        "",
-        "## Files",
-        "",
-        *(f"- `{p.relative_to(result.out_dir).as_posix()}`" for p in result.files.values()),
-        "",
-    ]
-    return "\n".join(lines)
+    return lines
 
 
-def write_report(
-    path: str | Path,
-    study: Study,
-    result: StudyResult,
-    summaries: Mapping[str, Mapping[str, NDArray[Any]]],
-) -> None:
+def write_report(path: str | Path, study: Study, result: StudyResult, summaries: Summaries) -> None:
     """Write report.md atomically."""
     atomic_write_text(path, render_report(study, result, summaries))
