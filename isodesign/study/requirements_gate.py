@@ -138,73 +138,132 @@ def check_requirements(
     """
     # a `sized` variant is absent when the sizing found no design; that failure is its own verdict
     names = [name for name in requirements.variants or summaries if name in summaries]
-    singular = Status.SINGULAR.code
-    verdicts = []
-    for metric, bound in requirements.bounds().items():
-        for side, threshold in (("min", bound.min), ("max", bound.max)):
-            if threshold is None:
-                continue
-            found: list[tuple[float, Violation]] = []
-            checked = violated = 0
-            unchecked: dict[str, int] = {}
-            extreme = np.nan
-            for variant in names:
-                columns = summaries[variant]
-                status = columns["status"]
-                values = columns[metric]
-                defined = defined_codes(status)
-                considered = (
-                    defined | (status == singular) if requirements.singular == "fail" else defined
-                )
-                checked += int(considered.sum())
-                for code in np.unique(status[~considered]).tolist():
-                    name = STATUSES[int(code)].value
-                    unchecked[name] = unchecked.get(name, 0) + int((status == code).sum())
-                bad = defined & ((values < threshold) if side == "min" else (values > threshold))
-                bad |= considered & ~defined
-                violated += int(bad.sum())
-                if defined.any():
-                    worst_here = values[defined].min() if side == "min" else values[defined].max()
-                    extreme = (
-                        worst_here
-                        if np.isnan(extreme)
-                        else (
-                            min(extreme, worst_here) if side == "min" else max(extreme, worst_here)
-                        )
-                    )
-                index = np.flatnonzero(bad)
-                # the worst values first; singular rows (no value) after them
-                severity = np.where(
-                    np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
-                )
-                top = np.argsort(-severity, kind="stable")[:WORST_SHOWN]
-                joints = columns.get(LIMIT_JOINT_OF.get(metric, ""), None)
-                for k in top.tolist():
-                    i = int(index[k])
-                    joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
-                    violation = Violation(
-                        variant, i, float(values[i]), joint, STATUSES[int(status[i])].value
-                    )
-                    found.append((float(severity[k]), violation))
-            found.sort(key=lambda item: -item[0])
-            verdicts.append(
-                Verdict(
-                    metric,
-                    side,
-                    float(threshold),
-                    checked,
-                    violated,
-                    tuple(v for _, v in found[:WORST_SHOWN]),
-                    float(extreme),
-                    tuple(sorted(unchecked.items())),
-                    tuple(
-                        (v, (absent or {}).get(v, ""))
-                        for v in requirements.variants or ()
-                        if v not in summaries
-                    ),
-                )
-            )
+    missing = tuple(
+        (v, (absent or {}).get(v, "")) for v in requirements.variants or () if v not in summaries
+    )
+    singular_fails = requirements.singular == "fail"
+    verdicts = [
+        _verdict(
+            [
+                _check_variant(v, summaries[v], metric, side, threshold, singular_fails)
+                for v in names
+            ],
+            metric,
+            side,
+            float(threshold),
+            missing,
+        )
+        for metric, bound in requirements.bounds().items()
+        for side, threshold in (("min", bound.min), ("max", bound.max))
+        if threshold is not None
+    ]
     return RequirementReport(tuple(verdicts))
+
+
+@dataclass(frozen=True)
+class _VariantCheck:
+    """One bound checked on one variant: what :class:`Verdict` sums over the variants.
+
+    Attributes:
+        checked: Configurations checked.
+        violated: Configurations that break the bound.
+        unchecked: Configurations not checked, by status.
+        worst: The worst value where the quantity is defined, ``None`` if nowhere.
+        found: The worst violations, each with its severity (larger is worse).
+    """
+
+    checked: int
+    violated: int
+    unchecked: dict[str, int]
+    worst: float | None
+    found: list[tuple[float, Violation]]
+
+
+def _check_variant(
+    variant: str,
+    columns: Mapping[str, NDArray[Any]],
+    metric: str,
+    side: str,
+    threshold: float,
+    singular_fails: bool,
+) -> _VariantCheck:
+    """``metric`` of one variant's summary ``columns`` against ``threshold`` (``side`` ``min``
+    or ``max``); singular configurations fail it if ``singular_fails``, else are skipped."""
+    status = columns["status"]
+    values = columns[metric]
+    defined = defined_codes(status)
+    considered = defined | (status == Status.SINGULAR.code) if singular_fails else defined
+    unchecked = {
+        STATUSES[int(code)].value: int((status == code).sum())
+        for code in np.unique(status[~considered]).tolist()
+    }
+    bad = defined & ((values < threshold) if side == "min" else (values > threshold))
+    bad |= considered & ~defined
+    worst = None
+    if defined.any():
+        worst = values[defined].min() if side == "min" else values[defined].max()
+    return _VariantCheck(
+        int(considered.sum()),
+        int(bad.sum()),
+        unchecked,
+        worst,
+        _worst_violations(variant, columns, metric, side, np.flatnonzero(bad)),
+    )
+
+
+def _worst_violations(
+    variant: str,
+    columns: Mapping[str, NDArray[Any]],
+    metric: str,
+    side: str,
+    index: NDArray[np.intp],
+) -> list[tuple[float, Violation]]:
+    """The :data:`WORST_SHOWN` worst of the violating configurations ``index`` with their
+    severity: the worst values first, singular rows (no value) after them."""
+    status, values = columns["status"], columns[metric]
+    severity = np.where(
+        np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
+    )
+    top = np.argsort(-severity, kind="stable")[:WORST_SHOWN]
+    joints = columns.get(LIMIT_JOINT_OF.get(metric, ""), None)
+    found = []
+    for k in top.tolist():
+        i = int(index[k])
+        joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
+        violation = Violation(variant, i, float(values[i]), joint, STATUSES[int(status[i])].value)
+        found.append((float(severity[k]), violation))
+    return found
+
+
+def _verdict(
+    checks: list[_VariantCheck],
+    metric: str,
+    side: str,
+    threshold: float,
+    missing: tuple[tuple[str, str], ...],
+) -> Verdict:
+    """One bound's verdict over the variants' ``checks``; ``missing``: the variants the
+    requirements name that were not analysed, with why."""
+    unchecked: dict[str, int] = {}
+    extreme = np.nan
+    for check in checks:
+        for name, count in check.unchecked.items():
+            unchecked[name] = unchecked.get(name, 0) + count
+        if check.worst is not None:
+            pick = min if side == "min" else max
+            extreme = check.worst if np.isnan(extreme) else pick(extreme, check.worst)
+    found = sorted((item for check in checks for item in check.found), key=lambda item: -item[0])
+    return Verdict(
+        metric,
+        side,
+        threshold,
+        sum(check.checked for check in checks),
+        sum(check.violated for check in checks),
+        tuple(v for _, v in found[:WORST_SHOWN]),
+        float(extreme),
+        tuple(sorted(unchecked.items())),
+        missing,
+    )
 
 
 def format_violations(
