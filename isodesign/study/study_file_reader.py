@@ -125,9 +125,27 @@ def load_study(path: str | Path) -> Study:
             # the selection supplies every drive: the robot file's own need not be stated
             warnings.simplefilter("ignore", DrivesNotStatedNotice)
         robot = _load_study_robot(spec, file)
-    n = robot.dof
+    variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * robot.dof}
+    scales, variant_robots = _variants(variants_spec, spec, robot, file)
+    _check_sizing(spec, variants_spec, robot, file)
+    variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
+    configurations = build_configurations(spec.configurations, robot, file=file)
+    _check_requirement_variants(spec, variants_spec, file)
+    _check_map_axes(spec, configurations, file)
+    weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
+    normalised = _normalised(spec, robot, variants, variant_robots)
+    digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
+    return Study(
+        file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
+    )
 
-    variants_spec: dict[str, Any] = spec.variants or {"base": [1.0] * n}
+
+def _variants(
+    variants_spec: dict[str, Any], spec: StudyFile, robot: RobotDescription, file: Path
+) -> tuple[dict[str, list[float]], dict[str, RobotDescription]]:
+    """Per variant, its torque-bound scale factors, checked, and the robots of the variants
+    with their own tool, payload or task."""
+    n = robot.dof
     scales: dict[str, list[float]] = {}
     variant_robots: dict[str, RobotDescription] = {}
     if spec.tool is not None:
@@ -138,28 +156,48 @@ def load_study(path: str | Path) -> Study:
         scale = variant.scale if isinstance(variant, VariantSpec) else variant
         scales[name] = scale = [1.0] * n if scale is None else scale
         if isinstance(variant, VariantSpec) and (variant.tool or variant.payload or variant.task):
-            variant_robot = robot
-            if variant.tool is not None:
-                variant_robot = variant_robot.with_tool(np.array(variant.tool))
-            if variant.payload is not None:
-                variant_robot = variant_robot.with_payload(_payload(variant.payload))
-            if variant.task is not None:
-                task = resolve_task(variant.task, n, file=file, key=f"variants.{name}.task")
-                variant_robot = variant_robot.with_task(task)
-            variant_robots[name] = variant_robot
-        if len(scale) != n:
-            raise ConfigError(
-                f"has {len(scale)} scale factors, the robot {robot.name!r} has {n} joints",
-                file=file,
-                key=f"variants.{name}",
-            )
-        low, high = TORQUE_SCALE_RANGE
-        if not all(low <= factor <= high for factor in scale):
-            raise ConfigError(
-                f"scale factors must lie in [{low:g}, {high:g}], got {list(scale)}",
-                file=file,
-                key=f"variants.{name}",
-            )
+            variant_robots[name] = _variant_robot(name, variant, robot, file)
+        _check_scale(name, scale, robot, file)
+    return scales, variant_robots
+
+
+def _variant_robot(
+    name: str, variant: VariantSpec, robot: RobotDescription, file: Path
+) -> RobotDescription:
+    """The study's robot with the variant's own tool, payload and task."""
+    variant_robot = robot
+    if variant.tool is not None:
+        variant_robot = variant_robot.with_tool(np.array(variant.tool))
+    if variant.payload is not None:
+        variant_robot = variant_robot.with_payload(_payload(variant.payload))
+    if variant.task is not None:
+        task = resolve_task(variant.task, robot.dof, file=file, key=f"variants.{name}.task")
+        variant_robot = variant_robot.with_task(task)
+    return variant_robot
+
+
+def _check_scale(name: str, scale: list[float], robot: RobotDescription, file: Path) -> None:
+    """A scale factor per joint, each within :data:`TORQUE_SCALE_RANGE`."""
+    if len(scale) != robot.dof:
+        raise ConfigError(
+            f"has {len(scale)} scale factors, the robot {robot.name!r} has {robot.dof} joints",
+            file=file,
+            key=f"variants.{name}",
+        )
+    low, high = TORQUE_SCALE_RANGE
+    if not all(low <= factor <= high for factor in scale):
+        raise ConfigError(
+            f"scale factors must lie in [{low:g}, {high:g}], got {list(scale)}",
+            file=file,
+            key=f"variants.{name}",
+        )
+
+
+def _check_sizing(
+    spec: StudyFile, variants_spec: dict[str, Any], robot: RobotDescription, file: Path
+) -> None:
+    """The sizing block fits the robot, its result variant's name is free, and a catalogue
+    selection's parts read."""
     if spec.sizing is not None and result_variant(spec.sizing) in variants_spec:
         raise ConfigError(
             f"the name {result_variant(spec.sizing)!r} is reserved for the sizing result",
@@ -168,14 +206,16 @@ def load_study(path: str | Path) -> Study:
         )
     if spec.sizing is not None:
         try:
-            spec.sizing.check_dof(n)
+            spec.sizing.check_dof(robot.dof)
             check_arm(spec.sizing.method, robot)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":
         _check_catalogue(spec.sizing, file, robot)
-    variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
-    configurations = build_configurations(spec.configurations, robot, file=file)
+
+
+def _check_requirement_variants(spec: StudyFile, variants_spec: dict[str, Any], file: Path) -> None:
+    """The variants the requirements name exist (the sizing's result variant included)."""
     names = set(variants_spec) | (
         {result_variant(spec.sizing)} if spec.sizing is not None else set()
     )
@@ -187,13 +227,6 @@ def load_study(path: str | Path) -> Study:
                     file=file,
                     key=f"requirements.variants.{i + 1}",
                 )
-    _check_map_axes(spec, configurations, file)
-    weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
-    normalised = _normalised(spec, robot, variants, variant_robots)
-    digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
-    return Study(
-        file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
-    )
 
 
 def _check_catalogue(sizing: object, file: Path, robot: RobotDescription) -> None:
