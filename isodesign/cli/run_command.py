@@ -9,7 +9,7 @@ from __future__ import annotations
 import sys
 import warnings
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -194,8 +194,6 @@ def run(
     ] = False,
 ) -> None:
     """Run a study: isotropy.csv, ab_curve.csv, plots, report.md and run.json in the output directory."""
-    from isodesign.plots import process as plot_process
-    from isodesign.study.runner import run_study
     from isodesign.study.study_file_reader import load_study
 
     check_backend_options(backend, workers, scheduler)
@@ -205,6 +203,22 @@ def run(
     if not quiet:
         _print_warnings(caught)
     target = output_directory(loaded, out)
+    options = {"backend": backend, "workers": workers, "scheduler": scheduler}
+    result = _run_with_progress(loaded, target, quiet, resume=resume, force=force, **options)
+    if not quiet:
+        _print_summary(loaded, result, target)
+    if not result.passed:
+        for line in _violations(loaded, result):
+            print(line, file=sys.stderr)
+        raise typer.Exit(EXIT_REQUIREMENT_VIOLATED)
+
+
+def _run_with_progress(loaded: Study, target: Path, quiet: bool, **options: Any) -> StudyResult:
+    """Run the study into ``target`` with the plot process it needs (none without plots) and a
+    progress bar unless ``quiet``; ``options`` go to :func:`~isodesign.study.runner.run_study`."""
+    from isodesign.plots import process as plot_process
+    from isodesign.study.runner import run_study
+
     if loaded.spec.output.plots:  # before the progress bar's thread starts
         plot_process.prestart()
     else:
@@ -213,54 +227,48 @@ def run(
     if bar is not None:
         bar.start()
     try:
-        result = run_study(
-            loaded,
-            target,
-            backend=backend,
-            workers=workers,
-            scheduler=scheduler,
-            resume=resume,
-            force=force,
-            progress=update,
-            command=list(sys.argv),
-        )
+        return run_study(loaded, target, progress=update, command=list(sys.argv), **options)
     finally:
         plot_process.discard()
         if bar is not None:
             bar.stop()
-    if not quiet:
-        resumed = f" ({result.chunks_resumed} resumed)" if result.chunks_resumed else ""
-        print(
-            f"{loaded.name}: {counted(loaded.configurations.count, 'configuration')} x "
-            f"{counted(len(result.status_counts), 'variant')} in "
-            f"{counted(result.chunks, 'chunk')}{resumed}, "
-            f"{result.timings['total']:.2f} s -> {target}"
-        )
-        if loaded.configurations.count <= SHOWN_ROWS:
-            print(rows_table(result.files["isotropy"]))
-        else:
-            print(headline_table(result))
-        for line in status_lines(result.status_counts, loaded.configurations.count):
-            print(line)
-        if result.curves_not_drawn:
-            from isodesign.study.report import curves_note
 
-            print(curves_note(result.curves_not_drawn))
-        if result.sizing is not None and "bom" in getattr(result.sizing, "tables", {}):
-            from isodesign.sizing.catalogue.bom import bom_text
 
-            print("selected drives (bom.csv):")
-            print(bom_text(result.sizing.tables["bom"], result.sizing.manifest))
-        if result.sizing is not None:
-            from isodesign.sizing.summary import terminal_lines
+def _print_summary(loaded: Study, result: StudyResult, target: Path) -> None:
+    """What the run did, its rows or headline, the statuses, and the sizing and requirements."""
+    resumed = f" ({result.chunks_resumed} resumed)" if result.chunks_resumed else ""
+    print(
+        f"{loaded.name}: {counted(loaded.configurations.count, 'configuration')} x "
+        f"{counted(len(result.status_counts), 'variant')} in "
+        f"{counted(result.chunks, 'chunk')}{resumed}, "
+        f"{result.timings['total']:.2f} s -> {target}"
+    )
+    if loaded.configurations.count <= SHOWN_ROWS:
+        print(rows_table(result.files["isotropy"]))
+    else:
+        print(headline_table(result))
+    for line in status_lines(result.status_counts, loaded.configurations.count):
+        print(line)
+    if result.curves_not_drawn:
+        from isodesign.study.report import curves_note
 
-            for line in terminal_lines(result.sizing):
-                print(line, file=sys.stderr if line.startswith("warning:") else sys.stdout)
-        if result.requirements is not None and result.requirements.passed:
-            print(
-                "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)
-            )
-    if not result.passed:
-        for line in _violations(loaded, result):
-            print(line, file=sys.stderr)
-        raise typer.Exit(EXIT_REQUIREMENT_VIOLATED)
+        print(curves_note(result.curves_not_drawn))
+    _print_sizing(result)
+    if result.requirements is not None and result.requirements.passed:
+        print("requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts))
+
+
+def _print_sizing(result: StudyResult) -> None:
+    """The drives a catalogue selection chose, and the sizing's own lines (warnings to stderr)."""
+    sizing = result.sizing
+    if sizing is None:
+        return
+    if "bom" in getattr(sizing, "tables", {}):
+        from isodesign.sizing.catalogue.bom import bom_text
+
+        print("selected drives (bom.csv):")
+        print(bom_text(sizing.tables["bom"], sizing.manifest))
+    from isodesign.sizing.summary import terminal_lines
+
+    for line in terminal_lines(sizing):
+        print(line, file=sys.stderr if line.startswith("warning:") else sys.stdout)
