@@ -91,49 +91,61 @@ class DistributionFigure:
         colours = dict(zip(present, limit_colours([joint_labels[c] for c in present]), strict=True))
         for axes, (metric, _) in zip(self.panels, self.labels, strict=True):
             shown, codes, ids = values[metric]
-            finite = np.isfinite(shown)
             axes.set_title(
                 _panel_title(metric, shown, ids, codes, joint_labels),
                 fontsize=9,
                 y=1.0,
                 pad=TITLE_PAD,
             )
+            finite = np.isfinite(shown)
             if not finite.any():
                 axes.set_xscale("linear")
                 continue
-            data, data_codes = shown[finite], codes[finite]
-            scale, position, span = _binning(data)
-            edges = np.linspace(*span, BINS + 1)
-            bins = 10.0**edges if scale == "log" else edges
-            axes.set_xscale(scale)
-            if scale == "log":  # plain numbers ("10^-3" would go through mathtext), no minor ticks
-                axes.xaxis.set_major_formatter(PLAIN)
-                axes.xaxis.set_minor_locator(NullLocator())
-            stacked = np.zeros(BINS)
-            self.counts[metric] = {}
-            bands, band_colours = [], []
-            for code in present:
-                chosen = position[data_codes == code]
-                if chosen.size == 0:
-                    continue
-                self.counts[metric][joint_labels[code]] = int(chosen.size)
-                top = stacked + np.histogram(chosen, BINS, range=span)[0]
-                bands.append(_band(bins, stacked, top))
-                band_colours.append(colours[code])
-                stacked = top
-            # one collection, its limits set below: no per-patch bookkeeping of the axes
-            bars = PolyCollection(bands, facecolors=band_colours, edgecolors="none")
-            self._transient.append(axes.add_collection(bars, autolim=False))
-            for _, level in levels.get(metric, []):
-                self._transient.append(axes.axvline(level, color=REQUIREMENT_COLOUR, linewidth=2))
-            axes.set_xlim(bins[0], bins[-1])
-            axes.set_ylim(0.0, 1.05 * max(float(stacked.max()), 1.0))
+            bands = {code: shown[finite][codes[finite] == code] for code in present}
+            self.counts[metric] = {
+                joint_labels[code]: int(band.size) for code, band in bands.items() if band.size
+            }
+            self._draw_histogram(axes, bands, colours, levels.get(metric, []))
         handles = limit_handles(present, [colours[c] for c in present], joint_labels)
         if any(levels.values()):
             handles.append(Patch(color=REQUIREMENT_COLOUR, label="required"))
         self._transient.extend(bottom_legend(self.figure, handles))
         self.figure.suptitle(title, fontsize=12)
         save_png(self.figure, path)
+
+    def _draw_histogram(
+        self,
+        axes: Any,
+        bands: Mapping[int, NDArray[np.float64]],
+        colours: Mapping[int, Any],
+        levels: Sequence[tuple[str, float]],
+    ) -> None:
+        """One panel's histogram, a band per limiting code stacked in the order of ``bands``
+        (finite values), each required value a vertical line."""
+        scale, _, span = _binning(np.concatenate(list(bands.values())))
+        edges = np.linspace(*span, BINS + 1)
+        bins = 10.0**edges if scale == "log" else edges
+        axes.set_xscale(scale)
+        if scale == "log":  # plain numbers ("10^-3" would go through mathtext), no minor ticks
+            axes.xaxis.set_major_formatter(PLAIN)
+            axes.xaxis.set_minor_locator(NullLocator())
+        stacked = np.zeros(BINS)
+        polygons, band_colours = [], []
+        for code, band in bands.items():
+            if band.size == 0:
+                continue
+            position = np.log10(band) if scale == "log" else band
+            top = stacked + np.histogram(position, BINS, range=span)[0]
+            polygons.append(_band(bins, stacked, top))
+            band_colours.append(colours[code])
+            stacked = top
+        # one collection, its limits set below: no per-patch bookkeeping of the axes
+        bars = PolyCollection(polygons, facecolors=band_colours, edgecolors="none")
+        self._transient.append(axes.add_collection(bars, autolim=False))
+        for _, level in levels:
+            self._transient.append(axes.axvline(level, color=REQUIREMENT_COLOUR, linewidth=2))
+        axes.set_xlim(bins[0], bins[-1])
+        axes.set_ylim(0.0, 1.05 * max(float(stacked.max()), 1.0))
 
 
 def _binning(values: NDArray[np.float64]) -> tuple[str, NDArray[np.float64], tuple[float, float]]:
