@@ -263,16 +263,16 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
         },
         "analyses": ["isotropy", "ab_curve"],
     }
-    from isodesign.plots import curve_figure as curve_plots
+    from isodesign.plots import curve_figure
 
     drawn: list[str] = []
-    label_piece = curve_plots._label_piece
+    label_piece = curve_figure._label_piece
 
     def recorded(axes, x, y, joint):
         drawn.append(str(joint))
         label_piece(axes, x, y, joint)
 
-    monkeypatch.setattr(curve_plots, "_label_piece", recorded)
+    monkeypatch.setattr(curve_figure, "_label_piece", recorded)
     from isodesign.plots import process as plot_process
 
     monkeypatch.setattr(plot_process, "forking_available", lambda: False)  # drawn here, recorded
@@ -282,8 +282,8 @@ def test_curves_of_a_redundant_task_name_their_sets_of_joints(tmp_path, monkeypa
     # every limiting label of the tables appears on the curves, sets of joints included
     labels = {r[j] for r in rows for j in ("a_limit_joint", "e_limit_joint") if r[j]}
     assert any("+" in label for label in labels) and labels <= set(drawn)
-    assert curve_plots.joint_colour("1+2") == curve_plots.joint_colour("1+2")
-    assert curve_plots.joint_colour("2") == curve_plots.joint_colour(2)
+    assert curve_figure.joint_colour("1+2") == curve_figure.joint_colour("1+2")
+    assert curve_figure.joint_colour("2") == curve_figure.joint_colour(2)
 
 
 @pytest.mark.parametrize("study_text", ["grid", "list", "random"])
