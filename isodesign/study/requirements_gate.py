@@ -7,7 +7,7 @@ every bound under ``singular: fail`` (nothing is guaranteed there) and is skippe
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,14 +32,16 @@ class Violation:
         variant: Variant name.
         config_id: Configuration id.
         value: The quantity there (NaN at a singular configuration).
-        limit_joint: The limiting joint (1-based), ``None`` for condition numbers/singular.
+        limit_joint: The limiting actuator as the tables write it (``2``, or ``1+2`` for the
+            set of actuators of a redundant arm's face), ``None`` for condition numbers or
+            singular configurations.
         status: Row status.
     """
 
     variant: str
     config_id: int
     value: float
-    limit_joint: int | None
+    limit_joint: str | None
     status: str
 
 
@@ -123,6 +125,7 @@ def check_requirements(
     requirements: Requirements,
     summaries: Mapping[str, Mapping[str, NDArray[Any]]],
     absent: Mapping[str, str] | None = None,
+    labels: Mapping[str, Sequence[str]] | None = None,
 ) -> RequirementReport:
     """Check every bound of ``requirements`` on the per-variant summaries.
 
@@ -132,6 +135,8 @@ def check_requirements(
             (``a_iso`` ..., ``*_limit_joint``, ``status``), indexed by config_id.
         absent: Why a variant is missing, by name (the sizing's result variant when the
             sizing found no design: its status and reason).
+        labels: Per variant, the labels of its limiting codes
+            (:func:`~isodesign.study.chunks.face_labels`); without them a code is its own label.
 
     Returns:
         One verdict per stated bound.
@@ -145,7 +150,13 @@ def check_requirements(
     verdicts = [
         _verdict(
             [
-                _check_variant(v, summaries[v], metric, side, threshold, singular_fails)
+                _check_variant(
+                    v,
+                    summaries[v],
+                    metric,
+                    (side, threshold, singular_fails),
+                    None if labels is None else labels.get(v),
+                )
                 for v in names
             ],
             metric,
@@ -183,12 +194,13 @@ def _check_variant(
     variant: str,
     columns: Mapping[str, NDArray[Any]],
     metric: str,
-    side: str,
-    threshold: float,
-    singular_fails: bool,
+    bound: tuple[str, float, bool],
+    labels: Sequence[str] | None,
 ) -> _VariantCheck:
-    """``metric`` of one variant's summary ``columns`` against ``threshold`` (``side`` ``min``
-    or ``max``); singular configurations fail it if ``singular_fails``, else are skipped."""
+    """``metric`` of one variant's summary ``columns`` against ``bound``, ``(side, threshold,
+    singular_fails)``: ``side`` ``min`` or ``max``; singular configurations fail it if
+    ``singular_fails``, else are skipped. ``labels`` name the limiting codes."""
+    side, threshold, singular_fails = bound
     status = columns["status"]
     values = columns[metric]
     defined = defined_codes(status)
@@ -207,7 +219,7 @@ def _check_variant(
         int(bad.sum()),
         unchecked,
         worst,
-        _worst_violations(variant, columns, metric, side, np.flatnonzero(bad)),
+        _worst_violations(variant, columns, metric, side, np.flatnonzero(bad), labels),
     )
 
 
@@ -217,9 +229,11 @@ def _worst_violations(
     metric: str,
     side: str,
     index: NDArray[np.intp],
+    labels: Sequence[str] | None,
 ) -> list[tuple[float, Violation]]:
     """The :data:`WORST_SHOWN` worst of the violating configurations ``index`` with their
-    severity: the worst values first, singular rows (no value) after them."""
+    severity: the worst values first, singular rows (no value) after them; their limiting
+    codes named by ``labels``."""
     status, values = columns["status"], columns[metric]
     severity = np.where(
         np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
@@ -229,7 +243,8 @@ def _worst_violations(
     found = []
     for k in top.tolist():
         i = int(index[k])
-        joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
+        code = 0 if joints is None else int(joints[i])
+        joint = None if code == 0 else (str(code) if labels is None else labels[code])
         violation = Violation(variant, i, float(values[i]), joint, STATUSES[int(status[i])].value)
         found.append((float(severity[k]), violation))
     return found

@@ -29,7 +29,7 @@ from isodesign.study.backends import (
     make_backend,
 )
 from isodesign.study.chunk_summaries import Summary, joined
-from isodesign.study.chunks import ChunkTask, DesignTask, run_chunk
+from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_plans import curves_not_drawn, plot_plans
@@ -329,7 +329,10 @@ def _gate(
     """The requirements' verdicts, if the study states requirements."""
     if study.spec.requirements is None:
         return None
-    return check_requirements(study.spec.requirements, summaries, _why_absent(study, sizing))
+    labels = {name: face_labels(study.variant_robot(name)) for name in summaries}
+    return check_requirements(
+        study.spec.requirements, summaries, _why_absent(study, sizing), labels
+    )
 
 
 def _write_sizing_and_normalised_study(

@@ -44,9 +44,9 @@ def test_min_bound_worst_first_and_out_of_limits_skipped() -> None:
     assert not report.passed
     assert verdict.checked == 5 and verdict.violated == 4
     assert [(v.config_id, v.limit_joint) for v in verdict.worst] == [
-        (4, 4),
-        (3, 3),
-        (1, 2),
+        (4, "4"),
+        (3, "3"),
+        (1, "2"),
         (2, None),
     ]
     assert verdict.extreme == 0.0
@@ -107,3 +107,13 @@ def test_a_missing_sizing_result_fails_with_its_reason_not_a_count() -> None:
     lines = format_violations(check_requirements(requirements, data, why))
     assert "no design was selected" in lines[0]
     assert lines[1].startswith("requirement a_iso >= 5 m/s^2 violated at 1 of 2")
+
+
+def test_violations_name_the_limiting_set_of_actuators_by_its_label() -> None:
+    """A redundant arm's summaries store a face's code; a violation names its actuators."""
+    labels = ("0", "1+2", "1+3", "2+3")
+    data = {"arm": summary([1, 6, 2], [OK, OK, OK], [3, 1, 2])}
+    report = check_requirements(Requirements(a_iso={"min": 5.0}), data, labels={"arm": labels})
+    (verdict,) = report.verdicts
+    assert [(v.config_id, v.limit_joint) for v in verdict.worst] == [(0, "2+3"), (2, "1+3")]
+    assert "limiting joint 2+3" in format_violations(report)[1]

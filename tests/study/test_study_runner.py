@@ -322,3 +322,25 @@ def test_chunks_a_crash_left_unreadable_are_recomputed_on_resume(
     result = run_study(study, out, resume=True)
     assert result.chunks_resumed == 5
     assert table_bytes(out) == expected
+
+
+def test_violations_of_a_redundant_arm_name_the_limiting_actuators_of_the_table(
+    tmp_path: Path,
+) -> None:
+    """The Panda's faces are sets of actuators: each violation names the set the table gives
+    its configuration (``1+2``), in the report too, not the code the summaries store."""
+    panda = yaml.safe_load(
+        (Path(__file__).resolve().parents[2] / "studies" / "panda.yaml").read_text()
+    )
+    panda["requirements"] = {"a_iso": {"min": 100.0}}
+    panda["output"] = {"plots": False}
+    study = load_study(write_study(tmp_path, panda))
+    result = run_study(study, tmp_path / "out")
+    assert not result.passed and result.requirements is not None
+    table = pd.read_csv(tmp_path / "out" / "isotropy.csv", keep_default_na=False, dtype=str)
+    limiting = {(r.variant, int(r.config_id)): r.a_limit_joint for r in table.itertuples()}
+    worst = [v for verdict in result.requirements.verdicts for v in verdict.worst]
+    assert worst and any("+" in str(v.limit_joint) for v in worst)
+    assert all(v.limit_joint == limiting[v.variant, v.config_id] for v in worst)
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert f"limiting joint {worst[0].limit_joint}" in report
