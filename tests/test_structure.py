@@ -75,3 +75,15 @@ def test_production_code_does_not_import_the_reference_oracle():
         and any(t.startswith("isodesign.reference") for t in targets)
     ]
     assert offenders == []
+
+
+def test_the_plots_import_nothing_of_the_study_or_the_command_line():
+    """The plot process draws from plain-data plans: isodesign.plots never imports the study
+    layer (its schema, pydantic) or the command line, not even inside a function."""
+    offenders = {
+        name: sorted(t for t in targets if t.startswith(("isodesign.study", "isodesign.cli")))
+        for name, targets in _imports().items()
+        if name.startswith("isodesign.plots")
+    }
+    assert {name: found for name, found in offenders.items() if found} == {}
+    assert "isodesign.plots.process" in offenders
