@@ -12,14 +12,14 @@ import pandas as pd
 import pytest
 import yaml
 
-from isodesign.description.schema import DrivesNotStatedNotice
+from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.catalogue.bom import BOM_COLUMNS
 from isodesign.sizing.catalogue.parts import load_actuators
 from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients
 from isodesign.sizing.convex.per_joint import ConvexSizing
-from isodesign.study.loader import load_study
 from isodesign.study.runner import run_study
+from isodesign.study.study_file_reader import load_study
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "studies" / "examples" / "ur5_catalogue_drives.yaml"

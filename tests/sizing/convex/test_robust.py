@@ -17,7 +17,7 @@ from isodesign.sizing.convex import clarabel
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.run import size_design
 from isodesign.sizing.sizing_block import SizingSpec
-from isodesign.study.loader import load_study
+from isodesign.study.study_file_reader import load_study
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

@@ -7,7 +7,7 @@ every bound under ``singular: fail`` (nothing is guaranteed there) and is skippe
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import STATUSES, Status, defined_codes
-from isodesign.study.schema import Requirements
+from isodesign.study.study_file_schema import Requirements
 
 WORST_SHOWN = 5
 """Violations listed per requirement (worst first)."""
@@ -32,14 +32,16 @@ class Violation:
         variant: Variant name.
         config_id: Configuration id.
         value: The quantity there (NaN at a singular configuration).
-        limit_joint: The limiting joint (1-based), ``None`` for condition numbers/singular.
+        limit_joint: The limiting actuator as the tables write it (``2``, or ``1+2`` for the
+            set of actuators of a redundant arm's face), ``None`` for condition numbers or
+            singular configurations.
         status: Row status.
     """
 
     variant: str
     config_id: int
     value: float
-    limit_joint: int | None
+    limit_joint: str | None
     status: str
 
 
@@ -123,6 +125,7 @@ def check_requirements(
     requirements: Requirements,
     summaries: Mapping[str, Mapping[str, NDArray[Any]]],
     absent: Mapping[str, str] | None = None,
+    labels: Mapping[str, Sequence[str]] | None = None,
 ) -> RequirementReport:
     """Check every bound of ``requirements`` on the per-variant summaries.
 
@@ -132,79 +135,150 @@ def check_requirements(
             (``a_iso`` ..., ``*_limit_joint``, ``status``), indexed by config_id.
         absent: Why a variant is missing, by name (the sizing's result variant when the
             sizing found no design: its status and reason).
+        labels: Per variant, the labels of its limiting codes
+            (:func:`~isodesign.study.chunks.face_labels`); without them a code is its own label.
 
     Returns:
         One verdict per stated bound.
     """
     # a `sized` variant is absent when the sizing found no design; that failure is its own verdict
     names = [name for name in requirements.variants or summaries if name in summaries]
-    singular = Status.SINGULAR.code
-    verdicts = []
-    for metric, bound in requirements.bounds().items():
-        for side, threshold in (("min", bound.min), ("max", bound.max)):
-            if threshold is None:
-                continue
-            found: list[tuple[float, Violation]] = []
-            checked = violated = 0
-            unchecked: dict[str, int] = {}
-            extreme = np.nan
-            for variant in names:
-                columns = summaries[variant]
-                status = columns["status"]
-                values = columns[metric]
-                defined = defined_codes(status)
-                considered = (
-                    defined | (status == singular) if requirements.singular == "fail" else defined
-                )
-                checked += int(considered.sum())
-                for code in np.unique(status[~considered]).tolist():
-                    name = STATUSES[int(code)].value
-                    unchecked[name] = unchecked.get(name, 0) + int((status == code).sum())
-                bad = defined & ((values < threshold) if side == "min" else (values > threshold))
-                bad |= considered & ~defined
-                violated += int(bad.sum())
-                if defined.any():
-                    worst_here = values[defined].min() if side == "min" else values[defined].max()
-                    extreme = (
-                        worst_here
-                        if np.isnan(extreme)
-                        else (
-                            min(extreme, worst_here) if side == "min" else max(extreme, worst_here)
-                        )
-                    )
-                index = np.flatnonzero(bad)
-                # the worst values first; singular rows (no value) after them
-                severity = np.where(
-                    np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
-                )
-                top = np.argsort(-severity, kind="stable")[:WORST_SHOWN]
-                joints = columns.get(LIMIT_JOINT_OF.get(metric, ""), None)
-                for k in top.tolist():
-                    i = int(index[k])
-                    joint = None if joints is None or int(joints[i]) == 0 else int(joints[i])
-                    violation = Violation(
-                        variant, i, float(values[i]), joint, STATUSES[int(status[i])].value
-                    )
-                    found.append((float(severity[k]), violation))
-            found.sort(key=lambda item: -item[0])
-            verdicts.append(
-                Verdict(
+    missing = tuple(
+        (v, (absent or {}).get(v, "")) for v in requirements.variants or () if v not in summaries
+    )
+    singular_fails = requirements.singular == "fail"
+    verdicts = [
+        _verdict(
+            [
+                _check_variant(
+                    v,
+                    summaries[v],
                     metric,
-                    side,
-                    float(threshold),
-                    checked,
-                    violated,
-                    tuple(v for _, v in found[:WORST_SHOWN]),
-                    float(extreme),
-                    tuple(sorted(unchecked.items())),
-                    tuple(
-                        (v, (absent or {}).get(v, ""))
-                        for v in requirements.variants or ()
-                        if v not in summaries
-                    ),
+                    (side, threshold, singular_fails),
+                    None if labels is None else labels.get(v),
                 )
-            )
+                for v in names
+            ],
+            metric,
+            side,
+            float(threshold),
+            missing,
+        )
+        for metric, bound in requirements.bounds().items()
+        for side, threshold in (("min", bound.min), ("max", bound.max))
+        if threshold is not None
+    ]
     return RequirementReport(tuple(verdicts))
+
+
+@dataclass(frozen=True)
+class _VariantCheck:
+    """One bound checked on one variant: what :class:`Verdict` sums over the variants.
+
+    Attributes:
+        checked: Configurations checked.
+        violated: Configurations that break the bound.
+        unchecked: Configurations not checked, by status.
+        worst: The worst value where the quantity is defined, ``None`` if nowhere.
+        found: The worst violations, each with its severity (larger is worse).
+    """
+
+    checked: int
+    violated: int
+    unchecked: dict[str, int]
+    worst: float | None
+    found: list[tuple[float, Violation]]
+
+
+def _check_variant(
+    variant: str,
+    columns: Mapping[str, NDArray[Any]],
+    metric: str,
+    bound: tuple[str, float, bool],
+    labels: Sequence[str] | None,
+) -> _VariantCheck:
+    """``metric`` of one variant's summary ``columns`` against ``bound``, ``(side, threshold,
+    singular_fails)``: ``side`` ``min`` or ``max``; singular configurations fail it if
+    ``singular_fails``, else are skipped. ``labels`` name the limiting codes."""
+    side, threshold, singular_fails = bound
+    status = columns["status"]
+    values = columns[metric]
+    defined = defined_codes(status)
+    considered = defined | (status == Status.SINGULAR.code) if singular_fails else defined
+    unchecked = {
+        STATUSES[int(code)].value: int((status == code).sum())
+        for code in np.unique(status[~considered]).tolist()
+    }
+    bad = defined & ((values < threshold) if side == "min" else (values > threshold))
+    bad |= considered & ~defined
+    worst = None
+    if defined.any():
+        worst = values[defined].min() if side == "min" else values[defined].max()
+    return _VariantCheck(
+        int(considered.sum()),
+        int(bad.sum()),
+        unchecked,
+        worst,
+        _worst_violations(variant, columns, metric, side, np.flatnonzero(bad), labels),
+    )
+
+
+def _worst_violations(
+    variant: str,
+    columns: Mapping[str, NDArray[Any]],
+    metric: str,
+    side: str,
+    index: NDArray[np.intp],
+    labels: Sequence[str] | None,
+) -> list[tuple[float, Violation]]:
+    """The :data:`WORST_SHOWN` worst of the violating configurations ``index`` with their
+    severity: the worst values first, singular rows (no value) after them; their limiting
+    codes named by ``labels``."""
+    status, values = columns["status"], columns[metric]
+    severity = np.where(
+        np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
+    )
+    top = np.argsort(-severity, kind="stable")[:WORST_SHOWN]
+    joints = columns.get(LIMIT_JOINT_OF.get(metric, ""), None)
+    found = []
+    for k in top.tolist():
+        i = int(index[k])
+        code = 0 if joints is None else int(joints[i])
+        joint = None if code == 0 else (str(code) if labels is None else labels[code])
+        violation = Violation(variant, i, float(values[i]), joint, STATUSES[int(status[i])].value)
+        found.append((float(severity[k]), violation))
+    return found
+
+
+def _verdict(
+    checks: list[_VariantCheck],
+    metric: str,
+    side: str,
+    threshold: float,
+    missing: tuple[tuple[str, str], ...],
+) -> Verdict:
+    """One bound's verdict over the variants' ``checks``; ``missing``: the variants the
+    requirements name that were not analysed, with why."""
+    unchecked: dict[str, int] = {}
+    extreme = np.nan
+    for check in checks:
+        for name, count in check.unchecked.items():
+            unchecked[name] = unchecked.get(name, 0) + count
+        if check.worst is not None:
+            pick = min if side == "min" else max
+            extreme = check.worst if np.isnan(extreme) else pick(extreme, check.worst)
+    found = sorted((item for check in checks for item in check.found), key=lambda item: -item[0])
+    return Verdict(
+        metric,
+        side,
+        threshold,
+        sum(check.checked for check in checks),
+        sum(check.violated for check in checks),
+        tuple(v for _, v in found[:WORST_SHOWN]),
+        float(extreme),
+        tuple(sorted(unchecked.items())),
+        missing,
+    )
 
 
 def format_violations(
