@@ -236,6 +236,6 @@ def parse_workspace(
 
 
 def looks_like_radians(values: list[float]) -> bool:
-    """Whether angles read as degrees look like radians: all within a half turn as radians,
-    and some of them a fraction (``0.5236``) rather than a round number of degrees."""
-    return any(v != round(v) for v in values) and all(abs(v) <= math.pi + 1e-9 for v in values)
+    """Whether angles read as degrees look like radians: all within a half turn as radians
+    (``3.1416`` included) and some a fraction (``0.5236``) rather than a round number of degrees."""
+    return any(v != round(v) for v in values) and all(abs(v) <= math.pi + 1e-3 for v in values)
