@@ -26,12 +26,16 @@ def unit_of(field: str) -> str:
     return ISOTROPY_COLUMNS[field]
 
 
-def isotropy_columns(dof: int, prismatic: Sequence[bool] = ()) -> tuple[str, ...]:
-    """Columns of isotropy.csv for an arm of ``dof`` joints (``prismatic[i]``: joint i+1 in m)."""
+def isotropy_columns(
+    dof: int, prismatic: Sequence[bool] = (), extra: Sequence[str] = ()
+) -> tuple[str, ...]:
+    """Columns of isotropy.csv for an arm of ``dof`` joints (``prismatic[i]``: joint i+1 in m),
+    ``extra`` per-configuration columns (a workspace's target) after the joint values."""
     sliding = list(prismatic) or [False] * dof
     return (
         "variant",
         "config_id",
         *(f"q{i + 1} [{'m' if sliding[i] else 'rad'}]" for i in range(dof)),
+        *extra,
         *ISOTROPY_COLUMNS.values(),
     )

@@ -33,11 +33,14 @@ class ConfigurationBlock:
         config_id: (m,) ids, 0-based.
         q: (m, n) joint values [rad].
         in_limits: (m,) False where a joint is outside its stated limits.
+        extra: (m, k) per-row values written after the joint values (a workspace's target
+            columns), or None.
     """
 
     config_id: NDArray[np.int64]
     q: FloatArray
     in_limits: BoolArray
+    extra: FloatArray | None = None
 
 
 def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBlock:
@@ -60,7 +63,11 @@ def make_block(spec: dict[str, Any], start: int, stop: int) -> ConfigurationBloc
             f"unknown configuration kind {kind!r} (list, grid or random)", key="configurations.kind"
         )
     q = q.reshape(len(ids), len(spec["limits"]))
-    return ConfigurationBlock(ids, q, _in_limits(q, spec["limits"]))
+    extra = None
+    if "extra" in spec:
+        offset = spec.get("offset", 0)
+        extra = np.array(spec["extra"][start - offset : stop - offset], dtype=float)
+    return ConfigurationBlock(ids, q, _in_limits(q, spec["limits"]), extra)
 
 
 def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:

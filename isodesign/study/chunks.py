@@ -171,10 +171,11 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
-    count, dof = block.q.shape
+    count = block.q.shape[0]
     fmt = task.float_format
     inside = np.flatnonzero(block.in_limits)
-    joint_values = csv_cells([Column.floats(block.q[:, j]) for j in range(dof)], fmt)
+    per_row = block.q if block.extra is None else np.column_stack([block.q, block.extra])
+    joint_values = csv_cells([Column.floats(column) for column in per_row.T], fmt)
     weights = np.asarray(task.weights, dtype=float)
 
     isotropy_rows: dict[str, bytes] = {}

@@ -1,10 +1,11 @@
-"""Configuration sets of a study (list, grid, random), generated block by block.
+"""Configuration sets of a study (list, grid, random, workspace), generated block by block.
 
 A :class:`ConfigurationSet` never holds a whole sweep: :meth:`ConfigurationSet.block` makes
 the configurations ``start <= config_id < stop`` from plain data (:attr:`ConfigurationSet.spec`),
 so a worker process can make its own chunk. Random sets are drawn in fixed blocks of
 :data:`RANDOM_BLOCK` from generators seeded by ``(seed, block)``, so the values do not
-depend on the chunk size, the backend or the worker count.
+depend on the chunk size, the backend or the worker count. A workspace is solved here, by
+inverse kinematics (:mod:`isodesign.workspace`), into a list with each row's target columns.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from isodesign.study.schema import (
     GridConfigurations,
     ListConfigurations,
     RandomConfigurations,
+    WorkspaceConfigurations,
 )
 
 
@@ -35,12 +37,15 @@ class ConfigurationSet:
     """The configurations of a study.
 
     Attributes:
-        kind: ``list``, ``grid`` or ``random``.
+        kind: ``list``, ``grid``, ``random`` or ``workspace``.
         count: Number of configurations.
         dof: Joints per configuration.
         spec: Plain data from which :func:`make_block` rebuilds any block.
         shape: Grid shape per joint (1 for fixed joints); ``None`` for other kinds.
         axes: Grid values [rad] per joint; ``None`` for other kinds.
+        columns: Headers of the per-row values written after the joint values (a workspace's
+            target point and tool axis), ``spec["extra"]`` holding them.
+        notes: Lines for the report (a workspace's method and unreachable targets).
     """
 
     kind: str
@@ -49,6 +54,8 @@ class ConfigurationSet:
     spec: dict[str, Any]
     shape: tuple[int, ...] | None = None
     axes: tuple[tuple[float, ...], ...] | None = None
+    columns: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     @property
     def swept_joints(self) -> tuple[int, ...]:
@@ -61,13 +68,14 @@ class ConfigurationSet:
 
     def block_spec(self, start: int, stop: int) -> dict[str, Any]:
         """Plain data for one block (a list set ships only its own rows)."""
-        if self.kind != "list":
+        if "values" not in self.spec:
             return self.spec
-        return {**self.spec, "values": self.spec["values"][start:stop], "offset": start}
+        rows = {k: self.spec[k][start:stop] for k in ("values", "extra") if k in self.spec}
+        return {**self.spec, **rows, "offset": start}
 
 
 def build_configurations(
-    spec: ListConfigurations | GridConfigurations | RandomConfigurations,
+    spec: ListConfigurations | GridConfigurations | RandomConfigurations | WorkspaceConfigurations,
     robot: RobotDescription,
     *,
     file: str | Path,
@@ -111,6 +119,8 @@ def build_configurations(
         )
     if isinstance(spec, GridConfigurations):
         return _grid(spec, robot, limits, file)
+    if isinstance(spec, WorkspaceConfigurations):
+        return _workspace(spec, robot, limits, file)
     if spec.count > DEFAULT_MAX_POINTS and not spec.allow_large:
         raise ConfigError(
             f"{spec.count:.3g} configurations is above {DEFAULT_MAX_POINTS:.0e}; "
@@ -203,6 +213,41 @@ def _grid(
         {"kind": "grid", "axes": [list(a) for a in axes], "limits": limits},
         shape=shape,
         axes=tuple(axes),
+    )
+
+
+SHOWN_UNREACHABLE = 20
+"""Unreachable targets whose positions the report lists (the rest are counted)."""
+
+
+def _workspace(
+    spec: WorkspaceConfigurations,
+    robot: RobotDescription,
+    limits: list[list[float] | None],
+    file: str | Path,
+) -> ConfigurationSet:
+    from isodesign.workspace.result import TARGET_COLUMNS
+    from isodesign.workspace.solve import solve_workspace
+
+    solved = solve_workspace(robot, spec, file=file)
+    if solved.count == 0:
+        raise ConfigError(
+            f"the robot {robot.name!r} reaches none of the {solved.targets.shape[0]} targets",
+            file=file,
+            key="configurations.region",
+        )
+    shown = solved.unreachable_positions[:SHOWN_UNREACHABLE].round(4).tolist()
+    more = solved.unreachable.size - len(shown)
+    listed = "; ".join(str(p) for p in shown) + (f"; and {more} more" if more > 0 else "")
+    notes = (
+        f"Workspace: {solved.targets.shape[0]} targets, {solved.reached} reached by "
+        f"{solved.count} configurations; {solved.method}",
+        f"Unreachable targets: {solved.unreachable.size}" + (f" at [m] {listed}" if shown else ""),
+    )
+    extra = np.column_stack([solved.target_columns()[c] for c in TARGET_COLUMNS])
+    plan = {"kind": "list", "values": solved.q.tolist(), "extra": extra.tolist(), "limits": limits}
+    return ConfigurationSet(
+        "workspace", solved.count, robot.dof, plan, columns=TARGET_COLUMNS, notes=notes
     )
 
 

@@ -96,6 +96,7 @@ def render_report(
         + (
             f", grid shape {list(configurations.shape)}" if configurations.shape is not None else ""
         ),
+        *(f"- {note}" for note in configurations.notes),
         "- Variants (torque-bound scale factors per joint): "
         + "; ".join(
             f"`{name}` {scale.tolist()}{_overrides(study, name)}" for name, scale in study.variants

@@ -156,7 +156,9 @@ def _merge_tables(
     study: Study, store: ChunkStore, variants: list[str], indices: list[int], out: Path
 ) -> dict[str, Path]:
     files = {"isotropy": out / "isotropy.csv"}
-    header = isotropy_columns(study.robot.dof, study.robot.prismatic.tolist())
+    header = isotropy_columns(
+        study.robot.dof, study.robot.prismatic.tolist(), study.configurations.columns
+    )
     merge_table(files["isotropy"], header, store, "iso", variants, indices)
     if "ab_curve" in study.spec.analyses:
         files["ab_curve"] = out / "ab_curve.csv"

@@ -33,12 +33,16 @@ from isodesign.description.schema import (
 )
 from isodesign.errors import ConfigError
 from isodesign.sizing.spec import SizingSpec
+from isodesign.workspace.spec import WorkspaceConfigurations
 
 METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
 """Per-configuration quantities a requirement can bound."""
 
 ANALYSES = ("isotropy", "ab_curve")
 """Tables a study can ask for; ``isotropy`` is always computed (requirements use it)."""
+
+CONFIGURATION_KINDS = ("list", "grid", "random", "workspace")
+"""The ``kind`` of a ``configurations`` block."""
 
 DEFAULT_MAX_POINTS = 100_000_000
 """Sweeps larger than this need ``allow_large: true`` (a confirmation, not a limit)."""
@@ -108,7 +112,8 @@ class RandomConfigurations(_Strict):
 
 
 Configurations = Annotated[
-    ListConfigurations | GridConfigurations | RandomConfigurations, Field(discriminator="kind")
+    ListConfigurations | GridConfigurations | RandomConfigurations | WorkspaceConfigurations,
+    Field(discriminator="kind"),
 ]
 
 
@@ -331,7 +336,7 @@ def _location(loc: tuple[int | str, ...]) -> str:
         if p != "[key]"
     ]
     # a discriminated union puts the tag into the path: configurations.grid.joints -> configurations.joints
-    if len(parts) >= 2 and parts[0] == "configurations" and parts[1] in ("list", "grid", "random"):
+    if len(parts) >= 2 and parts[0] == "configurations" and parts[1] in CONFIGURATION_KINDS:
         del parts[1]
     # a union of alternatives adds their type names; keep the user's keys only
     parts = [p for p in parts if not _is_type_tag(p)]
@@ -405,8 +410,9 @@ def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
         elif first["type"] == "missing":
             message = "required key is missing"
         elif first["type"] == "union_tag_invalid":
-            message = f"kind must be one of list, grid, random (got {first['input'].get('kind')!r})"
+            kinds = ", ".join(CONFIGURATION_KINDS)
+            message = f"kind must be one of {kinds} (got {first['input'].get('kind')!r})"
         elif first["type"] == "union_tag_not_found":
             key = "configurations.kind"
-            message = "required key is missing (list, grid or random)"
+            message = f"required key is missing ({', '.join(CONFIGURATION_KINDS)})"
         raise ConfigError(message, file=file, key=key) from None
