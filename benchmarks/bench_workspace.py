@@ -5,7 +5,8 @@ For the example UR5 (``studies/examples/robots/ur5.yaml``) and the box
 with the tool axis within 30 deg of down, with a fixed tool frame (pointing down), and with the
 position only (8 seeds each, every distinct solution kept), printing the configurations found,
 the unreachable targets and the largest tool-point error; then the isotropy analysis (a_iso,
-b_iso of every configuration) of the cone's configurations.
+b_iso of every configuration) of the cone's configurations, and ``isodesign run`` of the cone's
+workspace as a study (IK, analysis, tables and report; plots off).
 
 Run: ``python benchmarks/bench_workspace.py [--count 500] [--seeds 8]``.
 """
@@ -13,11 +14,13 @@ Run: ``python benchmarks/bench_workspace.py [--count 500] [--seeds 8]``.
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
 import warnings
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from isodesign.description import load_robot
 from isodesign.description.robot import RobotDescription
@@ -67,6 +70,7 @@ def main() -> None:
             cone_solutions = solutions
     assert cone_solutions is not None
     analyse(robot, cone_solutions)
+    run_study(args.count, args.seeds)
 
 
 def analyse(robot: RobotDescription, solutions: WorkspaceSolutions) -> None:
@@ -82,6 +86,31 @@ def analyse(robot: RobotDescription, solutions: WorkspaceSolutions) -> None:
         f"a_iso {np.nanmin(result.a_iso):.3g}..{np.nanmax(result.a_iso):.3g} m/s^2, "
         f"b_iso {np.nanmin(result.b_iso):.3g}..{np.nanmax(result.b_iso):.3g} rad/s^2"
     )
+
+
+def run_study(count: int, seeds: int) -> None:
+    from isodesign.cli.app import main
+
+    configurations = {
+        "kind": "workspace",
+        "region": BOX,
+        "orientation": ORIENTATIONS["cone 30 deg about down"],
+        "count": count,
+        "seed": 1,
+        "ik": {"seeds": seeds},
+    }
+    study = {"name": "bench_workspace", "robot": str(UR5), "configurations": configurations}
+    study["output"] = {"plots": False}
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "study.yaml"
+        path.write_text(yaml.safe_dump(study))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            start = time.perf_counter()
+            code = main(["run", str(path), "--out", str(Path(folder) / "out"), "--quiet"])
+            elapsed = time.perf_counter() - start
+        rows = (Path(folder) / "out" / "isotropy.csv").read_text().count("\n") - 1
+    print(f"  isodesign run of the cone's workspace: {elapsed:.2f} s, exit {code}, {rows} rows")
 
 
 if __name__ == "__main__":

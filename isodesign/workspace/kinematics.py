@@ -86,17 +86,23 @@ class ChainKinematics:
         for i in range(self.dof):
             placement = self.placements[i]
             origin = origin + rotation @ placement[:3, 3]
-            rotation = rotation @ placement[:3, :3]
-            axis = rotation @ self.axes[i]
+            axis = rotation @ (placement[:3, :3] @ self.axes[i])
             origins.append(origin)
             axes.append(axis)
             if self.prismatic[i]:
+                rotation = rotation @ placement[:3, :3]
                 origin = origin + axis * q[:, i : i + 1]
             else:
-                angle = q[:, i][:, None, None]
-                k = _skew(np.broadcast_to(self.axes[i], (m, 3)))
-                turn = np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * (k @ k)
-                rotation = rotation @ turn
+                # placement times Rodrigues' turn, I + sin K + (1 - cos) K^2, in one product
+                k = _skew(self.axes[i])
+                fixed, once, twice = (
+                    placement[:3, :3],
+                    placement[:3, :3] @ k,
+                    placement[:3, :3] @ k @ k,
+                )
+                sine = np.sin(q[:, i])[:, None, None]
+                versine = (1.0 - np.cos(q[:, i]))[:, None, None]
+                rotation = rotation @ (fixed + sine * once + versine * twice)
         position = origin + rotation @ self.tool_point
         tool_rotation = rotation @ self.tool_rotation
         if not jacobian:
