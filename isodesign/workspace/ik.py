@@ -11,7 +11,7 @@ with ``J`` the position rows and the projected angular rows, and the damping shr
 error so the last steps are Newton steps (quadratic convergence) and a singular ``J`` costs no
 stability. A step is at most :data:`MAX_STEP` long; after each step a revolute joint is brought
 into its limits by whole turns where it can be and clamped where it cannot, a prismatic joint is
-clamped, so every iterate is within the limits. Pairs that converge leave the batch.
+clamped, so every iterate is within the limits. Pairs that converge, or stall, leave the batch.
 """
 
 from __future__ import annotations
@@ -29,6 +29,10 @@ BASE_DAMPING = 1e-6
 
 MAX_STEP = 0.5
 """Largest joint step [rad, m] of one iteration (a far seed approaches in several steps)."""
+
+STALL_STEP = 1e-10
+"""A pair whose step [rad, m] falls below this without converging has stalled (at the nearest
+point of an unreachable target, or against a limit) and leaves the batch unconverged."""
 
 
 @dataclass(frozen=True)
@@ -116,5 +120,6 @@ def solve_batch(
         length = np.max(np.abs(step), axis=1, keepdims=True)
         step *= np.minimum(1.0, MAX_STEP / np.maximum(length, 1e-300))
         q[active] = window.project(q[active] + step)
+        active = active[length[:, 0] >= STALL_STEP]
         iterations += 1
     return Convergence(q, converged, iterations)
