@@ -154,3 +154,22 @@ def test_narrow_limits_are_respected() -> None:
     )
     check_solutions("panda", spec, solutions)
     assert solutions.reached >= 20
+
+
+def test_a_rotation_matrix_is_the_same_goal_as_its_rpy() -> None:
+    block = {"region": UR5_BOX, "count": 8}
+    _, by_rpy = solve("ur5", **block, orientation={"rpy": [180, 0, 0]})
+    matrix = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]
+    _, by_matrix = solve("ur5", **block, orientation={"matrix": matrix})
+    assert np.array_equal(by_rpy.target_index, by_matrix.target_index)
+    np.testing.assert_allclose(by_rpy.q, by_matrix.q, atol=1e-6)
+
+
+def test_a_redundant_arm_keeps_distinct_postures_per_target() -> None:
+    # the Panda has a joint to spare even for a full pose: each seed settles its own posture
+    block = {"region": {"box": {"min": [0.3, -0.2, 0.2], "max": [0.5, 0.2, 0.4]}}, "count": 10}
+    spec, solutions = solve("panda", **block, orientation={"rpy": [180, 0, 0]}, ik={"seeds": 6})
+    frames = check_solutions("panda", spec, solutions)
+    assert np.abs(frames - np.diag([1.0, -1.0, -1.0])).max() <= 1e-6
+    per_target = np.bincount(solutions.target_index, minlength=10)
+    assert np.median(per_target) >= 3
