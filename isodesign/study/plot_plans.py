@@ -22,13 +22,17 @@ DEFAULT_CURVE_PLOTS = 6
 """Curve figures of a list study unless ``output.curve_plots_limit`` says otherwise."""
 
 
+SAMPLED_KINDS = ("random", "workspace")
+"""Configuration kinds drawn as samples: distributions, not per-configuration curves."""
+
+
 def curve_limit(study: Study) -> int:
     """How many configurations get curve figures: ``output.curve_plots_limit``, by default
-    :data:`DEFAULT_CURVE_PLOTS` for a list study and none for a random one."""
+    :data:`DEFAULT_CURVE_PLOTS` for a list study and none for a sampled one (random or workspace)."""
     limit = study.spec.output.curve_plots_limit
     if limit is not None:
         return limit
-    return 0 if study.configurations.kind == "random" else DEFAULT_CURVE_PLOTS
+    return 0 if study.configurations.kind in SAMPLED_KINDS else DEFAULT_CURVE_PLOTS
 
 
 def plot_plan(study: Study, variants: Iterable[str] = ()) -> PlotPlan:
@@ -37,7 +41,7 @@ def plot_plan(study: Study, variants: Iterable[str] = ()) -> PlotPlan:
     names = tuple(variants)
     return PlotPlan(
         name=study.name,
-        random=study.configurations.kind == "random",
+        random=study.configurations.kind in SAMPLED_KINDS,
         grid=_map_grid(study),
         curves=0 if map_axes(study) is not None else curve_limit(study),
         faces={name: face_labels(study.variant_robot(name)) for name in names},

@@ -114,6 +114,7 @@ def _what_was_run(study: Study, result: StudyResult, summaries: Summaries) -> li
         + (
             f", grid shape {list(configurations.shape)}" if configurations.shape is not None else ""
         ),
+        *(f"- {note}" for note in configurations.notes),
         "- Variants (torque-bound scale factors per joint): "
         + "; ".join(
             f"`{name}` {scale.tolist()}{_overrides(study, name)}" for name, scale in study.variants
