@@ -6,6 +6,7 @@ the lower envelope of the lines ``y = (c_k - d_k x) / w_k``, walked from ``x = 0
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,7 +101,9 @@ def _deduplicated(vertices: list[EnvelopeVertex]) -> tuple[EnvelopeVertex, ...]:
     return tuple(kept)
 
 
-def height_at(xs: FloatArray, ys: FloatArray, x: float | np.ndarray) -> np.ndarray:
+def height_at(
+    xs: Sequence[float] | FloatArray, ys: Sequence[float] | FloatArray, x: float | np.ndarray
+) -> np.ndarray:
     """The boundary through ``vertices`` (x increasing, y decreasing to 0) at ``x``: linear
     between vertices, 0 beyond the last one's x up to it, NaN beyond it."""
     xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
