@@ -6,8 +6,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import site
 import subprocess
 import sys
+import sysconfig
 import zipfile
 from pathlib import Path
 
@@ -43,12 +45,35 @@ def wheel(tmp_path_factory) -> Path:
     return built
 
 
+def _dependency_dirs() -> list[str]:
+    """The running interpreter's package folders, whether it is a system Python, a virtual
+    environment (whose base interpreter lacks the dependencies) or a conda environment."""
+    paths = sysconfig.get_paths()
+    folders = [paths["purelib"], paths["platlib"]]
+    if site.ENABLE_USER_SITE:
+        folders.append(site.getusersitepackages())
+    folders += [
+        entry for entry in sys.path if Path(entry).name in ("site-packages", "dist-packages")
+    ]
+    return [folder for folder in dict.fromkeys(folders) if Path(folder).is_dir()]
+
+
 @pytest.fixture(scope="module")
 def venv(wheel, tmp_path_factory) -> Path:
-    """A fresh environment with the wheel; the dependencies come from this interpreter's."""
+    """A fresh environment with the wheel; the dependencies come from this interpreter's.
+
+    `--system-site-packages` would expose the base interpreter's packages, not this one's, when
+    the tests run inside a virtual environment; a `.pth` file names this interpreter's folders
+    instead (through `site.addsitedir`, so their own `.pth` files, e.g. pinocchio's, still
+    apply). They follow the venv's own site-packages, so the installed wheel comes first."""
     root = tmp_path_factory.mktemp("venv")
-    _run(sys.executable, "-m", "venv", "--system-site-packages", root, cwd=root)
+    _run(sys.executable, "-m", "venv", root, cwd=root)
     python = root / "bin" / "python"
+    purelib = _run(
+        python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])", cwd=root
+    )
+    lines = [f"import site; site.addsitedir({folder!r})\n" for folder in _dependency_dirs()]
+    (Path(purelib.stdout.strip()) / "isodesign_test_dependencies.pth").write_text("".join(lines))
     _run(python, "-m", "pip", "install", "-q", "--no-deps", "--force-reinstall", wheel, cwd=root)
     return root
 
