@@ -17,6 +17,7 @@ _EXPORTS = {
     "Joint": "robot",
     "Payload": "robot",
     "RobotDescription": "robot",
+    "DrivesNotStatedNotice": "schema",
     "InertiaWarning": "schema",
     "RobotFileNotice": "schema",
     "Task": "task",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +13,7 @@ import yaml
 from description_support import random_configurations
 from robot_support import ur5_urdf_path
 
-from isodesign.description import load_robot
+from isodesign.description import DrivesNotStatedNotice, load_robot
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import build_pinocchio_model
 
@@ -280,3 +281,13 @@ def test_a_prismatic_urdf_joint_without_limits_needs_a_stroke(tmp_path):
     expect_error(path, "joints.2", "the URDF gives prismatic joint 'j2' no finite limits")
     fixed = write_robot(tmp_path, urdf, "link2", [{}, {"limits": [0.0, 0.3]}], task="vx,vy")
     assert load_robot(fixed).joints[1].limits == (0.0, 0.3)
+
+
+def test_the_test_run_silences_the_drives_notice_but_pytest_warns_still_sees_it(tmp_path, ur5):
+    """pyproject.toml ignores the notice in test output; a test that checks it still gets it."""
+    path = write_robot(tmp_path, ur5, "tool0")
+    with warnings.catch_warnings(record=True) as caught:
+        load_robot(path)  # under the test run's filters, which ignore the notice
+    assert not [w for w in caught if issubclass(w.category, DrivesNotStatedNotice)]
+    with pytest.warns(DrivesNotStatedNotice, match="joints: not given"):
+        load_robot(path)
