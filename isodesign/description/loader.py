@@ -31,6 +31,7 @@ from isodesign.description.schema import (
 )
 from isodesign.description.task import Task, default_task, parse_task
 from isodesign.description.units import warn_unlikely_units
+from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.errors import ConfigError
 
 
@@ -53,6 +54,7 @@ def read_robot_yaml(path: Path) -> dict[str, Any]:
     """The top-level mapping of a YAML robot file (repeated keys are an error)."""
     if not path.is_file():
         raise ConfigError("robot file not found", file=path)
+    refuse_urdf(path)
     try:
         data = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)
     except yaml.YAMLError as exc:

@@ -24,6 +24,7 @@ from isodesign.description.robot import TORQUE_SCALE_RANGE
 from isodesign.description.schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
+from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.errors import ConfigError
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
@@ -98,6 +99,7 @@ def read_yaml(path: str | Path) -> object:
         raise ConfigError("is a directory, not a file", file=file)
     if not file.is_file():
         raise ConfigError("file not found", file=file)
+    refuse_urdf(file)
     try:
         data = yaml.safe_load(file.read_text())
     except yaml.YAMLError as error:
