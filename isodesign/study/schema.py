@@ -32,6 +32,7 @@ from isodesign.description.schema import (
     INERTIA_SYMMETRY_TOLERANCE,
 )
 from isodesign.errors import ConfigError
+from isodesign.schema_errors import MAPPING_ERROR_TYPES, expected_mapping, is_model_name
 from isodesign.sizing.spec import SizingSpec
 
 METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
@@ -339,6 +340,8 @@ def _location(loc: tuple[int | str, ...]) -> str:
 
 
 def _is_type_tag(part: str) -> bool:
+    if is_model_name(part, StudyFile):
+        return True
     return part in (
         "axis",
         "value",
@@ -404,6 +407,8 @@ def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
                 message = f"unknown key (did you mean {meant[0]!r}?)"
         elif first["type"] == "missing":
             message = "required key is missing"
+        elif first["type"] in MAPPING_ERROR_TYPES:
+            message = expected_mapping(first, StudyFile) or message
         elif first["type"] == "union_tag_invalid":
             message = f"kind must be one of list, grid, random (got {first['input'].get('kind')!r})"
         elif first["type"] == "union_tag_not_found":
