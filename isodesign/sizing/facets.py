@@ -57,12 +57,15 @@ class FacetSizing(ConvexSizing):
         c = self.regular
         offered = np.abs(c.coupling).reshape(-1, self.n) * u
         scale = offered.sum(axis=1)
+        present = scale > 0.0  # a face no torque reaches (zero coupling) lies at infinity
+        offered, scale = offered[present], scale[present]
         lhs = (offered / scale[:, None]) @ x
-        gravity = c.gravity.reshape(-1) / scale
-        common = a * (c.linear.reshape(-1) / scale) + b * (c.angular.reshape(-1) / scale)
+        gravity = c.gravity.reshape(-1)[present] / scale
+        linear, angular = c.linear.reshape(-1)[present], c.angular.reshape(-1)[present]
+        common = a * (linear / scale) + b * (angular / scale)
         return [
-            lhs >= gravity + common + e2 * (c.velocity_upper.reshape(-1) / scale),
-            lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1) / scale),
+            lhs >= gravity + common + e2 * (c.velocity_upper.reshape(-1)[present] / scale),
+            lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1)[present] / scale),
         ]
 
     def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> ConvexSolution:

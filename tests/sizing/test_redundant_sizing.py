@@ -122,3 +122,20 @@ def test_an_nlp_study_of_the_panda_fails_validation_naming_the_method(tmp_path, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err, err
     assert "panda_nlp.yaml: sizing.method: method nlp needs a non-redundant 6-joint arm" in err
+
+
+def test_faces_no_torque_reaches_are_left_out_not_divided_by_zero():
+    """The built-in Panda at a ready-like pose has faces whose coupling is zero (they lie at
+    infinity): the LP leaves them out instead of sending NaN rows to the solver."""
+    from isodesign.description import load_robot
+
+    robot = load_robot("panda")
+    q = np.radians([[0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]])
+    coefficients = requirement_coefficients(sizing_faces(robot, q))
+    assert coefficients.coupling is not None
+    assert (np.abs(coefficients.coupling).sum(axis=-1) == 0.0).any()  # the case in question
+    solution = FacetSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(
+        RequirementLevels(a=1.0)
+    )
+    assert solution.status == "optimal", solution.message
+    assert np.isfinite(solution.torque_bound).all()
