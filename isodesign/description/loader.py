@@ -204,6 +204,19 @@ def resolve_task(
     return check_task_fits(task, joint_count, file=file, key=key)
 
 
+def _check_finite_bounds(joints: Sequence[Joint], file: Path) -> None:
+    """Each stated bound is finite, so is its joint-side product with the gear ratio."""
+    for i, joint in enumerate(joints, start=1):
+        low, high = joint.actuator.torque_lower, joint.actuator.torque_upper
+        if not (np.isfinite(low) and np.isfinite(high)):
+            raise ConfigError(
+                f"the joint-side torque bound [{low:g}, {high:g}] N*m is not finite "
+                "(|gear_ratio| times the stated bound overflows)",
+                file=file,
+                key=f"joints.{i}",
+            )
+
+
 def load_robot(
     source: str | Path,
     *,
@@ -239,6 +252,7 @@ def load_robot(
         warn_unlikely_units(spec, [], path)
     else:
         joints = _dh_joints(spec, path)
+    _check_finite_bounds(joints, path)
     if not is_builtin_file(path):  # a built-in file states its known data in its comments
         warn_inconsistent_inertia(joints, path)
     file_task = None if spec.task is None else resolve_task(spec.task, len(joints), file=path)

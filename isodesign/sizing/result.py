@@ -20,6 +20,7 @@ from isodesign.sizing.singular import singular_joint
 from isodesign.sizing.solution import FOUND, ConvexSolution
 from isodesign.sizing.table import design_table
 from isodesign.sizing.verify import Verification, verify_design
+from isodesign.sizing.zero_bounds import check_positive_bounds
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -179,6 +180,7 @@ class SizingResult:
                 limiting_config=solution.limiting_config,
                 **common,
             )
+        check_positive_bounds(solution.torque_bound, problem.spec.method)
         design = sized_robot(
             robot,
             torque_bound=solution.torque_bound,
