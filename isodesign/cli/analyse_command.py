@@ -9,17 +9,20 @@ from __future__ import annotations
 import json
 import math
 import warnings
+from collections.abc import Sequence
 from typing import Annotated
 
 import numpy as np
 import typer
 
 from isodesign.analysis.configuration import ConfigurationAnalysis, analyse_configuration
+from isodesign.analysis.status import Status
 from isodesign.cli.notices import warning_line
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths, degrees_hint
 from isodesign.errors import ConfigError
+from isodesign.study.blocks import LIMIT_TOLERANCE
 
 OPTION_KEYS = ("weights", "scale", "payload")
 """Keys of analysis errors that come from an option of the same name."""
@@ -77,16 +80,28 @@ def joints_outside_limits(robot: RobotDescription, q: np.ndarray) -> list[int]:
     return [
         i
         for i, (joint, value) in enumerate(zip(robot.joints, q, strict=True), start=1)
-        if joint.limits is not None and not joint.limits[0] <= value <= joint.limits[1]
+        if joint.limits is not None
+        and not joint.limits[0] - LIMIT_TOLERANCE <= value <= joint.limits[1] + LIMIT_TOLERANCE
     ]
 
 
-def summary(analysis: ConfigurationAnalysis) -> str:
-    """The readable report of one analysis."""
+def status_text(analysis: ConfigurationAnalysis, outside: Sequence[int]) -> str:
+    """The status ``isodesign run`` gives the configuration: ``out_of_limits`` before any other
+    (the analysis here still computes the values)."""
+    if not outside:
+        return str(analysis.status)
+    joints = ", ".join(str(j) for j in outside)
+    plural = "s" if len(outside) > 1 else ""
+    return f"{Status.OUT_OF_LIMITS} (joint{plural} {joints} outside the limits; values computed)"
+
+
+def summary(analysis: ConfigurationAnalysis, outside: Sequence[int] = ()) -> str:
+    """The readable report of one analysis (``outside``: joints beyond their limits)."""
     q = ", ".join(f"{v:.4g}" for v in analysis.q)
     sliding = [str(i) for i, p in enumerate(analysis.robot.prismatic, start=1) if p]
     unit = f"rad (joint {', '.join(sliding)} in m)" if sliding else "rad"
-    lines = [f"{analysis.robot.name} at q = [{q}] {unit}: status {analysis.status}"]
+    status = status_text(analysis, outside)
+    lines = [f"{analysis.robot.name} at q = [{q}] {unit}: status {status}"]
     if analysis.status == "singular":
         lines.append(
             f"  kinematically singular (sigma_min/sigma_max of J = {analysis.jacobian_conditioning:.3g})"
@@ -180,9 +195,12 @@ def analyse(
     if hint is not None:  # first, so it is read before the numbers
         typer.echo(f"warning: --q: {hint}", err=True)
     if json_:
-        typer.echo(json.dumps({**analysis.to_dict(), "joints_outside_limits": outside}))
+        status = Status.OUT_OF_LIMITS.value if outside else analysis.status
+        typer.echo(
+            json.dumps({**analysis.to_dict(), "status": status, "joints_outside_limits": outside})
+        )
     else:
-        typer.echo(summary(analysis))
+        typer.echo(summary(analysis, outside))
     if outside:
         joints = ", ".join(str(j) for j in outside)
         typer.echo(f"warning: joint(s) {joints} outside the robot file's limits", err=True)

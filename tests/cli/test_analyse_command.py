@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import shutil
 import subprocess
 import sys
 
 import pytest
+import yaml
 
 from isodesign.cli.app import main
 
@@ -102,3 +104,26 @@ def test_joints_outside_the_robot_limits_are_named(capsys):
 def test_joints_within_limits_give_an_empty_list(capsys):
     assert main(["analyse", "puma560", Q, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["joints_outside_limits"] == []
+
+
+def test_a_configuration_outside_the_limits_has_the_status_run_gives_it(tmp_path, capsys):
+    """analyse still computes the values at PUMA q5 = 120 deg (limit +-100 deg), but its status,
+    text and JSON, is the one `isodesign run` writes for that configuration."""
+    study = {
+        "name": "outside",
+        "robot": "puma560",
+        "configurations": {"kind": "list", "units": "deg", "values": [[0, 33, -24, 0, 120, 0]]},
+        "output": {"plots": False},
+    }
+    (tmp_path / "study.yaml").write_text(yaml.safe_dump(study))
+    assert main(["run", str(tmp_path / "study.yaml"), "--out", str(tmp_path / "out")]) == 0
+    with (tmp_path / "out" / "isotropy.csv").open() as table:
+        (row,) = csv.DictReader(table)
+    capsys.readouterr()
+    assert main(["analyse", "puma560", "--q=0,33,-24,0,120,0", "--deg", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["status"] == row["status"] == "out_of_limits"
+    assert data["a_iso"] > 0 and data["joints_outside_limits"] == [5]
+    assert main(["analyse", "puma560", "--q=0,33,-24,0,120,0", "--deg"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.endswith("status out_of_limits (joint 5 outside the limits; values computed)")
