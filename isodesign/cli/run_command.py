@@ -256,6 +256,10 @@ def run(
 
             for line in terminal_lines(result.sizing):
                 print(line, file=sys.stderr if line.startswith("warning:") else sys.stdout)
+        from isodesign.study.plausibility import plausibility_warnings
+
+        for line in plausibility_warnings(loaded, result):
+            print(f"warning: {line}", file=sys.stderr)
         if result.requirements is not None and result.requirements.passed:
             print(
                 "requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts)

@@ -11,6 +11,7 @@ import pandas as pd
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import OperationalTerms
+from isodesign.sizing.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.comparison import compare_designs
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.drivers import Drivers, dominance_warning, driving_configurations
@@ -20,7 +21,6 @@ from isodesign.sizing.singular import singular_joint
 from isodesign.sizing.solution import FOUND, ConvexSolution
 from isodesign.sizing.table import design_table
 from isodesign.sizing.verify import Verification, verify_design
-from isodesign.sizing.zero_bounds import check_positive_bounds
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -202,6 +202,8 @@ class SizingResult:
         exclude = problem.spec.exclude
         warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
         warnings = () if warning is None else (warning,)
+        implausible = beyond_any_drive(solution.torque_bound, robot.prismatic)
+        warnings += () if implausible is None else (implausible,)
         binding = np.sum(verification.margin <= tolerance, axis=0).astype(int)
         status, message = solution.status, solution.message
         if not verification.met:

@@ -14,6 +14,7 @@ from isodesign.arrays import finite_median
 from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import face_labels
 from isodesign.study.loader import SIZED_VARIANT, Study, study_configuration_text
+from isodesign.study.plausibility import plausibility_section
 from isodesign.study.requirements import UNITS, format_violations
 
 if TYPE_CHECKING:
@@ -165,6 +166,7 @@ def render_report(
                 "",
                 f"The sized design is in `sizing.csv` and analysed as variant `{SIZED_VARIANT}`.",
             ]
+    lines += plausibility_section(study, result)
     lines += ["", "## Plots", ""]
     if not result.plots:
         lines.append("No plots.")
