@@ -124,3 +124,45 @@ def test_shipped_catalogue_loads_with_a_source_on_every_row():
         for part in catalogue.parts:
             assert "http" in part.source, part.name
             assert math.isfinite(part.reflected_inertia) and part.reflected_inertia > 0
+
+
+def _unit_warnings(load, *paths: Path) -> list[str]:
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        load(*paths)
+    return [str(w.message) for w in caught]
+
+
+def test_an_output_speed_that_looks_like_rpm_warns_with_the_motor_speed_it_implies(tmp_path):
+    """40 in max_speed [rad/s] of a ratio-100 strain-wave part: 40 * 100 rad/s at the motor is
+    40 * 100 * 60 / (2 pi) = 38,197 rpm, where 40 rpm would be 40 * pi / 30 = 4.19 rad/s."""
+    row = list(GOOD)
+    row[3] = 40.0
+    path = write_catalogue(tmp_path / "rpm.csv", [row])
+    assert _unit_warnings(load_actuators, path) == [
+        f"{path}: row 2: max_speed 40 rad/s at ratio 100 implies 38,197 rpm at the motor: "
+        "was 40 rpm meant (4.19 rad/s)?"
+    ]
+
+
+def test_motor_and_gearhead_input_speeds_that_look_like_rpm_warn(tmp_path):
+    motors = write_catalogue(
+        tmp_path / "m.csv", [["M1", "V", 0.5, 3000, 2e-5, 0.4, 1, "m"]], MOTORS
+    )
+    gears = write_catalogue(
+        tmp_path / "g.csv", [["G1", "V", 100, 120, 6000, 1e-5, 0.5, 0.9, 1, "g"]], GEARHEADS
+    )
+    assert _unit_warnings(load_motors_and_gearheads, motors, gears) == [
+        f"{motors}: row 2: max_speed 3000 rad/s is 28,648 rpm at the motor: was 3000 rpm meant "
+        "(314 rad/s)?",
+        f"{gears}: row 2: max_input_speed 6000 rad/s is 57,296 rpm at the motor: was 6000 rpm "
+        "meant (628 rad/s)?",
+    ]
+
+
+def test_the_shipped_catalogue_reads_without_a_unit_warning():
+    """Its motor-side speeds (output speed x ratio) reach 5100 rpm (HEBI H25-45), half the
+    threshold."""
+    assert _unit_warnings(load_actuators, SHIPPED / "strain_wave_actuators.csv") == []

@@ -16,7 +16,7 @@ from catalogue_support import (
 from conftest import regular_configurations
 from robot_support import random_arm
 
-from isodesign.sizing.catalogue.parts import load_actuators
+from isodesign.sizing.catalogue.parts import LARGE_MOTOR_SPEED, load_actuators
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.problem import requirement_levels
 from isodesign.sizing.run import size_design
@@ -24,6 +24,9 @@ from isodesign.sizing.spec import SizingSpec
 from isodesign.sizing.verify import verify_design
 
 REQUIREMENTS = {"a_iso": 2.0, "b_iso": 8.0, "e_max": 0.5}
+
+# seeded parts are as fast as each test needs, some faster than any motor geared at 120:1 runs
+pytestmark = pytest.mark.filterwarnings("ignore:.*rpm at the motor")
 
 
 def catalogue_spec(path, allowed=None, objective="min_mass", motors_in_links=False, **extra):
@@ -86,7 +89,8 @@ def test_selection_equals_enumeration_on_a_random_arm(tmp_path):
 
 def stepped_catalogue(path, robot, q, levels, factors=(1.01, 1.5, 3.0), masses=(0.5, 1.0, 2.0)):
     """Per joint three parts with the robot's own gear and rotor, torques just above, well
-    above and far above its requirement with nothing carried."""
+    above and far above its requirement with nothing carried, and the fastest plausible speed
+    (the motor at LARGE_MOTOR_SPEED), which no requirement here reaches."""
     need = nominal_requirement(robot, q, levels)
     rows, allowed = [], {}
     for j in range(robot.dof):
@@ -94,7 +98,8 @@ def stepped_catalogue(path, robot, q, levels, factors=(1.01, 1.5, 3.0), masses=(
         names = [f"J{j + 1}-{k}" for k in range(len(factors))]
         for name, factor, mass in zip(names, factors, masses, strict=True):
             rows.append([
-                name, "test", need[j] * factor, 100.0, ratio, robot.rotor_inertias[j], mass, 1.0,
+                name, "test", need[j] * factor, LARGE_MOTOR_SPEED / ratio, ratio,
+                robot.rotor_inertias[j], mass, 1.0,
                 "stepped test part",
             ])  # fmt: skip
         allowed[j + 1] = names

@@ -38,6 +38,16 @@ LARGE_ROTOR_INERTIA = 1e-2
 """A motor-side rotor inertia above this [kg*m^2] is probably in another unit (g*cm^2, kg*cm^2)."""
 LARGE_OUTPUT_SPEED = 200.0
 """An output speed above this [rad/s] (about 1900 rpm) is probably in rpm or motor-side."""
+LARGE_MOTOR_SPEED = 10_000 * math.pi / 30
+"""A motor-side speed above this [rad/s] (10,000 rpm) is probably a figure in rpm.
+
+Twice the fastest motor side of the shipped catalogue (HEBI H25-45: 10.47 rad/s at ratio 51,
+5100 rpm; the others 2000-3200 rpm): an output speed in rpm written as rad/s (40 for 40 rpm at
+ratio 100 is 38,000 rpm at the motor) lands far above it, and would pass silently as a joint
+speed ten times too high.
+"""
+RPM = 30 / math.pi
+"""rpm per rad/s."""
 
 
 @dataclass(frozen=True)
@@ -180,6 +190,22 @@ def _warn_units(path: Path, row: dict, rotor: float | None, speed: float) -> Non
         )
 
 
+def _warn_rpm(path: Path, row: dict, column: str, ratio: float | None = None) -> None:
+    """Warn when ``column`` [rad/s] (times ``ratio`` for an output speed) is implausibly fast
+    at the motor, as a figure in rpm would be."""
+    speed = row[column]
+    motor = speed * (1.0 if ratio is None else ratio)
+    if motor <= LARGE_MOTOR_SPEED or (ratio is not None and speed > LARGE_OUTPUT_SPEED):
+        return  # an output speed above LARGE_OUTPUT_SPEED has its own warning
+    name = column.split(" [")[0]
+    how = "is" if ratio is None else f"at ratio {ratio:g} implies"
+    warnings.warn(
+        f"{path}: row {row['row']}: {name} {speed:g} rad/s {how} {motor * RPM:,.0f} rpm at the "
+        f"motor: was {speed:g} rpm meant ({speed / RPM:.3g} rad/s)?",
+        stacklevel=3,
+    )
+
+
 def load_actuators(path: str | Path) -> Catalogue:
     """Integrated actuators: one drive per row (see the module docstring for the columns)."""
     file = Path(path)
@@ -196,6 +222,7 @@ def load_actuators(path: str | Path) -> Catalogue:
             )
         ratio = row["gear_ratio [-]"]
         _warn_units(file, row, rotor, row["max_speed [rad/s]"])
+        _warn_rpm(file, row, "max_speed [rad/s]", ratio)
         parts.append(
             Part(
                 name=row["part"],
@@ -247,12 +274,14 @@ def _motor_rows(file: Path) -> list[dict]:
     rows = _rows(file, MOTOR_NUMBERS, (COST,))
     for row in rows:
         _warn_units(file, row, row["rotor_inertia [kg*m^2]"], 0.0)
+        _warn_rpm(file, row, "max_speed [rad/s]")
     return rows
 
 
 def _gearhead_rows(file: Path) -> list[dict]:
     rows = _rows(file, GEARHEAD_NUMBERS, (COST,))
     for row in rows:
+        _warn_rpm(file, row, "max_input_speed [rad/s]")
         if row["efficiency [-]"] > 1:
             raise ConfigError(
                 f"must lie in (0, 1], got {row['efficiency [-]']:g}",
