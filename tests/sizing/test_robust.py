@@ -9,6 +9,7 @@ import yaml
 
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing import clarabel
+from isodesign.sizing.bound_checks import LARGEST_DRIVE_TORQUE
 from isodesign.sizing.convex import ConvexSizing
 from isodesign.sizing.requirements import (
     RequirementCoefficients,
@@ -65,9 +66,14 @@ def test_20000_random_configurations_solve_to_the_closed_form(random_study):
     kappa = pinocchio_kappa(study.robot, q[[d["binding_config"] for d in drivers]])
     np.testing.assert_allclose([d["kappa_J"] for d in drivers], kappa, rtol=1e-6)
     assert result.manifest["lp_rows"] < result.manifest["full_rows"] / 100
-    (warning,) = result.warnings
+    warning, *beyond = result.warnings
     assert "near-singular configurations dominate" in warning
     assert "sizing.exclude: {kappa_J_above: 1000}" in warning
+    # and the bounds they ask for (the closed form's), beyond any drive, are flagged
+    too_large = np.flatnonzero(closed > LARGEST_DRIVE_TORQUE)
+    joints = ", ".join(f"{j + 1} ({result.torque_bound[j]:.4g} N*m)" for j in too_large)
+    assert too_large.size and len(beyond) == 1
+    assert beyond[0].startswith(f"the sized torque bound of joint(s) {joints} exceeds any drive")
 
 
 def pinocchio_kappa(robot, q: np.ndarray) -> np.ndarray:
