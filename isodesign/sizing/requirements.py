@@ -105,10 +105,15 @@ class RequirementCoefficients(ConfigurationBatch):
     ) -> FloatArray:
         """(N, F) smallest relative margin ``(offered - required) / offered`` of each face pair."""
         offered_upper, offered_lower = self.capacity(lower, upper)
-        return np.minimum(
-            (offered_upper - self.required_upper(levels)) / offered_upper,
-            (offered_lower - self.required_lower(levels)) / offered_lower,
+        # a face no torque reaches (zero coupling) lies at infinity: never binding
+        absent = np.zeros(offered_upper.shape, bool)
+        if self.coupling is not None:
+            absent = ~np.any(self.coupling, axis=-1)
+        margins = np.minimum(
+            (offered_upper - self.required_upper(levels)) / np.where(absent, 1.0, offered_upper),
+            (offered_lower - self.required_lower(levels)) / np.where(absent, 1.0, offered_lower),
         )
+        return np.where(absent, np.inf, margins)
 
     def margins(
         self, lower: FloatArray, upper: FloatArray, levels: RequirementLevels

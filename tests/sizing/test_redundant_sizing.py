@@ -139,3 +139,22 @@ def test_faces_no_torque_reaches_are_left_out_not_divided_by_zero():
     )
     assert solution.status == "optimal", solution.message
     assert np.isfinite(solution.torque_bound).all()
+
+
+def test_faces_no_torque_reaches_have_an_infinite_margin_without_a_numpy_warning():
+    """The same Panda faces in the re-verification: margin +inf (met), not 0/0."""
+    import warnings
+
+    from isodesign.description import load_robot
+
+    robot = load_robot("panda")
+    q = np.radians([[0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]])
+    coefficients = requirement_coefficients(sizing_faces(robot, q))
+    absent = ~np.any(coefficients.coupling, axis=-1)
+    assert absent.any()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        margins = coefficients.face_margins(
+            robot.torque_lower, robot.torque_upper, RequirementLevels(a=1.0)
+        )
+    assert (margins[absent] == np.inf).all() and np.isfinite(margins[~absent]).all()
