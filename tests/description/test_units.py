@@ -36,7 +36,9 @@ def test_degrees_and_millimetres_warn_naming_file_key_and_meaning(tmp_path: Path
         f"{path}: joints.2.offset: 90 rad is more than a full turn: it looks like degrees; "
         "write 90*deg (1.5708 rad) if degrees were meant",
     ]
-    assert load_robot(path).joints[0].limits == (-160.0, 160.0)  # loaded as written
+    with pytest.warns(UnitWarning):  # the same four, seen above
+        robot = load_robot(path)
+    assert robot.joints[0].limits == (-160.0, 160.0)  # loaded as written
 
 
 def test_si_values_and_full_turn_ranges_do_not_warn(tmp_path: Path) -> None:
