@@ -254,6 +254,10 @@ def _print_summary(loaded: Study, result: StudyResult, target: Path) -> None:
 
         print(curves_note(result.curves_not_drawn))
     _print_sizing(result)
+    from isodesign.study.plausibility import plausibility_warnings
+
+    for line in plausibility_warnings(loaded, result):
+        print(f"warning: {line}", file=sys.stderr)
     if result.requirements is not None and result.requirements.passed:
         print("requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts))
 

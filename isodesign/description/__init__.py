@@ -17,6 +17,7 @@ _EXPORTS = {
     "Joint": "robot",
     "Payload": "robot",
     "RobotDescription": "robot",
+    "DrivesNotStatedNotice": "robot_file_schema",
     "InertiaWarning": "robot_file_schema",
     "RobotFileNotice": "robot_file_schema",
     "Task": "task",

@@ -14,6 +14,7 @@ from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 from isodesign.sizing.design import sized_robot
+from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.outcome.singular import singular_joint
@@ -235,6 +236,8 @@ def _verdict(
     exclude = problem.spec.exclude
     warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
     warnings = () if warning is None else (warning,)
+    implausible = beyond_any_drive(solution.torque_bound, problem.robot.prismatic)
+    warnings += () if implausible is None else (implausible,)
     binding = np.sum(verification.margin <= problem.spec.binding_tolerance, axis=0).astype(int)
     if verification.met:
         return drivers, warnings, binding, solution.status, solution.message
@@ -254,6 +257,7 @@ def _sized_and_verified(
 ) -> tuple[RobotDescription, Verification]:
     """The sized robot and its re-analysis (reusing ``known`` when the inertias are the
     robot's own)."""
+    check_positive_bounds(solution.torque_bound, problem.spec.method)
     gear, rotors, _, _ = motors.drive_train(problem.robot)
     design = sized_robot(
         problem.robot,

@@ -141,3 +141,39 @@ def test_only_the_per_joint_sizing_has_a_closed_form(arm7, q, puma):
     np.testing.assert_allclose(
         per_joint.closed_form(LEVELS), per_joint.min_cost(LEVELS).torque_bound, rtol=1e-6
     )
+
+
+def test_faces_no_torque_reaches_are_left_out_not_divided_by_zero():
+    """The built-in Panda at a ready-like pose has faces whose coupling is zero (they lie at
+    infinity): the LP leaves them out instead of sending NaN rows to the solver."""
+    from isodesign.description import load_robot
+
+    robot = load_robot("panda")
+    q = np.radians([[0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]])
+    coefficients = requirement_coefficients(sizing_faces(robot, q))
+    assert coefficients.coupling is not None
+    assert (np.abs(coefficients.coupling).sum(axis=-1) == 0.0).any()  # the case in question
+    solution = FacetSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(
+        RequirementLevels(a=1.0)
+    )
+    assert solution.status == "optimal", solution.message
+    assert np.isfinite(solution.torque_bound).all()
+
+
+def test_faces_no_torque_reaches_have_an_infinite_margin_without_a_numpy_warning():
+    """The same Panda faces in the re-verification: margin +inf (met), not 0/0."""
+    import warnings
+
+    from isodesign.description import load_robot
+
+    robot = load_robot("panda")
+    q = np.radians([[0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]])
+    coefficients = requirement_coefficients(sizing_faces(robot, q))
+    absent = ~np.any(coefficients.coupling, axis=-1)
+    assert absent.any()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        margins = coefficients.face_margins(
+            robot.torque_lower, robot.torque_upper, RequirementLevels(a=1.0)
+        )
+    assert (margins[absent] == np.inf).all() and np.isfinite(margins[~absent]).all()
