@@ -109,8 +109,8 @@ def compile_times(robot: RobotDescription) -> None:
 
 def table_formatting(robot: RobotDescription, q: np.ndarray) -> None:
     """isotropy.csv rows of ``q`` as the study writes them: compiled writer against Python."""
-    from isodesign.study import csv_text
-    from isodesign.study.csv_text import Column, csv_cells, csv_rows
+    from isodesign.study.outputs import csv_text
+    from isodesign.study.outputs.csv_text import Column, csv_cells, csv_rows
 
     result = _analysis()(evaluate_operational(robot, q), robot.torque_lower, robot.torque_upper)
     count = len(q)

@@ -87,3 +87,48 @@ def test_the_plots_import_nothing_of_the_study_or_the_command_line():
     }
     assert {name: found for name, found in offenders.items() if found} == {}
     assert "isodesign.plots.process" in offenders
+
+
+MAX_MODULES_PER_FOLDER = 15
+MAX_FUNCTION_LINES = 80
+
+
+def _packages() -> list[Path]:
+    return sorted(p.parent for p in PACKAGE.rglob("__init__.py"))
+
+
+def _members(package: Path) -> list[str]:
+    modules = [p.stem for p in package.glob("*.py") if p.stem not in ("__init__", "__main__")]
+    subpackages = [p.name for p in package.iterdir() if (p / "__init__.py").is_file()]
+    return sorted(modules + subpackages)
+
+
+def test_every_package_map_names_each_of_its_modules():
+    unnamed = {}
+    for package in _packages():
+        doc = ast.get_docstring(ast.parse((package / "__init__.py").read_text())) or ""
+        missing = [m for m in _members(package) if f"``{m}``" not in doc and f".{m}`" not in doc]
+        if missing:
+            unnamed[package.relative_to(PACKAGE.parent).as_posix()] = missing
+    assert unnamed == {}
+
+
+def test_no_folder_holds_more_than_fifteen_modules():
+    crowded = {
+        package.relative_to(PACKAGE.parent).as_posix(): len(modules)
+        for package in _packages()
+        if len(modules := [p for p in package.glob("*.py") if p.stem != "__init__"])
+        > MAX_MODULES_PER_FOLDER
+    }
+    assert crowded == {}
+
+
+def test_no_function_runs_over_eighty_lines():
+    long = [
+        f"{path.relative_to(PACKAGE.parent)}:{node.name} ({node.end_lineno - node.lineno + 1})"
+        for path in PACKAGE.rglob("*.py")
+        for node in ast.walk(ast.parse(path.read_text()))
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
+        and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES
+    ]
+    assert long == []

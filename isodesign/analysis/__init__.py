@@ -1,8 +1,20 @@
-"""The ellipsoid-expansion analysis: the faces of the admissible set (``faces``, any arm and
-task: the one place of the analysis formula), normalisation, isotropic accelerations, curves,
-surface, checks; loads at the operational point (``wrench``, ``requirement_rows``, ``trade_off``,
-``payload``, ``bearing_loads``); ``status`` (the one status type) and ``columns`` (the tables'
-columns).
+"""The ellipsoid-expansion analysis: what an arm's drives allow it to do at a configuration.
+
+Package map:
+
+- ``faces``: the faces of the admissible set, every per-actuator (per-facet) coefficient, for
+  any arm and task: the one place of the analysis formula.
+- ``normalise``: the faces scaled by the torque bounds.
+- ``isotropy``: isotropic accelerations a, b and the sustainable speed e_max, batched.
+- ``ab_curve``, ``surface``, ``envelope``: the a-b curve, the a-b-e surface and its boundary
+  curves, and the exact 2-D lower envelope they share.
+- ``loads``: loads at the operational point: force and moment capability, accelerations and
+  wrenches demanded together, the a-f and b-m curves, the largest payload, and what each
+  joint's bearing carries.
+- ``configuration``: everything said about one configuration (``isodesign analyse``).
+- ``manipulability``: Yoshikawa's dynamic manipulability ellipsoid, for comparison.
+- ``polytope``: an independent check of a by convex optimisation (cvxpy + Clarabel).
+- ``status``: the one status type; ``columns``: the tables' columns with their units.
 
 Names are re-exported lazily so that ``import isodesign.analysis.isotropy`` (what the study
 workers need) does not pay for cvxpy and matplotlib. The functions ``isotropy``, ``ab_curve``
@@ -36,24 +48,22 @@ _EXPORTS = {
     "IsotropicSurface": "surface",
     "SpeedCurve": "surface",
     "isotropic_surface": "surface",
-    "BearingLimits": "bearing_loads",
-    "BearingLoads": "bearing_loads",
-    "bearing_loads": "bearing_loads",
-    "PayloadLimit": "payload",
-    "max_payload": "payload",
-    "CapabilityRows": "requirement_rows",
-    "Requirement": "requirement_rows",
-    "capability_rows": "requirement_rows",
-    "evaluate_capability_rows": "requirement_rows",
-    "TradeOffCurve": "trade_off",
-    "trade_off_curve": "trade_off",
-    "wrench_curves": "trade_off",
-    "WrenchCapability": "wrench",
-    "WrenchMap": "wrench",
-    "evaluate_wrench_map": "wrench",
-    "wrench_capability": "wrench",
-    "plot_ab_curves": "plots",
-    "plot_isotropy_curves": "plots",
+    "BearingLimits": "loads.bearing_loads",
+    "BearingLoads": "loads.bearing_loads",
+    "bearing_loads": "loads.bearing_loads",
+    "PayloadLimit": "loads.payload",
+    "max_payload": "loads.payload",
+    "CapabilityRows": "loads.requirement_rows",
+    "Requirement": "loads.requirement_rows",
+    "capability_rows": "loads.requirement_rows",
+    "evaluate_capability_rows": "loads.requirement_rows",
+    "TradeOffCurve": "loads.trade_off",
+    "trade_off_curve": "loads.trade_off",
+    "wrench_curves": "loads.trade_off",
+    "WrenchCapability": "loads.wrench",
+    "WrenchMap": "loads.wrench",
+    "evaluate_wrench_map": "loads.wrench",
+    "wrench_capability": "loads.wrench",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -250,11 +250,11 @@ def _print_summary(loaded: Study, result: StudyResult, target: Path) -> None:
     for line in status_lines(result.status_counts, loaded.configurations.count):
         print(line)
     if result.curves_not_drawn:
-        from isodesign.study.report import curves_note
+        from isodesign.study.outputs.report import curves_note
 
         print(curves_note(result.curves_not_drawn))
     _print_sizing(result)
-    from isodesign.study.plausibility import plausibility_warnings
+    from isodesign.study.outputs.plausibility import plausibility_warnings
 
     for line in plausibility_warnings(loaded, result):
         print(f"warning: {line}", file=sys.stderr)

@@ -1,10 +1,12 @@
-"""dynamics layer: CasADi symbolic model, compiled batched evaluation, operational terms.
+"""The dynamics layer: CasADi symbolic model, compiled batched evaluation, operational terms.
 
 The one call most users need is :func:`evaluate_operational`. Names are re-exported lazily,
 so that importing one module (the small-matrix kernels of :mod:`~isodesign.dynamics.spectra`,
 say) does not import CasADi.
 
+- :mod:`~isodesign.dynamics.spatial`: CasADi spatial-vector algebra, in the base frame.
 - :mod:`~isodesign.dynamics.symbolic`: the CasADi graph of A, J, g, Gamma, H.
+- :mod:`~isodesign.dynamics.layout`: the layout of the compiled output and its cache key.
 - :mod:`~isodesign.dynamics.compiled`: that graph compiled to C, cached, evaluated in batches.
 - :mod:`~isodesign.dynamics.spectra`: eigenvalue / singular-value extremes of small matrices.
 - :mod:`~isodesign.dynamics.operational`: the NumPy operational terms (the no-compiler fallback

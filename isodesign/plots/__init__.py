@@ -12,7 +12,7 @@ Package map:
   (``DistributionFigure``).
 - :mod:`~isodesign.plots.worst_case`: a grid's worst case over the joints a map does not show.
 - :mod:`~isodesign.plots.plans`: what a study's figures need of it, as plain data
-  (``PlotPlan``, ``CurvePlan``), built by :mod:`isodesign.study.plot_plans`.
+  (``PlotPlan``, ``CurvePlan``), built by :mod:`isodesign.study.outputs.plot_plans`.
 - :mod:`~isodesign.plots.draw_results`: maps or distributions from a plan and the summaries.
 - :mod:`~isodesign.plots.draw_curves`: curve figures from a curve plan.
 - :mod:`~isodesign.plots.plot_set`: a study's whole plot set, and the order of its files.

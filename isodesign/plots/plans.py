@@ -2,7 +2,7 @@
 
 A :class:`PlotPlan` holds what the figures of the sweep's results (a grid's maps, a random
 study's distributions) need, a :class:`CurvePlan` what the curve figures of a few
-configurations need; :mod:`isodesign.study.plot_plans` builds both from a study. Being plain
+configurations need; :mod:`isodesign.study.outputs.plot_plans` builds both from a study. Being plain
 data, they let the plot process draw without importing the study schema.
 """
 

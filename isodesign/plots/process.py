@@ -70,7 +70,7 @@ class PlotWorker:
     """The plots of one run: drawn by a (prestarted) child process, or after the sweep.
 
     Args:
-        plan: The study's plot plan (:func:`isodesign.study.plot_plans.plot_plans`).
+        plan: The study's plot plan (:func:`isodesign.study.outputs.plot_plans.plot_plans`).
         curves: Its curve plan if it draws curves, else ``None``.
         directory: Where the PNG files go (written only after :meth:`begin`).
     """

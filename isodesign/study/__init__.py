@@ -1,5 +1,18 @@
 """Study layer: YAML study files, the chunked runner and its backends, tables, report, gate.
 
+Package map:
+
+- ``study_file_schema``: the study-file schema (pydantic models that forbid unknown keys).
+- ``study_file_reader``: read and fully validate a study file into a frozen ``Study``.
+- ``configurations``: the configuration sets (list, grid, random, workspace), block by block.
+- ``blocks``: configuration blocks made from plain data, in worker processes.
+- ``chunks``: the unit of parallel work: one chunk of configurations in, table rows out.
+- ``backends``: where chunks run: threads, processes or a Dask cluster.
+- ``runner``: run a validated study: chunks, tables, plots, report, manifest.
+- ``requirements_gate``: check a study's stated bounds at every configuration.
+- ``study_result``: the outcome of a run.
+- ``outputs``: what a run writes: CSV tables, run.json, plot plans, report.md.
+
 Typical use::
 
     from isodesign.study import load_study, run_study

@@ -23,8 +23,8 @@ from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
-from isodesign.study.chunk_summaries import Summary
-from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
+from isodesign.study.outputs.chunk_summaries import Summary
+from isodesign.study.outputs.csv_text import Column, TextCells, csv_cells, csv_rows
 
 if TYPE_CHECKING:
     from isodesign.analysis.isotropy import IsotropyBatch
@@ -88,7 +88,7 @@ class ChunkResult:
         index: Chunk number.
         isotropy_rows: Per variant, the isotropy.csv rows (no header), UTF-8.
         ab_curve_rows: Per variant, the ab_curve.csv rows (no header), UTF-8.
-        summary: Per variant, its numeric columns (:data:`~isodesign.study.chunk_summaries.Summary`).
+        summary: Per variant, its numeric columns (:data:`~isodesign.study.outputs.chunk_summaries.Summary`).
         seconds: Compute time in the worker [s].
     """
 

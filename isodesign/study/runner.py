@@ -28,16 +28,16 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
-from isodesign.study.chunk_summaries import Summary, joined
 from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
-from isodesign.study.manifest import write_manifest
-from isodesign.study.output_folder import claim_output_folder, remove_stale
-from isodesign.study.plot_plans import curves_not_drawn, plot_plans
-from isodesign.study.report import headline_rows, write_report
+from isodesign.study.outputs.chunk_summaries import Summary, joined
+from isodesign.study.outputs.manifest import write_manifest
+from isodesign.study.outputs.output_folder import claim_output_folder, remove_stale
+from isodesign.study.outputs.plot_plans import curves_not_drawn, plot_plans
+from isodesign.study.outputs.report import headline_rows, write_report
+from isodesign.study.outputs.tables import ChunkStore, merge_table
 from isodesign.study.requirements_gate import RequirementReport, check_requirements
 from isodesign.study.study_file_reader import Study, result_variant
 from isodesign.study.study_result import StudyResult
-from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:
     from isodesign.sizing.outcome.result import SizingResult
@@ -205,21 +205,18 @@ def run_study(
         The :class:`StudyResult`; the caller decides the exit code from ``passed``.
     """
     check_backend_options(backend, workers, scheduler)
-    previous = claim_output_folder(study.name, Path(out_dir), force=force)
+    out = Path(out_dir)
+    previous = claim_output_folder(study.name, out, force=force)
     began = time.perf_counter()
     sizing = _size(study)
     timings = {"sizing": time.perf_counter() - began}
     designs = _designs_with_sizing(study, sizing)
-
-    out = Path(out_dir)
-    # the plots start before the backend, whose threads a fork must not copy, and write
-    # nothing until it has started
+    # the plots start before the backend (a fork must not copy its threads), drawing later
     plotter = (
         PlotWorker(*plot_plans(study, designs), out / "plots") if study.spec.output.plots else None
     )
     try:
-        # a backend that cannot start (e.g. an unreachable scheduler) is bad input: fail before
-        # the output directory is touched
+        # a backend that cannot start (an unreachable scheduler) fails before any file is written
         runner = make_backend(backend, workers, scheduler)
         if plotter is not None:
             plotter.begin()
@@ -229,16 +226,10 @@ def run_study(
         )
         timings.update(evaluate=time.perf_counter() - stage, chunk_compute_summed=compute)
 
-        stage = time.perf_counter()
-        summaries, files = _merge(study, store, designs, tasks, computed, plotter, out)
-        timings["merge"] = time.perf_counter() - stage
-        files.update(_write_sizing_and_normalised_study(study, sizing, out))
-        requirements = _gate(study, summaries, sizing)
-        headline = tuple(headline_rows(summaries, study))
-
-        stage = time.perf_counter()
-        plots = plotter.finish() if plotter is not None else []
-        timings["plots"] = time.perf_counter() - stage
+        summaries, files, requirements = _tables_and_verdicts(
+            study, store, designs, tasks, computed, plotter, out, sizing, timings
+        )
+        plots = _finish_plots(plotter, timings)
         files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
@@ -252,7 +243,7 @@ def run_study(
             chunks_resumed=resumed,
             status_counts=_status_counts(summaries),
             timings=timings,
-            headline=headline,
+            headline=tuple(headline_rows(summaries, study)),
             curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
         )
         _write_report_and_manifest(study, result, summaries, runner, backend, command)
@@ -262,6 +253,33 @@ def run_study(
     finally:
         if plotter is not None:
             plotter.close()
+
+
+def _tables_and_verdicts(
+    study: Study,
+    store: ChunkStore,
+    designs: list[DesignTask],
+    tasks: list[ChunkTask],
+    computed: dict[int, Summary],
+    plotter: PlotWorker | None,
+    out: Path,
+    sizing: SizingResult | None,
+    timings: dict[str, float],
+) -> tuple[Summary, dict[str, Path], RequirementReport | None]:
+    """Merge the chunk tables, write the sizing's files and check the requirements."""
+    stage = time.perf_counter()
+    summaries, files = _merge(study, store, designs, tasks, computed, plotter, out)
+    timings["merge"] = time.perf_counter() - stage
+    files.update(_write_sizing_and_normalised_study(study, sizing, out))
+    return summaries, files, _gate(study, summaries, sizing)
+
+
+def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list[Path]:
+    """Wait for the plot worker; its wait is the plot stage the user sees."""
+    stage = time.perf_counter()
+    plots = plotter.finish() if plotter is not None else []
+    timings["plots"] = time.perf_counter() - stage
+    return plots
 
 
 def _designs_with_sizing(study: Study, sizing: SizingResult | None) -> list[DesignTask]:

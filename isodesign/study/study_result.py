@@ -28,7 +28,7 @@ class StudyResult:
         status_counts: Per variant, rows per status.
         timings: Wall times [s] of the stages.
         headline: Per variant and quantity, min/median/max and the worst configuration
-            (:func:`isodesign.study.report.headline_rows`).
+            (:func:`isodesign.study.outputs.report.headline_rows`).
         curves_not_drawn: config_ids chosen for curve figures that no variant analyses.
     """
 

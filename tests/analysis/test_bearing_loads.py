@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 from robot_support import random_arm
 
-from isodesign.analysis.bearing_loads import BearingLimits, bearing_loads
+from isodesign.analysis.loads.bearing_loads import BearingLimits, bearing_loads
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.reference.pinocchio_model import build_pinocchio_model

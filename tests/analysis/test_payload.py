@@ -15,8 +15,8 @@ import pytest
 from loads_support import margin, reference
 from robot_support import random_arm
 
-from isodesign.analysis.payload import max_payload, max_payloads, payload_terms
-from isodesign.analysis.requirement_rows import Requirement, evaluate_capability_rows
+from isodesign.analysis.loads.payload import max_payload, max_payloads, payload_terms
+from isodesign.analysis.loads.requirement_rows import Requirement, evaluate_capability_rows
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.description.task import parse_task
 from isodesign.dynamics.compiled import compiled_model

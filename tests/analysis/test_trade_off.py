@@ -11,10 +11,10 @@ from loads_support import margin, reference
 
 from isodesign.analysis.faces import evaluate_faces
 from isodesign.analysis.isotropy import isotropy
-from isodesign.analysis.requirement_rows import Requirement, evaluate_capability_rows
+from isodesign.analysis.loads.requirement_rows import Requirement, evaluate_capability_rows
+from isodesign.analysis.loads.trade_off import trade_off_curve, wrench_curves
+from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.analysis.status import Status
-from isodesign.analysis.trade_off import trade_off_curve, wrench_curves
-from isodesign.analysis.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError

@@ -16,12 +16,12 @@ import numpy as np
 import pytest
 from loads_support import Reference, reference
 
-from isodesign.analysis.requirement_rows import (
+from isodesign.analysis.loads.requirement_rows import (
     CapabilityRows,
     Requirement,
     evaluate_capability_rows,
 )
-from isodesign.analysis.wrench import evaluate_wrench_map, wrench_capability
+from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import parse_task
 from isodesign.errors import ConfigError

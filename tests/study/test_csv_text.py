@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from isodesign.study import csv_text
-from isodesign.study.csv_text import Column, csv_cells, csv_rows
+from isodesign.study.outputs import csv_text
+from isodesign.study.outputs.csv_text import Column, csv_cells, csv_rows
 
 SEED = 20260
 

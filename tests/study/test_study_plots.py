@@ -17,7 +17,7 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 from isodesign.plots.map_figure import BLANK_KINDS, MapFigure
 from isodesign.plots.plans import MAP_METRICS
 from isodesign.plots.worst_case import worst_case_map
-from isodesign.study.plot_plans import plot_plan, requirement_levels
+from isodesign.study.outputs.plot_plans import plot_plan, requirement_levels
 from isodesign.study.runner import run_study
 from isodesign.study.study_file_reader import load_study
 
@@ -314,7 +314,7 @@ plan, curve_plan, summaries, folder = pickle.loads(Path(sys.argv[1]).read_bytes(
 paths = plot_curves(curve_plan, Path(folder)) if curve_plan else []
 paths += plot_results(plan, summaries, Path(folder))
 heavy = ("pydantic", "yaml", "isodesign.study.study_file_reader", "isodesign.study.chunks",
-         "isodesign.study.plot_plans")
+         "isodesign.study.outputs.plot_plans")
 print(" ".join(p.name for p in paths))
 print(" ".join(name for name in heavy if name in sys.modules))
 print(" ".join(name for name in ("casadi", "isodesign.analysis.faces") if name in sys.modules))

@@ -176,7 +176,7 @@ def test_scara_curve_figures_colour_face_sets_and_title_the_slider_in_metres(
 
 def test_maps_over_a_slider_are_in_metres(tmp_path: Path) -> None:
     from isodesign.plots.plot_set import empty_figure
-    from isodesign.study.plot_plans import plot_plan
+    from isodesign.study.outputs.plot_plans import plot_plan
 
     study_path = tmp_path / "grid.yaml"
     study_path.write_text(

@@ -20,12 +20,12 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
-from isodesign.study.manifest import PACKAGES
+from isodesign.study.outputs.manifest import PACKAGES
+from isodesign.study.outputs.tables import CHUNK_DIR
 from isodesign.study.requirements_gate import format_violations
 from isodesign.study.runner import run_study
 from isodesign.study.study_file_reader import Study, load_study
 from isodesign.study.study_result import StudyResult
-from isodesign.study.tables import CHUNK_DIR
 
 pytestmark = pytest.mark.filterwarnings("ignore:.*triangle inequality")
 

@@ -9,9 +9,9 @@ import pytest
 
 from isodesign.analysis.columns import isotropy_columns
 from isodesign.atomic import atomic_file, atomic_write_text
-from isodesign.study.chunk_summaries import joined
 from isodesign.study.chunks import ChunkResult
-from isodesign.study.tables import CHUNK_DIR, ChunkStore, merge_table
+from isodesign.study.outputs.chunk_summaries import joined
+from isodesign.study.outputs.tables import CHUNK_DIR, ChunkStore, merge_table
 
 
 def test_isotropy_columns_begin_exactly() -> None:

@@ -7,6 +7,8 @@ Package map:
 - :mod:`~isodesign.sizing.outcome.result`: the re-verified :class:`SizingResult` with its
   tables and run.json entries.
 - :mod:`~isodesign.sizing.outcome.verify`: independent re-verification of a sized design.
+- :mod:`~isodesign.sizing.outcome.bound_checks`: bounds no analysis can use, and bounds above
+  any drive made.
 - :mod:`~isodesign.sizing.outcome.drivers`: the configuration that drives each joint's bound,
   and whether near-singular ones dominate.
 - :mod:`~isodesign.sizing.outcome.comparison`: side-by-side isotropy of designs.

@@ -18,7 +18,7 @@ which depend on no mass. Holding every ``|f| <= F`` at rest (``qdd = 0``, ``m = 
     m_{iso} = \\min_i \\frac{\\min(s_i^+, s_i^-)}{|e_{m,i}|},
 
 for any number of joints and any task (statics need no inverse of ``J``). Requirements that
-combine wrenches with accelerations and speed are the rows of :mod:`isodesign.analysis.requirement_rows`.
+combine wrenches with accelerations and speed are the rows of :mod:`isodesign.analysis.loads.requirement_rows`.
 """
 
 from __future__ import annotations

@@ -21,8 +21,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.atomic import atomic_file
-from isodesign.study.chunk_summaries import Summary
 from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
+from isodesign.study.outputs.chunk_summaries import Summary
 
 CHUNK_DIR = ".chunks"
 
@@ -110,7 +110,7 @@ class ChunkStore:
 
     def summary(self, index: int, variants: Sequence[str]) -> Summary:
         """The numeric columns of one stored chunk, per variant of ``variants`` (joined over
-        chunks by :func:`~isodesign.study.chunk_summaries.joined`)."""
+        chunks by :func:`~isodesign.study.outputs.chunk_summaries.joined`)."""
         names = (*SUMMARY_FLOATS, *SUMMARY_JOINTS, "status")
         with np.load(self.path(index)) as data:
             return {v: {name: data[f"sum__{v}__{name}"] for name in names} for v in variants}

@@ -13,7 +13,7 @@ from isodesign.analysis.status import defined_codes
 from isodesign.arrays import finite_median
 from isodesign.atomic import atomic_write_text
 from isodesign.study.chunks import face_labels
-from isodesign.study.plausibility import plausibility_section
+from isodesign.study.outputs.plausibility import plausibility_section
 from isodesign.study.requirements_gate import UNITS, format_violations
 from isodesign.study.study_file_reader import SIZED_VARIANT, Study, study_configuration_text
 

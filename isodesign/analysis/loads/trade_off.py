@@ -1,7 +1,7 @@
 """Trade-off curves between two requirement levels: a-f (linear acceleration against force) and
 b-m (angular acceleration against moment), or any other pair.
 
-With the other levels held fixed, every row of :class:`~isodesign.analysis.requirement_rows.
+With the other levels held fixed, every row of :class:`~isodesign.analysis.loads.requirement_rows.
 CapabilityRows` is a line ``y c_y + x c_x <= bound`` in the (x, y) plane, ``bound`` the row's
 smaller side after the fixed levels; the boundary of what is achievable is the exact lower
 envelope of these lines (:func:`~isodesign.analysis.envelope.lower_envelope`, as for the a-b
@@ -18,7 +18,7 @@ import numpy as np
 
 from isodesign.analysis.envelope import height_at, lower_envelope
 from isodesign.analysis.faces import joint_value
-from isodesign.analysis.requirement_rows import LEVELS, CapabilityRows, Requirement
+from isodesign.analysis.loads.requirement_rows import LEVELS, CapabilityRows, Requirement
 from isodesign.analysis.status import Status
 from isodesign.errors import ConfigError
 

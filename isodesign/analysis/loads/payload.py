@@ -32,14 +32,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.faces import Faces, joint_label, joint_value
-from isodesign.analysis.normalise import normalise, torque_bounds
-from isodesign.analysis.requirement_rows import (
+from isodesign.analysis.loads.requirement_rows import (
     CapabilityRows,
     Requirement,
     capability_rows,
     faces_of_joint_space,
 )
-from isodesign.analysis.wrench import wrench_map
+from isodesign.analysis.loads.wrench import wrench_map
+from isodesign.analysis.normalise import normalise, torque_bounds
 from isodesign.arrays import FloatArray, IntArray
 from isodesign.description.robot import Payload, RobotDescription
 from isodesign.description.task import Task

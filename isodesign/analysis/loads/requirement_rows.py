@@ -17,7 +17,7 @@ linear and angular parts of ``J_t c`` divided by the face's support (``J_t[:, i]
 actuator i when m = n). With spare joints (m < n) a face lets the arm accelerate internally;
 holding a wrench at rest without moving (``qdd = 0``) adds one *holding* row per actuator,
 ``F |e_f,i| + M |e_m,i| <= min(s_i^+, s_i^-)`` with the actuator's own slack, so that the rows'
-limit along F alone is ``f_iso`` (:mod:`isodesign.analysis.wrench`) for every arm. Every
+limit along F alone is ``f_iso`` (:mod:`isodesign.analysis.loads.wrench`) for every arm. Every
 coefficient is independent of the torque bounds before normalisation and the right-hand sides
 are linear in them: the rows are LP rows for the sizing, as those without wrench.
 """
@@ -31,8 +31,13 @@ import numpy as np
 
 from isodesign.analysis.faces import Faces, faces_from_operational, task_faces
 from isodesign.analysis.isotropy import velocity_extremes
+from isodesign.analysis.loads.wrench import (
+    WrenchMap,
+    isotropic_limit,
+    normalised_wrench,
+    wrench_map,
+)
 from isodesign.analysis.normalise import NormalisedTerms, normalise
-from isodesign.analysis.wrench import WrenchMap, isotropic_limit, normalised_wrench, wrench_map
 from isodesign.arrays import BoolArray, FloatArray, IntArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
