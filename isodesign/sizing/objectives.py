@@ -169,7 +169,6 @@ register_method(
         "catalogue",
         "isodesign.sizing.catalogue.selection:size_catalogue",
         "one catalogue drive per joint, selected exactly (branch and bound)",
-        serves="non-redundant",
     )
 )
 register_objective(

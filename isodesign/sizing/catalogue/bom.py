@@ -56,12 +56,19 @@ def bill_of_materials(
     """The ``bom`` and ``comparison`` tables of the selected ``design``, and the totals.
 
     ``output_inertia``: each part's rotor inertia as the joint sees it (``ratio^2 J``), as in
-    the catalogue's column of that name."""
+    the catalogue's column of that name. When faces couple joints, ``required_torque`` is the
+    largest share a face asks of the joint and ``margin`` the smallest relative margin of the
+    faces that saturate it."""
     coefficients = requirement_coefficients(sizing_faces(design, q), weights)
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
     bound = np.array([p.torque_bound for p in chosen])
     n = len(chosen)
+    margin, driving = bound / worst - 1.0, np.argmax(required, axis=0)
+    if coefficients.coupling is not None:
+        # faces couple joints: a joint's margin is that of its tightest face
+        face_margin = coefficients.margins(-bound, bound, levels)
+        margin, driving = np.min(face_margin, axis=0), np.argmin(face_margin, axis=0)
     bom = pd.DataFrame(
         {
             "joint": np.arange(1, n + 1),
@@ -71,8 +78,8 @@ def bill_of_materials(
             "output_inertia [kg*m^2]": [p.reflected_inertia for p in chosen],
             "torque_bound [N*m]": bound,
             "required_torque [N*m]": worst,
-            "margin [-]": bound / worst - 1.0,
-            "driving_config": np.asarray(config_ids)[np.argmax(required, axis=0)],
+            "margin [-]": margin,
+            "driving_config": np.asarray(config_ids)[driving],
             "max_joint_speed [rad/s]": [p.speed_limit for p in chosen],
             "required_joint_speed [rad/s]": speeds,
             "mass [kg]": [p.mass for p in chosen],

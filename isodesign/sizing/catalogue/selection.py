@@ -109,30 +109,58 @@ def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
     return np.array([p.mass for p in parts[1:]] + [0.0])
 
 
+def catalogue_manifest(
+    problem: SizingProblem, catalogue: Catalogue, allowed: list[np.ndarray], solver: str
+) -> dict[str, object]:
+    """The selection's entries of run.json (after ``sizing.exclude``)."""
+    manifest = problem.manifest("catalogue", solver)
+    manifest.update(
+        catalogue=list(catalogue.files),
+        parts=len(catalogue.parts),
+        motors_in_links=problem.spec.motors_in_links,
+        combinations=float(np.prod([float(a.size) for a in allowed])),
+    )
+    return manifest
+
+
 def size_catalogue(problem: SizingProblem) -> SizingResult:
-    """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere."""
-    from isodesign.sizing.catalogue.bom import infeasible_message
+    """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere:
+    tip to base for a non-redundant arm, over boxes of drives when faces couple joints
+    (:mod:`isodesign.sizing.catalogue.coupled_selection`)."""
+    from isodesign.analysis.faces import non_redundant
 
     started = time.perf_counter()
-    spec, robot, levels = problem.spec, problem.robot, problem.levels
-    n = robot.dof
-    catalogue = catalogue_for(spec, problem.study_dir, robot)
+    catalogue = catalogue_for(problem.spec, problem.study_dir, problem.robot)
+    form: CatalogueObjective = objective_form("catalogue", problem.spec.objective)
+    objective = form(catalogue.parts)
+    allowed = allowed_parts(problem.spec, catalogue, problem.dof)
+    if not non_redundant(problem.robot):
+        from isodesign.sizing.catalogue.coupled_selection import size_coupled
+
+        return size_coupled(problem, catalogue, objective, allowed, started)
+    return _size_per_joint(problem, catalogue, objective, allowed, started)
+
+
+def _size_per_joint(
+    problem: SizingProblem,
+    catalogue: Catalogue,
+    objective: FloatArray,
+    allowed: list[np.ndarray],
+    started: float,
+) -> SizingResult:
+    """The tip-to-base selection of a non-redundant arm."""
+    from isodesign.sizing.catalogue.bom import infeasible_message
+
+    spec, robot, levels, n = problem.spec, problem.robot, problem.levels, problem.dof
     parts = catalogue.parts
     carries = not spec.motors_in_links
-    form: CatalogueObjective = objective_form("catalogue", spec.objective)
-    objective = form(parts)
-    allowed = allowed_parts(spec, catalogue, n)
     affine = affine_terms(robot, problem.q)
     problem, keep = problem.excluding(affine.base.jacobian_conditioning)
     if not np.all(keep):
         affine = affine_terms(robot, problem.q)
     ids = problem.config_ids
-    manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
-    manifest.update(
-        catalogue=list(catalogue.files),
-        parts=len(parts),
-        motors_in_links=spec.motors_in_links,
-        combinations=float(np.prod([float(a.size) for a in allowed])),
+    manifest = catalogue_manifest(
+        problem, catalogue, allowed, "branch and bound, tip to base (exact)"
     )
     singular = np.flatnonzero(affine.base.singular)
     if singular.size:
@@ -173,12 +201,12 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
             )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     chosen = [parts[i] for i in outcome.choice]
-    return _selected(
+    return selected_result(
         problem, chosen, outcome, speeds, manifest, started=started, search_time=search_time
     )
 
 
-def _selected(
+def selected_result(
     problem: SizingProblem,
     chosen: list[Part],
     outcome: SearchOutcome,
