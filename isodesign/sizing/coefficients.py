@@ -164,6 +164,29 @@ class RequirementCoefficients(ConfigurationBatch):
         )
 
 
+def stacked_coefficients(parts: list[RequirementCoefficients]) -> RequirementCoefficients:
+    """The rows of every part one after the other (one design meeting them all: the
+    coefficients of several variants' robots at the same configurations)."""
+    if len(parts) == 1:
+        return parts[0]
+
+    def joined(name: str) -> np.ndarray:
+        return np.concatenate([getattr(part, name) for part in parts])
+
+    couplings = [part.coupling for part in parts]
+    return RequirementCoefficients(
+        q=joined("q"),
+        linear=joined("linear"),
+        angular=joined("angular"),
+        velocity_upper=joined("velocity_upper"),
+        velocity_lower=joined("velocity_lower"),
+        gravity=joined("gravity"),
+        singular=joined("singular"),
+        coupling=None if couplings[0] is None else np.concatenate(couplings),  # type: ignore[arg-type]
+        joints=parts[0].joints,
+    )
+
+
 def requirement_coefficients(
     terms: Faces | OperationalTerms, weights: FloatArray | None = None
 ) -> RequirementCoefficients:

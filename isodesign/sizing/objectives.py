@@ -38,12 +38,15 @@ class Method:
         serves: The arms it sizes: ``"any"`` (any joint count and task), or
             ``"non-redundant"`` (a 6-joint arm with the full six-component task: one face per
             actuator, affine in the drive parameters); :func:`check_arm` says so.
+        covers_variants: One design can be sized for several variants' robots at once
+            (``sizing.variants``); :func:`check_variants_method` says so.
     """
 
     name: str
     entry: str
     description: str
     serves: str = "any"
+    covers_variants: bool = False
 
 
 @dataclass(frozen=True)
@@ -148,13 +151,30 @@ def check_arm(method: str, robot: RobotDescription) -> None:
         )
 
 
+def check_variants_method(method: str, variants: list[str] | None) -> None:
+    """Raise ConfigError (key ``sizing.variants``) when variants are named for a method that
+    sizes the study's own robot only."""
+    if variants is not None and not METHODS[method].covers_variants:
+        covering = " or ".join(m.name for m in METHODS.values() if m.covers_variants)
+        raise ConfigError(
+            f"method {method} sizes the study's own robot only; one design for several "
+            f"variants needs method {covering}",
+            key="sizing.variants",
+        )
+
+
 def objective_form(method: str, objective: str) -> Callable[..., Any]:
     """The function implementing ``objective`` in ``method``."""
     return resolve(OBJECTIVES[objective].forms[method])
 
 
 register_method(
-    Method("convex", "isodesign.sizing.convex.method:size_convex", "an LP in the torque bounds")
+    Method(
+        "convex",
+        "isodesign.sizing.convex.method:size_convex",
+        "an LP in the torque bounds",
+        covers_variants=True,
+    )
 )
 register_method(
     Method(

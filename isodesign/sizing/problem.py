@@ -26,6 +26,33 @@ def requirement_levels(spec: SizingSpec) -> RequirementLevels:
     return RequirementLevels(r.a_iso, r.b_iso, r.e_max)
 
 
+def _payload_mass(robot: RobotDescription) -> float:
+    return 0.0 if robot.payload is None else float(robot.payload.mass)
+
+
+def _named_robots(
+    spec: SizingSpec, robot: RobotDescription, robots: dict[str, RobotDescription]
+) -> tuple[tuple[str, RobotDescription], ...]:
+    """The robots of the variants ``spec.variants`` names, in its order, checked against
+    ``robot``: the same joints, bounds and task (tool and payload may differ)."""
+    named = []
+    for index, name in enumerate(spec.variants or (), 1):
+        variant = robots.get(name)
+        if variant is None:
+            known = ", ".join(sorted(robots)) or "none"
+            raise ConfigError(
+                f"unknown variant {name!r} (variants: {known})", key=f"sizing.variants.{index}"
+            )
+        if variant.dof != robot.dof or str(variant.task) != str(robot.task):
+            raise ConfigError(
+                f"variant {name!r} analyses another task or arm; one design covers variants "
+                "that differ by tool and payload only",
+                key=f"sizing.variants.{index}",
+            )
+        named.append((name, variant))
+    return tuple(named)
+
+
 def joint_values(values: FloatArray | list | None, n: int, default: float) -> FloatArray:
     """(n,) floats from an optional per-joint list whose None / NaN entries mean ``default``."""
     if values is None:
@@ -54,6 +81,8 @@ class SizingProblem:
         config_ids: (N,) the study's ``config_id`` of each configuration (messages and tables
             name configurations by it).
         excluded_ids: The ``config_id`` of the configurations ``sizing.exclude`` left out.
+        variant_robots: ``(name, robot)`` of each study variant ``sizing.variants`` names, all
+            met by one design (empty: ``robot`` alone).
     """
 
     spec: SizingSpec
@@ -69,6 +98,7 @@ class SizingProblem:
     study_dir: Path | None = None
     config_ids: np.ndarray
     excluded_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    variant_robots: tuple[tuple[str, RobotDescription], ...] = ()
 
     @classmethod
     def from_spec(
@@ -80,11 +110,15 @@ class SizingProblem:
         weights: FloatArray | None = None,
         study_dir: str | Path | None = None,
         config_ids: np.ndarray | None = None,
+        variant_robots: dict[str, RobotDescription] | None = None,
     ) -> SizingProblem:
         """Check ``spec`` against ``robot`` and ``q`` and build the problem.
 
+        ``variant_robots``: the robot of every variant ``spec.variants`` names.
+
         Raises:
-            ConfigError: A per-joint list of ``spec``, or ``q``, does not fit the robot.
+            ConfigError: A per-joint list of ``spec``, or ``q``, does not fit the robot, or a
+                variant ``spec.variants`` names is not among ``variant_robots``.
         """
         configurations = np.atleast_2d(np.asarray(q, dtype=float))
         if configurations.shape[1] != robot.dof:
@@ -111,7 +145,34 @@ class SizingProblem:
             baseline=baseline_bounds(robot),
             study_dir=None if study_dir is None else Path(study_dir),
             config_ids=ids,
+            variant_robots=_named_robots(spec, robot, variant_robots or {}),
         )
+
+    def covered_robots(self) -> tuple[tuple[str | None, RobotDescription], ...]:
+        """``(variant, robot)`` of every robot the design must serve (variant None: the study's
+        own robot)."""
+        return self.variant_robots or ((None, self.robot),)
+
+    def rows_of_every_robot(self) -> SizingProblem:
+        """The problem with its configurations repeated once per covered robot, in the order
+        of :meth:`covered_robots` (the rows of stacked coefficients keep their config ids)."""
+        count = len(self.covered_robots())
+        if count == 1:
+            return self
+        return replace(
+            self, q=np.tile(self.q, (count, 1)), config_ids=np.tile(self.config_ids, count)
+        )
+
+    def sized_for(self) -> dict[str, object]:
+        """What the sizing covered, for run.json: the variants' names (None: the study's own
+        robot), and per robot its tool [m] and payload mass [kg]."""
+        return {
+            "variants": None if not self.variant_robots else [n for n, _ in self.variant_robots],
+            "robots": [
+                {"variant": name, "tool": robot.tool.tolist(), "payload_kg": _payload_mass(robot)}
+                for name, robot in self.covered_robots()
+            ],
+        }
 
     @property
     def dof(self) -> int:
@@ -178,6 +239,7 @@ class SizingProblem:
             "requirements": {"a_iso": levels.a, "b_iso": levels.b, "e_max": levels.e},
             "configurations": int(self.q.shape[0]),
             "caps": [None if not np.isfinite(c) else float(c) for c in self.caps],
+            "sized_for": self.sized_for(),
         }
         if self.spec.exclude is not None:
             data["excluded"] = {

@@ -12,7 +12,7 @@ import numpy as np
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.contracts import SizingMethod
-from isodesign.sizing.objectives import METHODS, check_arm, resolve
+from isodesign.sizing.objectives import METHODS, check_arm, check_variants_method, resolve
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.sizing_block import SizingSpec
@@ -26,6 +26,7 @@ def size_design(
     *,
     weights: FloatArray | None = None,
     config_ids: np.ndarray | None = None,
+    variant_robots: dict[str, RobotDescription] | None = None,
 ) -> SizingResult:
     """Size the actuators of ``robot`` to meet ``spec`` at every configuration of ``q``.
 
@@ -36,16 +37,25 @@ def size_design(
         study_dir: The study's folder (a catalogue's path is relative to it).
         weights: The study's velocity weights, used unless ``spec.velocity_weights`` is set.
         config_ids: (N,) the study's ``config_id`` of each configuration (default 0..N-1).
+        variant_robots: The robot of each study variant ``spec.variants`` may name.
 
     Returns:
         The :class:`SizingResult`; infeasible requirements give status ``infeasible`` with the
         joint and configuration responsible, never an exception.
 
     Raises:
-        ConfigError: A per-joint list of ``spec`` does not match the robot.
+        ConfigError: A per-joint list of ``spec`` does not match the robot, or ``spec.variants``
+            names a variant not in ``variant_robots`` or asks a method that sizes one robot.
     """
+    check_variants_method(spec.method, spec.variants)
     problem = SizingProblem.from_spec(
-        spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
+        spec,
+        robot,
+        q,
+        weights=weights,
+        study_dir=study_dir,
+        config_ids=config_ids,
+        variant_robots=variant_robots,
     )
     check_arm(spec.method, robot)
     method: SizingMethod = resolve(METHODS[spec.method].entry)

@@ -11,9 +11,14 @@ Example::
       shared_motors: [[4, 5, 6]]  # one motor type: equal motor-side bounds
       budget: {kind: torque, match_scale: [1, 1.15, 1.15, 1, 1, 1]}   # max_scale only
       exclude: {kappa_J_above: 1000}   # leave out near-singular configurations
+      variants: [tool, held]      # one design meeting every named variant's tool and payload
 
 Joint lists have one entry per joint (checked against the robot in
 :func:`isodesign.sizing.run.size_design`); joints in ``shared_motors`` are numbered from 1.
+``variants`` names study variants that differ from the study's robot by tool and payload only
+(no torque ``scale``, the same task): every one's requirement rows, each computed with that
+variant's robot, are met by one design (convex method). Without it the study's own tool and
+payload are sized, and the outputs say so.
 """
 
 from __future__ import annotations
@@ -151,6 +156,7 @@ class SizingSpec(_Strict):
     allowed: dict[int, list[str]] | None = None
     motors_in_links: bool = False
     max_nodes: int = Field(default=10_000_000, ge=1)
+    variants: list[str] | None = Field(default=None, min_length=1)
 
     @field_validator("method")
     @classmethod

@@ -80,6 +80,7 @@ def _size(study: Study) -> SizingResult | None:
         study.path.parent,
         weights=study.weights,
         config_ids=np.flatnonzero(block.in_limits),
+        variant_robots={name: study.variant_robot(name) for name in study.variant_names},
     )
 
 

@@ -26,7 +26,7 @@ from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.errors import ConfigError
-from isodesign.sizing.objectives import check_arm
+from isodesign.sizing.objectives import check_arm, check_variants_method
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
@@ -210,10 +210,30 @@ def _check_sizing(
         try:
             spec.sizing.check_dof(robot.dof)
             check_arm(spec.sizing.method, robot)
+            check_variants_method(spec.sizing.method, spec.sizing.variants)
+            _check_sized_variants(spec.sizing.variants or [], variants_spec)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":
         _check_catalogue(spec.sizing, file, robot)
+
+
+def _check_sized_variants(names: list[str], variants_spec: dict[str, Any]) -> None:
+    """The variants ``sizing.variants`` names exist and keep the torque bounds (a scaled one
+    is another design, not another use of the one sized)."""
+    for index, name in enumerate(names, 1):
+        key = f"sizing.variants.{index}"
+        if name not in variants_spec:
+            known = ", ".join(sorted(variants_spec))
+            raise ConfigError(f"unknown variant {name!r} (variants: {known})", key=key)
+        variant = variants_spec[name]
+        scale = variant.scale if isinstance(variant, VariantSpec) else variant
+        if scale is not None and any(factor != 1 for factor in scale):
+            raise ConfigError(
+                f"variant {name!r} scales the torque bounds ({list(scale)}): it is another "
+                "design; name variants that differ by tool and payload only",
+                key=key,
+            )
 
 
 def _check_requirement_variants(spec: StudyFile, variants_spec: dict[str, Any], file: Path) -> None:

@@ -11,7 +11,11 @@ import time
 import numpy as np
 import pandas as pd
 
-from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
+from isodesign.sizing.coefficients import (
+    requirement_coefficients,
+    sizing_faces,
+    stacked_coefficients,
+)
 from isodesign.sizing.contracts import ConvexObjective
 from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.linear_sizing import LinearSizing
@@ -38,12 +42,13 @@ def max_scale(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
 def size_convex(problem: SizingProblem) -> SizingResult:
     """Size ``problem`` with the convex method (see the module docstring)."""
     started = time.perf_counter()
-    op = sizing_faces(problem.robot, problem.q)
-    problem, keep = problem.excluding(op.jacobian_conditioning)
-    op = op if np.all(keep) else op.take(np.flatnonzero(keep))
-    coefficients = requirement_coefficients(op, problem.weights)
+    ops = [sizing_faces(robot, problem.q) for _, robot in problem.covered_robots()]
+    problem, keep = problem.excluding(np.min([op.jacobian_conditioning for op in ops], axis=0))
+    ops = ops if np.all(keep) else [op.take(np.flatnonzero(keep)) for op in ops]
+    parts = [requirement_coefficients(op, problem.weights) for op in ops]
+    coefficients = stacked_coefficients(parts)
     method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
-    sizing = method.from_problem(problem, coefficients)
+    sizing = method.from_problem(problem.rows_of_every_robot(), coefficients)
     form: ConvexObjective = objective_form("convex", problem.spec.objective)
     solution = form(sizing, problem)
     tables: dict[str, pd.DataFrame] = {}
@@ -58,5 +63,5 @@ def size_convex(problem: SizingProblem) -> SizingResult:
         started=started,
         tables=tables,
         reference_levels=problem.levels,
-        known=(op, coefficients),
+        known=(ops[0], parts[0]) if len(ops) == 1 else None,
     )

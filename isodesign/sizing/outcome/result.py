@@ -20,7 +20,7 @@ from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving
 from isodesign.sizing.outcome.singular import singular_joint
 from isodesign.sizing.outcome.sizing_table import design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
-from isodesign.sizing.outcome.verify import Verification, verify_design
+from isodesign.sizing.outcome.verify import Verification, verify_design, worst_of
 from isodesign.sizing.problem import SizingProblem
 
 
@@ -255,24 +255,28 @@ def _sized_and_verified(
     motors: MotorChoice,
     known: tuple[Faces, RequirementCoefficients] | None,
 ) -> tuple[RobotDescription, Verification]:
-    """The sized robot and its re-analysis (reusing ``known`` when the inertias are the
-    robot's own)."""
+    """The sized robot (on the first robot it covers) and its re-analysis on every robot it
+    covers (reusing ``known`` when there is one robot and the inertias are its own)."""
     check_positive_bounds(solution.torque_bound, problem.spec.method)
     gear, rotors, _, _ = motors.drive_train(problem.robot)
-    design = sized_robot(
-        problem.robot,
-        torque_bound=solution.torque_bound,
-        gear_ratio=gear,
-        rotor_inertia=rotors,
-        carried_mass=motors.carried_mass,
+    designs = [
+        sized_robot(
+            robot,
+            torque_bound=solution.torque_bound,
+            gear_ratio=gear,
+            rotor_inertia=rotors,
+            carried_mass=motors.carried_mass,
+        )
+        for _, robot in problem.covered_robots()
+    ]
+    reuse = known if motors.gear_ratio is None and motors.rotor_inertia is None else None
+    verification = worst_of(
+        [
+            verify_design(design, problem.q, solution.levels, weights=problem.weights, known=reuse)
+            for design in designs
+        ]
     )
-    verification = verify_design(
-        design,
-        problem.q,
-        solution.levels,
-        weights=problem.weights,
-        known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
-    )
+    design = designs[0]
     return design, verification
 
 
@@ -323,4 +327,5 @@ def _design_table(
         above_nominal=problem.spec.budget is not None,
         tolerance=problem.spec.binding_tolerance,
         drivers=drivers,
+        sized_for=";".join(name for name, _ in problem.variant_robots) or "study",
     )

@@ -44,6 +44,7 @@ SIZING_COLUMNS = (
     "driving_config",
     "kappa_J_at_driving [-]",
     "driving_over_median [-]",
+    "sized_for",
 )
 """The columns of ``sizing.csv``, in order."""
 SIZING_FILE = "sizing.csv"
@@ -66,9 +67,11 @@ def design_table(
     above_nominal: bool,
     tolerance: float,
     drivers: Drivers,
+    sized_for: str = "study",
 ) -> pd.DataFrame:
     """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
-    whose bounds never go below the robot's own)."""
+    whose bounds never go below the robot's own; ``sized_for``: the variants it serves, joined
+    by ``;``, or ``study``: the study's own tool and payload)."""
     n = bound.size
     group = np.zeros(n, dtype=int)
     for index, joints in enumerate(groups, 1):
@@ -95,6 +98,7 @@ def design_table(
         "driving_config": drivers.config,
         "kappa_J_at_driving [-]": drivers.kappa,
         "driving_over_median [-]": drivers.over_median,
+        "sized_for": [sized_for] * n,
     }
     assert tuple(columns) == SIZING_COLUMNS
     return pd.DataFrame(columns)

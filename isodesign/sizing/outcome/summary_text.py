@@ -84,12 +84,36 @@ def headline(result: Any) -> str:
     return text
 
 
+def _robot_text(robot: dict[str, Any]) -> tuple[str, str]:
+    tool = ", ".join(f"{float(x):g}" for x in robot.get("tool", []))
+    return f"[{tool}] m", f"{float(robot.get('payload_kg', 0.0)):g} kg"
+
+
+def sized_for(result: Any) -> str:
+    """Which tool and payload the design serves: ``sized for the study's tool [..] m and payload
+    [..] kg``, or ``sized for variants `a` (tool [..] m, payload [..] kg), ...``; empty when the
+    manifest does not say."""
+    covered = (getattr(result, "manifest", {}) or {}).get("sized_for")
+    if not isinstance(covered, dict) or not covered.get("robots"):
+        return ""
+    if covered.get("variants") is None:
+        tool, payload = _robot_text(covered["robots"][0])
+        return f"sized for the study's tool {tool} and payload {payload}"
+    parts = []
+    for robot in covered["robots"]:
+        tool, payload = _robot_text(robot)
+        parts.append(f"`{robot['variant']}` (tool {tool}, payload {payload})")
+    return "sized for variants " + ", ".join(parts)
+
+
 def reasons(result: Any) -> list[str]:
     """Every reason a sizing found no design (empty when it found one)."""
     if getattr(result, "robot", None) is not None:
         return []
     manifest = getattr(result, "manifest", {}) or {}
     lines = [f"sizing found no design: status {getattr(result, 'status', '?')}"]
+    if sized_for(result):
+        lines.append(f"  {sized_for(result)}")
     message = manifest.get("message") or getattr(result, "message", "")
     if message:
         lines.append(f"  {message}")
@@ -128,7 +152,7 @@ def terminal_lines(result: Any) -> list[str]:
     if getattr(result, "robot", None) is None:
         return []
     rows = sized_rows(result)
-    lines = [headline(result)]
+    lines = [headline(result), *([f"  {sized_for(result)}"] if sized_for(result) else [])]
     if rows:
         lines += ["  " + line for line in text_table(SIZED_HEADER, rows)]
     lines += [f"warning: {w}" for w in getattr(result, "warnings", ())]
@@ -138,6 +162,8 @@ def terminal_lines(result: Any) -> list[str]:
 def markdown_lines(result: Any) -> list[str]:
     """The report's sizing section body (status, sized table or reasons, warnings)."""
     lines = [headline(result) + ".", ""]
+    if getattr(result, "robot", None) is not None and sized_for(result):
+        lines += [f"The design is {sized_for(result)}.", ""]
     rows = sized_rows(result)
     if rows:
         lines += [

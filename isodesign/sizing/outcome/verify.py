@@ -123,3 +123,30 @@ def verify_design(
         conditioning=np.asarray(op.jacobian_conditioning, dtype=float),
         required=coefficients.required_symmetric(levels),
     )
+
+
+def worst_of(verifications: list[Verification]) -> Verification:
+    """One verification of a design used on several robots at the same configurations: per
+    configuration and joint the smallest margin and the largest requirement, per configuration
+    the smallest isotropic values and conditioning, the status of the robot with the smallest
+    margin there."""
+    if len(verifications) == 1:
+        return verifications[0]
+    first = verifications[0]
+
+    def least(name: str) -> FloatArray:
+        return np.min([getattr(v, name) for v in verifications], axis=0)
+
+    worst_robot = np.argmin([np.min(v.margin, axis=1) for v in verifications], axis=0)
+    status = np.array([v.status for v in verifications])[worst_robot, np.arange(worst_robot.size)]
+    return Verification(
+        margin=least("margin"),
+        a_iso=least("a_iso"),
+        b_iso=least("b_iso"),
+        e_max=least("e_max"),
+        status=status,
+        levels=first.levels,
+        tolerance=first.tolerance,
+        conditioning=least("conditioning"),
+        required=np.max([v.required for v in verifications], axis=0),
+    )
