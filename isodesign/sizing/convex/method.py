@@ -26,6 +26,8 @@ from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 
 SOLVER = "CLARABEL (cvxpy)"
+KEPT_INERTIAS = "the robot's own link masses (the convex method keeps every inertia)"
+"""What the convex sizing assumes of the link masses (shown with them)."""
 
 
 def min_cost(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
@@ -56,6 +58,7 @@ def size_convex(problem: SizingProblem) -> SizingResult:
         tables["pareto"] = sizing.pareto(problem.levels, list(problem.spec.pareto.scales))
     manifest = problem.manifest("convex", SOLVER)
     manifest["budget"] = problem.budget()[0] if problem.spec.budget is not None else None
+    manifest["link_masses"] = KEPT_INERTIAS
     return SizingResult.from_solution(
         problem,
         solution,

@@ -64,6 +64,7 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     manifest.update(
         warm_start={"status": warm.status, "objective_value": warm.objective},
         motor_family=spec.nlp.motors.model_dump(),
+        link_masses=spec.nlp.motors.link_mass_assumption(),
     )
     if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
         return SizingResult.from_solution(problem, warm, manifest=manifest, started=started)

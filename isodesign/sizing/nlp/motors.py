@@ -77,6 +77,20 @@ class MotorFamily(BaseModel):
             return self.mass(torque, nominal_torque)
         return self.mass(torque, nominal_torque) - self.mass(nominal_torque, nominal_torque)
 
+    def link_mass_assumption(self) -> str:
+        """What the sized link masses assume of the motors they carry (shown with them)."""
+        if self.scaling and self.motors_in_links:
+            return (
+                "link i carries motor i+1 and its recorded mass includes the present motor, so a "
+                "motor of mass M(T) changes it by M(T) - M(T_0); a lighter motor removes at most "
+                f"{MAX_MOTOR_SHARE:.0%} of the link's recorded mass"
+            )
+        if self.scaling:
+            return "link i carries motor i+1's whole mass M(T) on top of its recorded mass"
+        if self.motors_in_links:
+            return "the motors keep their nominal masses, already in the robot's own link masses"
+        return "link i carries motor i+1's nominal mass on top of its recorded mass"
+
     def smallest_torque(self, nominal_torque: FloatArray, link_mass: FloatArray) -> FloatArray:
         """Smallest motor-side rated torque [N*m] whose lighter motor still leaves the carrying
         link at least ``1 - MAX_MOTOR_SHARE`` of its recorded mass (0 where unconstrained)."""

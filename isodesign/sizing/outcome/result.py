@@ -13,7 +13,7 @@ from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.design import sized_robot
+from isodesign.sizing.design import NEGLIGIBLE_MASS, sized_robot
 from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
@@ -184,7 +184,9 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=_design_table(problem, solution, train, binding, verification, drivers),
+            table=_design_table(
+                problem, solution, train, binding, verification, drivers, design, motors
+            ),
             manifest=manifest,
             message=message,
             verification=verification,
@@ -308,9 +310,12 @@ def _design_table(
     binding: np.ndarray,
     verification: Verification,
     drivers: Drivers,
+    design: RobotDescription,
+    motors: MotorChoice,
 ) -> pd.DataFrame:
-    """``sizing.csv`` of a verified design."""
+    """``sizing.csv`` of a verified design (``design``: the sized robot)."""
     gear, rotors, masses, limited = drive_train
+    carried = np.zeros(problem.dof) if motors.carried_mass is None else motors.carried_mass
     return design_table(
         bound=solution.torque_bound,
         gear=gear,
@@ -320,6 +325,8 @@ def _design_table(
         caps=problem.caps,
         lower_bounds=problem.lower_bounds,
         masses=masses,
+        link_masses=np.array([joint.inertial.mass for joint in design.joints]),
+        carried=np.where(np.abs(carried) > NEGLIGIBLE_MASS, carried, 0.0),
         nominal=problem.baseline,
         groups=problem.shared_motors,
         margin=verification.margin,

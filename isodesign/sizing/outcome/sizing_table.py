@@ -32,6 +32,8 @@ SIZING_COLUMNS = (
     "binding_config_count",
     "cost",
     "motor_mass [kg]",
+    "link_mass [kg]",
+    "carried_mass [kg]",
     "cap [N*m]",
     "lower_bound [N*m]",
     "at_cap",
@@ -60,6 +62,8 @@ def design_table(
     caps: FloatArray,
     lower_bounds: FloatArray,
     masses: FloatArray,
+    link_masses: FloatArray,
+    carried: FloatArray,
     nominal: FloatArray,
     groups: tuple[tuple[int, ...], ...],
     margin: FloatArray,
@@ -70,8 +74,9 @@ def design_table(
     sized_for: str = "study",
 ) -> pd.DataFrame:
     """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
-    whose bounds never go below the robot's own; ``sized_for``: the variants it serves, joined
-    by ``;``, or ``study``: the study's own tool and payload)."""
+    whose bounds never go below the robot's own; ``link_masses``: the sized links' masses [kg],
+    ``carried`` the mass [kg] each carries beyond its recorded one; ``sized_for``: the variants
+    it serves, joined by ``;``, or ``study``: the study's own tool and payload)."""
     n = bound.size
     group = np.zeros(n, dtype=int)
     for index, joints in enumerate(groups, 1):
@@ -85,6 +90,8 @@ def design_table(
         "binding_config_count": binding,
         "cost": cost,
         "motor_mass [kg]": masses,
+        "link_mass [kg]": link_masses,
+        "carried_mass [kg]": carried,
         "cap [N*m]": np.where(np.isfinite(caps), caps, np.nan),
         "lower_bound [N*m]": np.where(lower_bounds > 0, lower_bounds, np.nan),
         "at_cap": np.isfinite(caps) & (bound >= caps * (1 - tolerance)),

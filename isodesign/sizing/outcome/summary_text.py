@@ -18,6 +18,8 @@ SIZED_HEADER = (
     "kappa(J) there",
     "x median",
     "at cap",
+    "link mass [kg]",
+    "carried [kg]",
 )
 CHANGE_RESOLUTION = 1e-3
 """Changes below this [%] print as 0 (solver round-off on a bound that did not move)."""
@@ -59,9 +61,20 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
                 _number(float(row.get("kappa_J_at_driving [-]", np.nan))),
                 _number(float(row.get("driving_over_median [-]", np.nan))),
                 at_cap,
+                _number(float(row.get("link_mass [kg]", np.nan))),
+                _number(float(row.get("carried_mass [kg]", np.nan))),
             )
         )
     return rows
+
+
+def link_mass_note(result: Any) -> str:
+    """``link masses: <the assumption>`` of a found design (empty when the method does not
+    say)."""
+    assumption = (getattr(result, "manifest", {}) or {}).get("link_masses")
+    if getattr(result, "robot", None) is None or not assumption:
+        return ""
+    return f"link masses: {assumption}"
 
 
 def headline(result: Any) -> str:
@@ -112,8 +125,6 @@ def reasons(result: Any) -> list[str]:
         return []
     manifest = getattr(result, "manifest", {}) or {}
     lines = [f"sizing found no design: status {getattr(result, 'status', '?')}"]
-    if sized_for(result):
-        lines.append(f"  {sized_for(result)}")
     message = manifest.get("message") or getattr(result, "message", "")
     if message:
         lines.append(f"  {message}")
@@ -137,6 +148,8 @@ def reasons(result: Any) -> list[str]:
         lines.append(
             f"  IPOPT: {manifest['ipopt_status']} after {manifest.get('rounds', '?')} round(s)"
         )
+    if sized_for(result):
+        lines.append(f"  {sized_for(result)}")
     return lines
 
 
@@ -155,6 +168,8 @@ def terminal_lines(result: Any) -> list[str]:
     lines = [headline(result), *([f"  {sized_for(result)}"] if sized_for(result) else [])]
     if rows:
         lines += ["  " + line for line in text_table(SIZED_HEADER, rows)]
+    if link_mass_note(result):
+        lines.append(f"  {link_mass_note(result)}")
     lines += [f"warning: {w}" for w in getattr(result, "warnings", ())]
     return lines
 
@@ -171,6 +186,8 @@ def markdown_lines(result: Any) -> list[str]:
             "|" + "---|" * len(SIZED_HEADER),
             *("| " + " | ".join(row) + " |" for row in rows),
         ]
+        if link_mass_note(result):
+            lines += ["", link_mass_note(result)[0].upper() + link_mass_note(result)[1:] + "."]
     elif getattr(result, "robot", None) is None:
         lines += ["```", *reasons(result), "```"]
     for warning in getattr(result, "warnings", ()):
