@@ -10,9 +10,11 @@ import pandas as pd
 import pytest
 from study_support import write_study
 
+from isodesign.cli.app import main
 from isodesign.description import load_robot
 from isodesign.description.robot import Payload
 from isodesign.errors import ConfigError
+from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
 from isodesign.sizing.run import size_design
 from isodesign.sizing.sizing_block import SizingSpec
 from isodesign.study import load_study, run_study
@@ -94,3 +96,56 @@ def test_a_variant_that_is_another_design_is_refused(
     with pytest.raises(ConfigError, match=wrong) as error:
         load_study(path)
     assert error.value.key is not None and error.value.key.startswith("sizing.variants")
+
+
+README_LIKE = {
+    "name": "readme_like",
+    "robot": "puma560",
+    "variants": {
+        "wrist": {"scale": [1] * 6, "tool": [0, 0, 0]},
+        "tool": {"scale": [1] * 6, "tool": TOOL},
+    },
+    "configurations": {"kind": "list", "units": "deg", "values": Q_DEG},
+    "analyses": ["isotropy"],
+    "output": {"plots": False},
+}
+"""The README's study shape: the study-level tool at the wrist, the variants' at 0.1524 m."""
+
+
+def _use_at_the_tool(robot) -> float:
+    """The design re-analysed with pinocchio at the variants' tool: the largest share of a
+    joint's bound that gravity plus the row maxima over the balls |vdot| <= a, |wdot| <= b,
+    |theta| <= e (they add) takes at any configuration (at most 1: requirements met)."""
+    tooled = robot.with_tool(np.array(TOOL))
+    terms = operational_terms_pinocchio(tooled, np.radians(Q_DEG))
+    a, b, e = REQUIREMENTS["a_iso"], REQUIREMENTS["b_iso"], REQUIREMENTS["e_max"]
+    accel = a * np.linalg.norm(terms.reflected[..., :3], axis=-1)
+    accel += b * np.linalg.norm(terms.reflected[..., 3:], axis=-1)
+    eigenvalues = np.linalg.eigvalsh(terms.velocity_forms)
+    highest = terms.gravity + accel + e**2 * np.maximum(eigenvalues[..., -1], 0.0)
+    lowest = terms.gravity - accel + e**2 * np.minimum(eigenvalues[..., 0], 0.0)
+    return float(max(np.max(highest / tooled.torque_upper), np.max(lowest / tooled.torque_lower)))
+
+
+def test_a_readme_like_sizing_meets_the_requirement_at_the_variants_tool(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Sized for the variant ``tool``, the design meets the requirements at 0.1524 m when
+    re-analysed; the study-level sizing (what ran before) does not, and the terminal says
+    which tool each sized."""
+    (tmp_path / "covered").mkdir()
+    (tmp_path / "study").mkdir()
+    covered = write_study(tmp_path / "covered", README_LIKE, sizing=_sizing(variants=["tool"]))
+    assert main(["run", str(covered), "--out", str(tmp_path / "covered_out")]) == 0
+    terminal = capsys.readouterr().out
+    assert "sized for variants `tool` (tool [0, 0, 0.1524] m, payload 0 kg)" in terminal
+    covering = run_study(load_study(covered), tmp_path / "again")
+    assert covering.sizing is not None and covering.sizing.robot is not None
+    assert 1 - 1e-4 < _use_at_the_tool(covering.sizing.robot) <= 1 + 1e-6
+
+    study_level = write_study(tmp_path / "study", README_LIKE, sizing=_sizing())
+    assert main(["run", str(study_level), "--out", str(tmp_path / "study_out")]) == 0
+    assert "sized for the study's tool [0, 0, 0] m" in capsys.readouterr().out
+    wrist = run_study(load_study(study_level), tmp_path / "wrist")
+    assert wrist.sizing is not None and wrist.sizing.robot is not None
+    assert _use_at_the_tool(wrist.sizing.robot) > 1.01
