@@ -19,11 +19,12 @@ The rules, stated once for tests/test_readme.py and tests/test_docs.py:
 - A ```yaml block is validated as what it is. A first line ``# PATH`` naming a file of the
   repository makes it an excerpt of that file: every key it shows has the file's value (lists
   as prefixes), and the file with the excerpt laid over it must validate. Otherwise it is a robot
-  file (``joints``, ``dh`` or ``urdf``), a study file (``configurations`` or ``analyses``), a
-  lone ``sizing:`` block (laid over the quick-start study), or a CI workflow (``jobs``, whose
-  ``isodesign`` steps must name real commands and options). Validation is ``isodesign
-  validate`` of the block written to a scratch file, its relative paths made absolute against
-  the repository (``studies/`` for a study's robot, as a study there would read it).
+  file (``joints``, ``dh`` or ``urdf``), a lone ``sizing:`` or ``configurations:`` block (laid
+  over the quick-start study), a study file (``configurations`` or ``analyses``), or a CI
+  workflow (``jobs``, whose ``isodesign`` steps must name real commands and options).
+  Validation is ``isodesign validate`` of the block written to a scratch file, its relative
+  paths made absolute against the repository (``studies/`` for a study's robot, as a study
+  there would read it).
 - A ```python block is executed from the repository root; a ```text block after it is what it
   prints, compared as above.
 - ``<!-- test: slow -->`` on the line before a block marks it slow (``-m slow``).
@@ -334,11 +335,11 @@ def check_yaml(block: Block, scratch: Path) -> None:
         output = validate(data, REPO, scratch, "robot")
         assert "ok (robot" in output, output
         return
+    elif set(data) in ({"sizing"}, {"configurations"}):
+        study = yaml.safe_load(QUICK_START_STUDY.read_text())
+        output = validate({**study, **data}, QUICK_START_STUDY.parent, scratch, "block")
     elif {"configurations", "analyses"} & data.keys():
         output = validate(data, REPO / "studies", scratch, "study")
-    elif set(data) == {"sizing"}:
-        study = yaml.safe_load(QUICK_START_STUDY.read_text())
-        output = validate({**study, **data}, QUICK_START_STUDY.parent, scratch, "sizing")
     else:
         raise AssertionError(f"{block.id}: a yaml block of no kind this test knows")
     assert ": ok (" in output, output
