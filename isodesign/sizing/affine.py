@@ -60,6 +60,15 @@ class AffineTerms:
         rows = self.jacobian_inverse[~self.base.singular] / np.sqrt(velocity_weights(weights))
         return e * np.max(np.linalg.norm(rows, axis=-1), axis=0, initial=0.0)
 
+    def fastest_rows(self, weights: FloatArray | None) -> np.ndarray:
+        """(n,) per joint, the row of the regular configuration where :meth:`joint_speeds`
+        peaks (-1 when every configuration is singular)."""
+        rows = self.jacobian_inverse / np.sqrt(velocity_weights(weights))
+        speed = np.where(self.base.singular[:, None], -np.inf, np.linalg.norm(rows, axis=-1))
+        if not np.any(~self.base.singular):
+            return np.full(self.base.dof, -1)
+        return np.argmax(speed, axis=0)
+
     def at(self, pi: FloatArray) -> OperationalTerms:
         """The operational terms at ``pi``."""
         delta = np.asarray(pi, dtype=float) - self.nominal

@@ -45,6 +45,10 @@ def test_a_sized_design_is_printed_and_reported(tmp_path, capsys):
     robot = load_robot("puma560")
     lines = out.splitlines()
     start = lines.index("sizing (convex, min_cost): optimal, re-verified at 3 configurations")
+    assert lines[start + 1].strip() == (
+        "sized for the study's tool [0, 0, 0.1524] m and payload 0 kg"
+    )
+    start += 1
     header = lines[start + 1].split()
     assert header[:3] == ["joint", "bound", "[N*m]"] and "driving" in header
     for joint in range(1, 7):
@@ -56,7 +60,9 @@ def test_a_sized_design_is_printed_and_reported(tmp_path, capsys):
         assert row[2] == "->" and float(row[3]) == pytest.approx(after, rel=1e-3)
         assert float(row[4]) == pytest.approx(100 * (after / before - 1), rel=1e-2, abs=0.01)
         assert row[6] == str(table["driving_config"][joint - 1])
-        assert row[-1] == "no"
+        assert row[-3] == "no"
+        assert float(row[-2]) == pytest.approx(robot.joints[joint - 1].inertial.mass, rel=1e-3)
+        assert float(row[-1]) == 0.0
     report = (tmp_path / "out" / "report.md").read_text()
     assert "| joint | bound [N*m] | change | driving config |" in report
     assert "analysed as variant `sized`" in report

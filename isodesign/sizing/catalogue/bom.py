@@ -17,6 +17,7 @@ import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.dynamics.spectra import eigenvalue_range
 from isodesign.sizing.catalogue.joint_requirements import JointRows
 from isodesign.sizing.catalogue.parts import Part
 from isodesign.sizing.catalogue.search import SearchOutcome
@@ -25,6 +26,7 @@ from isodesign.sizing.coefficients import (
     requirement_coefficients,
     sizing_faces,
 )
+from isodesign.sizing.outcome.shortfall import RequirementTerms, face_terms
 
 BOM_COLUMNS = (
     "joint",
@@ -138,9 +140,11 @@ def infeasible_message(
     parts: tuple[Part, ...],
     carries_masses: bool,
     config_ids: np.ndarray,
+    fastest: np.ndarray,
 ) -> tuple[int, int | None, str]:
     """(0-based joint, configuration, message) of a proved-infeasible search: at the dead end,
-    the allowed part closest to meeting the requirement and what it lacks."""
+    the allowed part closest to meeting the requirement and what it lacks (``fastest``: per
+    joint, the row where the operational speed asks the most joint speed)."""
     assert outcome.dead_end is not None
     joint, beyond = outcome.dead_end
     candidates = [parts[i] for i in allowed[joint]]
@@ -167,15 +171,34 @@ def infeasible_message(
     )
     if relative[best] >= speed_short[best]:
         need = float(required[best, worst])
+        terms = _part_terms(row, inertia[best], carried, worst).text()
         message += (
-            f"needs {need:.4g} N*m at configuration {config} and gives {part.torque_bound:.4g} "
-            f"N*m (short by {need - part.torque_bound:.4g} N*m, {100 * relative[best]:.1f} %)"
+            f"needs {need:.4g} N*m at configuration {config}, {terms}, and gives "
+            f"{part.torque_bound:.4g} N*m (short by {need - part.torque_bound:.4g} N*m, "
+            f"{100 * relative[best]:.1f} %)"
         )
-    else:
-        message += (
-            f"reaches {part.speed_limit:.4g} rad/s but the operational speed needs "
-            f"{speeds[joint]:.4g} rad/s at joint {joint + 1}"
-        )
-        if relative[best] > 0:
-            message += f", and is short of torque at configuration {config} too"
-    return joint, config, message
+        return joint, config, message
+    fast = int(config_ids[fastest[joint]])
+    message += (
+        f"reaches {part.speed_limit:.4g} rad/s but the operational speed needs "
+        f"{speeds[joint]:.4g} rad/s at joint {joint + 1} at configuration {fast}, driven by speed"
+    )
+    if relative[best] > 0:
+        message += f", and is short of torque at configuration {config} too"
+    return joint, fast, message
+
+
+def _part_terms(
+    row: JointRows, inertia: float, carried: FloatArray, config: int
+) -> RequirementTerms:
+    """The acceleration, speed and gravity torques of ``row``'s requirement at row ``config``
+    with a drive of reflected ``inertia`` [kg*m^2] and the ``carried`` masses beyond it."""
+    acceleration, gravity = row.static_terms(np.array([inertia]), carried)
+    e2 = row.levels.e2
+    lowest, highest = eigenvalue_range(row.forms(np.array([inertia]), carried, np.array([config])))
+    return face_terms(
+        float(acceleration[0, config]),
+        e2 * max(float(highest[0]), 0.0),
+        e2 * max(-float(lowest[0]), 0.0),
+        float(gravity[config]),
+    )

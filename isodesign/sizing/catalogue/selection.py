@@ -160,8 +160,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     if outcome.choice is None:
         if outcome.status == "infeasible":
             joint, config, message = infeasible_message(
-                outcome, rows, speeds, allowed, parts, carries, ids
-            )
+                outcome, rows, speeds, allowed, parts, carries, ids,
+                affine.fastest_rows(problem.weights),
+            )  # fmt: skip
             solution = SizingSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
             )

@@ -39,6 +39,7 @@ from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLe
 from isodesign.sizing.convex import clarabel
 from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, largest_scale
 from isodesign.sizing.convex.linear_sizing import Diagnosis, LinearSizing
+from isodesign.sizing.outcome.shortfall import coefficient_terms
 from isodesign.sizing.outcome.solution import SizingSolution
 
 ROW_TOLERANCE = 1e-8
@@ -95,17 +96,19 @@ class ConvexSizing(LinearSizing):
             return None, None, "no single joint's requirement exceeds its cap"
         joint = int(np.argmax(excess))
         driver = self.limits.driver(joint, joint_need)
-        config = (
-            int(self.regular_ids[int(np.argmax(required[:, driver]))])
-            if self.regular.count
-            else None
-        )
         via = "" if driver == joint else f" through the motor shared with joint {driver + 1}"
+        cap = f"above its cap of {self.caps[joint]:.6g} N*m"
+        if not self.regular.count or np.max(required[:, driver]) < self.lower_bounds[driver]:
+            floor = f"joint {joint + 1} needs {coupled[joint]:.6g} N*m{via} (its lower bound)"
+            return joint + 1, None, f"{floor}, {cap}"
+        row = int(np.argmax(required[:, driver]))
+        config = int(self.regular_ids[row])
+        terms = coefficient_terms(self.regular, levels, row, driver).text()
         return (
             joint + 1,
             config,
             f"joint {joint + 1} needs {coupled[joint]:.6g} N*m{via} at configuration {config}, "
-            f"above its cap of {self.caps[joint]:.6g} N*m",
+            f"{terms}, {cap}",
         )
 
     # ----- the LP on candidate rows --------------------------------------------------------
@@ -355,6 +358,6 @@ class ConvexSizing(LinearSizing):
             joint + 1,
             config,
             f"holding gravity alone needs {need[joint]:.6g} N*m at joint {joint + 1} "
-            f"(configuration {config}); the budget {budget:.6g} cannot cover {spent:.6g} "
+            f"at configuration {config}; the budget {budget:.6g} cannot cover {spent:.6g} "
             "or a cap is below it",
         )

@@ -37,7 +37,8 @@ def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str 
         if proof.proven:
             text = (
                 f"proven: no motor torque and gear ratio within the ranges give joint "
-                f"{proof.joint} the torque it needs at configurations {list(proof.configs)} "
+                f"{proof.joint} the torque it needs at configurations "
+                f"{[int(nlp.config_ids[k]) for k in proof.configs]} "
                 f"(per-joint convex bound, {proof.cells} cells)"
             )
             return "infeasible", f"{message}; {text}", text

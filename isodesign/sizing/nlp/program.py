@@ -52,6 +52,7 @@ from isodesign.sizing.candidate_rows import envelope_rows
 from isodesign.sizing.coefficients import requirement_coefficients
 from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import objective_form
+from isodesign.sizing.outcome.shortfall import coefficient_terms
 from isodesign.sizing.problem import SizingProblem
 
 CONVERGED = 1e-9
@@ -108,6 +109,7 @@ class NlpSizing:
         robot, spec, weights = problem.robot, problem.spec, problem.weights
         n = robot.dof
         self.robot, self.affine, self.levels, self.spec = robot, affine, problem.levels, spec
+        self.config_ids = problem.config_ids
         levels = problem.levels
         self.weights = weights
         self.family: MotorFamily = spec.nlp.motors
@@ -159,17 +161,20 @@ class NlpSizing:
         """The (1-based joint, configuration) most violated at ``x``, and a message."""
         violation, _, _ = self.exact(x)
         flat = int(np.nanargmax(np.max(violation, axis=-1)))
-        config, joint = np.unravel_index(flat, violation.shape[:2])
+        row, joint = (int(i) for i in np.unravel_index(flat, violation.shape[:2]))
         motor_limit, gear_limit = self.at_limits(x)
         limits = [f"joint {j + 1} gear ratio" for j in np.flatnonzero(gear_limit)]
         limits += [f"joint {j + 1} motor torque" for j in np.flatnonzero(motor_limit)]
         hint = f"; at their range limits: {', '.join(limits)}" if limits else ""
+        coefficients = requirement_coefficients(self.affine.at(self.pi(x)), self.weights)
+        terms = coefficient_terms(coefficients, self.levels, row, joint).text()
+        config = int(self.config_ids[row])
         return (
-            int(joint) + 1,
-            int(config),
+            joint + 1,
+            config,
             f"IPOPT found no feasible design; at the design of least violation the "
-            f"requirement of joint {int(joint) + 1} at configuration {int(config)} is the most "
-            f"violated ({float(np.max(violation[config, joint])):.3g} relative){hint}",
+            f"requirement of joint {joint + 1} at configuration {config} is the most "
+            f"violated ({float(np.max(violation[row, joint])):.3g} relative, {terms}){hint}",
         )
 
     # ----- the design as a function of the variables (numpy or CasADi) --------------------

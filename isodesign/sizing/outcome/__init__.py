@@ -12,6 +12,8 @@ Package map:
 - :mod:`~isodesign.sizing.outcome.drivers`: the configuration that drives each joint's bound,
   and whether near-singular ones dominate.
 - :mod:`~isodesign.sizing.outcome.comparison`: side-by-side isotropy of designs.
+- :mod:`~isodesign.sizing.outcome.shortfall`: what a shortfall message says of its
+  configuration: the joint values, and the term (acceleration, speed, gravity) driving it.
 - :mod:`~isodesign.sizing.outcome.singular`: which actuator a kinematic singularity
   overloads first.
 - :mod:`~isodesign.sizing.outcome.sizing_table`: ``sizing.csv`` and its companions.

@@ -17,6 +17,7 @@ from isodesign.sizing.design import NEGLIGIBLE_MASS, sized_robot
 from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
+from isodesign.sizing.outcome.shortfall import with_joint_values
 from isodesign.sizing.outcome.singular import singular_joint
 from isodesign.sizing.outcome.sizing_table import design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
@@ -138,11 +139,10 @@ class SizingResult:
             known: The terms and coefficients at ``problem.q`` with the robot's own inertias,
                 reused by the re-verification when the design keeps them (``motors`` None).
         """
-        n = problem.dof
         motors = MotorChoice() if motors is None else motors
         train = motors.drive_train(problem.robot)
         gear, rotors, masses, _ = train
-        solution = _with_singular_joint(problem, solution)
+        solution = _with_joint_values(problem, _with_singular_joint(problem, solution))
         manifest = _solution_manifest(manifest, solution)
         tables = {} if tables is None else dict(tables)
         common: dict[str, Any] = {
@@ -159,7 +159,7 @@ class SizingResult:
             return cls(
                 status=solution.status,
                 robot=None,
-                binding_config_count=np.zeros(n, int),
+                binding_config_count=np.zeros(problem.dof, int),
                 table=None,
                 manifest=manifest,
                 message=solution.message,
@@ -211,6 +211,15 @@ def _with_singular_joint(problem: SizingProblem, solution: SizingSolution) -> Si
     )
 
 
+def _with_joint_values(problem: SizingProblem, solution: SizingSolution) -> SizingSolution:
+    """``solution`` whose message gives the joint values of the configuration it names."""
+    config = solution.limiting_config
+    if solution.found or config is None or not np.any(problem.config_ids == config):
+        return solution
+    q = problem.q[problem.index_of(config)]
+    return replace(solution, message=with_joint_values(solution.message, config, problem.robot, q))
+
+
 def _solution_manifest(manifest: dict[str, object], solution: SizingSolution) -> dict[str, object]:
     """The method's entries of run.json with the solution's."""
     return {
@@ -243,10 +252,14 @@ def _verdict(
     binding = np.sum(verification.margin <= problem.spec.binding_tolerance, axis=0).astype(int)
     if verification.met:
         return drivers, warnings, binding, solution.status, solution.message
-    config, joint = verification.worst
-    message = (
+    row, joint = verification.worst
+    config = int(problem.config_ids[row])
+    message = with_joint_values(
         f"re-analysis misses the requirement at configuration {config}, joint {joint} "
-        f"(relative margin {verification.worst_margin:.3g})"
+        f"(relative margin {verification.worst_margin:.3g})",
+        config,
+        problem.robot,
+        problem.q[row],
     )
     return drivers, warnings, binding, "not_verified", message
 

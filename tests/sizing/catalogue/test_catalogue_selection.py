@@ -3,6 +3,8 @@ selection, carried masses that change the choice, and proven infeasibility."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from catalogue_support import (
@@ -144,8 +146,15 @@ def test_no_combination_is_infeasible_naming_joint_configuration_and_shortfall(
     assert result.status == "infeasible" and result.robot is None
     assert result.limiting_joint == 6 and result.limiting_config is not None
     assert "joint 6" in result.message and "J6-2" in result.message
-    assert f"configuration {result.limiting_config}" in result.message
+    assert f"configuration {result.limiting_config} (q = [" in result.message
     assert "short by" in result.message
+    # the terms it names add up to the torque it says the joint needs
+    need = float(re.search(r"needs ([\d.e+]+) N\*m", result.message).group(1))
+    terms = re.search(
+        r"driven by \w+ \(acceleration (\S+) \+ speed (\S+) \+ gravity (\S+) N", result.message
+    )
+    assert terms is not None, result.message
+    assert sum(float(t) for t in terms.groups()) == pytest.approx(need, rel=1e-3)
     # the stated shortfall is real: joint 6 with the closest part (J6-2, the strongest of the
     # three, nothing carried) needs more than it has at the named configuration (re-analysis)
     need = nominal_requirement(puma, puma_q[[result.limiting_config]], levels)

@@ -211,5 +211,6 @@ def test_true_infeasibility_is_proven_and_names_joint_configuration_and_cap(puma
     config = int(ids[np.argmax(required[:, 2])])
     assert (solution.limiting_joint, solution.limiting_config) == (3, config)
     assert f"joint 3 needs {required[:, 2].max():.6g} N*m" in solution.message
-    assert f"at configuration {config}, above its cap of {caps[2]:.6g} N*m" in solution.message
+    assert f"at configuration {config}, driven by " in solution.message
+    assert f"N*m), above its cap of {caps[2]:.6g} N*m" in solution.message
     assert solution.details["proof"].startswith("closed form")

@@ -108,7 +108,8 @@ def test_unreachable_requirement_is_infeasible_with_joint_and_configuration(puma
     assert 1 <= result.limiting_joint <= 6
     assert 0 <= result.limiting_config < len(q)
     assert f"joint {result.limiting_joint}" in result.message
-    assert f"configuration {result.limiting_config}" in result.message
+    assert f"configuration {result.limiting_config} (q = [" in result.message
+    assert "driven by " in result.message
 
 
 def test_shared_motor_and_weights_in_the_nlp(puma, q):
@@ -182,10 +183,12 @@ def test_infeasible_verdict_names_the_joint_no_design_can_satisfy(puma, q):
     """Regression: the verdict came from IPOPT's last, degenerate iterate (tiny motors, 'joint 5
     at configuration 21'); it must come from the design of least violation."""
     spec = _joint_1_unreachable()
-    result = size_design(spec, puma, q)
+    result = size_design(spec, puma, q, config_ids=100 + np.arange(q.shape[0]))
     assert result.status == "infeasible"
     assert result.limiting_joint == 1, result.message
-    assert f"configuration {result.limiting_config}" in result.message
+    assert result.limiting_config is not None and result.limiting_config >= 100
+    assert f"configuration {result.limiting_config} (q = [" in result.message
+    assert "driven by " in result.message
     # Certificate: no joint-1 motor at any gear in the range meets joint 1's requirement (the
     # other motors at their smallest, which carry the least mass).
     nlp = NlpSizing(SizingProblem.from_spec(spec, puma, q), affine_terms(puma, q))
