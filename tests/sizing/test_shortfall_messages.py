@@ -12,6 +12,7 @@ from catalogue.catalogue_support import HEADER, joint_speeds_pinocchio, write_ca
 from conftest import regular_configurations
 
 from isodesign.reference.pinocchio_terms import operational_terms_pinocchio
+from isodesign.sizing.outcome.shortfall import with_joint_values
 from isodesign.sizing.run import size_design
 from isodesign.sizing.sizing_block import SizingSpec
 
@@ -124,3 +125,15 @@ def test_a_catalogue_speed_shortfall_names_where_the_speed_is_asked(puma, q, tmp
     at_row = joint_speeds_pinocchio(puma, q[[row]], levels["e_max"])[2]
     assert asked == pytest.approx(at_row, rel=1e-3)
     assert asked == pytest.approx(joint_speeds_pinocchio(puma, q, levels["e_max"])[2], rel=1e-3)
+
+
+def test_every_configuration_a_message_names_gets_its_joint_values_once():
+    known = {3: "[0, 33, -24, 0, 87, 0] deg", 7: "[1, 2, 3, 4, 5, 6] deg"}
+    message = "misses at configuration 3 and configuration 7, then configuration 3; configuration 9"
+    out = with_joint_values(message, known.get)
+    assert out == (
+        "misses at configuration 3 (q = [0, 33, -24, 0, 87, 0] deg) and configuration 7 "
+        "(q = [1, 2, 3, 4, 5, 6] deg), then configuration 3; configuration 9"
+    )
+    assert with_joint_values(out, known.get) == out
+    assert with_joint_values("configuration 3.5 m", known.get) == "configuration 3.5 m"

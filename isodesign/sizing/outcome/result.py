@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -211,13 +212,22 @@ def _with_singular_joint(problem: SizingProblem, solution: SizingSolution) -> Si
     )
 
 
+def _joint_values(problem: SizingProblem) -> Callable[[int], str | None]:
+    """The joint values of a config_id of ``problem`` as text (None: not one of its)."""
+
+    def values(config: int) -> str | None:
+        if not np.any(problem.config_ids == config):
+            return None
+        return problem.robot.describe_configuration(problem.q[problem.index_of(config)])
+
+    return values
+
+
 def _with_joint_values(problem: SizingProblem, solution: SizingSolution) -> SizingSolution:
-    """``solution`` whose message gives the joint values of the configuration it names."""
-    config = solution.limiting_config
-    if solution.found or config is None or not np.any(problem.config_ids == config):
+    """``solution`` whose message gives the joint values of the configurations it names."""
+    if solution.found:
         return solution
-    q = problem.q[problem.index_of(config)]
-    return replace(solution, message=with_joint_values(solution.message, config, problem.robot, q))
+    return replace(solution, message=with_joint_values(solution.message, _joint_values(problem)))
 
 
 def _solution_manifest(manifest: dict[str, object], solution: SizingSolution) -> dict[str, object]:
@@ -257,9 +267,7 @@ def _verdict(
     message = with_joint_values(
         f"re-analysis misses the requirement at configuration {config}, joint {joint} "
         f"(relative margin {verification.worst_margin:.3g})",
-        config,
-        problem.robot,
-        problem.q[row],
+        _joint_values(problem),
     )
     return drivers, warnings, binding, "not_verified", message
 

@@ -10,11 +10,11 @@ face that binds.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
 
 
@@ -74,14 +74,18 @@ def coefficient_terms(
     return RequirementTerms(share * terms.acceleration, share * terms.speed, share * terms.gravity)
 
 
-def with_joint_values(
-    message: str, config_id: int | None, robot: RobotDescription, q: np.ndarray
-) -> str:
-    """``message`` with the joint values after its first ``configuration <config_id>``
-    (``configuration 3 (q = [0, 33, -24, 0, 87, 0] deg)``); unchanged when it names none or
-    already gives them."""
-    if config_id is None or "q = [" in message:
+def with_joint_values(message: str, joint_values: Callable[[int], str | None]) -> str:
+    """``message`` with the joint values after the first mention of each configuration it names
+    (``configuration 3 (q = [0, 33, -24, 0, 87, 0] deg)``); ``joint_values`` gives them for a
+    config_id (None: not one of the problem's). A message already giving them is unchanged."""
+    if "q = [" in message:
         return message
-    pattern = re.compile(rf"configuration {int(config_id)}(?![\d.])")
-    values = f"configuration {int(config_id)} (q = {robot.describe_configuration(q)})"
-    return pattern.sub(values, message, count=1)
+    seen: set[int] = set()
+
+    def named(match: re.Match[str]) -> str:
+        config = int(match.group(1))
+        values = None if config in seen else joint_values(config)
+        seen.add(config)
+        return match.group(0) if values is None else f"{match.group(0)} (q = {values})"
+
+    return re.sub(r"configuration (\d+)(?![\d.])", named, message)
