@@ -30,6 +30,9 @@ CACHE_ENV = "ISODESIGN_CACHE_DIR"
 THREADS_ENV = "ISODESIGN_THREADS"
 COMPILER_FLAGS = ("-O3", "-fno-math-errno", "-shared", "-fPIC", "-pthread")
 
+CFunction = Callable[..., Any]
+"""A C function of a loaded library, its signature declared (:func:`c_function`)."""
+
 
 _CALLER = threading.local()
 
@@ -154,7 +157,7 @@ def _compile(units: dict[str, str], compiler_path: str, target: Path) -> None:
 
 def c_function(
     library: ctypes.CDLL | None, symbol: str, restype: Any, argtypes: list[Any]
-) -> ctypes._CFuncPtr | None:
+) -> CFunction | None:
     """``symbol`` of ``library`` with its C signature declared, or None without a library."""
     if library is None:
         return None

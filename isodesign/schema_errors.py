@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import functools
 import typing
+from collections.abc import Mapping
 from typing import Any
 
 from pydantic import BaseModel
@@ -34,7 +35,7 @@ def file_models(root: type[BaseModel]) -> dict[str, type[BaseModel]]:
     return found
 
 
-def expected_mapping(error: dict[str, Any], root: type[BaseModel]) -> str | None:
+def expected_mapping(error: Mapping[str, Any], root: type[BaseModel]) -> str | None:
     """For a value that should be a mapping (``payload: 2000``), which keys to write and, when
     the mapping has a single required key, the line meant; None for other errors."""
     if error["type"] not in MAPPING_ERROR_TYPES:

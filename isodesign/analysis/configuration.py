@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Required, TypedDict
 
 import numpy as np
 
@@ -254,7 +255,12 @@ def analyse_configuration(
     )
 
 
-def _cross_check(norm: NormalisedTerms, a_iso: float, wanted: bool) -> dict[str, object]:
+class _CrossCheck(TypedDict, total=False):
+    polytope: Required[PolytopeCheck | None]
+    check_warnings: tuple[str, ...]
+
+
+def _cross_check(norm: NormalisedTerms, a_iso: float, wanted: bool) -> _CrossCheck:
     """The Clarabel check of ``a_iso`` and what to warn about it (it never aborts the analysis)."""
     if not wanted:
         return {"polytope": None}

@@ -48,6 +48,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -154,14 +155,14 @@ class Faces(ConfigurationBatch):
         """The subset of configurations selected by ``index`` (an int keeps a batch of one)."""
         select = [index] if isinstance(index, int | np.integer) else index
         shared = ("joints", "task")
-        values = {
+        values: dict[str, Any] = {
             name: getattr(self, name) if name in shared else _take(getattr(self, name), select)
             for name in self.__dataclass_fields__
         }
         return Faces(**values)
 
 
-def _take(array: np.ndarray | None, select: object) -> np.ndarray | None:
+def _take(array: np.ndarray | None, select: list[int] | slice | np.ndarray) -> np.ndarray | None:
     return None if array is None else array[select]
 
 
@@ -340,7 +341,7 @@ def task_conditioning(jacobian: FloatArray) -> FloatArray:
     """(N,) ``sigma_min / sigma_max`` of (N, m, n) task Jacobians, m <= n [-] (0 if zero)."""
     if jacobian.shape[0] == 0:
         return np.zeros(0)
-    finite = np.isfinite(jacobian).all(axis=(1, 2))
+    finite = np.asarray(np.isfinite(jacobian).all(axis=(1, 2)))
     smallest, largest = singular_value_range(
         np.where(finite[:, None, None], np.swapaxes(jacobian, 1, 2), 0.0)
     )
@@ -414,6 +415,7 @@ def _zonotope_block(
     """Normals, couplings, loads, velocity forms and torque maps of regular configurations."""
     count, m, n = jt.shape
     inverse = task_inverse(jt, mass)
+    assert inverse.mobility is not None and inverse.inertia is not None, "given the mass"
     b = np.swapaxes(inverse.mobility, 1, 2)  # B = J_t A^-1, (R, m, n)
     lam_jt = inverse.inertia @ jt
     h, c = _normals(b, mass, jt, lam_jt, subsets)
@@ -457,7 +459,7 @@ def task_faces(js: JointSpaceTerms, task: Task, tolerance: float = SINGULARITY_T
     gravity = np.empty((count, faces))
     forms = np.empty((count, faces, m, m))
     torque_map = np.empty((count, n, m))
-    outputs = (normal, coupling, gravity, forms, torque_map)
+    outputs: tuple[FloatArray, ...] = (normal, coupling, gravity, forms, torque_map)
 
     def block(start: int) -> None:
         stop = min(start + FACE_CHUNK, count)

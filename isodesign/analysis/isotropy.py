@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -92,12 +93,11 @@ class IsotropyBatch:
     def take(self, index: int | slice | np.ndarray) -> IsotropyBatch:
         """The subset selected by ``index`` (an int keeps a batch of one)."""
         select = [index] if isinstance(index, int | np.integer) else index
-        return IsotropyBatch(
-            **{
-                name: self.joints if name == "joints" else getattr(self, name)[select]
-                for name in self.__dataclass_fields__
-            }
-        )
+        values: dict[str, Any] = {
+            name: self.joints if name == "joints" else getattr(self, name)[select]
+            for name in self.__dataclass_fields__
+        }
+        return IsotropyBatch(**values)
 
     def to_columns(self, *, units: bool = True) -> dict[str, np.ndarray]:
         """Plain numpy columns in table order, keyed by header (``a_iso [m/s^2]``) or field name."""

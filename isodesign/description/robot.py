@@ -313,7 +313,9 @@ class RobotDescription:
                     link_frame=np.array(j["link_frame"]),
                     limits=None if j["limits"] is None else tuple(j["limits"]),
                     inertial=Inertial(
-                        **{k: np.asarray(v) if k != "mass" else v for k, v in j["inertial"].items()}
+                        j["inertial"]["mass"],
+                        np.asarray(j["inertial"]["com"]),
+                        np.asarray(j["inertial"]["inertia"]),
                     ),
                     actuator=Actuator(**j["actuator"]),
                 )

@@ -26,7 +26,7 @@ from __future__ import annotations
 import ast
 import math
 import operator
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
 
@@ -61,14 +61,17 @@ class DrivesNotStatedNotice(RobotFileNotice):
 
 
 _NAMES = {"pi": math.pi, "deg": math.pi / 180.0}
-_BINARY = {
+_BINARY: dict[type[ast.operator], Callable[[float, float], float]] = {
     ast.Add: operator.add,
     ast.Sub: operator.sub,
     ast.Mult: operator.mul,
     ast.Div: operator.truediv,
     ast.Pow: operator.pow,
 }
-_UNARY = {ast.USub: operator.neg, ast.UAdd: operator.pos}
+_UNARY: dict[type[ast.unaryop], Callable[[float], float]] = {
+    ast.USub: operator.neg,
+    ast.UAdd: operator.pos,
+}
 
 
 def _evaluate(node: ast.AST) -> float:
@@ -326,7 +329,7 @@ def _key_path(location: Sequence[int | str], prefix: str = "") -> str:
     return ".".join(parts)
 
 
-def _error_message(error: dict[str, Any], model: type[BaseModel]) -> str:
+def _error_message(error: Mapping[str, Any], model: type[BaseModel]) -> str:
     if error["type"] == "extra_forbidden":
         keys = ", ".join(model.model_fields) if len(error["loc"]) == 1 else "see the docs"
         return f"unknown key (valid keys here: {keys})"

@@ -33,6 +33,7 @@ from isodesign.dynamics.layout import structure_key
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.errors import ConfigError, ModelError
 from isodesign.native import (
+    CFunction,
     build_key,
     c_function,
     cache_directory,
@@ -128,7 +129,7 @@ def _compiled_library(robot: RobotDescription) -> Path | None:
         return None
 
 
-def _driver(library: Path) -> ctypes._CFuncPtr | None:
+def _driver(library: Path) -> CFunction | None:
     pointer = ctypes.c_void_p
     return c_function(
         ctypes.CDLL(str(library)),

@@ -26,7 +26,7 @@ import warnings
 import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -43,6 +43,7 @@ from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE, JointSpaceTerms, OperationalTerms
 from isodesign.errors import ConfigError, ModelError
 from isodesign.native import (
+    CFunction,
     build_key,
     c_function,
     cache_directory,
@@ -148,7 +149,7 @@ def external_function(library: Path) -> ca.Function:
     return ca.external("joint_space", str(library))
 
 
-def _batch_function(library: Path) -> ctypes._CFuncPtr | None:
+def _batch_function(library: Path) -> CFunction | None:
     pointer = ctypes.c_void_p
     arguments = [pointer, pointer, ctypes.c_long, ctypes.c_double, ctypes.c_int]
     return c_function(
@@ -188,9 +189,11 @@ class CompiledModel:
     library: Path | None
     chunk: int = CHUNK
     threads: int | None = None
-    _maps: dict[int, tuple[object, object, FloatArray]] = field(default_factory=dict, repr=False)
+    _maps: dict[int, tuple[ca.FunctionBuffer, Any, FloatArray]] = field(
+        default_factory=dict, repr=False
+    )
     _lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
-    _batch: object | None = field(default=None, repr=False)
+    _batch: CFunction | None = field(default=None, repr=False)
 
     _nominal: FloatArray = field(init=False, repr=False)
 
@@ -225,13 +228,13 @@ class CompiledModel:
     def _parameters(self, p: FloatArray | None) -> FloatArray:
         return self._nominal if p is None else DesignParameters(self.robot.dof).check(p)
 
-    def _mapped(self, size: int) -> tuple[object, object, FloatArray]:
+    def _mapped(self, size: int) -> tuple[ca.FunctionBuffer, Any, FloatArray]:
         if size not in self._maps:
             if len(self._maps) > 8:
                 self._maps.pop(next(iter(self._maps)))
             buffer, run = self.function.map(size, "thread", self.call_threads).buffer()
             p = np.zeros((size, DesignParameters(self.robot.dof).size))
-            buffer.set_arg(1, memoryview(p))
+            buffer.set_arg(1, p.data)  # type: ignore[call-arg]  # SWIG takes the size from the buffer
             self._maps[size] = (buffer, run, p)
         return self._maps[size]
 
@@ -248,7 +251,8 @@ class CompiledModel:
         conditioning only where the singularity test needs it."""
         if len(buffers) != 8:
             raise ValueError(f"the driver takes 8 buffers, got {len(buffers)}")
-        status = self._batch(  # type: ignore[misc]
+        assert self._batch is not None, "callers run the driver only when there is one"
+        status = self._batch(
             _address(q),
             _address(p),
             q.shape[0],
@@ -286,8 +290,8 @@ class CompiledModel:
                 buffer, run, p_buffer = self._mapped(stop - start)
                 if not np.array_equal(p_buffer[0], p):
                     p_buffer[:] = p
-                buffer.set_arg(0, memoryview(q[start:stop]))
-                buffer.set_res(0, memoryview(out[start:stop]))
+                buffer.set_arg(0, q[start:stop].data)  # type: ignore[call-arg]  # as in _mapped
+                buffer.set_res(0, out[start:stop].data)  # type: ignore[call-arg]
                 run()
         return out
 

@@ -65,8 +65,8 @@ def task_inverse(jacobian: FloatArray, mass: FloatArray | None = None) -> TaskIn
     if mass is None:
         if jacobian.shape[-2] != jacobian.shape[-1]:
             raise ModelError(f"J^-1 needs a square Jacobian, not {jacobian.shape[-2:]}")
-        return TaskInverse(np.linalg.inv(jacobian))
-    mobility = np.linalg.solve(mass, np.swapaxes(jacobian, -1, -2))
+        return TaskInverse(np.asarray(np.linalg.inv(jacobian), dtype=float))
+    mobility = np.asarray(np.linalg.solve(mass, np.swapaxes(jacobian, -1, -2)), dtype=float)
     inertia = np.linalg.inv(jacobian @ mobility)
     inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
     return TaskInverse(mobility @ inertia, mobility, inertia)

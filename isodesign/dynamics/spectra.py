@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from isodesign.dynamics.terms import FloatArray
 from isodesign.errors import ModelError
-from isodesign.native import c_function, default_threads, load_library
+from isodesign.native import CFunction, c_function, default_threads, load_library
 
 SOURCES = ("eigenvalue_range.c", "singular_value_range.c")
 
@@ -40,7 +40,7 @@ def _library() -> ctypes.CDLL | None:
 
 
 @functools.cache
-def _eigenvalue_function() -> ctypes._CFuncPtr | None:
+def _eigenvalue_function() -> CFunction | None:
     pointer, c_int = ctypes.c_void_p, ctypes.c_int
     return c_function(
         _library(),
@@ -51,7 +51,7 @@ def _eigenvalue_function() -> ctypes._CFuncPtr | None:
 
 
 @functools.cache
-def _bounds_function() -> ctypes._CFuncPtr | None:
+def _bounds_function() -> CFunction | None:
     pointer, c_int = ctypes.c_void_p, ctypes.c_int
     return c_function(
         _library(),
@@ -80,7 +80,7 @@ def _square_stack(
 
 
 @functools.cache
-def _singular_function() -> ctypes._CFuncPtr | None:
+def _singular_function() -> CFunction | None:
     pointer, c_int = ctypes.c_void_p, ctypes.c_int
     return c_function(
         _library(),
@@ -122,7 +122,7 @@ def eigenvalue_range(
     if function is None or size == 0 or size > EIGEN_MAX_SIZE:
         weighted = stack if weights is None else stack * (weights[:, None] * weights[None, :])
         if chosen is None:
-            values = np.linalg.eigvalsh(weighted)
+            values = np.asarray(np.linalg.eigvalsh(weighted), dtype=float)
             return values[..., 0], values[..., -1]
         lowest, highest = np.full(shape, np.nan), np.full(shape, np.nan)
         if chosen.any():

@@ -32,7 +32,7 @@ PNG_COMPRESSION = 1
 TICKS = 6
 """At most this many ticks per axis: legible, and ticks are much of a figure's drawing time."""
 
-_COLOURS = colormaps["tab10"].colors
+_COLOURS = colormaps["tab10"].colors  # type: ignore[attr-defined]  # a ListedColormap
 
 REQUIREMENT_COLOUR = "#e8390e"
 """A required value: a map's contour, a distribution's vertical line."""
@@ -42,7 +42,7 @@ def joint_colour(joint: int | str) -> tuple[float, float, float]:
     """The colour of actuator ``joint`` (from 1) in every plot; a redundant arm's face, the
     actuators ``"1+2"`` it saturates, gets one of a second palette, the same for the same set."""
     if isinstance(joint, str) and not joint.isdigit():
-        palette = colormaps["tab20b"].colors
+        palette = colormaps["tab20b"].colors  # type: ignore[attr-defined]  # a ListedColormap
         return palette[zlib.crc32(joint.encode()) % len(palette)]
     return _COLOURS[(int(joint) - 1) % len(_COLOURS)]
 
@@ -79,7 +79,7 @@ def limit_colours(labels: Sequence[str]) -> list[Any]:
     """A colour per limiting label: a single actuator keeps its colour of every plot, a set
     of actuators (a redundant arm's face) gets one of a second palette, and beyond its 20
     shades (a 7-joint arm on a 3-D task has 21 faces of five actuators) evenly spaced hues."""
-    palette = colormaps["tab20b"].colors  # five hues of four shades: hues first
+    palette = colormaps["tab20b"].colors  # type: ignore[attr-defined]  # listed: five hues of four shades, hues first
     shades = [palette[k] for shade in (0, 2, 1, 3) for k in range(shade, len(palette), 4)]
     missing = sum(not label.isdigit() for label in labels) - len(shades)
     if missing > 0:

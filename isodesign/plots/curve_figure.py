@@ -50,7 +50,9 @@ def _draw_ab(axes: Axes, curve: ABCurve, *, label: str | None = None, style: str
         xs = np.array([segment.b_start, segment.b_end])
         ys = np.array([segment.a_start, segment.a_end])
         axes.plot(xs, ys, style, color=joint_colour(segment.limit_joint), linewidth=2)
-        _label_piece(axes, np.linspace(*xs, 3), np.linspace(*ys, 3), segment.limit_joint)
+        _label_piece(
+            axes, np.linspace(xs[0], xs[1], 3), np.linspace(ys[0], ys[1], 3), segment.limit_joint
+        )
     if label is not None and curve.vertices:
         first = curve.vertices[0]
         axes.plot([], [], style, color="0.3", label=label)

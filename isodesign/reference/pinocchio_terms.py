@@ -115,7 +115,8 @@ def operational_terms_pinocchio(
             continue
         reflected[index] = np.linalg.solve(jacobian.T, mass_matrix).T
         gravity[index] = pin.computeGeneralizedGravity(model, data, config)
-        velocity_forms[index] = _velocity_forms(velocity_reference, config, np.linalg.inv(jacobian))
+        inverse = np.asarray(np.linalg.inv(jacobian), dtype=float)
+        velocity_forms[index] = _velocity_forms(velocity_reference, config, inverse)
     singular = conditioning < tolerance
     return OperationalTerms(
         q=configurations.copy(),

@@ -81,7 +81,7 @@ def _random_rows(spec: dict[str, Any], start: int, stop: int) -> FloatArray:
         lo, hi = max(start, first) - first, min(stop, first + RANDOM_BLOCK) - first
         rng = np.random.default_rng([spec["seed"], block])
         # rows lo..hi of the block's draws: each value is one 64-bit draw, skipped exactly
-        rng.bit_generator.advance(lo * len(low))
+        rng.bit_generator.advance(lo * len(low))  # type: ignore[attr-defined]  # PCG64's, unstubbed
         parts.append(low + (high - low) * rng.random((hi - lo, len(low))))
     return np.concatenate(parts) if parts else np.zeros((0, len(low)))
 

@@ -11,6 +11,7 @@ numeric columns for the report, the plots and the requirements gate.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -184,7 +185,8 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     for design in task.designs:
         robot = _robot(design)
         bounds = [(np.asarray(lower), np.asarray(upper)) for _, lower, upper in design.variants]
-        op, results = None, [None] * len(bounds)
+        op = None
+        results: Sequence[IsotropyBatch | None] = [None] * len(bounds)
         if inside.size:
             # the torque bounds scale the forms' eigenvalues, not their vectors: the faces and
             # the eigenvalues any variant's e_max may need are computed once per design

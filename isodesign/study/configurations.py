@@ -70,7 +70,9 @@ class ConfigurationSet:
         """Plain data for one block (a list set ships only its own rows)."""
         if "values" not in self.spec:
             return self.spec
-        rows = {k: self.spec[k][start:stop] for k in ("values", "extra") if k in self.spec}
+        rows: dict[str, Any] = {
+            k: self.spec[k][start:stop] for k in ("values", "extra") if k in self.spec
+        }
         return {**self.spec, **rows, "offset": start}
 
 

@@ -383,13 +383,13 @@ def parse_study_data(data: object, *, file: str | Path) -> StudyFile:
     """
     if not isinstance(data, dict):
         raise ConfigError("a study file must be a YAML mapping of keys", file=file)
-    for key, value in _leaves(data, ()):
-        if isinstance(value, bool) and key[-1] not in BOOLEAN_KEYS:
+    for path, value in _leaves(data, ()):
+        if isinstance(value, bool) and path[-1] not in BOOLEAN_KEYS:
             raise ConfigError(
                 f"expected a number or text, got the boolean {str(value).lower()} "
                 "(YAML reads true/false, yes/no, on/off as booleans)",
                 file=file,
-                key=".".join(str(p + 1) if isinstance(p, int) else str(p) for p in key),
+                key=".".join(str(p + 1) if isinstance(p, int) else str(p) for p in path),
             )
     try:
         return StudyFile.model_validate(data)

@@ -124,7 +124,8 @@ def _rows(path: Path, numbers: tuple[str, ...], optional: tuple[str, ...]) -> li
     for column in (*TEXT_COLUMNS, *(c for c in numbers)):
         if column not in header:
             raise ConfigError(f"missing column {column!r}", file=path, key="row 1")
-    rows, first_row = [], {}
+    rows: list[dict] = []
+    first_row: dict[str, int] = {}
     for index, cells in enumerate(body, start=2):
         if not any(cell.strip() for cell in cells):
             continue
@@ -230,7 +231,7 @@ def load_actuators(path: str | Path) -> Catalogue:
                 torque_bound=row["peak_torque [N*m]"],
                 speed_limit=row["max_speed [rad/s]"],
                 gear_ratio=ratio,
-                reflected_inertia=output if rotor is None else ratio**2 * rotor,
+                reflected_inertia=output if output is not None else ratio**2 * rotor,
                 mass=row["mass [kg]"],
                 cost=math.nan if row.get(COST) is None else row[COST],
                 source=row["source"],
@@ -245,7 +246,7 @@ def combine(motor: dict, gearhead: dict) -> Part:
     vendor = motor["vendor"]
     if gearhead["vendor"] != vendor:
         vendor = f"{vendor} / {gearhead['vendor']}"
-    costs = (motor.get(COST), gearhead.get(COST))
+    motor_cost, gear_cost = motor.get(COST), gearhead.get(COST)
     return Part(
         name=f"{motor['part']} + {gearhead['part']}",
         vendor=vendor,
@@ -258,7 +259,7 @@ def combine(motor: dict, gearhead: dict) -> Part:
         reflected_inertia=ratio**2
         * (motor["rotor_inertia [kg*m^2]"] + gearhead["input_inertia [kg*m^2]"]),
         mass=motor["mass [kg]"] + gearhead["mass [kg]"],
-        cost=math.nan if None in costs else float(sum(costs)),
+        cost=math.nan if motor_cost is None or gear_cost is None else motor_cost + gear_cost,
         source=f"{motor['source']}; {gearhead['source']}",
     )
 

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from isodesign.arrays import FloatArray
+from isodesign.arrays import BoolArray, FloatArray
 from isodesign.errors import ConfigError
 
 LARGEST_DRIVE_TORQUE = 1e5
@@ -52,7 +52,7 @@ def check_positive_bounds(torque_bound: FloatArray, method: str) -> None:
     )
 
 
-def beyond_any_drive(torque_bound: FloatArray, prismatic: Sequence[bool]) -> str | None:
+def beyond_any_drive(torque_bound: FloatArray, prismatic: Sequence[bool] | BoolArray) -> str | None:
     """The warning for revolute joints sized above :data:`LARGEST_DRIVE_TORQUE`, if any."""
     bound = np.asarray(torque_bound, dtype=float)
     beyond = [

@@ -235,7 +235,7 @@ def _verdict(
     )
     exclude = problem.spec.exclude
     warning = dominance_warning(drivers, None if exclude is None else exclude.kappa_J_above)
-    warnings = () if warning is None else (warning,)
+    warnings: tuple[str, ...] = () if warning is None else (warning,)
     implausible = beyond_any_drive(solution.torque_bound, problem.robot.prismatic)
     warnings += () if implausible is None else (implausible,)
     binding = np.sum(verification.margin <= problem.spec.binding_tolerance, axis=0).astype(int)

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.arrays import BoolArray, FloatArray
-from isodesign.native import c_function, default_threads, load_library
+from isodesign.native import CFunction, c_function, default_threads, load_library
 
 SOURCE = "csv_rows.c"
 _PRECISION_FORMAT = re.compile(r"^%(?:\.(\d+))?g$")
@@ -110,7 +110,7 @@ def csv_cells(columns: Sequence[Column], float_format: str, *, terminator: str =
         return TextCells(b"", np.zeros(1, dtype=np.int64))
     precision = _compiled_precision(float_format)
     function = _writer() if precision is not None else None
-    if function is None:
+    if function is None or precision is None:
         return _python_cells(columns, float_format, terminator)
     return _compiled_cells(function, columns, precision, terminator)
 
@@ -125,7 +125,7 @@ def _compiled_precision(float_format: str) -> int | None:
 
 
 def _compiled_cells(
-    function: ctypes._CFuncPtr, columns: Sequence[Column], precision: int, terminator: str
+    function: CFunction, columns: Sequence[Column], precision: int, terminator: str
 ) -> TextCells:
     count, size = _count(columns), len(columns)
     pointers = (ctypes.c_void_p * size)()
@@ -199,7 +199,7 @@ def _python_column(column: Column, float_format: str) -> list[str]:
 
 
 @functools.cache
-def _writer() -> ctypes._CFuncPtr | None:
+def _writer() -> CFunction | None:
     """The compiled writer, None without a working compiler."""
     pointer, c_int = ctypes.c_void_p, ctypes.c_int
     return c_function(

@@ -75,7 +75,9 @@ def _map_grid(study: Study) -> MapGrid | None:
 
 def _map_axis(study: Study, joint: int) -> tuple[NDArray[np.float64], str]:
     """A swept joint's values as the maps show them: degrees, or metres for a prismatic joint."""
-    values = study.configurations.axes[joint]
+    axes = study.configurations.axes
+    assert axes is not None, "maps are drawn over a grid"
+    values = np.asarray(axes[joint], dtype=float)
     if study.robot.prismatic[joint]:
         return values, f"q{joint + 1} [m]"
     return np.rad2deg(values), f"q{joint + 1} [deg]"

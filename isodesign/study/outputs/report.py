@@ -184,7 +184,7 @@ def _sizing(result: StudyResult, summaries: Summaries) -> list[str]:
     from isodesign.sizing.outcome.summary_text import markdown_lines
 
     lines = ["", "## Sizing", "", *markdown_lines(result.sizing)]
-    if "bom" in getattr(result.sizing, "tables", {}):
+    if result.sizing is not None and "bom" in result.sizing.tables:
         from isodesign.sizing.catalogue.bom import bom_text
 
         lines += [

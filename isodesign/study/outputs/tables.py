@@ -95,7 +95,7 @@ class ChunkStore:
             for column, values in columns.items():
                 arrays[f"sum__{variant}__{column}"] = values
         with atomic_file(self.path(result.index), durable=False) as stream:
-            np.savez(stream, **arrays)
+            np.savez(stream, **arrays)  # type: ignore[arg-type]  # no array is named allow_pickle
 
     def rows(self, index: int, table: str, variant: str) -> bytes:
         """The CSV rows of ``table`` (``iso`` or ``ab``) for one variant of one chunk."""
