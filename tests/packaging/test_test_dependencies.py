@@ -86,6 +86,7 @@ def test_the_test_extra_installs_every_module_the_tests_import():
     project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
     declared = _installed_by(project["dependencies"] + project["optional-dependencies"]["test"])
     local = {"isodesign"} | {path.stem for path in TESTS.rglob("*.py")}
+    local |= {path.name for path in TESTS.rglob("*") if path.is_dir()}  # test folders
     imported = set().union(*(_imported_modules(p.read_text()) for p in TESTS.rglob("*.py")))
     third_party = imported - local - set(sys.stdlib_module_names)
     provided_by = {module: _distributions_of(module) for module in sorted(third_party)}
