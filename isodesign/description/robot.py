@@ -86,6 +86,42 @@ class Inertial:
         )
 
 
+@dataclass(frozen=True)
+class ActuatorRatings:
+    """What a drive's datasheet rates, joint side (N, m/s if prismatic); None where not stated.
+
+    A duty cycle is checked against each stated rating (:mod:`isodesign.duty.ratings`); the
+    repeated peak torque defaults to the actuator's torque bound.
+
+    Args:
+        rated_torque: Rated (continuous) torque [N*m], the RMS torque limit.
+        repeated_peak_torque: Repeated (start/stop) peak torque [N*m].
+        max_speed: Maximum joint speed [rad/s].
+        average_torque_limit: The gear's limit for the cubic-mean load torque [N*m].
+        torque_constant: ``k_t`` referred to the joint [N*m/A].
+        winding_resistance: Terminal winding resistance [ohm].
+        bus_voltage: Supply voltage [V].
+        thermal_resistance: Winding-to-ambient thermal resistance [K/W].
+        thermal_time_constant: Winding thermal time constant [s].
+        max_winding_temperature: Winding temperature limit [degC].
+    """
+
+    rated_torque: float | None = None
+    repeated_peak_torque: float | None = None
+    max_speed: float | None = None
+    average_torque_limit: float | None = None
+    torque_constant: float | None = None
+    winding_resistance: float | None = None
+    bus_voltage: float | None = None
+    thermal_resistance: float | None = None
+    thermal_time_constant: float | None = None
+    max_winding_temperature: float | None = None
+
+    def to_dict(self) -> dict[str, float]:
+        """The stated ratings by name (the unstated left out)."""
+        return {k: v for k, v in self.__dict__.items() if v is not None}
+
+
 @dataclass(frozen=True, eq=False)
 class Actuator:
     """The drive of one joint.
@@ -97,6 +133,7 @@ class Actuator:
         torque_lower: Joint-side lower torque bound [N*m] (force [N] if prismatic), < ``torque_upper``.
         torque_upper: Joint-side upper torque bound [N*m] (force [N] if prismatic).
         motor_speed_max: Motor speed limit [rad/s], if known.
+        ratings: The drive's rated values for duty cycles, if any are stated.
     """
 
     gear_ratio: float
@@ -104,6 +141,7 @@ class Actuator:
     torque_lower: float
     torque_upper: float
     motor_speed_max: float | None = None
+    ratings: ActuatorRatings | None = None
 
     @property
     def reflected_inertia(self) -> float:
@@ -292,6 +330,12 @@ class RobotDescription:
                         "torque_lower": j.actuator.torque_lower,
                         "torque_upper": j.actuator.torque_upper,
                         "motor_speed_max": j.actuator.motor_speed_max,
+                        # stated only when present: older plain data and fingerprints stay
+                        **(
+                            {}
+                            if j.actuator.ratings is None
+                            else {"ratings": j.actuator.ratings.to_dict()}
+                        ),
                     },
                 }
                 for j in self.joints
@@ -315,7 +359,7 @@ class RobotDescription:
                     inertial=Inertial(
                         **{k: np.asarray(v) if k != "mass" else v for k, v in j["inertial"].items()}
                     ),
-                    actuator=Actuator(**j["actuator"]),
+                    actuator=_actuator(j["actuator"]),
                 )
             )
         return RobotDescription(
@@ -336,5 +380,17 @@ class RobotDescription:
         """
         data = self.to_dict()
         del data["task"]
+        for joint in data["joints"]:  # type: ignore[attr-defined]
+            joint["actuator"].pop("ratings", None)  # ratings change no dynamics term
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _actuator(data: dict[str, object]) -> Actuator:
+    """An :class:`Actuator` from the plain data of :meth:`RobotDescription.to_dict`."""
+    fields = dict(data)
+    ratings = fields.pop("ratings", None)
+    return Actuator(
+        **fields,  # type: ignore[arg-type]
+        ratings=None if ratings is None else ActuatorRatings(**ratings),  # type: ignore[arg-type]
+    )

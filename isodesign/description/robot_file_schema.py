@@ -34,7 +34,7 @@ import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
 
 from isodesign.arrays import FloatArray
-from isodesign.description.robot import Actuator
+from isodesign.description.robot import Actuator, ActuatorRatings
 from isodesign.errors import ConfigError, ModelError
 
 SpecT = TypeVar("SpecT", bound=BaseModel)
@@ -207,6 +207,31 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+RATING_KEYS = (
+    "rated_torque",
+    "repeated_peak_torque",
+    "max_speed",
+    "average_torque_limit",
+    "torque_constant",
+    "winding_resistance",
+    "bus_voltage",
+    "thermal_resistance",
+    "thermal_time_constant",
+    "max_winding_temperature",
+)
+"""The actuator keys of :class:`~isodesign.description.robot.ActuatorRatings`."""
+ELECTRICAL_KEYS = ("torque_constant", "winding_resistance", "bus_voltage")
+THERMAL_KEYS = ("thermal_resistance", "thermal_time_constant")
+RATING_GROUPS = (
+    (ELECTRICAL_KEYS, ()),
+    (THERMAL_KEYS, ELECTRICAL_KEYS),
+    (("max_winding_temperature",), THERMAL_KEYS),
+)
+"""Keys stated all together or not at all, and the keys each group needs."""
+AMBIENT_TEMPERATURE = 25.0
+"""The ambient temperature [degC] of the winding's thermal model."""
+
+
 class ActuatorSpec(_Strict):
     """The drive keys of one joint (shared by DH and URDF files).
 
@@ -223,6 +248,16 @@ class ActuatorSpec(_Strict):
         joint_torque_bound: Joint-side bound [N*m], same forms. Exactly one of the two is
             required with ``dh``; with ``urdf`` neither means the URDF effort limit.
         motor_speed_max: Motor speed limit [rad/s] > 0; default unknown.
+        rated_torque: Rated (continuous) torque [N*m] > 0, joint side; default unknown.
+        repeated_peak_torque: Repeated peak torque [N*m] > 0; default the torque bound.
+        max_speed: Maximum joint speed [rad/s] > 0; default unknown.
+        average_torque_limit: The gear's average (cubic-mean) torque limit [N*m] > 0.
+        torque_constant: ``k_t`` referred to the joint [N*m/A], non-zero; with
+            ``winding_resistance`` [ohm] >= 0 and ``bus_voltage`` [V] > 0 (all three or none).
+        thermal_resistance: Winding-to-ambient [K/W] > 0; with ``thermal_time_constant``
+            [s] > 0 (both or neither, and only with the electrical data).
+        max_winding_temperature: Winding temperature limit [degC] above the 25 degC ambient
+            (only with the thermal data).
     """
 
     name: str | None = None
@@ -232,6 +267,16 @@ class ActuatorSpec(_Strict):
     motor_torque_bound: Bound | None = None
     joint_torque_bound: Bound | None = None
     motor_speed_max: Positive | None = None
+    rated_torque: Positive | None = None
+    repeated_peak_torque: Positive | None = None
+    max_speed: Positive | None = None
+    average_torque_limit: Positive | None = None
+    torque_constant: NonZero | None = None
+    winding_resistance: NonNegative | None = None
+    bus_voltage: Positive | None = None
+    thermal_resistance: Positive | None = None
+    thermal_time_constant: Positive | None = None
+    max_winding_temperature: Number | None = None
 
     @model_validator(mode="after")
     def _at_most_one_bound(self) -> ActuatorSpec:
@@ -240,6 +285,30 @@ class ActuatorSpec(_Strict):
                 "give exactly one of motor_torque_bound and joint_torque_bound, not both"
             )
         return self
+
+    @model_validator(mode="after")
+    def _rating_groups(self) -> ActuatorSpec:
+        for group, needs in RATING_GROUPS:
+            given = [name for name in group if getattr(self, name) is not None]
+            if given and len(given) < len(group):
+                missing = ", ".join(name for name in group if name not in given)
+                raise ValueError(f"{given[0]} is given without {missing}")
+            if given and any(getattr(self, name) is None for name in needs):
+                raise ValueError(f"{given[0]} needs {', '.join(needs)} too")
+        limit = self.max_winding_temperature
+        if limit is not None and not limit > AMBIENT_TEMPERATURE:
+            raise ValueError(
+                f"max_winding_temperature {limit:g} degC must be above the "
+                f"{AMBIENT_TEMPERATURE:g} degC ambient"
+            )
+        return self
+
+    def ratings(self) -> ActuatorRatings | None:
+        """The stated ratings, None if none is."""
+        values = {name: getattr(self, name) for name in RATING_KEYS}
+        if all(value is None for value in values.values()):
+            return None
+        return ActuatorRatings(**values)
 
     def to_actuator(self, *, effort_limit: float | None = None) -> Actuator:
         """The :class:`Actuator`; ``effort_limit`` [N*m] is the bound if none is given."""
@@ -258,6 +327,7 @@ class ActuatorSpec(_Strict):
             torque_lower=lower,
             torque_upper=upper,
             motor_speed_max=self.motor_speed_max,
+            ratings=self.ratings(),
         )
 
 

@@ -29,6 +29,10 @@ ANGLE_LIMIT = 2.0 * math.pi + 1e-9
 ``[-2 pi, 2 pi]`` is common)."""
 LENGTH_LIMIT = 10.0
 """Largest length [m] not taken as a sign of millimetres: longer than any arm's link."""
+JOINT_SPEED_LIMIT = 100.0
+"""Largest joint speed [rad/s] not taken as a sign of rpm (a revolute joint's rating)."""
+KELVIN_ABOVE = 273.0
+"""A winding temperature limit [degC] above this looks like kelvin."""
 
 
 class UnitWarning(UserWarning):
@@ -85,7 +89,27 @@ def warn_unlikely_units(spec: RobotFileSpec, joints: Sequence[DHJointSpec], file
         if joint.limits is not None:
             check = check_lengths if joint.type == "prismatic" else check_angles
             check(file, f"{prefix}.limits", list(joint.limits))
+        check_drive_ratings(file, prefix, joint)
     check_lengths(file, "tool", list(spec.tool))
+
+
+def check_drive_ratings(file: Path, prefix: str, joint: DHJointSpec) -> None:
+    """Warn if a joint speed [rad/s] looks like rpm or a temperature [degC] like kelvin."""
+    speed = joint.max_speed
+    if speed is not None and joint.type == "revolute" and speed > JOINT_SPEED_LIMIT:
+        _warn(
+            file,
+            f"{prefix}.max_speed",
+            f"{speed:g} rad/s is faster than an arm's joint: it looks like rpm; write "
+            f"{speed * math.pi / 30:g} if rpm were meant",
+        )
+    limit = joint.max_winding_temperature
+    if limit is not None and limit > KELVIN_ABOVE:
+        _warn(
+            file,
+            f"{prefix}.max_winding_temperature",
+            f"{limit:g} degC looks like kelvin; write {limit - 273.15:g} if kelvin were meant",
+        )
 
 
 def joints_beyond_a_turn(robot: RobotDescription, q: ArrayLike) -> list[int]:
