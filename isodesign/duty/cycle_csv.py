@@ -14,6 +14,7 @@ import csv
 import io
 import re
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -185,12 +186,16 @@ def read_logged_cycle(
 
 
 def write_trajectory_csv(
-    trajectory: Trajectory, path: str | Path, prismatic: FloatArray | None = None
+    trajectory: Trajectory,
+    path: str | Path,
+    prismatic: FloatArray | None = None,
+    extra: Sequence[tuple[str, FloatArray]] = (),
 ) -> Path:
     """Write ``trajectory`` to ``path`` in the format :func:`read_logged_cycle` reads.
 
     Args:
         prismatic: (n,) True for the prismatic joints (their columns in m); none if None.
+        extra: More ``(header, (N,) values)`` columns after those (the reader ignores them).
     """
     path = Path(path)
     sliding = np.zeros(trajectory.dof, dtype=bool) if prismatic is None else np.asarray(prismatic)
@@ -202,6 +207,9 @@ def write_trajectory_csv(
     if trajectory.payload is not None:
         header.append(PAYLOAD_COLUMN)
         blocks.append(trajectory.payload[:, None])
+    for name, values in extra:
+        header.append(name)
+        blocks.append(np.asarray(values, dtype=float).reshape(-1, 1))
     table = np.hstack(blocks)
     with open(path, "w", newline="") as stream:
         writer = csv.writer(stream)

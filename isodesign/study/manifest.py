@@ -93,7 +93,7 @@ def manifest_data(
                 "worst_value": None if v.extreme != v.extreme else v.extreme,
             }
             for v in result.requirements.verdicts
-        ]
+        ] + [{"requirement": v.text, "passed": v.passed} for v in result.requirements.duty]
     if result.sizing is not None:
         data["sizing"] = {"status": result.sizing.status, **result.sizing.manifest}
     return data

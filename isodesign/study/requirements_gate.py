@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import STATUSES, Status, defined_codes
+from isodesign.study.duty_gate import DutyVerdict, HoldingVerdict, duty_violation_lines
 from isodesign.study.study_file_schema import Requirements
 
 WORST_SHOWN = 5
@@ -112,13 +113,19 @@ class Verdict:
 
 @dataclass(frozen=True)
 class RequirementReport:
-    """All verdicts of a study's requirements block."""
+    """All verdicts of a study's requirements block.
+
+    Attributes:
+        verdicts: One per stated bound on the sweep's quantities.
+        duty: One per required duty cycle, and the holding verdict if asked for.
+    """
 
     verdicts: tuple[Verdict, ...]
+    duty: tuple[DutyVerdict | HoldingVerdict, ...] = ()
 
     @property
     def passed(self) -> bool:
-        return all(v.passed for v in self.verdicts)
+        return all(v.passed for v in self.verdicts) and all(v.passed for v in self.duty)
 
 
 def check_requirements(
@@ -319,4 +326,4 @@ def format_violations(
             lines.append(
                 f"  variant {v.variant}, config_id {v.config_id}{where}: {verdict.metric} = {value}{joint}"
             )
-    return lines
+    return lines + duty_violation_lines(report.duty)

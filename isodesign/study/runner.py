@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -30,6 +31,7 @@ from isodesign.study.backends import (
 )
 from isodesign.study.chunk_summaries import Summary, joined
 from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
+from isodesign.study.duty_gate import duty_verdicts
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_plans import curves_not_drawn, plot_plans
@@ -41,6 +43,7 @@ from isodesign.study.tables import ChunkStore, merge_table
 
 if TYPE_CHECKING:
     from isodesign.sizing.outcome.result import SizingResult
+    from isodesign.study.duty_evaluation import StudyDuty
 
 ProgressCallback = Callable[[int, int], None]
 """Called with (chunks done, chunks in total) after every chunk."""
@@ -230,10 +233,18 @@ def run_study(
         timings.update(evaluate=time.perf_counter() - stage, chunk_compute_summed=compute)
 
         stage = time.perf_counter()
+        duty = _duty(study, sizing)
+        timings["duty_cycles"] = time.perf_counter() - stage
+
+        stage = time.perf_counter()
         summaries, files = _merge(study, store, designs, tasks, computed, plotter, out)
         timings["merge"] = time.perf_counter() - stage
         files.update(_write_sizing_and_normalised_study(study, sizing, out))
-        requirements = _gate(study, summaries, sizing)
+        if duty is not None:
+            from isodesign.study.duty_tables import write_duty_tables
+
+            files.update(write_duty_tables(study, duty, out))
+        requirements = _gate(study, summaries, sizing, duty)
         headline = tuple(headline_rows(summaries, study))
 
         stage = time.perf_counter()
@@ -254,6 +265,7 @@ def run_study(
             timings=timings,
             headline=headline,
             curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
+            duty=duty,
         )
         _write_report_and_manifest(study, result, summaries, runner, backend, command)
         store.discard()
@@ -325,15 +337,33 @@ def _merge(
     return summaries, _merge_tables(study, store, variants, indices, out)
 
 
+def _duty(study: Study, sizing: SizingResult | None) -> StudyDuty | None:
+    """The study's duty cycles (and holding torques) on every variant, the sizing's result
+    variant included; None if the study has neither."""
+    requirements = study.spec.requirements
+    if not study.duty_cycles and not (requirements is not None and requirements.holding):
+        return None
+    from isodesign.study.duty_evaluation import evaluate_study_duty
+
+    variants = [(name, study.variant_robot(name), scale) for name, scale in study.variants]
+    if sizing is not None and sizing.robot is not None:
+        variants.append((result_variant(study.spec.sizing), sizing.robot, np.ones(study.robot.dof)))
+    return evaluate_study_duty(study, variants)
+
+
 def _gate(
-    study: Study, summaries: Summary, sizing: SizingResult | None
+    study: Study, summaries: Summary, sizing: SizingResult | None, duty: StudyDuty | None
 ) -> RequirementReport | None:
     """The requirements' verdicts, if the study states requirements."""
-    if study.spec.requirements is None:
+    requirements = study.spec.requirements
+    if requirements is None:
         return None
     labels = {name: face_labels(study.variant_robot(name)) for name in summaries}
-    return check_requirements(
-        study.spec.requirements, summaries, _why_absent(study, sizing), labels
+    report = check_requirements(requirements, summaries, _why_absent(study, sizing), labels)
+    if duty is None:
+        return report
+    return replace(
+        report, duty=duty_verdicts(requirements, duty, list(requirements.variants or summaries))
     )
 
 

@@ -24,9 +24,11 @@ from isodesign.description.robot_file_reader import resolve_task
 from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
+from isodesign.duty.trajectory import Trajectory
 from isodesign.errors import ConfigError
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
+from isodesign.study.study_duty_cycles import read_duty_cycles
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
@@ -55,6 +57,7 @@ class Study:
         study_hash: SHA-256 (hex, 16 chars) of :attr:`normalised`; keys chunks for resume.
         variant_robots: The robot of each variant whose tool or payload differs from
             :attr:`robot` (bounds not yet scaled); the others use :attr:`robot`.
+        duty_cycles: The study's duty cycles, in the order of the file.
     """
 
     path: Path
@@ -66,6 +69,7 @@ class Study:
     normalised: dict[str, Any]
     study_hash: str
     variant_robots: dict[str, RobotDescription] = field(default_factory=dict)
+    duty_cycles: tuple[Trajectory, ...] = ()
 
     @property
     def name(self) -> str:
@@ -132,11 +136,21 @@ def load_study(path: str | Path) -> Study:
     configurations = build_configurations(spec.configurations, robot, file=file)
     _check_requirement_variants(spec, variants_spec, file)
     _check_map_axes(spec, configurations, file)
+    cycles = read_duty_cycles(spec, robot, file)
     weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
     normalised = _normalised(spec, robot, variants, variant_robots)
     digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
     return Study(
-        file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
+        file,
+        spec,
+        robot,
+        variants,
+        configurations,
+        weights,
+        normalised,
+        digest,
+        variant_robots,
+        cycles,
     )
 
 
@@ -294,6 +308,13 @@ def _normalised(
 ) -> dict[str, Any]:
     data = spec.model_dump(mode="json")
     data["output"].pop("dir", None)  # where results go does not change them
+    # keys at their defaults are left out, so studies that predate them keep their hash
+    if data.get("duty_cycles") is None:
+        data.pop("duty_cycles", None)
+    if data.get("requirements") is not None:
+        for key, default in (("duty_cycles", None), ("holding", False)):
+            if data["requirements"].get(key) == default:
+                data["requirements"].pop(key)
     data["variants"] = {
         name: {
             "scale": scale.tolist(),

@@ -44,6 +44,9 @@ ANALYSES = ("isotropy", "ab_curve")
 CONFIGURATION_KINDS = ("list", "grid", "random", "workspace")
 """The ``kind`` of a ``configurations`` block."""
 
+DEFAULT_SAMPLE_PERIOD = 0.001
+"""Sample period [s] of a generated duty cycle unless ``sample_period`` says otherwise."""
+
 DEFAULT_MAX_POINTS = 100_000_000
 """Sweeps larger than this need ``allow_large: true`` (a confirmation, not a limit)."""
 
@@ -51,7 +54,9 @@ _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _FLOAT_FORMAT = re.compile(r"^%[-+ #0]*\d*(\.\d+)?[eEfFgG]$")
 """One printf float conversion and nothing else (``%d`` would silently truncate the values)."""
 
-BOOLEAN_KEYS = frozenset({"allow_large", "plots", "scaling", "motors_in_links"})
+BOOLEAN_KEYS = frozenset(
+    {"allow_large", "plots", "scaling", "motors_in_links", "holding", "closed"}
+)
 """The only keys whose value may be true/false; anywhere else a boolean is an error (YAML
 reads yes/no/on/off as booleans, and pydantic would take them as 1 and 0)."""
 
@@ -173,6 +178,67 @@ VariantEntry = Annotated[
 """A variant: a list of scale factors, or a :class:`VariantSpec` mapping."""
 
 
+class WaypointSpec(_Strict):
+    """A rest configuration of a generated duty cycle.
+
+    Args:
+        q: Joint values [deg or rad, the cycle's ``units``; m if prismatic].
+        dwell: Time at rest there before the next move [s].
+        payload: Payload mass held from here on [kg]; default the previous waypoint's (0 first).
+    """
+
+    q: Annotated[list[float], Field(min_length=1)]
+    dwell: Annotated[float, Field(ge=0)] = 0.0
+    payload: Annotated[float, Field(ge=0)] | None = None
+
+
+class MotionLimitsSpec(_Strict):
+    """Per-joint limits of a generated cycle's moves, in the cycle's ``units`` per second,
+    per second squared and per second cubed (m/s ... if prismatic)."""
+
+    velocity: list[float]
+    acceleration: list[float]
+    jerk: list[float]
+
+
+class GeneratedCycleSpec(_Strict):
+    """A duty cycle of rest-to-rest, time-optimal, jerk-limited moves through waypoints.
+
+    Args:
+        units: ``deg`` or ``rad`` for the joint values and limits of revolute joints.
+        waypoints: At least two rest configurations, visited in order.
+        limits: Per-joint velocity, acceleration and jerk limits.
+        sample_period: Time between samples [s].
+        closed: Move back to the first waypoint at the end (the cycle repeats).
+    """
+
+    units: Literal["deg", "rad"] = "rad"
+    waypoints: Annotated[list[WaypointSpec], Field(min_length=2)]
+    limits: MotionLimitsSpec
+    sample_period: Annotated[float, Field(gt=0)] = DEFAULT_SAMPLE_PERIOD
+    closed: bool = True
+
+
+class LoggedCycleSpec(_Strict):
+    """A duty cycle logged to CSV: ``t [s]``, ``q1 [rad]`` .. (optional ``qd``, ``qdd`` and
+    ``payload [kg]`` columns); ``file`` is relative to the study file."""
+
+    file: str
+
+
+DutyCycleSpec = Annotated[
+    Annotated[LoggedCycleSpec, Tag("logged")] | Annotated[GeneratedCycleSpec, Tag("generated")],
+    Discriminator(
+        lambda v: (
+            "logged"
+            if isinstance(v, LoggedCycleSpec) or (isinstance(v, dict) and "file" in v)
+            else "generated"
+        )
+    ),
+]
+"""A duty cycle: logged (a ``file`` key) or generated (waypoints and limits)."""
+
+
 class Bound(_Strict):
     """A requirement on one quantity: ``min`` and/or ``max`` at every configuration."""
 
@@ -200,6 +266,10 @@ class Requirements(_Strict):
         variants: The variants checked (default: all, including ``sized``).
         singular: ``fail`` counts a singular configuration as a violation of every bound
             (the default: nothing is guaranteed there); ``ignore`` skips it.
+        duty_cycles: Duty cycles every checked variant's drives must carry within each stated
+            rating (their joints need a ``rated_torque``).
+        holding: The gravity torque (payload included) within the rated torque at every
+            configuration of the study.
     """
 
     a_iso: Bound | None = None
@@ -209,11 +279,15 @@ class Requirements(_Strict):
     kappa_Ew: Bound | None = None
     variants: list[str] | None = None
     singular: Literal["fail", "ignore"] = "fail"
+    duty_cycles: Annotated[list[str], Field(min_length=1)] | None = None
+    holding: bool = False
 
     @model_validator(mode="after")
     def _something(self) -> Requirements:
-        if all(getattr(self, m) is None for m in METRICS):
-            raise ValueError(f"state at least one of {', '.join(METRICS)}")
+        if all(getattr(self, m) is None for m in METRICS) and not (
+            self.duty_cycles or self.holding
+        ):
+            raise ValueError(f"state at least one of {', '.join(METRICS)}, duty_cycles, holding")
         return self
 
     def bounds(self) -> dict[str, Bound]:
@@ -276,6 +350,7 @@ class StudyFile(_Strict):
             :class:`VariantSpec` with its own tool and payload; ``{base: ones}`` when absent.
         configurations: The configurations to analyse.
         analyses: Tables to write: ``isotropy`` (always computed) and ``ab_curve``.
+        duty_cycles: Named duty cycles, logged or generated (:data:`DutyCycleSpec`).
         requirements: Optional CI gate.
         sizing: Optional actuator sizing (the sizing layer's schema).
         output: Output options.
@@ -291,6 +366,7 @@ class StudyFile(_Strict):
     velocity_weights: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
     variants: dict[str, VariantEntry] | None = None
     configurations: Configurations
+    duty_cycles: dict[str, DutyCycleSpec] | None = None
     analyses: Annotated[list[Literal["isotropy", "ab_curve"]], Field(min_length=1)] = ["isotropy"]
     requirements: Requirements | None = None
     sizing: SizingSpec | None = None
@@ -301,6 +377,18 @@ class StudyFile(_Strict):
     def _name(cls, value: str) -> str:
         if not _NAME.match(value):
             raise ValueError(f"{value!r} must be letters, digits and _.- (it names a directory)")
+        return value
+
+    @field_validator("duty_cycles")
+    @classmethod
+    def _cycle_names(cls, value: dict[str, Any] | None) -> dict[str, Any] | None:
+        if value is not None and not value:
+            raise ValueError("give at least one duty cycle or leave the key out")
+        for name in value or ():
+            if not _NAME.match(name):
+                raise ValueError(
+                    f"cycle name {name!r} must be letters, digits and _.- (it names a file)"
+                )
         return value
 
     @field_validator("velocity_weights")
@@ -351,6 +439,8 @@ def _is_type_tag(part: str) -> bool:
         "list[list[float]]",
         "scale_factors",
         "design_case",
+        "logged",
+        "generated",
     ) or part.startswith(("function-", "constrained-"))
 
 

@@ -10,6 +10,7 @@ from isodesign.study.requirements_gate import RequirementReport
 
 if TYPE_CHECKING:
     from isodesign.sizing.outcome.result import SizingResult
+    from isodesign.study.duty_evaluation import StudyDuty
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,8 @@ class StudyResult:
         headline: Per variant and quantity, min/median/max and the worst configuration
             (:func:`isodesign.study.report.headline_rows`).
         curves_not_drawn: config_ids chosen for curve figures that no variant analyses.
+        duty: The duty cycles evaluated on every variant, if the study has any (or a
+            holding requirement).
     """
 
     out_dir: Path
@@ -44,6 +47,7 @@ class StudyResult:
     timings: dict[str, float] = field(default_factory=dict)
     headline: tuple[dict[str, Any], ...] = ()
     curves_not_drawn: tuple[int, ...] = ()
+    duty: StudyDuty | None = None
 
     @property
     def passed(self) -> bool:

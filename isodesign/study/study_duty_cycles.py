@@ -1,0 +1,134 @@
+"""A study's duty cycles read and checked: the ``duty_cycles`` block as :class:`Trajectory`
+objects, and the drive ratings the requirements on them need.
+
+A generated cycle is computed here (Ruckig, a few moves), a logged one read from its CSV file
+(relative to the study file), so every error in a cycle is found before anything runs. Keys
+of the duty library (``waypoints.0.q``, 0-based) are reported as the study's
+(``duty_cycles.<name>.waypoints.1.q``, entries counted from 1).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from isodesign.description.robot import RobotDescription
+from isodesign.duty.trajectory import Trajectory
+from isodesign.errors import ConfigError
+from isodesign.study.study_file_schema import GeneratedCycleSpec, LoggedCycleSpec, StudyFile
+
+_LIST_ENTRY = re.compile(r"^(waypoints)\.(\d+)")
+
+
+def _study_key(name: str, key: str | None) -> str:
+    """The duty library's key of cycle ``name`` as a study key (list entries from 1)."""
+    if not key:
+        return f"duty_cycles.{name}"
+    key = _LIST_ENTRY.sub(lambda m: f"{m.group(1)}.{int(m.group(2)) + 1}", key)
+    return f"duty_cycles.{name}.{key}"
+
+
+def _to_radians(values: list[float], robot: RobotDescription, units: str) -> np.ndarray:
+    """Joint values or rates in the cycle's ``units`` as SI (prismatic joints stay in m)."""
+    array = np.asarray(values, dtype=float)
+    if units != "deg" or array.size != robot.dof:
+        return array
+    return np.where(robot.prismatic, array, np.deg2rad(array))
+
+
+def _generated(
+    name: str, spec: GeneratedCycleSpec, robot: RobotDescription, file: Path
+) -> Trajectory:
+    from isodesign.duty.generation import generate_trajectory
+    from isodesign.duty.waypoints import MotionLimits, Waypoint
+
+    waypoints = [
+        Waypoint(_to_radians(w.q, robot, spec.units), w.dwell, w.payload) for w in spec.waypoints
+    ]
+    limits = MotionLimits(
+        *(
+            _to_radians(getattr(spec.limits, kind), robot, spec.units)
+            for kind in ("velocity", "acceleration", "jerk")
+        )
+    )
+    try:
+        return generate_trajectory(
+            name,
+            waypoints,
+            limits,
+            robot.joint_limits,
+            sample_period=spec.sample_period,
+            closed=spec.closed,
+        )
+    except ConfigError as error:
+        raise ConfigError(error.detail, file=file, key=_study_key(name, error.key)) from None
+
+
+def _logged(name: str, spec: LoggedCycleSpec, robot: RobotDescription, file: Path) -> Trajectory:
+    from isodesign.duty.cycle_csv import read_logged_cycle
+
+    path = file.parent / spec.file
+    if not path.is_file():
+        raise ConfigError(f"cycle file {path} not found", file=file, key=f"duty_cycles.{name}.file")
+    try:
+        return read_logged_cycle(path, robot, name=name)
+    except ConfigError as error:
+        if error.file is not None:
+            raise
+        raise ConfigError(error.detail, file=file, key=_study_key(name, error.key)) from None
+
+
+def read_duty_cycles(
+    spec: StudyFile, robot: RobotDescription, file: Path
+) -> tuple[Trajectory, ...]:
+    """The study's duty cycles in the order of the file, checked against ``robot``.
+
+    Raises:
+        ConfigError: A cycle that cannot be read or generated (study or CSV file and key named),
+            or a requirement on a cycle that does not exist or on a joint without a rating.
+    """
+    cycles = tuple(
+        _logged(name, cycle, robot, file)
+        if isinstance(cycle, LoggedCycleSpec)
+        else _generated(name, cycle, robot, file)
+        for name, cycle in (spec.duty_cycles or {}).items()
+    )
+    _check_duty_requirements(spec, robot, file)
+    return cycles
+
+
+def _check_duty_requirements(spec: StudyFile, robot: RobotDescription, file: Path) -> None:
+    """The cycles the requirements name exist; a gate on cycles or holding has a rated
+    torque at every joint of the robot file (the catalogue's variant brings its own)."""
+    requirements = spec.requirements
+    if requirements is None:
+        return
+    names = list(spec.duty_cycles or {})
+    for index, name in enumerate(requirements.duty_cycles or (), start=1):
+        if name not in names:
+            raise ConfigError(
+                f"unknown duty cycle {name!r} (cycles: {', '.join(names) or 'none'})",
+                file=file,
+                key=f"requirements.duty_cycles.{index}",
+            )
+    gated = "duty_cycles" if requirements.duty_cycles else "holding" if requirements.holding else ""
+    if not gated or getattr(spec.sizing, "method", None) == "catalogue":
+        return
+    for number, joint in enumerate(robot.joints, start=1):
+        ratings = joint.actuator.ratings
+        if ratings is None or ratings.rated_torque is None:
+            raise ConfigError(
+                f"joint {number} ({joint.name}) has no rated_torque: the gate checks the RMS "
+                f"(and holding) torque against it; state joints.{number}.rated_torque in the "
+                "robot file",
+                file=file,
+                key=f"requirements.{gated}",
+            )
+
+
+def study_duty_cycles(study: object) -> tuple[Trajectory, ...]:
+    """The duty cycles of a loaded :class:`~isodesign.study.study_file_reader.Study`, as the
+    sizing's catalogue selection checks its candidate drives against."""
+    return tuple(getattr(study, "duty_cycles", ()))
