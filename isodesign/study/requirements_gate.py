@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from isodesign.analysis.status import STATUSES, Status, defined_codes
-from isodesign.study.duty_gate import DutyVerdict, HoldingVerdict, duty_violation_lines
+from isodesign.study.duty_cycles.gate import DutyVerdict, HoldingVerdict, duty_violation_lines
 from isodesign.study.study_file_schema import Requirements
 
 WORST_SHOWN = 5

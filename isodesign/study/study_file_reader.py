@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -24,11 +25,12 @@ from isodesign.description.robot_file_reader import resolve_task
 from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
+from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.duty.trajectory import Trajectory
 from isodesign.errors import ConfigError
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
-from isodesign.study.study_duty_cycles import read_duty_cycles
+from isodesign.study.duty_cycles.reading import read_duty_cycles
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
@@ -58,6 +60,7 @@ class Study:
         variant_robots: The robot of each variant whose tool or payload differs from
             :attr:`robot` (bounds not yet scaled); the others use :attr:`robot`.
         duty_cycles: The study's duty cycles, in the order of the file.
+        duty_read_seconds: Time [s] taken to read (or generate) :attr:`duty_cycles`.
     """
 
     path: Path
@@ -70,6 +73,7 @@ class Study:
     study_hash: str
     variant_robots: dict[str, RobotDescription] = field(default_factory=dict)
     duty_cycles: tuple[Trajectory, ...] = ()
+    duty_read_seconds: float = field(default=0.0, compare=False)
 
     @property
     def name(self) -> str:
@@ -102,6 +106,7 @@ def read_yaml(path: str | Path) -> object:
         raise ConfigError("is a directory, not a file", file=file)
     if not file.is_file():
         raise ConfigError("file not found", file=file)
+    refuse_urdf(file)
     try:
         data = yaml.safe_load(file.read_text())
     except yaml.YAMLError as error:
@@ -136,7 +141,9 @@ def load_study(path: str | Path) -> Study:
     configurations = build_configurations(spec.configurations, robot, file=file)
     _check_requirement_variants(spec, variants_spec, file)
     _check_map_axes(spec, configurations, file)
+    began = time.perf_counter()
     cycles = read_duty_cycles(spec, robot, file)
+    read_seconds = time.perf_counter() - began
     weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
     normalised = _normalised(spec, robot, variants, variant_robots)
     digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
@@ -151,6 +158,7 @@ def load_study(path: str | Path) -> Study:
         digest,
         variant_robots,
         cycles,
+        read_seconds,
     )
 
 

@@ -10,7 +10,7 @@ from isodesign.study.requirements_gate import RequirementReport
 
 if TYPE_CHECKING:
     from isodesign.sizing.outcome.result import SizingResult
-    from isodesign.study.duty_evaluation import StudyDuty
+    from isodesign.study.duty_cycles.evaluation import StudyDuty
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class StudyResult:
         status_counts: Per variant, rows per status.
         timings: Wall times [s] of the stages.
         headline: Per variant and quantity, min/median/max and the worst configuration
-            (:func:`isodesign.study.report.headline_rows`).
+            (:func:`isodesign.study.outputs.report.headline_rows`).
         curves_not_drawn: config_ids chosen for curve figures that no variant analyses.
         duty: The duty cycles evaluated on every variant, if the study has any (or a
             holding requirement).

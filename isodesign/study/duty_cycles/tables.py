@@ -21,7 +21,7 @@ import numpy as np
 
 from isodesign.atomic import atomic_write_text
 from isodesign.duty.cycle_csv import write_trajectory_csv
-from isodesign.study.duty_evaluation import StudyDuty, VariantCycle
+from isodesign.study.duty_cycles.evaluation import StudyDuty, VariantCycle
 from isodesign.study.study_file_reader import Study
 
 STATISTICS = (

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # the gate's verdicts are read without the dynamics
-    from isodesign.study.duty_evaluation import HoldingTorque, StudyDuty, VariantCycle
+    from isodesign.study.duty_cycles.evaluation import HoldingTorque, StudyDuty, VariantCycle
     from isodesign.study.study_file_schema import Requirements
 
 WORST_SHOWN = 5
