@@ -259,7 +259,8 @@ def _print_summary(loaded: Study, result: StudyResult, target: Path) -> None:
     for line in plausibility_warnings(loaded, result):
         print(f"warning: {line}", file=sys.stderr)
     if result.requirements is not None and result.requirements.passed:
-        print("requirements: " + "; ".join(f"{v.text} pass" for v in result.requirements.verdicts))
+        verdicts = [*result.requirements.verdicts, *result.requirements.duty]
+        print("requirements: " + "; ".join(f"{v.text} pass" for v in verdicts))
 
 
 def _print_sizing(result: StudyResult) -> None:

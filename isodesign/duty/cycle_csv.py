@@ -133,6 +133,26 @@ def _check_times(path: Path, t: FloatArray, lines: list[int]) -> None:
         )
 
 
+def _check_limits(
+    path: Path, q: FloatArray, lines: list[int], robot: RobotDescription, hint: str | None
+) -> None:
+    """ConfigError naming the first line where a joint leaves its limits (a cycle the arm
+    cannot run), with the degrees hint if the values look like degrees."""
+    limits = robot.joint_limits
+    outside = (q < limits[:, 0]) | (q > limits[:, 1])
+    if not np.any(outside):
+        return
+    row, j = (int(i) for i in np.argwhere(outside)[0])
+    sliding = bool(robot.prismatic[j])
+    unit = "m" if sliding else "rad"
+    raise ConfigError(
+        f"line {lines[row]}: {q[row, j]:g} {unit} is outside joint {j + 1}'s limits "
+        f"[{limits[j, 0]:g}, {limits[j, 1]:g}] {unit}" + (f"; {hint}" if hint else ""),
+        file=path,
+        key=joint_column("q", j + 1, sliding),
+    )
+
+
 def read_logged_cycle(
     path: str | Path, robot: RobotDescription, *, name: str | None = None
 ) -> Trajectory:
@@ -150,7 +170,8 @@ def read_logged_cycle(
 
     Raises:
         ConfigError: Unreadable file, missing column, wrong joint count or unit, a cell that is
-            not a finite number, or times not strictly increasing (file, column and line named).
+            not a finite number, a joint value outside the joint's limits, or times not strictly
+            increasing (file, column and line named).
     """
     path = Path(path)
     table = _read_table(path)
@@ -170,6 +191,7 @@ def read_logged_cycle(
     q = block("q")
     assert q is not None
     hint = degrees_hint(robot, q, "convert them to radians")
+    _check_limits(path, q, lines, robot, hint)
     if hint:
         warnings.warn(f"{path}: {hint}", UnitWarning, stacklevel=2)
     qd, qdd = block("qd"), block("qdd")
@@ -181,7 +203,12 @@ def read_logged_cycle(
     if PAYLOAD_COLUMN in header:
         payload = _numbers(path, table, PAYLOAD_COLUMN)
         if np.any(payload < 0):
-            raise ConfigError("payload masses must be >= 0 kg", file=path, key=PAYLOAD_COLUMN)
+            row = int(np.flatnonzero(payload < 0)[0])
+            raise ConfigError(
+                f"line {lines[row]}: payload mass {payload[row]:g} kg must be >= 0",
+                file=path,
+                key=PAYLOAD_COLUMN,
+            )
     return Trajectory(name or path.stem, t, q, qd, qdd, payload)
 
 

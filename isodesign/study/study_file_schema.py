@@ -197,9 +197,9 @@ class MotionLimitsSpec(_Strict):
     """Per-joint limits of a generated cycle's moves, in the cycle's ``units`` per second,
     per second squared and per second cubed (m/s ... if prismatic)."""
 
-    velocity: list[float]
-    acceleration: list[float]
-    jerk: list[float]
+    velocity: list[Annotated[float, Field(gt=0)]]
+    acceleration: list[Annotated[float, Field(gt=0)]]
+    jerk: list[Annotated[float, Field(gt=0)]]
 
 
 class GeneratedCycleSpec(_Strict):

@@ -31,6 +31,7 @@ class DutyVerdict:
         failed: ``(variant, joint, criterion, utilisation)`` of the failed checks, worst first.
         unrated: ``(variant, joint)`` of the joints without a rated torque.
         not_rated: ``(variant, joint, rating)`` of the other ratings not stated.
+        worst: The highest utilisation of any check [-], None if none was made.
     """
 
     cycle: str
@@ -38,6 +39,7 @@ class DutyVerdict:
     failed: tuple[tuple[str, str, str, float], ...]
     unrated: tuple[tuple[str, str], ...]
     not_rated: tuple[tuple[str, str, str], ...]
+    worst: float | None = None
 
     @property
     def passed(self) -> bool:
@@ -69,6 +71,12 @@ class HoldingVerdict:
         return bool(self.torques) and not self.failed
 
     @property
+    def worst(self) -> float | None:
+        """The highest utilisation of a rated joint [-], None if none is rated."""
+        shares = [h.utilisation for h in self.torques if h.utilisation is not None]
+        return max(shares, default=None)
+
+    @property
     def text(self) -> str:
         return "holding torque within the rated torque"
 
@@ -85,10 +93,12 @@ def check_duty_cycles(
             if item.result.statistics.cycle == cycle and item.variant in variants
         ]
         failed, unrated, not_rated, checked = [], [], [], 0
+        shares: list[float] = []
         for item in items:
             for joint, missing in zip(item.result.joints, item.not_rated, strict=True):
                 name = joint.statistics.joint
                 checked += 1
+                shares += [c.utilisation for c in joint.checks]
                 failed += [
                     (item.variant, name, c.criterion, c.utilisation)
                     for c in joint.checks
@@ -99,7 +109,14 @@ def check_duty_cycles(
                 not_rated += [(item.variant, name, r) for r in missing if r != "rated_torque"]
         failed.sort(key=lambda f: -f[3])
         verdicts.append(
-            DutyVerdict(cycle, checked, tuple(failed), tuple(unrated), tuple(not_rated))
+            DutyVerdict(
+                cycle,
+                checked,
+                tuple(failed),
+                tuple(unrated),
+                tuple(not_rated),
+                max(shares, default=None),
+            )
         )
     return tuple(verdicts)
 

@@ -38,12 +38,36 @@ def _to_radians(values: list[float], robot: RobotDescription, units: str) -> np.
     return np.where(robot.prismatic, array, np.deg2rad(array))
 
 
+def _check_waypoint(
+    q: list[float], robot: RobotDescription, units: str, file: Path, key: str
+) -> None:
+    """ConfigError unless ``q`` has a value per joint within its limits, told in ``units``."""
+    if len(q) != robot.dof:
+        raise ConfigError(
+            f"{len(q)} joint values given, the robot has {robot.dof} joints", file=file, key=key
+        )
+    limits = robot.joint_limits
+    values = _to_radians(q, robot, units)
+    for j in np.flatnonzero((values < limits[:, 0]) | (values > limits[:, 1])):
+        unit = "m" if robot.prismatic[j] else units
+        low, high = limits[j] if unit != "deg" else np.rad2deg(limits[j])
+        raise ConfigError(
+            f"joint {j + 1} at {q[j]:g} {unit} is outside its limits [{low:g}, {high:g}] {unit}",
+            file=file,
+            key=key,
+        )
+
+
 def _generated(
     name: str, spec: GeneratedCycleSpec, robot: RobotDescription, file: Path
 ) -> Trajectory:
     from isodesign.duty.generation import generate_trajectory
     from isodesign.duty.waypoints import MotionLimits, Waypoint
 
+    for index, waypoint in enumerate(spec.waypoints, start=1):
+        _check_waypoint(
+            waypoint.q, robot, spec.units, file, f"duty_cycles.{name}.waypoints.{index}.q"
+        )
     waypoints = [
         Waypoint(_to_radians(w.q, robot, spec.units), w.dwell, w.payload) for w in spec.waypoints
     ]

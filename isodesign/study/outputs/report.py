@@ -88,6 +88,10 @@ def render_report(study: Study, result: StudyResult, summaries: Summaries) -> st
     lines += _what_was_run(study, result, summaries)
     lines += _headline(study, summaries)
     lines += _requirements(study, result)
+    if result.duty is not None:
+        from isodesign.study.duty_cycles.report_section import duty_section
+
+        lines += duty_section(result.duty)
     if result.sizing is not None:
         lines += _sizing(result, summaries)
     lines += plausibility_section(study, result)
@@ -173,6 +177,10 @@ def _requirements(study: Study, result: StudyResult) -> list[str]:
         lines.append(
             f"| {v.text} | {verdict} | {v.checked} | {v.violated} | {_number(v.extreme)} |"
         )
+    if result.requirements.duty:
+        from isodesign.study.duty_cycles.report_section import duty_requirement_rows
+
+        lines += duty_requirement_rows(result.requirements.duty)
     failures = format_violations(result.requirements, study_configuration_text(study))
     if failures:
         lines += ["", "```", *failures, "```"]
