@@ -271,6 +271,10 @@ def _resolve_paths(data: dict, base: Path) -> dict:
             sizing["catalogue"] = _absolute(catalogue, base)
         elif isinstance(catalogue, dict):
             sizing["catalogue"] = {k: _absolute(v, base) for k, v in catalogue.items()}
+    cycles = data.get("duty_cycles")
+    for cycle in cycles.values() if isinstance(cycles, dict) else ():
+        if isinstance(cycle, dict) and isinstance(cycle.get("file"), str):
+            cycle["file"] = _absolute(cycle["file"], base)
     return data
 
 
