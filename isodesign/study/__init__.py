@@ -12,6 +12,7 @@ Package map:
 - ``requirements_gate``: check a study's stated bounds at every configuration.
 - ``study_result``: the outcome of a run.
 - ``outputs``: what a run writes: CSV tables, run.json, plot plans, report.md.
+- ``duty_cycles``: the study's duty cycles: read, evaluated per variant, gated, tabulated.
 
 Typical use::
 
