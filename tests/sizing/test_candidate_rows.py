@@ -112,7 +112,7 @@ def _compare(seed, count, dof, a, b, e, capped, shared, budget_form):
     )
     # a different direction first: its envelope need not cover the one checked, so the
     # violated rows must be added back
-    sizing.min_cost(RequirementLevels(b + 1.0, 0.0, 0.0))
+    sizing.lp_min_cost(RequirementLevels(b + 1.0, 0.0, 0.0))
     common = {"gears": gears, "cost": cost, "caps": caps, "lower": lower, "groups": groups}
     if budget_form:
         budget = float(np.sum(need)) * rng.uniform(0.0, 1.0)
@@ -120,9 +120,15 @@ def _compare(seed, count, dof, a, b, e, capped, shared, budget_form):
         status, value, _ = full_lp(c, levels, budget=budget, baseline=baseline, **common)
         found = mine.objective
     else:
+        lp = sizing.lp_min_cost(levels)
         mine = sizing.min_cost(levels)
         status, value, _ = full_lp(c, levels, **common)
         found = mine.objective
+        if mine.found:
+            assert lp.status == "optimal" and "fallback" not in lp.details, lp.message
+            assert lp.objective == pytest.approx(value, rel=AGREEMENT, abs=1e-9)
+        else:
+            assert lp.status == mine.status
     if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
         assert mine.status == "infeasible", mine.message
         return

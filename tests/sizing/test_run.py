@@ -48,10 +48,13 @@ def test_min_cost_result_table_and_reanalysis(puma, puma_q, tmp_path):
     assert np.all(result.binding_config_count[:3] >= 1) and result.binding_config_count[driver] >= 1
     for key in ("objective", "solver", "status", "iterations", "solve_time_s", "objective_value"):
         assert key in result.manifest
-    assert result.manifest["solver"].startswith("CLARABEL")
+    assert result.manifest["solver"].startswith("closed form")
     assert [row["status"] for row in result.manifest["pareto"]] == ["optimal"] * 3
     written = write_sizing_tables(result, tmp_path)
     assert [p.name for p in written.values()] == ["sizing.csv", "sizing_pareto.csv"]
+    # written without pandas, in the bytes pandas writes
+    pandas_text = result.table.to_csv(index=False, float_format="%.10g", lineterminator="\n")
+    assert (tmp_path / "sizing.csv").read_text() == pandas_text
     read = pd.read_csv(tmp_path / "sizing.csv")
     np.testing.assert_allclose(read["torque_bound [N*m]"], result.torque_bound, rtol=1e-9)
     assert not list(tmp_path.glob(".*.tmp"))

@@ -20,6 +20,7 @@ from study_support import GRID_STUDY, LIST_STUDY, write_study
 from isodesign.analysis.columns import isotropy_columns
 from isodesign.analysis.isotropy import isotropy
 from isodesign.dynamics.compiled import evaluate_operational
+from isodesign.sizing.outcome.sizing_table import SizingTable
 from isodesign.study.outputs.manifest import PACKAGES
 from isodesign.study.outputs.tables import CHUNK_DIR
 from isodesign.study.requirements_gate import format_violations
@@ -231,11 +232,11 @@ def test_sizing_block_adds_the_sized_variant(
 
     def fake_size_design(spec, robot, q, study_dir, *, weights=None, config_ids=None):  # type: ignore[no-untyped-def]
         calls.update(q=q, study_dir=study_dir)
-        table = pd.DataFrame(
-            {"joint": [1, 2, 3, 4, 5, 6], "torque_bound [N*m]": robot.torque_upper * 2}
+        table = SizingTable(
+            {"joint": np.arange(1, 7), "torque_bound [N*m]": robot.torque_upper * 2}
         )
         return types.SimpleNamespace(
-            status="optimal", robot=robot.with_torque_scale(np.full(6, 2.0)), table=table,
+            status="optimal", robot=robot.with_torque_scale(np.full(6, 2.0)), sizing_table=table,
             manifest={"objective": "fake"}, tables={},
         )  # fmt: skip
 

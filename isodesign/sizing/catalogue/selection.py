@@ -222,4 +222,4 @@ def _selected(
     result.manifest.update(totals)
     # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
     # nothing for a choice among parts, so a selection writes none
-    return replace(result, table=None)
+    return replace(result, sizing_table=None)

@@ -14,11 +14,9 @@ Pareto sweep use only this contract. Only a per-joint sizing also has a closed f
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
-import cvxpy as cp
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.errors import ConfigError
@@ -26,6 +24,10 @@ from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLe
 from isodesign.sizing.convex.closed_form import JointLimits
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem, joint_values
+
+if TYPE_CHECKING:  # cvxpy is imported by the first LP built, pandas by a Pareto table
+    import cvxpy as cp
+    import pandas as pd
 
 Diagnosis = tuple[int | None, int | None, str]
 """The 1-based joint and the configuration responsible for infeasibility (None if unknown),
@@ -119,6 +121,8 @@ class LinearSizing(ABC):
 
     def pareto(self, levels: RequirementLevels, scales: list[float]) -> pd.DataFrame:
         """Requirement scale against cost: ``min_cost`` re-solved (DPP) at ``levels.scaled(s)``."""
+        import pandas as pd
+
         rows = []
         for s in scales:
             solution = self.min_cost(levels.scaled(float(s)))
@@ -195,5 +199,7 @@ class LinearSizing(ABC):
 
     def _cost_objective(self, x: cp.Variable, u: FloatArray) -> cp.Minimize:
         """The cost of ``tau = u x``, divided by the cost of ``u``."""
+        import cvxpy as cp
+
         weights = self.cost * u
         return cp.Minimize((weights / np.sum(weights)) @ x)

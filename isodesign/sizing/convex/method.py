@@ -7,19 +7,21 @@ Its objectives (registered in :mod:`isodesign.sizing.objectives`): :func:`min_co
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
 from isodesign.sizing.contracts import ConvexObjective
-from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.linear_sizing import LinearSizing
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 SOLVER = "CLARABEL (cvxpy)"
 
@@ -42,7 +44,11 @@ def size_convex(problem: SizingProblem) -> SizingResult:
     problem, keep = problem.excluding(op.jacobian_conditioning)
     op = op if np.all(keep) else op.take(np.flatnonzero(keep))
     coefficients = requirement_coefficients(op, problem.weights)
-    method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
+    method: type[LinearSizing] = ConvexSizing
+    if coefficients.coupling is not None:  # the faces couple joints: every row an LP row
+        from isodesign.sizing.convex.facets import FacetSizing
+
+        method = FacetSizing
     sizing = method.from_problem(problem, coefficients)
     form: ConvexObjective = objective_form("convex", problem.spec.objective)
     solution = form(sizing, problem)

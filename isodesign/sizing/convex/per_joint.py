@@ -9,21 +9,27 @@ requirement is linear in ``tau`` and in ``(a, b, e^2)``:
     \\tau_i \\ge \\pm g_{k,i} + a\\,|r_{v,k,i}| + b\\,|r_{w,k,i}| + e^2 \\lambda^\\pm_{k,i}
     \\quad \\text{for every configuration } k.
 
-``min_cost`` is an LP whose requirement levels are cvxpy parameters (DPP: built once, re-solved
-for a Pareto sweep). ``max_scale`` maximises ``t`` with ``(a, b, e^2) = t (a*, b*, e*^2)`` given a
-budget (a parameter) on added torque or cost above the robot's own bounds.
+``min_cost`` separates: every row involves one joint, the costs are positive and the only
+coupling (a shared motor) is an equality, so its optimum is the componentwise least feasible
+point, each joint's largest requirement raised to its lower bound and motor group
+(:mod:`isodesign.sizing.convex.closed_form`); it is computed without a solver, so a study
+sizing for least cost does not import cvxpy. :meth:`ConvexSizing.lp_min_cost` poses the same
+problem as an LP in cvxpy (the requirement levels are parameters, DPP) and solves it with
+Clarabel: the independent check of the closed form. ``max_scale`` couples the joints through
+the budget: it maximises ``t`` with ``(a, b, e^2) = t (a*, b*, e*^2)`` given a budget (a
+parameter) on added torque or cost above the robot's own bounds, an LP solved with Clarabel.
 
-The LP is solved on the candidate rows of :mod:`isodesign.sizing.candidate_rows`, divided by each joint's
-largest requirement, with violated rows added back until none is; ``infeasible`` needs a proof
-from :mod:`isodesign.sizing.convex.closed_form`, which also answers when Clarabel fails (the solver's
-statuses go to ``details``); docs/method.md, *Candidate rows, and what proves infeasibility*.
+The LPs are solved on the candidate rows of :mod:`isodesign.sizing.candidate_rows`, divided by
+each joint's largest requirement, with violated rows added back until none is; ``infeasible``
+needs a proof from :mod:`isodesign.sizing.convex.closed_form`, which also answers when Clarabel
+fails (the solver's statuses go to ``details``); docs/method.md, *Candidate rows, and what
+proves infeasibility*. cvxpy is imported by the first LP built, not with this module.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import cvxpy as cp
 import numpy as np
 
 from isodesign.arrays import FloatArray
@@ -36,17 +42,21 @@ from isodesign.sizing.candidate_rows import (
     violated_rows,
 )
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.convex import clarabel
 from isodesign.sizing.convex.closed_form import FEASIBILITY_TOLERANCE, largest_scale
 from isodesign.sizing.convex.linear_sizing import Diagnosis, LinearSizing
 from isodesign.sizing.outcome.solution import SizingSolution
+
+if TYPE_CHECKING:
+    import cvxpy as cp
 
 ROW_TOLERANCE = 1e-8
 """A row whose requirement exceeds the LP's bound by more than this (relative) is added back."""
 MAX_ROUNDS = 20
 """Most LP solves of one call (each adds the violated rows)."""
 CLOSED_FORM_AGREEMENT = 1e-6
-"""Relative cost difference above which a ``min_cost`` LP optimum is not trusted."""
+"""Relative cost difference above which an ``lp_min_cost`` optimum is not trusted."""
+CLOSED_FORM = "closed form (each joint's largest requirement; no solver)"
+"""The ``solver`` run.json names for a ``min_cost`` answered by the closed form."""
 
 
 class ConvexSizing(LinearSizing):
@@ -125,6 +135,8 @@ class ConvexSizing(LinearSizing):
     def _build_min_cost(
         self, levels: RequirementLevels
     ) -> tuple[cp.Problem, cp.Expression, tuple[cp.Parameter, ...]]:
+        import cvxpy as cp
+
         terms = row_terms(self.regular, self.rows)
         u = row_units(terms, levels, self._floors())
         x = cp.Variable(self.n, name="torque_bound_over_unit")
@@ -147,6 +159,8 @@ class ConvexSizing(LinearSizing):
         return problem, tau, (a, b, e2)
 
     def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
+        import cvxpy as cp
+
         assert self.baseline is not None
         terms = row_terms(self.regular, self.rows)
         u = row_units(terms, levels, self._floors())
@@ -176,6 +190,8 @@ class ConvexSizing(LinearSizing):
         set (``scale`` a variable, or None for 1). Returns ``(problem, bound, scale, wall)`` or
         None, and the attempts made (rows, Clarabel's status, iterations).
         """
+        from isodesign.sizing.convex import clarabel
+
         self._add_envelope(levels)
         attempts: list[dict[str, Any]] = []
         for _ in range(MAX_ROUNDS):
@@ -209,19 +225,46 @@ class ConvexSizing(LinearSizing):
         }
 
     # ----- min cost --------------------------------------------------------------------------
-    def min_cost(self, levels: RequirementLevels) -> SizingSolution:
-        """The cheapest bounds meeting ``levels`` at every configuration."""
+    def _min_cost_verdict(
+        self, levels: RequirementLevels
+    ) -> tuple[FloatArray, SizingSolution | None]:
+        """The closed form at ``levels`` and, when there is no design, the proven answer."""
         singular = self._singular_problem(levels)
         if singular is not None:
-            return singular
+            return np.full(self.n, np.nan), singular
         least = self.closed_form(levels)
         if not self.limits.fits(least):
-            return self._proven_infeasible(
+            return least, self._proven_infeasible(
                 levels,
                 self.diagnose(levels),
                 proof="closed form: the least bound of the joint is above its cap",
                 least_bounds=least.tolist(),
             )
+        return least, None
+
+    def min_cost(self, levels: RequirementLevels) -> SizingSolution:
+        """The cheapest bounds meeting ``levels`` at every configuration: the closed form (the
+        module docstring), which :meth:`lp_min_cost` reaches through cvxpy and Clarabel."""
+        least, verdict = self._min_cost_verdict(levels)
+        if verdict is not None:
+            return verdict
+        return SizingSolution(
+            status="optimal",
+            torque_bound=least,
+            levels=levels,
+            objective=float(self.cost @ least),
+            message="minimum cost bounds found (closed form)",
+            details={"solver": CLOSED_FORM, "lp_rows": 0, "full_rows": self.full_rows},
+        )
+
+    def lp_min_cost(self, levels: RequirementLevels) -> SizingSolution:
+        """:meth:`min_cost` as an LP on the candidate rows, built in cvxpy (DPP: re-solved at
+        new levels without rebuilding) and solved with Clarabel; its optimum is kept if it
+        agrees with the closed form to :data:`CLOSED_FORM_AGREEMENT`, the closed form otherwise
+        (with the reason in ``details``)."""
+        least, verdict = self._min_cost_verdict(levels)
+        if verdict is not None:
+            return verdict
 
         def prepare():
             key = ("min_cost", self.rows.key())
@@ -235,6 +278,8 @@ class ConvexSizing(LinearSizing):
         solved, attempts = self._solve_on_rows(prepare, levels)
         exact = float(self.cost @ least)
         if solved is not None:
+            from isodesign.sizing.convex import clarabel
+
             problem, bound, _, wall = solved
             cost = float(self.cost @ bound)
             gap = abs(cost - exact) / max(abs(exact), 1e-300)
@@ -300,6 +345,8 @@ class ConvexSizing(LinearSizing):
 
         solved, attempts = self._solve_on_rows(prepare, levels)
         if solved is not None:
+            from isodesign.sizing.convex import clarabel
+
             problem, bound, scale, wall = solved
             return clarabel.solved_solution(
                 problem,

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
@@ -12,6 +13,9 @@ from isodesign.sizing.coefficients import (
     requirement_coefficients,
     sizing_faces,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def achievable_scale(
@@ -52,6 +56,8 @@ def compare_designs(
     """One row per design: worst-case and median a, b, e_max over ``q``, the limiting joints at
     the worst configuration, condition numbers, the achievable requirement scale and the torque
     added over ``reference`` (the first design by default), with changes in percent."""
+    import pandas as pd
+
     from isodesign.analysis.isotropy import isotropy
 
     names = list(designs)

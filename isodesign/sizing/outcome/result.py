@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
@@ -18,10 +18,13 @@ from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positi
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.outcome.singular import singular_joint
-from isodesign.sizing.outcome.sizing_table import design_table
+from isodesign.sizing.outcome.sizing_table import SizingTable, design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
 from isodesign.sizing.outcome.verify import Verification, verify_design
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:  # pandas is imported for an extra table or when a table is read as a frame
+    import pandas as pd
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -77,8 +80,8 @@ class SizingResult:
             within ``binding_tolerance`` of the bound there).
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
-        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design and for
-            a catalogue selection (its table is ``bom.csv``).
+        sizing_table: ``sizing.csv`` (one row per joint); None without a design and for a
+            catalogue selection (its table is ``bom.csv``). :attr:`table` is it as a DataFrame.
         manifest: Plain data for run.json (objective, solver, status, iterations, times, ...).
         message: Human-readable outcome.
         limiting_joint: 1-based joint responsible for infeasibility, if known.
@@ -98,7 +101,7 @@ class SizingResult:
     binding_config_count: np.ndarray
     objective: float
     scale: float | None
-    table: pd.DataFrame | None
+    sizing_table: SizingTable | None
     manifest: dict[str, object]
     message: str = ""
     limiting_joint: int | None = None
@@ -111,6 +114,11 @@ class SizingResult:
     @property
     def found(self) -> bool:
         return self.status in FOUND
+
+    @cached_property
+    def table(self) -> pd.DataFrame | None:
+        """``sizing.csv`` as a DataFrame (imports pandas); None without one."""
+        return None if self.sizing_table is None else self.sizing_table.frame
 
     @classmethod
     def from_solution(
@@ -160,7 +168,7 @@ class SizingResult:
                 status=solution.status,
                 robot=None,
                 binding_config_count=np.zeros(n, int),
-                table=None,
+                sizing_table=None,
                 manifest=manifest,
                 message=solution.message,
                 limiting_joint=solution.limiting_joint,
@@ -184,7 +192,7 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=_design_table(problem, solution, train, binding, verification, drivers),
+            sizing_table=_design_table(problem, solution, train, binding, verification, drivers),
             manifest=manifest,
             message=message,
             verification=verification,
@@ -304,7 +312,7 @@ def _design_table(
     binding: np.ndarray,
     verification: Verification,
     drivers: Drivers,
-) -> pd.DataFrame:
+) -> SizingTable:
     """``sizing.csv`` of a verified design."""
     gear, rotors, masses, limited = drive_train
     return design_table(

@@ -9,19 +9,28 @@ configuration with its largest requirement, which drives the bound (``driving_co
 writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
 and on the terminal. Nor does a catalogue selection (its result has no ``table``): its
 per-joint table is ``bom.csv``. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
+
+A design's table is kept as plain columns (:class:`SizingTable`) and written without pandas,
+in the bytes pandas' ``to_csv`` gives: a sizing does not pay for importing pandas.
 """
 
 from __future__ import annotations
 
+import csv
+import io
+from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
-from isodesign.atomic import atomic_write_csv
+from isodesign.atomic import CSV_FLOAT_FORMAT, atomic_write_csv, atomic_write_text
 from isodesign.sizing.outcome.drivers import Drivers
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 SIZING_COLUMNS = (
     "joint",
@@ -66,7 +75,7 @@ def design_table(
     above_nominal: bool,
     tolerance: float,
     drivers: Drivers,
-) -> pd.DataFrame:
+) -> SizingTable:
     """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
     whose bounds never go below the robot's own)."""
     n = bound.size
@@ -97,7 +106,38 @@ def design_table(
         "driving_over_median [-]": drivers.over_median,
     }
     assert tuple(columns) == SIZING_COLUMNS
-    return pd.DataFrame(columns)
+    return SizingTable({name: np.asarray(values) for name, values in columns.items()})
+
+
+def _cells(values: np.ndarray, float_format: str) -> list[str]:
+    """One column's cells as pandas writes them: floats in ``float_format`` (NaN empty),
+    integers in full, booleans ``True`` / ``False``."""
+    if values.dtype.kind == "f":
+        return ["" if np.isnan(v) else float_format % v for v in values.tolist()]
+    return [str(v) for v in values.tolist()]
+
+
+@dataclass(frozen=True, eq=False)
+class SizingTable:
+    """A small table by columns (name: (n,) values), in order."""
+
+    columns: dict[str, np.ndarray]
+
+    @cached_property
+    def frame(self) -> pd.DataFrame:
+        """The table as a DataFrame (imports pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns)
+
+    def csv_text(self, float_format: str = CSV_FLOAT_FORMAT) -> str:
+        """The CSV text (no index, ``\\n`` line ends), as ``frame.to_csv`` writes it."""
+        cells = [_cells(values, float_format) for values in self.columns.values()]
+        text = io.StringIO()
+        writer = csv.writer(text, lineterminator="\n")
+        writer.writerow(self.columns)
+        writer.writerows(zip(*cells, strict=True))
+        return text.getvalue()
 
 
 OWN_FILES = ("bom",)
@@ -110,8 +150,10 @@ def write_sizing_tables(result: Any, out_dir: str | Path) -> dict[str, Path]:
     ``sizing_pareto`` ...)."""
     directory = Path(out_dir)
     written: dict[str, Path] = {}
-    if getattr(result, "robot", None) is not None and result.table is not None:
-        written["sizing"] = atomic_write_csv(directory / SIZING_FILE, result.table)
+    table = getattr(result, "sizing_table", None)
+    if getattr(result, "robot", None) is not None and table is not None:
+        atomic_write_text(directory / SIZING_FILE, table.csv_text())
+        written["sizing"] = directory / SIZING_FILE
     else:
         (directory / SIZING_FILE).unlink(missing_ok=True)
     for name, frame in sorted(getattr(result, "tables", {}).items()):

@@ -38,14 +38,20 @@ def sizing(puma, coefficients):
 
 
 def test_min_cost_equals_closed_form(sizing, coefficients):
-    solution = sizing.min_cost(LEVELS)
-    assert solution.status == "optimal"
+    """The closed form ``min_cost`` returns is the optimum of the LP cvxpy and Clarabel solve."""
     expected = np.max(coefficients.required_symmetric(LEVELS), axis=0)
+    np.testing.assert_allclose(sizing.closed_form(LEVELS), expected, rtol=1e-15)
+    closed = sizing.min_cost(LEVELS)
+    assert closed.status == "optimal" and closed.details["lp_rows"] == 0
+    np.testing.assert_array_equal(closed.torque_bound, sizing.closed_form(LEVELS))
+    solution = sizing.lp_min_cost(LEVELS)
+    assert solution.status == "optimal" and "fallback" not in solution.details
+    assert solution.iterations > 0
     np.testing.assert_allclose(
         solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE, atol=ZERO_TORQUE
     )
-    np.testing.assert_allclose(sizing.closed_form(LEVELS), expected, rtol=1e-15)
     assert solution.objective == pytest.approx(expected.sum(), rel=CLOSED_FORM_TOLERANCE)
+    assert closed.objective == pytest.approx(solution.objective, rel=CLOSED_FORM_TOLERANCE)
 
 
 @pytest.mark.parametrize(
@@ -188,13 +194,16 @@ def test_budget_by_cost(puma, coefficients):
 
 def test_pareto_sweep_is_dpp_and_monotone(sizing, coefficients):
     table = sizing.pareto(LEVELS, [0.25, 0.5, 1.0, 2.0, 4.0])
-    problem, _, _ = sizing._min_cost
-    assert problem.is_dpp()
     assert list(table["status"]) == ["optimal"] * 5
     assert np.all(np.diff(table["cost"].to_numpy()) > 0)
     for _, row in table.iterrows():
+        lp = sizing.lp_min_cost(LEVELS.scaled(row["scale [-]"]))
+        assert "fallback" not in lp.details
+        assert row["cost"] == pytest.approx(lp.objective, rel=CLOSED_FORM_TOLERANCE)
         expected = np.max(coefficients.required_symmetric(LEVELS.scaled(row["scale [-]"])), axis=0)
-        assert row["cost"] == pytest.approx(expected.sum(), rel=CLOSED_FORM_TOLERANCE)
+        assert row["cost"] == pytest.approx(expected.sum(), rel=1e-12)
+    problem, _, _ = sizing._min_cost
+    assert problem.is_dpp()
 
 
 @settings(max_examples=12, derandomize=True, deadline=None)
@@ -205,13 +214,17 @@ def test_pareto_sweep_is_dpp_and_monotone(sizing, coefficients):
     cost=st.lists(st.floats(0.1, 10.0), min_size=6, max_size=6),
 )
 def test_min_cost_is_the_closed_form_for_any_levels_and_costs(puma, coefficients, a, b, e, cost):
-    """Without coupling, every positive cost gives the per-joint maximum requirement."""
+    """Without coupling, every positive cost gives the per-joint maximum requirement: the LP
+    (cvxpy + Clarabel) reaches the closed form ``min_cost`` returns."""
     levels = RequirementLevels(a=a, b=b, e=e)
     sizing = ConvexSizing(
         coefficients, gear_ratios=puma.gear_ratios, cost=np.array(cost), baseline=puma.torque_upper
     )
-    solution = sizing.min_cost(levels)
-    assert solution.status == "optimal"
+    solution = sizing.lp_min_cost(levels)
+    assert solution.status == "optimal" and "fallback" not in solution.details
+    assert sizing.min_cost(levels).objective == pytest.approx(
+        solution.objective, rel=CLOSED_FORM_TOLERANCE, abs=ZERO_TORQUE
+    )
     expected = np.max(coefficients.required_symmetric(levels), axis=0)
     np.testing.assert_allclose(
         solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE, atol=ZERO_TORQUE

@@ -138,11 +138,11 @@ def test_rows_over_ten_decades_solve_never_infeasible(seed):
     levels = RequirementLevels(1.0, 3.0, 0.7)
     gears = np.array([100.0, 80.0, 60.0, 40.0, 40.0, 30.0])
     sizing = ConvexSizing(coefficients, gear_ratios=gears, baseline=np.full(6, 1e-2))
-    solution = sizing.min_cost(levels)
-    assert solution.status in ("optimal", "solver_error")
-    assert solution.status == "optimal"
+    solution = sizing.lp_min_cost(levels)
+    assert solution.status == "optimal" and "fallback" not in solution.details
     closed = coefficients.required_symmetric(levels).max(axis=0)
     np.testing.assert_allclose(solution.torque_bound, closed, rtol=1e-6)
+    np.testing.assert_allclose(sizing.min_cost(levels).torque_bound, closed, rtol=1e-15)
     budget = 3.0 * float(np.sum(closed))
     scaled = sizing.max_scale(levels, budget)
     assert scaled.status in ("optimal", "optimal_inaccurate", "solver_error")
@@ -171,10 +171,11 @@ def test_a_failing_solver_falls_back_to_the_exact_answer(puma, puma_q, monkeypat
     coefficients = requirement_coefficients(evaluate_operational(puma, puma_q))
     levels = RequirementLevels(5.0, 20.0, 0.5)
     fine = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
-    reference_cost, reference_scale = fine.min_cost(levels), fine.max_scale(levels, 40.0)
+    reference_cost, reference_scale = fine.lp_min_cost(levels), fine.max_scale(levels, 40.0)
+    assert "fallback" not in reference_cost.details
     monkeypatch.setattr(clarabel, "timed_solve", lambda problem: (0.0, "Clarabel failed: forced"))
     broken = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
-    cost = broken.min_cost(levels)
+    cost = broken.lp_min_cost(levels)
     assert cost.status == "optimal" and cost.details["fallback"] == "closed_form"
     assert "Clarabel failed: forced" in cost.message
     np.testing.assert_allclose(cost.torque_bound, reference_cost.torque_bound, rtol=1e-6)
@@ -192,8 +193,8 @@ def test_a_solver_verdict_of_infeasible_is_not_believed(puma, puma_q, monkeypatc
     sizing = ConvexSizing(
         coefficients, gear_ratios=puma.gear_ratios, shared_motors=((3, 4, 5),), caps=[1e4] * 6
     )
-    solution = sizing.min_cost(levels)
-    assert solution.status == "optimal"
+    solution = sizing.lp_min_cost(levels)
+    assert solution.status == "optimal" and solution.details["fallback"] == "closed_form"
     np.testing.assert_allclose(solution.torque_bound, sizing.closed_form(levels), rtol=1e-12)
 
 
