@@ -63,6 +63,26 @@ def kappa_of(conditioning: FloatArray) -> FloatArray:
         return np.where(conditioning > 0, 1.0 / np.asarray(conditioning, dtype=float), np.inf)
 
 
+def nan_median(values: FloatArray) -> FloatArray:
+    """(n,) median of each column of (N, n) ``values`` over its non-NaN entries (NaN if none):
+    ``np.nanmedian(values, axis=0)``, the same numbers without its cost (it imports
+    ``numpy.ma``): the middle entry, or the mean of the two middle ones."""
+    columns = (column[~np.isnan(column)] for column in np.asarray(values, dtype=float).T)
+    return np.array([_middle(c) for c in columns])
+
+
+def _middle(values: FloatArray) -> float:
+    """The median of NaN-free (m,) ``values`` (NaN if empty)."""
+    m = values.size
+    if m == 0:
+        return float("nan")
+    half = m // 2
+    if m % 2:
+        return float(np.partition(values, half)[half])
+    low, high = np.partition(values, (half - 1, half))[half - 1 : half + 1]
+    return float((low + high) / 2.0)
+
+
 def driving_configurations(
     required: FloatArray, conditioning: FloatArray, config_ids: np.ndarray
 ) -> Drivers:
@@ -70,7 +90,7 @@ def driving_configurations(
     kappa = kappa_of(conditioning)
     binding = np.nanargmax(required, axis=0)
     joints = np.arange(required.shape[1])
-    median = np.nanmedian(np.abs(required), axis=0)
+    median = nan_median(np.abs(required))
     with np.errstate(divide="ignore", invalid="ignore"):
         over = np.where(median > 0, required[binding, joints] / median, np.nan)
     return Drivers(
