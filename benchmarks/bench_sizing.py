@@ -2,6 +2,10 @@
 
 Targets (2 cores): convex < 10 s, NLP < 2 min. Run ``python benchmarks/bench_sizing.py``
 (``--convex N`` and ``--nlp N`` change the counts). Prints the times of each stage.
+
+The ``min_cost`` LP is timed as ``lp_min_cost`` (cvxpy + Clarabel on the candidate rows); a
+study's ``min_cost`` returns the same optimum from its closed form without a solver
+(``bench_sizing_stage.py`` times that stage).
 """
 
 from __future__ import annotations
@@ -60,7 +64,7 @@ def compare_with_full_lp(robot, q: np.ndarray, label: str) -> None:
     levels = RequirementLevels(REQUIREMENTS["a_iso"], REQUIREMENTS["b_iso"], REQUIREMENTS["e_max"])
     coefficients = requirement_coefficients(evaluate_operational(robot, q))
     start = time.perf_counter()
-    mine = ConvexSizing(coefficients, gear_ratios=robot.gear_ratios).min_cost(levels)
+    mine = ConvexSizing(coefficients, gear_ratios=robot.gear_ratios).lp_min_cost(levels)
     candidate = time.perf_counter() - start
     full, status, bound = full_lp(coefficients, levels)
     gap = "n/a" if bound is None else f"{np.max(np.abs(bound / mine.torque_bound - 1)):.1e}"
@@ -83,10 +87,10 @@ def bench_convex(robot, q: np.ndarray) -> None:
     coefficient_time = time.perf_counter() - start
     sizing = ConvexSizing(coefficients, gear_ratios=robot.gear_ratios, baseline=robot.torque_upper)
     start = time.perf_counter()
-    first = sizing.min_cost(levels)
+    first = sizing.lp_min_cost(levels)
     build_solve = time.perf_counter() - start
     start = time.perf_counter()
-    again = sizing.min_cost(levels.scaled(1.2))
+    again = sizing.lp_min_cost(levels.scaled(1.2))
     resolve = time.perf_counter() - start
     closed = np.max(np.abs(first.torque_bound / sizing.closed_form(levels) - 1))
     start = time.perf_counter()
