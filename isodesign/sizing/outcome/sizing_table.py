@@ -41,6 +41,8 @@ SIZING_COLUMNS = (
     "binding_config_count",
     "cost",
     "motor_mass [kg]",
+    "link_mass [kg]",
+    "carried_mass [kg]",
     "cap [N*m]",
     "lower_bound [N*m]",
     "at_cap",
@@ -53,6 +55,7 @@ SIZING_COLUMNS = (
     "driving_config",
     "kappa_J_at_driving [-]",
     "driving_over_median [-]",
+    "sized_for",
 )
 """The columns of ``sizing.csv``, in order."""
 SIZING_FILE = "sizing.csv"
@@ -68,6 +71,8 @@ def design_table(
     caps: FloatArray,
     lower_bounds: FloatArray,
     masses: FloatArray,
+    link_masses: FloatArray,
+    carried: FloatArray,
     nominal: FloatArray,
     groups: tuple[tuple[int, ...], ...],
     margin: FloatArray,
@@ -75,9 +80,12 @@ def design_table(
     above_nominal: bool,
     tolerance: float,
     drivers: Drivers,
+    sized_for: str = "study",
 ) -> SizingTable:
     """``sizing.csv`` of a design (joint-side bounds [N*m]; ``above_nominal``: the budget form,
-    whose bounds never go below the robot's own)."""
+    whose bounds never go below the robot's own; ``link_masses``: the sized links' masses [kg],
+    ``carried`` the mass [kg] each carries beyond its recorded one; ``sized_for``: the variants
+    it serves, joined by ``;``, or ``study``: the study's own tool and payload)."""
     n = bound.size
     group = np.zeros(n, dtype=int)
     for index, joints in enumerate(groups, 1):
@@ -91,6 +99,8 @@ def design_table(
         "binding_config_count": binding,
         "cost": cost,
         "motor_mass [kg]": masses,
+        "link_mass [kg]": link_masses,
+        "carried_mass [kg]": carried,
         "cap [N*m]": np.where(np.isfinite(caps), caps, np.nan),
         "lower_bound [N*m]": np.where(lower_bounds > 0, lower_bounds, np.nan),
         "at_cap": np.isfinite(caps) & (bound >= caps * (1 - tolerance)),
@@ -104,6 +114,7 @@ def design_table(
         "driving_config": drivers.config,
         "kappa_J_at_driving [-]": drivers.kappa,
         "driving_over_median [-]": drivers.over_median,
+        "sized_for": [sized_for] * n,
     }
     assert tuple(columns) == SIZING_COLUMNS
     return SizingTable({name: np.asarray(values) for name, values in columns.items()})
