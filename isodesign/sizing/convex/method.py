@@ -7,9 +7,9 @@ Its objectives (registered in :mod:`isodesign.sizing.objectives`): :func:`min_co
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from isodesign.sizing.coefficients import (
     requirement_coefficients,
@@ -17,13 +17,15 @@ from isodesign.sizing.coefficients import (
     stacked_coefficients,
 )
 from isodesign.sizing.contracts import ConvexObjective
-from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.linear_sizing import LinearSizing
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 SOLVER = "CLARABEL (cvxpy)"
 KEPT_INERTIAS = "the robot's own link masses (the convex method keeps every inertia)"
@@ -49,7 +51,11 @@ def size_convex(problem: SizingProblem) -> SizingResult:
     ops = ops if np.all(keep) else [op.take(np.flatnonzero(keep)) for op in ops]
     parts = [requirement_coefficients(op, problem.weights) for op in ops]
     coefficients = stacked_coefficients(parts)
-    method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
+    method: type[LinearSizing] = ConvexSizing
+    if coefficients.coupling is not None:  # the faces couple joints: every row an LP row
+        from isodesign.sizing.convex.facets import FacetSizing
+
+        method = FacetSizing
     sizing = method.from_problem(problem.rows_of_every_robot(), coefficients)
     form: ConvexObjective = objective_form("convex", problem.spec.objective)
     solution = form(sizing, problem)
