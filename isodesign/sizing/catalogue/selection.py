@@ -188,8 +188,9 @@ def _size_per_joint(
     if outcome.choice is None:
         if outcome.status == "infeasible":
             joint, config, message = infeasible_message(
-                outcome, rows, speeds, allowed, parts, carries, ids
-            )
+                outcome, rows, speeds, allowed, parts, carries, ids,
+                affine.fastest_rows(problem.weights),
+            )  # fmt: skip
             solution = SizingSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
             )
@@ -250,4 +251,4 @@ def selected_result(
     result.manifest.update(totals)
     # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
     # nothing for a choice among parts, so a selection writes none
-    return replace(result, table=None)
+    return replace(result, sizing_table=None)
