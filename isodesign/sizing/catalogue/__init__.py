@@ -13,6 +13,14 @@ Package map:
   function of its drive and the drives beyond it.
 - :mod:`~isodesign.sizing.catalogue.feasibility`: exact feasibility of a joint's parts.
 - :mod:`~isodesign.sizing.catalogue.search`: the exact branch and bound, tip to base.
+- :mod:`~isodesign.sizing.catalogue.coupled_selection`: the method when faces couple joints
+  (a redundant arm, a reduced task).
+- :mod:`~isodesign.sizing.catalogue.coupled_rows`: the faces as functions of the drives, exact
+  checks of combinations and proven refutations of boxes of drives.
+- :mod:`~isodesign.sizing.catalogue.coupled_search`: the exact branch and bound over boxes of
+  drives, base to tip.
+- :mod:`~isodesign.sizing.catalogue.selected`: a selection's result: run.json entries, the
+  selected robot re-analysed, the bill of materials.
 - :mod:`~isodesign.sizing.catalogue.bom`: the bill of materials and the diagnosis of an
   infeasible catalogue.
 """

@@ -24,6 +24,7 @@ from isodesign.sizing.catalogue.coupled_search import (
     select_coupled,
 )
 from isodesign.sizing.catalogue.parts import Catalogue
+from isodesign.sizing.catalogue.selected import catalogue_manifest, selected_result
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
@@ -67,8 +68,6 @@ def size_coupled(
     started: float,
 ) -> SizingResult:
     """Select the drives of ``problem`` (faces coupling joints; see the module docstring)."""
-    from isodesign.sizing.catalogue.selection import catalogue_manifest, selected_result
-
     robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
     carries = not spec.motors_in_links
     basis = joint_space_basis(robot, problem.q)

@@ -12,7 +12,6 @@ origin on the link before it — re-analysed at every configuration; the bill of
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -25,10 +24,11 @@ from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
-from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
+from isodesign.sizing.catalogue.search import JointCandidates, select
+from isodesign.sizing.catalogue.selected import catalogue_manifest, selected_result
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
-from isodesign.sizing.outcome.result import MotorChoice, SizingResult
+from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.sizing_block import SizingSpec
@@ -99,28 +99,6 @@ def candidates(
         keep, check = keep[possible], check.subset(possible)
         result[j] = JointCandidates(keep, objective[keep], mass[keep], check)
     return tuple(result)  # type: ignore[arg-type]
-
-
-def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
-    """(n,) mass on each link [kg]: link i carries drive i+1 (the last link nothing)."""
-    n = len(parts)
-    if not carries_masses:
-        return np.zeros(n)
-    return np.array([p.mass for p in parts[1:]] + [0.0])
-
-
-def catalogue_manifest(
-    problem: SizingProblem, catalogue: Catalogue, allowed: list[np.ndarray], solver: str
-) -> dict[str, object]:
-    """The selection's entries of run.json (after ``sizing.exclude``)."""
-    manifest = problem.manifest("catalogue", solver)
-    manifest.update(
-        catalogue=list(catalogue.files),
-        parts=len(catalogue.parts),
-        motors_in_links=problem.spec.motors_in_links,
-        combinations=float(np.prod([float(a.size) for a in allowed])),
-    )
-    return manifest
 
 
 def size_catalogue(problem: SizingProblem) -> SizingResult:
@@ -205,50 +183,3 @@ def _size_per_joint(
     return selected_result(
         problem, chosen, outcome, speeds, manifest, started=started, search_time=search_time
     )
-
-
-def selected_result(
-    problem: SizingProblem,
-    chosen: list[Part],
-    outcome: SearchOutcome,
-    speeds: FloatArray,
-    manifest: dict[str, object],
-    *,
-    started: float,
-    search_time: float,
-) -> SizingResult:
-    """The result of the selection ``chosen`` found in ``search_time`` [s]: the selected robot
-    re-analysed, with its bill of materials as the table of record."""
-    from isodesign.sizing.catalogue.bom import bill_of_materials
-
-    levels, carries = problem.levels, not problem.spec.motors_in_links
-    solution = SizingSolution(
-        status="optimal",
-        torque_bound=np.array([p.torque_bound for p in chosen]),
-        levels=levels,
-        objective=outcome.objective,
-        iterations=outcome.nodes,
-        solve_time=search_time,
-        wall_time=search_time,
-        message=f"exact selection over {manifest['combinations']:.3g} combinations "
-        f"({outcome.nodes} partial selections expanded)",
-    )
-    motors = MotorChoice(
-        gear_ratio=np.array([p.gear_ratio for p in chosen]),
-        rotor_inertia=np.array([p.rotor_inertia for p in chosen]),
-        carried_mass=carried_masses(chosen, carries),
-        motor_mass=np.array([p.mass for p in chosen]),
-    )
-    result = SizingResult.from_solution(
-        problem, solution, manifest=manifest, started=started, motors=motors
-    )
-    if result.robot is None:
-        return result
-    tables, totals = bill_of_materials(
-        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids
-    )
-    result.tables.update(tables)
-    result.manifest.update(totals)
-    # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
-    # nothing for a choice among parts, so a selection writes none
-    return replace(result, sizing_table=None)
