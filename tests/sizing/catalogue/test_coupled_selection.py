@@ -2,8 +2,8 @@
 exhaustive enumeration, and the selected design re-verified.
 
 The enumeration shares nothing with the search's joint-space basis or box bounds: every
-combination of parts becomes a sized robot, re-analysed face by face
-(:func:`~isodesign.sizing.outcome.verify.verify_design`, the model evaluated afresh), and the
+combination of parts is evaluated afresh from its design parameters and its sized robot
+re-verified face by face (:func:`~isodesign.sizing.outcome.verify.verify_design`), and the
 joint speeds that ``e`` needs come from pinocchio's mass matrix and Jacobian through the
 dynamically consistent inverse ``A^-1 J^T (J A^-1 J^T)^-1``.
 """
@@ -18,8 +18,12 @@ import pinocchio as pin
 import pytest
 from catalogue_support import options_of, write_catalogue
 
+from isodesign.analysis.faces import task_faces
 from isodesign.description import load_robot
+from isodesign.dynamics.compiled import compiled_model
+from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
+from isodesign.sizing.coefficients import requirement_coefficients
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.outcome.verify import verify_design
 from isodesign.sizing.problem import requirement_levels
@@ -95,20 +99,32 @@ def seeded(tmp_path, robot, q, levels, seed: int, per_joint: int):
 
 
 def enumerate_all(robot, q, levels, options, *, carries: bool, objective: str):
-    """(best objective, its part names, feasible combinations) over every combination."""
+    """(best objective, its part names, feasible combinations) over every combination.
+
+    Each combination's dynamics are evaluated afresh from its design parameters (gear ratios,
+    rotor inertias, carried masses), its faces and coefficients recomputed and the sized robot
+    re-verified on them; its joint speeds come from pinocchio on the sized robot."""
+    layout, model = DesignParameters(robot.dof), compiled_model(robot)
+    signs = np.sign(robot.gear_ratios)
     best, choice, feasible = np.inf, None, 0
     for combination in itertools.product(*options):
+        carried = np.array([p.mass for p in combination[1:]] + [0.0]) * carries
         design = sized_robot(
             robot,
             torque_bound=np.array([p.torque_bound for p in combination]),
             gear_ratio=np.array([p.gear_ratio for p in combination]),
             rotor_inertia=np.array([p.rotor_inertia for p in combination]),
-            carried_mass=np.array([p.mass for p in combination[1:]] + [0.0]) * carries,
+            carried_mass=carried,
         )
-        limits = np.array([p.speed_limit for p in combination])
-        if not verify_design(design, q, levels).met:
+        parameters = nominal_parameters(robot)
+        parameters[layout.gear_ratio] = signs * np.array([p.gear_ratio for p in combination])
+        parameters[layout.rotor_inertia] = [p.rotor_inertia for p in combination]
+        parameters[layout.carried_mass] = carried
+        faces = task_faces(model.evaluate(q, parameters), robot.task)
+        known = (faces, requirement_coefficients(faces))
+        if not verify_design(design, q, levels, known=known).met:
             continue
-        if np.any(pinocchio_speeds(design, q, levels.e) > limits):
+        if np.any(pinocchio_speeds(design, q, levels.e) > [p.speed_limit for p in combination]):
             continue
         feasible += 1
         value = sum(p.mass if objective == "min_mass" else p.cost for p in combination)
