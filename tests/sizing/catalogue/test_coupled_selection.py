@@ -20,6 +20,7 @@ from catalogue_support import options_of, write_catalogue
 
 from isodesign.analysis.faces import task_faces
 from isodesign.description import load_robot
+from isodesign.description.task import Task
 from isodesign.dynamics.compiled import compiled_model
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
@@ -44,13 +45,15 @@ def panda():
         return load_robot("panda")
 
 
-def spec_of(path, allowed, objective="min_mass", motors_in_links=False) -> SizingSpec:
+def spec_of(
+    path, allowed, objective="min_mass", motors_in_links=False, requirements=REQUIREMENTS
+) -> SizingSpec:
     return SizingSpec.model_validate(
         {
             "method": "catalogue",
             "catalogue": str(path),
             "objective": objective,
-            "requirements": REQUIREMENTS,
+            "requirements": requirements,
             "allowed": allowed,
             "motors_in_links": motors_in_links,
         }
@@ -64,13 +67,14 @@ def configurations(robot, count: int, seed: int) -> np.ndarray:
 
 
 def pinocchio_speeds(robot, q: np.ndarray, e: float) -> np.ndarray:
-    """(n,) ``e max_k |row i of A^-1 J^T (J A^-1 J^T)^-1|`` from pinocchio."""
+    """(n,) ``e max_k |row i of A^-1 J^T (J A^-1 J^T)^-1|`` from pinocchio (``J``: the rows
+    of the robot's task)."""
     reference = build_pinocchio_model(robot)
     worst = np.zeros(robot.dof)
     for config in q:
         mass = np.array(pin.crba(reference.model, reference.data, config))
         mass = np.triu(mass) + np.triu(mass, 1).T
-        jacobian = reference.tool_jacobian(config)
+        jacobian = reference.tool_jacobian(config)[list(robot.task.rows)]
         mobility = np.linalg.solve(mass, jacobian.T)
         inverse = mobility @ np.linalg.inv(jacobian @ mobility)
         worst = np.maximum(worst, np.linalg.norm(inverse, axis=1))
@@ -163,3 +167,25 @@ def test_panda_selection_equals_exhaustive_enumeration(
     bom = result.tables["bom"]
     np.testing.assert_allclose(bom["required_joint_speed [rad/s]"], speeds, rtol=1e-6)
     assert np.all(bom["margin [-]"] >= -1e-9)
+
+
+@pytest.mark.parametrize("seed", [5, 6, 7])
+def test_reduced_task_selection_equals_exhaustive_enumeration(panda, tmp_path, seed):
+    """Position only (the redundancy left free): every face couples joints as well."""
+    robot = panda.with_task(Task(("vx", "vy", "vz")))
+    q = configurations(robot, 4, seed)
+    position = {"a_iso": 1.0, "b_iso": 0.0, "e_max": 0.2}  # no angular rows: no b
+    levels = requirement_levels(spec_of("unused.csv", None, requirements=position))
+    path, allowed = seeded(tmp_path, robot, q, levels, seed, 2)
+    result = size_design(spec_of(path, allowed, requirements=position), robot, q)
+    best, choice, feasible = enumerate_all(
+        robot, q, levels, options_of(path, allowed, robot.dof), carries=True, objective="min_mass"
+    )
+    if choice is None:  # proven infeasible by both
+        assert result.status == "infeasible" and feasible == 0, result.message
+        return
+    assert 0 < feasible < 2**robot.dof, feasible
+    assert result.status == "optimal", result.message
+    assert tuple(result.tables["bom"]["part"]) == choice
+    assert result.objective == pytest.approx(best, rel=1e-12)
+    assert result.verification is not None and result.verification.met
