@@ -10,6 +10,8 @@ Package map:
 - :mod:`~isodesign.plots.map_figure`: a grid study's worst-case maps (``MapFigure``).
 - :mod:`~isodesign.plots.distribution_figure`: a random study's distributions
   (``DistributionFigure``).
+- :mod:`~isodesign.plots.duty_figure`: one duty cycle on its drives: torque over time, the
+  torque-speed plane with the drive's envelope, the winding temperature over repeated cycles.
 - :mod:`~isodesign.plots.worst_case`: a grid's worst case over the joints a map does not show.
 - :mod:`~isodesign.plots.plans`: what a study's figures need of it, as plain data
   (``PlotPlan``, ``CurvePlan``), built by :mod:`isodesign.study.outputs.plot_plans`.

@@ -231,7 +231,7 @@ def run_study(
         summaries, files, requirements, duty = _tables_and_verdicts(
             study, store, (designs, tasks, computed), plotter, out, sizing, timings
         )
-        plots = _finish_plots(plotter, timings)
+        plots = _finish_plots(plotter, timings) + _duty_plots(study, duty, out, timings)
         files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
@@ -287,6 +287,21 @@ def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list
     plots = plotter.finish() if plotter is not None else []
     timings["plots"] = time.perf_counter() - stage
     return plots
+
+
+def _duty_plots(
+    study: Study, duty: StudyDuty | None, out: Path, timings: dict[str, float]
+) -> list[Path]:
+    """The duty-cycle figures, if the study draws plots and has cycles (``timings`` gets
+    ``duty_cycles_plots``)."""
+    if duty is None or not duty.cycles or not study.spec.output.plots:
+        return []
+    stage = time.perf_counter()
+    from isodesign.study.duty_cycles.figures import write_duty_plots
+
+    drawn = write_duty_plots(study, duty, out / "plots")
+    timings["duty_cycles_plots"] = time.perf_counter() - stage
+    return drawn
 
 
 def _designs_with_sizing(study: Study, sizing: SizingResult | None) -> list[DesignTask]:

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
+from PIL import Image
 
 from isodesign.cli.app import main
 
@@ -67,6 +68,18 @@ def test_example_passes_and_writes_its_duty_files(example_run: tuple[int, Path])
     assert "## Duty cycles" in report
     assert "| duty cycle pick_place within the drive ratings | pass |" in report
     assert "| holding torque within the rated torque | pass |" in report
+
+
+def test_example_draws_each_cycle_on_each_variant(example_run: tuple[int, Path]) -> None:
+    _, out = example_run
+    manifest = json.loads((out / "run.json").read_text())
+    duty_plots = sorted(p for p in manifest["plots"] if p.startswith("plots/duty_"))
+    assert duty_plots == ["plots/duty_pick_place_base.png", "plots/duty_wave_base.png"]
+    for plot in duty_plots:
+        with Image.open(out / plot) as image:  # no thermal data: torque and torque-speed only
+            assert image.size == (920, 1480)
+        assert plot in (out / "report.md").read_text()
+    assert manifest["timings_s"]["duty_cycles_plots"] > 0
 
 
 @pytest.mark.parametrize("cycle", ["pick_place", "wave"])

@@ -9,6 +9,7 @@ Package map:
   holding torques over the study's configurations.
 - ``gate``: the duty verdicts of the requirements gate and their violation lines.
 - ``tables``: ``duty_cycle.csv`` and ``trajectories/<cycle>.csv``.
+- ``figures``: ``plots/duty_<cycle>_<variant>.png``.
 - ``report_section``: the duty-cycle section of ``report.md`` and the duty rows of its
   requirements table.
 """
