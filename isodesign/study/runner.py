@@ -231,7 +231,7 @@ def run_study(
         summaries, files, requirements, duty = _tables_and_verdicts(
             study, store, (designs, tasks, computed), plotter, out, sizing, timings
         )
-        plots = _finish_plots(plotter, timings) + _duty_plots(study, duty, out, timings)
+        plots = _finish_plots(plotter, timings, _duty_plots(study, duty, out, timings))
         files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
@@ -281,12 +281,15 @@ def _tables_and_verdicts(
     return summaries, files, _gate(study, summaries, sizing, duty), duty
 
 
-def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list[Path]:
-    """Wait for the plot worker; its wait is the plot stage the user sees."""
+def _finish_plots(
+    plotter: PlotWorker | None, timings: dict[str, float], drawn: list[Path]
+) -> list[Path]:
+    """Wait for the plot worker; its wait is the plot stage the user sees. ``drawn``: the
+    plots drawn meanwhile (the duty cycles', while the worker draws), listed after its own."""
     stage = time.perf_counter()
     plots = plotter.finish() if plotter is not None else []
     timings["plots"] = time.perf_counter() - stage
-    return plots
+    return plots + drawn
 
 
 def _duty_plots(

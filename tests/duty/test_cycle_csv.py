@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -75,10 +76,19 @@ def test_noisy_positions_give_a_warning(tmp_path: Path) -> None:
         read_logged_cycle(sine_positions(tmp_path / "n.csv", 2000, noise=1e-4), pendulum())
 
 
-def test_degrees_give_a_warning(tmp_path: Path) -> None:
+def test_degrees_within_the_joint_limits_give_a_warning(tmp_path: Path) -> None:
     path = write(tmp_path / "d.csv", ["t [s]", "q1 [rad]"], [[0, 0], [1, 45], [2, 90], [3, 0]])
+    robot = pendulum()
+    wide = replace(robot, joints=(replace(robot.joints[0], limits=(-100.0, 100.0)),))
     with pytest.warns(UnitWarning, match="look like degrees"):
+        read_logged_cycle(path, wide)
+
+
+def test_degrees_outside_the_joint_limits_are_refused_with_the_hint(tmp_path: Path) -> None:
+    path = write(tmp_path / "d.csv", ["t [s]", "q1 [rad]"], [[0, 0], [1, 45], [2, 90], [3, 0]])
+    with pytest.raises(ConfigError, match="line 3: 45 rad is outside joint 1's limits") as error:
         read_logged_cycle(path, pendulum())
+    assert "look like degrees" in str(error.value)
 
 
 @pytest.mark.parametrize(

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from duty_support import pendulum, sine_cycle
 from PIL import Image
 
 from isodesign.duty.electrical import DriveElectrical, drive_currents
@@ -22,7 +23,6 @@ from isodesign.plots.duty_figure import (
     warm_up_band,
     warm_up_cycles,
 )
-from tests.duty.duty_support import pendulum, sine_cycle
 
 THERMAL = WindingThermal(2.0, 3.0, max_temperature=130.0)  # tau = 6 s
 ELECTRICAL = DriveElectrical(torque_constant=-4.0, resistance=1.6, bus_voltage=48.0)
