@@ -7,13 +7,16 @@ Its objectives (registered in :mod:`isodesign.sizing.objectives`): :func:`min_co
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
-from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
+from isodesign.sizing.coefficients import (
+    requirement_coefficients,
+    sizing_faces,
+    stacked_coefficients,
+)
 from isodesign.sizing.contracts import ConvexObjective
-from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.linear_sizing import LinearSizing
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.objectives import objective_form
@@ -21,7 +24,12 @@ from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 
+if TYPE_CHECKING:
+    import pandas as pd
+
 SOLVER = "CLARABEL (cvxpy)"
+KEPT_INERTIAS = "the robot's own link masses (the convex method keeps every inertia)"
+"""What the convex sizing assumes of the link masses (shown with them)."""
 
 
 def min_cost(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
@@ -38,12 +46,17 @@ def max_scale(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
 def size_convex(problem: SizingProblem) -> SizingResult:
     """Size ``problem`` with the convex method (see the module docstring)."""
     started = time.perf_counter()
-    op = sizing_faces(problem.robot, problem.q)
-    problem, keep = problem.excluding(op.jacobian_conditioning)
-    op = op if np.all(keep) else op.take(np.flatnonzero(keep))
-    coefficients = requirement_coefficients(op, problem.weights)
-    method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
-    sizing = method.from_problem(problem, coefficients)
+    ops = [sizing_faces(robot, problem.q) for _, robot in problem.covered_robots()]
+    problem, keep = problem.excluding(np.min([op.jacobian_conditioning for op in ops], axis=0))
+    ops = ops if np.all(keep) else [op.take(np.flatnonzero(keep)) for op in ops]
+    parts = [requirement_coefficients(op, problem.weights) for op in ops]
+    coefficients = stacked_coefficients(parts)
+    method: type[LinearSizing] = ConvexSizing
+    if coefficients.coupling is not None:  # the faces couple joints: every row an LP row
+        from isodesign.sizing.convex.facets import FacetSizing
+
+        method = FacetSizing
+    sizing = method.from_problem(problem.rows_of_every_robot(), coefficients)
     form: ConvexObjective = objective_form("convex", problem.spec.objective)
     solution = form(sizing, problem)
     tables: dict[str, pd.DataFrame] = {}
@@ -51,6 +64,7 @@ def size_convex(problem: SizingProblem) -> SizingResult:
         tables["pareto"] = sizing.pareto(problem.levels, list(problem.spec.pareto.scales))
     manifest = problem.manifest("convex", SOLVER)
     manifest["budget"] = problem.budget()[0] if problem.spec.budget is not None else None
+    manifest["link_masses"] = KEPT_INERTIAS
     return SizingResult.from_solution(
         problem,
         solution,
@@ -58,5 +72,5 @@ def size_convex(problem: SizingProblem) -> SizingResult:
         started=started,
         tables=tables,
         reference_levels=problem.levels,
-        known=(op, coefficients),
+        known=(ops[0], parts[0]) if len(ops) == 1 else None,
     )

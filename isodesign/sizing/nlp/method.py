@@ -37,7 +37,8 @@ def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str 
         if proof.proven:
             text = (
                 f"proven: no motor torque and gear ratio within the ranges give joint "
-                f"{proof.joint} the torque it needs at configurations {list(proof.configs)} "
+                f"{proof.joint} the torque it needs at configurations "
+                f"{[int(nlp.config_ids[k]) for k in proof.configs]} "
                 f"(per-joint convex bound, {proof.cells} cells)"
             )
             return "infeasible", f"{message}; {text}", text
@@ -64,6 +65,7 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     manifest.update(
         warm_start={"status": warm.status, "objective_value": warm.objective},
         motor_family=spec.nlp.motors.model_dump(),
+        link_masses=spec.nlp.motors.link_mass_assumption(),
     )
     if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
         return SizingResult.from_solution(problem, warm, manifest=manifest, started=started)

@@ -3,25 +3,30 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import RequirementCoefficients, RequirementLevels
-from isodesign.sizing.design import sized_robot
+from isodesign.sizing.design import NEGLIGIBLE_MASS, sized_robot
 from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
+from isodesign.sizing.outcome.shortfall import with_joint_values
 from isodesign.sizing.outcome.singular import singular_joint
-from isodesign.sizing.outcome.sizing_table import design_table
+from isodesign.sizing.outcome.sizing_table import SizingTable, design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
-from isodesign.sizing.outcome.verify import Verification, verify_design
+from isodesign.sizing.outcome.verify import Verification, verify_design, worst_of
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:  # pandas is imported for an extra table or when a table is read as a frame
+    import pandas as pd
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -77,8 +82,8 @@ class SizingResult:
             within ``binding_tolerance`` of the bound there).
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
-        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design and for
-            a catalogue selection (its table is ``bom.csv``).
+        sizing_table: ``sizing.csv`` (one row per joint); None without a design and for a
+            catalogue selection (its table is ``bom.csv``). :attr:`table` is it as a DataFrame.
         manifest: Plain data for run.json (objective, solver, status, iterations, times, ...).
         message: Human-readable outcome.
         limiting_joint: 1-based joint responsible for infeasibility, if known.
@@ -98,7 +103,7 @@ class SizingResult:
     binding_config_count: np.ndarray
     objective: float
     scale: float | None
-    table: pd.DataFrame | None
+    sizing_table: SizingTable | None
     manifest: dict[str, object]
     message: str = ""
     limiting_joint: int | None = None
@@ -111,6 +116,11 @@ class SizingResult:
     @property
     def found(self) -> bool:
         return self.status in FOUND
+
+    @cached_property
+    def table(self) -> pd.DataFrame | None:
+        """``sizing.csv`` as a DataFrame (imports pandas); None without one."""
+        return None if self.sizing_table is None else self.sizing_table.frame
 
     @classmethod
     def from_solution(
@@ -138,11 +148,10 @@ class SizingResult:
             known: The terms and coefficients at ``problem.q`` with the robot's own inertias,
                 reused by the re-verification when the design keeps them (``motors`` None).
         """
-        n = problem.dof
         motors = MotorChoice() if motors is None else motors
         train = motors.drive_train(problem.robot)
         gear, rotors, masses, _ = train
-        solution = _with_singular_joint(problem, solution)
+        solution = _with_joint_values(problem, _with_singular_joint(problem, solution))
         manifest = _solution_manifest(manifest, solution)
         tables = {} if tables is None else dict(tables)
         common: dict[str, Any] = {
@@ -159,8 +168,8 @@ class SizingResult:
             return cls(
                 status=solution.status,
                 robot=None,
-                binding_config_count=np.zeros(n, int),
-                table=None,
+                binding_config_count=np.zeros(problem.dof, int),
+                sizing_table=None,
                 manifest=manifest,
                 message=solution.message,
                 limiting_joint=solution.limiting_joint,
@@ -184,7 +193,9 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=_design_table(problem, solution, train, binding, verification, drivers),
+            sizing_table=_design_table(
+                problem, solution, train, binding, verification, drivers, design, motors
+            ),
             manifest=manifest,
             message=message,
             verification=verification,
@@ -207,6 +218,24 @@ def _with_singular_joint(problem: SizingProblem, solution: SizingSolution) -> Si
         limiting_joint=joint,
         message=f"{solution.message}; joint {joint} would need unbounded torque first",
     )
+
+
+def _joint_values(problem: SizingProblem) -> Callable[[int], str | None]:
+    """The joint values of a config_id of ``problem`` as text (None: not one of its)."""
+
+    def values(config: int) -> str | None:
+        if not np.any(problem.config_ids == config):
+            return None
+        return problem.robot.describe_configuration(problem.q[problem.index_of(config)])
+
+    return values
+
+
+def _with_joint_values(problem: SizingProblem, solution: SizingSolution) -> SizingSolution:
+    """``solution`` whose message gives the joint values of the configurations it names."""
+    if solution.found:
+        return solution
+    return replace(solution, message=with_joint_values(solution.message, _joint_values(problem)))
 
 
 def _solution_manifest(manifest: dict[str, object], solution: SizingSolution) -> dict[str, object]:
@@ -241,10 +270,12 @@ def _verdict(
     binding = np.sum(verification.margin <= problem.spec.binding_tolerance, axis=0).astype(int)
     if verification.met:
         return drivers, warnings, binding, solution.status, solution.message
-    config, joint = verification.worst
-    message = (
+    row, joint = verification.worst
+    config = int(problem.config_ids[row])
+    message = with_joint_values(
         f"re-analysis misses the requirement at configuration {config}, joint {joint} "
-        f"(relative margin {verification.worst_margin:.3g})"
+        f"(relative margin {verification.worst_margin:.3g})",
+        _joint_values(problem),
     )
     return drivers, warnings, binding, "not_verified", message
 
@@ -255,24 +286,28 @@ def _sized_and_verified(
     motors: MotorChoice,
     known: tuple[Faces, RequirementCoefficients] | None,
 ) -> tuple[RobotDescription, Verification]:
-    """The sized robot and its re-analysis (reusing ``known`` when the inertias are the
-    robot's own)."""
+    """The sized robot (on the first robot it covers) and its re-analysis on every robot it
+    covers (reusing ``known`` when there is one robot and the inertias are its own)."""
     check_positive_bounds(solution.torque_bound, problem.spec.method)
     gear, rotors, _, _ = motors.drive_train(problem.robot)
-    design = sized_robot(
-        problem.robot,
-        torque_bound=solution.torque_bound,
-        gear_ratio=gear,
-        rotor_inertia=rotors,
-        carried_mass=motors.carried_mass,
+    designs = [
+        sized_robot(
+            robot,
+            torque_bound=solution.torque_bound,
+            gear_ratio=gear,
+            rotor_inertia=rotors,
+            carried_mass=motors.carried_mass,
+        )
+        for _, robot in problem.covered_robots()
+    ]
+    reuse = known if motors.gear_ratio is None and motors.rotor_inertia is None else None
+    verification = worst_of(
+        [
+            verify_design(design, problem.q, solution.levels, weights=problem.weights, known=reuse)
+            for design in designs
+        ]
     )
-    verification = verify_design(
-        design,
-        problem.q,
-        solution.levels,
-        weights=problem.weights,
-        known=known if motors.gear_ratio is None and motors.rotor_inertia is None else None,
-    )
+    design = designs[0]
     return design, verification
 
 
@@ -304,9 +339,12 @@ def _design_table(
     binding: np.ndarray,
     verification: Verification,
     drivers: Drivers,
-) -> pd.DataFrame:
-    """``sizing.csv`` of a verified design."""
+    design: RobotDescription,
+    motors: MotorChoice,
+) -> SizingTable:
+    """``sizing.csv`` of a verified design (``design``: the sized robot)."""
     gear, rotors, masses, limited = drive_train
+    carried = np.zeros(problem.dof) if motors.carried_mass is None else motors.carried_mass
     return design_table(
         bound=solution.torque_bound,
         gear=gear,
@@ -316,6 +354,8 @@ def _design_table(
         caps=problem.caps,
         lower_bounds=problem.lower_bounds,
         masses=masses,
+        link_masses=np.array([joint.inertial.mass for joint in design.joints]),
+        carried=np.where(np.abs(carried) > NEGLIGIBLE_MASS, carried, 0.0),
         nominal=problem.baseline,
         groups=problem.shared_motors,
         margin=verification.margin,
@@ -323,4 +363,5 @@ def _design_table(
         above_nominal=problem.spec.budget is not None,
         tolerance=problem.spec.binding_tolerance,
         drivers=drivers,
+        sized_for=";".join(name for name, _ in problem.variant_robots) or "study",
     )
