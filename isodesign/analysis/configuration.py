@@ -16,6 +16,7 @@ from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
 from isodesign.analysis.status import Status
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
+from isodesign.analysis.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
 from isodesign.description.task import Task
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
@@ -90,6 +91,10 @@ class ConfigurationAnalysis:
     yoshikawa: Yoshikawa | None
     polytope: PolytopeCheck | None
     task: Task = field(default_factory=Task)
+    f_iso: float = math.nan
+    f_limit_joint: int = 0
+    m_iso: float = math.nan
+    m_limit_joint: int = 0
     check_warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
@@ -115,6 +120,10 @@ class ConfigurationAnalysis:
             "b_limit_joint": self.b_limit_joint or None,
             "e_max": number(self.e_max),
             "e_limit_joint": self.e_limit_joint or None,
+            "f_iso": number(self.f_iso),
+            "f_limit_joint": self.f_limit_joint or None,
+            "m_iso": number(self.m_iso),
+            "m_limit_joint": self.m_limit_joint or None,
             "kappa_Ev": number(self.kappa_Ev),
             "kappa_Ew": number(self.kappa_Ew),
             "jacobian_conditioning": number(self.jacobian_conditioning),
@@ -230,6 +239,11 @@ def analyse_configuration(
     if not norm.singular[0] and norm.torque_linear is norm.linear:
         batch = dynamic_manipulability(norm)
         yoshikawa = Yoshikawa(**{k: float(getattr(batch, k)[0]) for k in vars(batch)})
+    held = wrench_capability(
+        evaluate_wrench_map(robot, config[None, :], norm.task),
+        robot.torque_lower,
+        robot.torque_upper,
+    )
     return ConfigurationAnalysis(
         robot=robot,
         q=config,
@@ -248,6 +262,10 @@ def analyse_configuration(
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
         task=norm.task,
+        f_iso=float(held.f_iso[0]),
+        f_limit_joint=int(held.f_limit_joint[0]),
+        m_iso=float(held.m_iso[0]),
+        m_limit_joint=int(held.m_limit_joint[0]),
         **_cross_check(
             norm, float(iso.a_iso[0]), check and status == Status.OK and norm.linear.shape[2] > 0
         ),

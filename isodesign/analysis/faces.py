@@ -48,6 +48,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -63,6 +64,9 @@ from isodesign.dynamics.terms import (
     OperationalTerms,
 )
 from isodesign.errors import ConfigError
+
+if TYPE_CHECKING:
+    from isodesign.analysis.wrench import JointStatics
 
 
 def joint_label(joints: tuple[int, ...]) -> str:
@@ -283,20 +287,33 @@ def evaluate_faces_and_form_bounds(
     :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on its forms weighted by ``weights``;
     on the compiled non-redundant path the bounds come from the driver, in the same pass, and
     ``jacobian_conditioning`` is NaN where the singularity test did not need it."""
+    faces, bounds, _ = evaluate_faces_bounds_and_statics(robot, q, weights)
+    return faces, bounds
+
+
+def evaluate_faces_bounds_and_statics(
+    robot: RobotDescription, q: FloatArray, weights: FloatArray | None
+) -> tuple[Faces, FloatArray, JointStatics]:
+    """:func:`evaluate_faces_and_form_bounds` and the joint statics of the same evaluation
+    (:class:`~isodesign.analysis.wrench.JointStatics`, finite at singular configurations)."""
+    from isodesign.analysis.wrench import JointStatics, wrench_map
     from isodesign.dynamics.compiled import compiled_model
 
     task = robot.task
     scale = form_scale(weights, task)
     if non_redundant(robot, task):
-        op, bounds = compiled_model(robot).operational_with_form_bounds(
+        op, bounds, statics = compiled_model(robot).operational_with_statics(
             q, form_scale=scale, exact_conditioning=False
         )
         faces = faces_from_operational(op, task)
+        held = JointStatics.of_full_task(op.q, statics)
         if bounds is not None:
-            return faces, bounds
-    else:
-        faces = evaluate_faces(robot, q, task)
-    return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale)
+            return faces, bounds, held
+        return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale), held
+    js = compiled_model(robot).evaluate(q)
+    faces = task_faces(js, task)
+    held = JointStatics.of_wrench_map(wrench_map(js, task))
+    return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale), held
 
 
 def as_faces(terms: Faces | OperationalTerms) -> Faces:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,6 +39,9 @@ from isodesign.arrays import FloatArray, IntArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import OperationalTerms
+
+if TYPE_CHECKING:
+    from isodesign.analysis.wrench import WrenchCapability
 
 
 @dataclass(frozen=True, eq=False)
@@ -333,6 +337,33 @@ def isotropy_of_variants(
     from isodesign.analysis.faces import evaluate_faces_and_form_bounds
 
     faces, form_bounds = evaluate_faces_and_form_bounds(robot, q, weights)
+    return faces, _of_variants(faces, form_bounds, bounds, weights)
+
+
+def isotropy_and_wrench_of_variants(
+    robot: RobotDescription,
+    q: FloatArray,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    weights: FloatArray | None = None,
+) -> tuple[Faces, list[IsotropyBatch], list[WrenchCapability]]:
+    """:func:`isotropy_of_variants` and, per pair of bounds, the wrench capability at rest
+    (:func:`~isodesign.analysis.wrench.statics_capability`) from the same evaluation, finite at
+    singular configurations too."""
+    from isodesign.analysis.faces import evaluate_faces_bounds_and_statics
+    from isodesign.analysis.wrench import statics_capability
+
+    faces, form_bounds, statics = evaluate_faces_bounds_and_statics(robot, q, weights)
+    results = _of_variants(faces, form_bounds, bounds, weights)
+    wrenches = [statics_capability(statics, lower, upper) for lower, upper in bounds]
+    return faces, results, wrenches
+
+
+def _of_variants(
+    faces: Faces,
+    form_bounds: FloatArray,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    weights: FloatArray | None,
+) -> list[IsotropyBatch]:
     norms = [normalise(faces, lower, upper) for lower, upper in bounds]
     extremes = deciding_velocity_extremes(norms, weights, form_bounds)
-    return faces, [isotropy_from_normalised(n, weights, form_extremes=extremes) for n in norms]
+    return [isotropy_from_normalised(n, weights, form_extremes=extremes) for n in norms]

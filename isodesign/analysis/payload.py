@@ -26,11 +26,13 @@ norms and eigenvalues only.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.columns import PAYLOAD_COLUMNS
 from isodesign.analysis.faces import Faces, joint_label, joint_value
 from isodesign.analysis.normalise import normalise, torque_bounds
 from isodesign.analysis.requirement_rows import (
@@ -61,9 +63,6 @@ SEARCH_GRID = MASS_SCALE * 2.0 ** np.arange(-10.0, 31.0)
 
 MARGIN_ROUNDING = 1e-12
 """A margin that falls by less than this (relative) between grid masses has not fallen [-]."""
-
-PAYLOAD_COLUMNS = {"max_payload": "max_payload [kg]"}
-"""Field name -> table header of the payload columns."""
 
 
 @dataclass(frozen=True)
@@ -261,14 +260,33 @@ def max_payloads(
     Raises:
         ConfigError: Bad q, or a requirement on a part the task lacks.
     """
+    bounds = [(robot.torque_lower, robot.torque_upper)]
+    return max_payloads_of_variants(
+        robot, q, requirement, bounds, weights=weights, gyration=gyration
+    )[0]
+
+
+def max_payloads_of_variants(
+    robot: RobotDescription,
+    q: FloatArray,
+    requirement: Requirement,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    *,
+    weights: FloatArray | None = None,
+    gyration: FloatArray | None = None,
+) -> list[PayloadBatch]:
+    """:func:`max_payloads` under each pair of joint-side torque bounds ``(lower, upper)``
+    [N*m], the terms evaluated once (a study's variants of one design)."""
     config = np.atleast_2d(np.asarray(q, dtype=float))
     if config.shape[1:] != (robot.dof,) or not np.all(np.isfinite(config)):
         raise ConfigError(f"q needs {robot.dof} finite joint values per configuration", key="q")
     requirement.check_task(robot.task)
     terms = payload_terms(robot, config, gyration)
-    lower, upper = torque_bounds(robot.torque_lower, robot.torque_upper, *config.shape)
-    search = _Search(terms, requirement, lower, upper, weights)
-    return search.run()
+    found = []
+    for lower, upper in bounds:
+        low, high = torque_bounds(lower, upper, *config.shape)
+        found.append(_Search(terms, requirement, low, high, weights).run())
+    return found
 
 
 def max_payload(

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from isodesign.analysis.columns import WRENCH_COLUMNS
 from isodesign.analysis.normalise import torque_bounds
 from isodesign.analysis.status import Status
 from isodesign.arrays import FloatArray, IntArray, row_norms
@@ -35,14 +36,6 @@ from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.dynamics.terms import ConfigurationBatch, JointSpaceTerms
 from isodesign.errors import ConfigError
-
-WRENCH_COLUMNS = {
-    "f_iso": "f_iso [N]",
-    "f_limit_joint": "f_limit_joint",
-    "m_iso": "m_iso [N*m]",
-    "m_limit_joint": "m_limit_joint",
-}
-"""Field name -> table header of the wrench capability's columns."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,6 +178,66 @@ def isotropic_limit(slack: FloatArray, coefficient: FloatArray) -> tuple[FloatAr
     return value, np.where(np.isfinite(value), index + 1, 0).astype(np.int64)
 
 
+@dataclass(frozen=True, eq=False)
+class JointStatics(ConfigurationBatch):
+    """Per joint, what holding a wrench at rest costs it: the gravity torque and the norms of
+    its column of ``J_t``, finite at singular configurations too (statics need no inverse).
+
+    Attributes:
+        q: (N, n) configurations [rad].
+        gravity: (N, n) ``g`` [N*m].
+        force_norm: (N, n) ``|J_v,t[:, i]|`` [N*m/N]; None for a task without linear part.
+        moment_norm: (N, n) ``|J_w,t[:, i]|`` [N*m/(N*m)]; None without angular part.
+    """
+
+    q: FloatArray
+    gravity: FloatArray
+    force_norm: FloatArray | None
+    moment_norm: FloatArray | None
+
+    @classmethod
+    def of_wrench_map(cls, wrench: WrenchMap) -> JointStatics:
+        """The statics of a wrench map (its task's components)."""
+        norms = [
+            row_norms(rows) if rows.shape[2] else None for rows in (wrench.force, wrench.moment)
+        ]
+        return cls(wrench.q, wrench.gravity, *norms)
+
+    @classmethod
+    def of_full_task(cls, q: FloatArray, statics: FloatArray) -> JointStatics:
+        """From the (N, n, 3) ``[g_i, |J_v[:, i]|, |J_w[:, i]|]`` of the compiled driver
+        (:func:`~isodesign.dynamics.layout.joint_statics`), for the full 6-D task."""
+        return cls(q, statics[:, :, 0], statics[:, :, 1], statics[:, :, 2])
+
+    def take(self, index: np.ndarray) -> JointStatics:
+        """The configurations selected by ``index``."""
+        return JointStatics(
+            *(
+                None if value is None else value[index]
+                for value in (self.q, self.gravity, self.force_norm, self.moment_norm)
+            )  # type: ignore[arg-type]
+        )
+
+
+def statics_capability(
+    statics: JointStatics, lower: FloatArray, upper: FloatArray
+) -> WrenchCapability:
+    """``f_iso`` and ``m_iso`` of joint statics under torque bounds ``lower``, ``upper`` [N*m],
+    (n,) or (N, n).
+
+    Raises:
+        ConfigError: Invalid bounds.
+    """
+    low, high = torque_bounds(lower, upper, statics.count, statics.dof)
+    half_width = 0.5 * (high - low)
+    gravity = (statics.gravity - 0.5 * (high + low)) / half_width
+    coefficients = [
+        None if norm is None else norm / half_width
+        for norm in (statics.force_norm, statics.moment_norm)
+    ]
+    return _capability(np.minimum(1.0 - gravity, 1.0 + gravity), coefficients)
+
+
 def wrench_capability(
     wrench: WrenchMap | NormalisedWrench,
     lower: FloatArray | None = None,
@@ -204,15 +257,24 @@ def wrench_capability(
         if lower is None or upper is None:
             raise ConfigError("a wrench map needs its torque bounds", key="torque_bounds")
         wrench = normalise_wrench(wrench, lower, upper)
-    slack = wrench.slack
+    coefficients = [
+        row_norms(rows) if rows.shape[2] else None for rows in (wrench.force, wrench.moment)
+    ]
+    return _capability(wrench.slack, coefficients)
+
+
+def _capability(slack: FloatArray, coefficients: list[FloatArray | None]) -> WrenchCapability:
+    """The capability from the (N, n) slacks ``min(s+, s-)`` and, for force and moment, the
+    (N, n) normalised coefficients (None: the task lacks the part)."""
+    count = slack.shape[0]
     overload = slack.min(axis=1) < 0.0
     worst = (np.argmin(slack, axis=1) + 1).astype(np.int64)
     values = []
-    for rows in (wrench.force, wrench.moment):
-        if rows.shape[2] == 0:
-            values.append((np.full(wrench.count, np.nan), np.zeros(wrench.count, np.int64)))
+    for coefficient in coefficients:
+        if coefficient is None:
+            values.append((np.full(count, np.nan), np.zeros(count, np.int64)))
             continue
-        value, joint = isotropic_limit(slack, row_norms(rows))
+        value, joint = isotropic_limit(slack, coefficient)
         value[overload], joint[overload] = 0.0, worst[overload]
         values.append((value, joint))
     status = np.where(overload, Status.GRAVITY_OVERLOAD.value, Status.OK.value).astype("<U16")

@@ -81,6 +81,20 @@ def joints_outside_limits(robot: RobotDescription, q: np.ndarray) -> list[int]:
     ]
 
 
+def _wrench_lines(analysis: ConfigurationAnalysis) -> list[str]:
+    """The force and moment held at rest with their limiting actuators (statics: shown at a
+    singular configuration too; a part the task lacks is left out)."""
+    rows = (
+        ("f (isotropic force held)", analysis.f_iso, "N", analysis.f_limit_joint),
+        ("m (isotropic moment held)", analysis.m_iso, "N*m", analysis.m_limit_joint),
+    )
+    return [
+        f"  {name:<28}{_number(value, unit):<18}" + (f"limited by joint {joint}" if joint else "")
+        for name, value, unit, joint in rows
+        if not math.isnan(value)
+    ]
+
+
 def summary(analysis: ConfigurationAnalysis) -> str:
     """The readable report of one analysis."""
     q = ", ".join(f"{v:.4g}" for v in analysis.q)
@@ -91,7 +105,7 @@ def summary(analysis: ConfigurationAnalysis) -> str:
         lines.append(
             f"  kinematically singular (sigma_min/sigma_max of J = {analysis.jacobian_conditioning:.3g})"
         )
-        return "\n".join(lines)
+        return "\n".join(lines + _wrench_lines(analysis))
     face = analysis.surface.e_limit_face
     rows = [
         ("a (isotropic linear acc.)", _number(analysis.a_iso, "m/s^2"), analysis.a_limit_joint, ""),
@@ -110,6 +124,7 @@ def summary(analysis: ConfigurationAnalysis) -> str:
         )
         limit = f"limited by {which}" + (f" ({side} bound)" if side else "") if joint else ""
         lines.append(f"  {name:<28}{value:<18}{limit}")
+    lines += _wrench_lines(analysis)
     lines.append(
         f"  kappa(E_v) = {_number(analysis.kappa_Ev)}   kappa(E_w) = {_number(analysis.kappa_Ew)}"
     )

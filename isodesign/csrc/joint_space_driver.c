@@ -138,13 +138,31 @@ static void iso_operational(const double* flat, double tolerance, int test_only,
   }
 }
 
+/* Per joint i, the statics of one flat output, finite at singular configurations too (no
+   inverse): g_i and the norms of the linear and angular parts of the Jacobian's column i, summed
+   in row order as NumPy's row norms. */
+static void iso_statics(const double* flat, double* statics) {
+  int i, r;
+  for (i = 0; i < ISO_N; ++i) {
+    double linear = 0.0, angular = 0.0;
+    for (r = 0; r < 3; ++r) {
+      double v = flat[ISO_J + r * ISO_N + i], w = flat[ISO_J + (r + 3) * ISO_N + i];
+      linear += v * v;
+      angular += w * w;
+    }
+    statics[3 * i] = flat[ISO_G + i];
+    statics[3 * i + 1] = sqrt(linear);
+    statics[3 * i + 2] = sqrt(angular);
+  }
+}
+
 typedef struct {
   const double* q;
   const double* p;
   const double* scale;
   double tolerance;
   int test_only;
-  double *flat, *refl, *grav, *forms, *cond, *bounds;
+  double *flat, *refl, *grav, *forms, *cond, *bounds, *statics;
   unsigned char* singular;
 } iso_batch;
 
@@ -184,6 +202,7 @@ static long iso_batch_slice(void* context, long start, long stop) {
       status = 1;
       break;
     }
+    if (t->statics) iso_statics(out, t->statics + k * ISO_N * 3);
     if (t->refl) {
       double* forms = t->forms + k * ISO_N * ISO_M * ISO_M;
       iso_operational(out, t->tolerance, t->test_only, t->refl + k * ISO_N * ISO_M,
@@ -200,14 +219,14 @@ static long iso_batch_slice(void* context, long start, long stop) {
 /* Evaluate count configurations on threads. With flat: the joint_space rows (count x K);
    with refl/grav/forms/cond/singular (n == 6 only): the operational terms (with test_only,
    cond only where the singularity test needs it); with bounds as well (count x n x 4),
-   bounds on the forms' extreme eigenvalues, weighted by scale (6 values, or NULL for none).
-   0 on success. */
+   bounds on the forms' extreme eigenvalues, weighted by scale (6 values, or NULL for none);
+   with statics (count x n x 3), iso_statics of every configuration. 0 on success. */
 CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long count,
                                          double tolerance, int test_only, double* flat,
                                          double* refl,
                                          double* grav, double* forms, double* cond,
                                          unsigned char* singular, const double* scale,
-                                         double* bounds, int threads) {
+                                         double* bounds, double* statics, int threads) {
   iso_batch batch;
   batch.q = q;
   batch.p = p;
@@ -221,5 +240,6 @@ CASADI_SYMBOL_EXPORT int isodesign_batch(const double* q, const double* p, long 
   batch.forms = forms;
   batch.cond = cond;
   batch.singular = singular;
+  batch.statics = statics;
   return iso_parallel_for(iso_batch_slice, &batch, count, threads, 64) != 0;
 }

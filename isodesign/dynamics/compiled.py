@@ -35,6 +35,7 @@ from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.layout import (
     OPERATIONAL_DOF,
     joint_space_sizes,
+    joint_statics,
     split_joint_space,
     structure_key,
 )
@@ -155,7 +156,7 @@ def _batch_function(library: Path) -> ctypes._CFuncPtr | None:
         ctypes.CDLL(str(library)),
         "isodesign_batch",
         ctypes.c_int,
-        [*arguments, *[pointer] * 8, ctypes.c_int],
+        [*arguments, *[pointer] * 9, ctypes.c_int],
     )
 
 
@@ -244,10 +245,10 @@ class CompiledModel:
         test_only: bool = False,
     ) -> None:
         """The driver on ``q``; ``buffers``: flat, reflected, gravity, forms, conditioning,
-        singular, form scale, eigenvalue bounds (None: not wanted); ``test_only``: the
+        singular, form scale, eigenvalue bounds, statics (None: not wanted); ``test_only``: the
         conditioning only where the singularity test needs it."""
-        if len(buffers) != 8:
-            raise ValueError(f"the driver takes 8 buffers, got {len(buffers)}")
+        if len(buffers) != 9:
+            raise ValueError(f"the driver takes 9 buffers, got {len(buffers)}")
         status = self._batch(  # type: ignore[misc]
             _address(q),
             _address(p),
@@ -276,7 +277,7 @@ class CompiledModel:
         p = self._parameters(p)
         out = np.empty((q.shape[0], self.size))
         if use_driver and self._batch is not None:
-            self._run_batch(q, p, out, *[None] * 7)
+            self._run_batch(q, p, out, *[None] * 8)
             return out
         # CasADi's column-major (n, N) input and (K, N) output are NumPy's C-order (N, n)
         # and (N, K): the buffers are handed over without copies.
@@ -326,9 +327,32 @@ class CompiledModel:
         singularity test needs it and NaN elsewhere (the singular flags are the same): a
         cheap bound from ``J^-1`` settles most configurations without the singular values of
         ``J``, about a quarter of the driver's work."""
-        return self._operational(
+        op, bounds, _ = self._operational(
             q, p, tolerance, form_scale, with_bounds=True, test_only=not exact_conditioning
         )
+        return op, bounds
+
+    def operational_with_statics(
+        self,
+        q: FloatArray,
+        p: FloatArray | None = None,
+        *,
+        tolerance: float = SINGULARITY_TOLERANCE,
+        form_scale: FloatArray | None = None,
+        exact_conditioning: bool = True,
+    ) -> tuple[OperationalTerms, FloatArray | None, FloatArray]:
+        """:meth:`operational_with_form_bounds` and the (N, n, 3) statics of every configuration
+        (:func:`~isodesign.dynamics.layout.joint_statics`: ``g_i`` [N*m], ``|J_v[:, i]|``,
+        ``|J_w[:, i]|``), finite at singular configurations too, from the same evaluation."""
+        return self._operational(
+            q,
+            p,
+            tolerance,
+            form_scale,
+            with_bounds=True,
+            test_only=not exact_conditioning,
+            with_statics=True,
+        )  # type: ignore[return-value]
 
     def _operational(
         self,
@@ -339,15 +363,18 @@ class CompiledModel:
         *,
         with_bounds: bool,
         test_only: bool = False,
-    ) -> tuple[OperationalTerms, FloatArray | None]:
+        with_statics: bool = False,
+    ) -> tuple[OperationalTerms, FloatArray | None, FloatArray | None]:
         q = _check_configurations(q, self.robot.dof)
         n = self.robot.dof
         if self._batch is None or n != OPERATIONAL_DOF:
-            parts = [
-                operational_terms(self.evaluate(q[start : start + self.chunk], p), tolerance)
+            terms = [
+                self.evaluate(q[start : start + self.chunk], p)
                 for start in range(0, q.shape[0], self.chunk)
-            ] or [operational_terms(self.evaluate(q, p), tolerance)]
-            return _concatenate(q, parts), None
+            ] or [self.evaluate(q, p)]
+            parts = [operational_terms(js, tolerance) for js in terms]
+            statics = np.concatenate([joint_statics(js) for js in terms]) if with_statics else None
+            return _concatenate(q, parts), None, statics
         count = q.shape[0]
         reflected = np.empty((count, n, OPERATIONAL_DOF))
         gravity = np.empty((count, n))
@@ -355,6 +382,7 @@ class CompiledModel:
         conditioning = np.empty(count)
         singular = np.empty(count, dtype=np.bool_)
         bounds = np.empty((count, n, 4)) if with_bounds else None
+        statics = np.empty((count, n, 3)) if with_statics else None
         scale = None if form_scale is None else np.ascontiguousarray(form_scale, dtype=float)
         if scale is not None and scale.shape != (OPERATIONAL_DOF,):
             raise ValueError(f"form_scale needs {OPERATIONAL_DOF} values, got {scale.shape}")
@@ -369,10 +397,12 @@ class CompiledModel:
             singular,
             scale,
             bounds,
+            statics,
             tolerance=tolerance,
             test_only=test_only,
         )
-        return OperationalTerms(q, reflected, gravity, forms, conditioning, singular), bounds
+        op = OperationalTerms(q, reflected, gravity, forms, conditioning, singular)
+        return op, bounds, statics
 
 
 def _concatenate(q: FloatArray, parts: list[OperationalTerms]) -> OperationalTerms:

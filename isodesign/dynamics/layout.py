@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from isodesign.arrays import FloatArray
+from isodesign.arrays import FloatArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.terms import JointSpaceTerms
 from isodesign.versions import installed_version
@@ -90,4 +90,13 @@ def split_joint_space(q: FloatArray, flat: FloatArray) -> JointSpaceTerms:
         gravity=blocks[2].reshape(count, n),
         christoffel=blocks[3].reshape(count, n, n, n),
         jacobian_hessian=blocks[4].reshape(count, OPERATIONAL_DOF, n, n),
+    )
+
+
+def joint_statics(js: JointSpaceTerms) -> FloatArray:
+    """(N, n, 3) per joint i: ``g_i`` [N*m] and the norms of the linear and angular parts of
+    the Jacobian's column i (the compiled driver's statics, the same numbers bit for bit)."""
+    columns = np.swapaxes(js.jacobian, 1, 2)
+    return np.stack(
+        [js.gravity, row_norms(columns[:, :, :3]), row_norms(columns[:, :, 3:])], axis=-1
     )

@@ -23,6 +23,13 @@ from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.description.robot import RobotDescription
 from isodesign.description.task import Task
 from isodesign.study.blocks import make_block
+from isodesign.study.chunk_loads import (
+    actuator_labels,
+    design_loads,
+    load_cells,
+    load_summary,
+    wrench_curve_rows,
+)
 from isodesign.study.chunk_summaries import Summary
 from isodesign.study.csv_text import Column, TextCells, csv_cells, csv_rows
 
@@ -33,7 +40,6 @@ __all__ = ["STATUSES"]  # the numeric summaries store the index into it
 
 SUMMARY_FLOATS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
 SUMMARY_JOINTS = ("a_limit_joint", "b_limit_joint", "e_limit_joint")
-
 _ROBOTS: dict[str, RobotDescription] = {}
 """Per-process cache of rebuilt robots, so the compiled-model cache sees one object per design."""
 
@@ -65,8 +71,13 @@ class ChunkTask:
         designs: The designs and their variants.
         weights: (6,) velocity weights.
         ab_curve: Whether to compute the a-b curves.
-        ab_curve_limit: Only configurations with ``config_id`` below this get a curve.
+        ab_curve_limit: Only configurations with ``config_id`` below this get a curve (a-b
+            and wrench curves).
         float_format: printf format of the floats.
+        wrench_curve: Whether to compute the a-f and b-m curves.
+        payload_levels: The levels (``a_iso, b_iso, f_iso, m_iso, e_max``) the largest payload
+            must allow, None for no payload column.
+        together: The levels of the combined requirement, None for none.
     """
 
     index: int
@@ -78,6 +89,9 @@ class ChunkTask:
     ab_curve: bool
     ab_curve_limit: int | None
     float_format: str
+    wrench_curve: bool = False
+    payload_levels: tuple[float, ...] | None = None
+    together: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -90,6 +104,7 @@ class ChunkResult:
         ab_curve_rows: Per variant, the ab_curve.csv rows (no header), UTF-8.
         summary: Per variant, its numeric columns (:data:`~isodesign.study.chunk_summaries.Summary`).
         seconds: Compute time in the worker [s].
+        wrench_curve_rows: Per variant, the wrench_curve.csv rows (no header), UTF-8.
     """
 
     index: int
@@ -97,6 +112,7 @@ class ChunkResult:
     ab_curve_rows: dict[str, bytes]
     summary: Summary = field(repr=False)
     seconds: float = 0.0
+    wrench_curve_rows: dict[str, bytes] = field(default_factory=dict)
 
 
 def _robot(design: DesignTask) -> RobotDescription:
@@ -142,8 +158,10 @@ def _isotropy_rows(
     fmt: str,
     labels: tuple[str, ...],
     task: Task,
+    actuators: tuple[str, ...],
 ) -> bytes:
-    """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``."""
+    """isotropy.csv rows of one variant, columns in the order of ``isotropy_columns``;
+    ``actuators`` label the wrench's limiting actuators."""
     defined = defined_codes(columns["status"])
     absent = {"a_limit_joint": not task.linear_rows, "b_limit_joint": not task.angular_rows}
     table = [Column.constant(name, ids.shape[0]), Column.ints(ids), Column.text(joint_values)]
@@ -155,6 +173,7 @@ def _isotropy_rows(
             table.append(Column.label(columns[column], labels, valid))
         else:
             table.append(Column.floats(columns[column], defined))
+    table += load_cells(columns, columns["status"], actuators)
     return csv_rows(table, fmt)
 
 
@@ -167,7 +186,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
     Returns:
         Its rows and summaries, per variant.
     """
-    from isodesign.analysis.isotropy import isotropy_of_variants
+    from isodesign.analysis.isotropy import isotropy_and_wrench_of_variants
 
     began = time.perf_counter()
     block = make_block(task.configurations, task.start, task.stop)
@@ -180,27 +199,78 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
 
     isotropy_rows: dict[str, bytes] = {}
     ab_rows: dict[str, bytes] = {}
+    wrench_rows: dict[str, bytes] = {}
     summary: dict[str, dict[str, NDArray[Any]]] = {}
     for design in task.designs:
         robot = _robot(design)
         bounds = [(np.asarray(lower), np.asarray(upper)) for _, lower, upper in design.variants]
-        op, results = None, [None] * len(bounds)
+        op, results, wrenches = None, [None] * len(bounds), [None] * len(bounds)
         if inside.size:
             # the torque bounds scale the forms' eigenvalues, not their vectors: the faces and
             # the eigenvalues any variant's e_max may need are computed once per design
-            op, results = isotropy_of_variants(robot, block.q[inside], bounds, weights)
-        labels = face_labels(robot)
-        for (name, _, _), (lo, hi), result in zip(design.variants, bounds, results, strict=True):
-            summary[name] = _summary_columns(result, inside, count)
-            isotropy_rows[name] = _isotropy_rows(
-                name, block.config_id, joint_values, summary[name], fmt, labels, robot.task
+            op, results, wrenches = isotropy_and_wrench_of_variants(
+                robot, block.q[inside], bounds, weights
             )
+        loads = design_loads(
+            robot,
+            block.q[inside],
+            bounds,
+            weights,
+            payload_levels=task.payload_levels,
+            with_rows=task.wrench_curve or task.together is not None,
+        )
+        labels, actuators = face_labels(robot), actuator_labels(robot)
+        for k, ((name, _, _), (lo, hi), result) in enumerate(
+            zip(design.variants, bounds, results, strict=True)
+        ):
+            summary[name] = _summary_columns(result, inside, count)
+            summary[name].update(
+                load_summary(
+                    wrenches[k],
+                    loads.payload[k],
+                    loads.rows[k],
+                    task.together,
+                    inside,
+                    count,
+                    task.payload_levels is not None,
+                )
+            )
+            isotropy_rows[name] = _isotropy_rows(
+                name,
+                block.config_id,
+                joint_values,
+                summary[name],
+                fmt,
+                labels,
+                robot.task,
+                actuators,
+            )
+            status = summary[name]["status"]
             if task.ab_curve:
-                status = summary[name]["status"]
                 ab_rows[name] = _ab_curve_rows(
                     task, op, inside, status, block.config_id, name, lo, hi
                 )
-    return ChunkResult(task.index, isotropy_rows, ab_rows, summary, time.perf_counter() - began)
+            if task.wrench_curve:
+                local = _curve_configurations(task, inside, status, block.config_id)
+                wrench_rows[name] = wrench_curve_rows(
+                    loads.rows[k], local, block.config_id[inside][local], name, fmt
+                )
+    seconds = time.perf_counter() - began
+    return ChunkResult(task.index, isotropy_rows, ab_rows, summary, seconds, wrench_rows)
+
+
+def _curve_configurations(
+    task: ChunkTask,
+    inside: NDArray[np.intp],
+    status: NDArray[np.int8],
+    config_id: NDArray[np.int64],
+) -> NDArray[np.intp]:
+    """Indices into ``inside`` of the configurations that get curves: status ok, config_id
+    below the study's curve limit."""
+    local = np.flatnonzero(status[inside] == Status.OK.code)
+    if task.ab_curve_limit is not None:
+        local = local[config_id[inside][local] < task.ab_curve_limit]
+    return local
 
 
 def _ab_curve_rows(
@@ -218,9 +288,7 @@ def _ab_curve_rows(
 
     if op is None:
         return b""
-    local = np.flatnonzero(status[inside] == Status.OK.code)
-    if task.ab_curve_limit is not None:
-        local = local[config_id[inside][local] < task.ab_curve_limit]
+    local = _curve_configurations(task, inside, status, config_id)
     if local.size == 0:
         return b""
     curves = ab_curves(normalise(op.take(local), lower, upper))

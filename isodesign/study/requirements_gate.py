@@ -2,7 +2,11 @@
 
 Configurations outside the joint limits are not checked. A singular configuration fails
 every bound under ``singular: fail`` (nothing is guaranteed there) and is skipped under
-``singular: ignore``.
+``singular: ignore``, except the bounds on ``f_iso`` and ``m_iso``: the force and moment held
+at rest are statics, defined at a singular configuration too, and checked on their value
+there. A configuration where no payload meets the payload levels (``max_payload`` empty)
+fails a bound on ``max_payload``. ``together`` is met where every requirement row holds with
+all its levels at once (:meth:`~isodesign.analysis.requirement_rows.CapabilityRows.met`).
 """
 
 from __future__ import annotations
@@ -20,8 +24,57 @@ from isodesign.study.study_file_schema import Requirements
 WORST_SHOWN = 5
 """Violations listed per requirement (worst first)."""
 
-LIMIT_JOINT_OF = {"a_iso": "a_limit_joint", "b_iso": "b_limit_joint", "e_max": "e_limit_joint"}
-UNITS = {"a_iso": "m/s^2", "b_iso": "rad/s^2", "e_max": "-", "kappa_Ev": "-", "kappa_Ew": "-"}
+LIMIT_JOINT_OF = {
+    "a_iso": "a_limit_joint",
+    "b_iso": "b_limit_joint",
+    "e_max": "e_limit_joint",
+    "f_iso": "f_limit_joint",
+    "m_iso": "m_limit_joint",
+    "together": "together_row",
+}
+UNITS = {
+    "a_iso": "m/s^2",
+    "b_iso": "rad/s^2",
+    "e_max": "-",
+    "kappa_Ev": "-",
+    "kappa_Ew": "-",
+    "f_iso": "N",
+    "m_iso": "N*m",
+    "max_payload": "kg",
+    "together": "-",
+}
+STATIC_METRICS = frozenset({"f_iso", "m_iso"})
+"""Checked at singular configurations too, on their value."""
+ACTUATOR_CODED = frozenset({"f_iso", "m_iso"})
+"""Metrics whose limiting code is an actuator, not a face."""
+TOGETHER_COLUMN = "together_margin"
+"""The summary column of the combined requirement's smallest row margin [-]."""
+
+
+@dataclass(frozen=True)
+class GateLabels:
+    """The labels of one variant's limiting codes (index 0: none).
+
+    Attributes:
+        faces: Of the faces (``a_limit_joint`` ...: ``"2"``, ``"1+2"``).
+        actuators: Of the actuators (``f_limit_joint``, ``m_limit_joint``).
+        rows: Of the requirement rows (``together``'s limiting row).
+    """
+
+    faces: Sequence[str]
+    actuators: Sequence[str] = ()
+    rows: Sequence[str] = ()
+
+    def of(self, metric: str) -> Sequence[str] | None:
+        """The labels of ``metric``'s limiting codes (None: the code is its own label)."""
+        chosen = (
+            self.actuators
+            if metric in ACTUATOR_CODED
+            else self.rows
+            if metric == "together"
+            else self.faces
+        )
+        return chosen or None
 
 
 @dataclass(frozen=True)
@@ -69,6 +122,7 @@ class Verdict:
         absent_variants: ``(variant, why)`` for the variants the requirements name that the
             run does not have (``sized`` or ``selected`` after a sizing that found no design;
             ``why``: the sizing's status and reason, empty if unknown).
+        title: How the requirement reads, when not ``metric >= threshold`` (``together``).
     """
 
     metric: str
@@ -87,8 +141,12 @@ class Verdict:
         variant that does not exist, e.g. ``sized`` after a failed sizing, is not met)."""
         return self.violated == 0 and self.checked > 0 and not self.absent_variants
 
+    title: str = ""
+
     @property
     def text(self) -> str:
+        if self.title:
+            return self.title
         sign = ">=" if self.side == "min" else "<="
         unit = UNITS[self.metric]
         return f"{self.metric} {sign} {self.threshold:g}" + ("" if unit == "-" else f" {unit}")
@@ -125,7 +183,7 @@ def check_requirements(
     requirements: Requirements,
     summaries: Mapping[str, Mapping[str, NDArray[Any]]],
     absent: Mapping[str, str] | None = None,
-    labels: Mapping[str, Sequence[str]] | None = None,
+    labels: Mapping[str, GateLabels | Sequence[str]] | None = None,
 ) -> RequirementReport:
     """Check every bound of ``requirements`` on the per-variant summaries.
 
@@ -135,8 +193,9 @@ def check_requirements(
             (``a_iso`` ..., ``*_limit_joint``, ``status``), indexed by config_id.
         absent: Why a variant is missing, by name (the sizing's result variant when the
             sizing found no design: its status and reason).
-        labels: Per variant, the labels of its limiting codes
-            (:func:`~isodesign.study.chunks.face_labels`); without them a code is its own label.
+        labels: Per variant, the labels of its limiting codes (:class:`GateLabels`, or the
+            faces' labels alone, :func:`~isodesign.study.chunks.face_labels`); without them a
+            code is its own label.
 
     Returns:
         One verdict per stated bound.
@@ -147,6 +206,18 @@ def check_requirements(
         (v, (absent or {}).get(v, "")) for v in requirements.variants or () if v not in summaries
     )
     singular_fails = requirements.singular == "fail"
+    named = {
+        v: value if isinstance(value, GateLabels) else GateLabels(value)
+        for v, value in (labels or {}).items()
+    }
+    checks = [
+        (metric, side, float(threshold), "")
+        for metric, bound in requirements.bounds().items()
+        for side, threshold in (("min", bound.min), ("max", bound.max))
+        if threshold is not None
+    ]
+    if requirements.together is not None and requirements.together.stated():
+        checks.append(("together", "min", 0.0, together_text(requirements.together.stated())))
     verdicts = [
         _verdict(
             [
@@ -155,20 +226,26 @@ def check_requirements(
                     summaries[v],
                     metric,
                     (side, threshold, singular_fails),
-                    None if labels is None else labels.get(v),
+                    named[v].of(metric) if v in named else None,
                 )
                 for v in names
             ],
             metric,
             side,
-            float(threshold),
+            threshold,
             missing,
+            title,
         )
-        for metric, bound in requirements.bounds().items()
-        for side, threshold in (("min", bound.min), ("max", bound.max))
-        if threshold is not None
+        for metric, side, threshold, title in checks
     ]
     return RequirementReport(tuple(verdicts))
+
+
+def together_text(levels: Mapping[str, float]) -> str:
+    """How a combined requirement reads: ``a_iso 1 m/s^2 with f_iso 30 N together``."""
+    return " with ".join(f"{name} {value:g} {UNITS[name]}" for name, value in levels.items()) + (
+        " together"
+    )
 
 
 @dataclass(frozen=True)
@@ -202,8 +279,10 @@ def _check_variant(
     ``singular_fails``, else are skipped. ``labels`` name the limiting codes."""
     side, threshold, singular_fails = bound
     status = columns["status"]
-    values = columns[metric]
+    values = columns[TOGETHER_COLUMN if metric == "together" else metric]
     defined = defined_codes(status)
+    if metric in STATIC_METRICS:
+        defined = status != Status.OUT_OF_LIMITS.code
     considered = defined | (status == Status.SINGULAR.code) if singular_fails else defined
     unchecked = {
         STATUSES[int(code)].value: int((status == code).sum())
@@ -211,6 +290,8 @@ def _check_variant(
     }
     bad = defined & ((values < threshold) if side == "min" else (values > threshold))
     bad |= considered & ~defined
+    if metric in ("max_payload", "together"):
+        bad |= considered & np.isnan(values)  # no payload meets the levels; singular rows
     worst = None
     if defined.any():
         worst = values[defined].min() if side == "min" else values[defined].max()
@@ -234,7 +315,8 @@ def _worst_violations(
     """The :data:`WORST_SHOWN` worst of the violating configurations ``index`` with their
     severity: the worst values first, singular rows (no value) after them; their limiting
     codes named by ``labels``."""
-    status, values = columns["status"], columns[metric]
+    status = columns["status"]
+    values = columns[TOGETHER_COLUMN if metric == "together" else metric]
     severity = np.where(
         np.isnan(values[index]), -np.inf, values[index] * (-1 if side == "min" else 1)
     )
@@ -256,6 +338,7 @@ def _verdict(
     side: str,
     threshold: float,
     missing: tuple[tuple[str, str], ...],
+    title: str = "",
 ) -> Verdict:
     """One bound's verdict over the variants' ``checks``; ``missing``: the variants the
     requirements name that were not analysed, with why."""
@@ -278,6 +361,7 @@ def _verdict(
         float(extreme),
         tuple(sorted(unchecked.items())),
         missing,
+        title,
     )
 
 
@@ -308,7 +392,11 @@ def format_violations(
         for v in verdict.worst:
             unit = UNITS[verdict.metric]
             value = (
-                "singular"
+                (
+                    "none"
+                    if verdict.metric == "max_payload" and v.status != "singular"
+                    else "singular"
+                )
                 if np.isnan(v.value)
                 else f"{v.value:.6g}" + ("" if unit == "-" else f" {unit}")
             )
@@ -316,7 +404,8 @@ def format_violations(
             where = ""
             if describe is not None:
                 where = f", q = {describe(v.config_id)}"
+            quantity = "margin" if verdict.metric == "together" else verdict.metric
             lines.append(
-                f"  variant {v.variant}, config_id {v.config_id}{where}: {verdict.metric} = {value}{joint}"
+                f"  variant {v.variant}, config_id {v.config_id}{where}: {quantity} = {value}{joint}"
             )
     return lines

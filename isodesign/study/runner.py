@@ -28,14 +28,16 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
+from isodesign.study.chunk_loads import WRENCH_CURVE_HEADER, actuator_labels, row_labels
 from isodesign.study.chunk_summaries import Summary, joined
 from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
 from isodesign.study.manifest import write_manifest
 from isodesign.study.output_folder import claim_output_folder, remove_stale
 from isodesign.study.plot_plans import curves_not_drawn, plot_plans
 from isodesign.study.report import headline_rows, write_report
-from isodesign.study.requirements_gate import RequirementReport, check_requirements
+from isodesign.study.requirements_gate import GateLabels, RequirementReport, check_requirements
 from isodesign.study.study_file_reader import Study, result_variant
+from isodesign.study.study_file_schema import Levels
 from isodesign.study.study_result import StudyResult
 from isodesign.study.tables import ChunkStore, merge_table
 
@@ -110,9 +112,29 @@ def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]
                 ab_curve="ab_curve" in study.spec.analyses,
                 ab_curve_limit=study.spec.output.ab_curve_limit,
                 float_format=study.spec.output.float_format,
+                wrench_curve="wrench_curve" in study.spec.analyses,
+                payload_levels=_levels(study.spec.max_payload)
+                if "max_payload" in study.spec.analyses
+                else None,
+                together=_together(study),
             )
         )
     return tasks
+
+
+def _levels(levels: Levels | None) -> tuple[float, ...]:
+    """The levels of a block in the order of the requirement rows' levels (0 when absent)."""
+    from isodesign.analysis.requirement_rows import LEVELS
+
+    return tuple(0.0 if levels is None else float(getattr(levels, name)) for name in LEVELS)
+
+
+def _together(study: Study) -> tuple[float, ...] | None:
+    """The combined requirement's levels, None when the study states none."""
+    requirements = study.spec.requirements
+    if requirements is None or requirements.together is None:
+        return None
+    return _levels(requirements.together)
 
 
 def _run_chunks(
@@ -157,12 +179,18 @@ def _merge_tables(
 ) -> dict[str, Path]:
     files = {"isotropy": out / "isotropy.csv"}
     header = isotropy_columns(
-        study.robot.dof, study.robot.prismatic.tolist(), study.configurations.columns
+        study.robot.dof,
+        study.robot.prismatic.tolist(),
+        study.configurations.columns,
+        payload="max_payload" in study.spec.analyses,
     )
     merge_table(files["isotropy"], header, store, "iso", variants, indices)
     if "ab_curve" in study.spec.analyses:
         files["ab_curve"] = out / "ab_curve.csv"
         merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
+    if "wrench_curve" in study.spec.analyses:
+        files["wrench_curve"] = out / "wrench_curve.csv"
+        merge_table(files["wrench_curve"], WRENCH_CURVE_HEADER, store, "wc", variants, indices)
     return files
 
 
@@ -331,7 +359,14 @@ def _gate(
     """The requirements' verdicts, if the study states requirements."""
     if study.spec.requirements is None:
         return None
-    labels = {name: face_labels(study.variant_robot(name)) for name in summaries}
+    labels = {
+        name: GateLabels(
+            face_labels(study.variant_robot(name)),
+            actuator_labels(study.variant_robot(name)),
+            row_labels(study.variant_robot(name)),
+        )
+        for name in summaries
+    }
     return check_requirements(
         study.spec.requirements, summaries, _why_absent(study, sizing), labels
     )

@@ -27,6 +27,7 @@ from isodesign.description.units import check_lengths
 from isodesign.errors import ConfigError
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
+from isodesign.study.load_checks import check_loads
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
@@ -131,6 +132,7 @@ def load_study(path: str | Path) -> Study:
     variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
     configurations = build_configurations(spec.configurations, robot, file=file)
     _check_requirement_variants(spec, variants_spec, file)
+    check_loads(spec, [robot, *variant_robots.values()], file)
     _check_map_axes(spec, configurations, file)
     weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
     normalised = _normalised(spec, robot, variants, variant_robots)

@@ -35,11 +35,16 @@ from isodesign.errors import ConfigError
 from isodesign.sizing.sizing_block import SizingSpec
 from isodesign.workspace.spec import WorkspaceConfigurations
 
-METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew")
+METRICS = ("a_iso", "b_iso", "e_max", "kappa_Ev", "kappa_Ew", "f_iso", "m_iso", "max_payload")
 """Per-configuration quantities a requirement can bound."""
 
-ANALYSES = ("isotropy", "ab_curve")
-"""Tables a study can ask for; ``isotropy`` is always computed (requirements use it)."""
+MAGNITUDES = ("f_iso", "m_iso", "max_payload")
+"""Metrics that are magnitudes (a force, a moment, a mass): their bounds must be >= 0."""
+
+ANALYSES = ("isotropy", "ab_curve", "wrench_curve", "max_payload")
+"""Tables a study can ask for; ``isotropy`` is always computed (requirements use it), with
+the wrench capability; ``wrench_curve`` writes wrench_curve.csv, ``max_payload`` adds the
+largest payload to isotropy.csv."""
 
 CONFIGURATION_KINDS = ("list", "grid", "random", "workspace")
 """The ``kind`` of a ``configurations`` block."""
@@ -188,6 +193,29 @@ class Bound(_Strict):
         return self
 
 
+class Levels(_Strict):
+    """Levels demanded at the same time, each 0 (not asked) by default: the names of the
+    sizing block's requirements, with the force and moment the operational point applies.
+
+    Args:
+        a_iso: Every linear acceleration up to this [m/s^2].
+        b_iso: Every angular acceleration up to this [rad/s^2].
+        f_iso: Every force the operational point applies up to this [N].
+        m_iso: Every moment it applies up to this [N*m].
+        e_max: Every weighted operational speed up to this [-].
+    """
+
+    a_iso: Annotated[float, Field(ge=0)] = 0.0
+    b_iso: Annotated[float, Field(ge=0)] = 0.0
+    f_iso: Annotated[float, Field(ge=0)] = 0.0
+    m_iso: Annotated[float, Field(ge=0)] = 0.0
+    e_max: Annotated[float, Field(ge=0)] = 0.0
+
+    def stated(self) -> dict[str, float]:
+        """The levels asked (> 0), by name."""
+        return {name: value for name, value in self.model_dump().items() if value > 0.0}
+
+
 class Requirements(_Strict):
     """The CI gate: bounds checked at every configuration of the chosen variants.
 
@@ -197,6 +225,11 @@ class Requirements(_Strict):
         e_max: Bound on the largest sustainable velocity norm [-].
         kappa_Ev: Bound on the condition number of E_v [-].
         kappa_Ew: Bound on the condition number of E_w [-].
+        f_iso: Bound on the isotropic force held at rest [N].
+        m_iso: Bound on the isotropic moment held at rest [N*m].
+        max_payload: Bound on the largest payload [kg] (needs ``max_payload`` in analyses).
+        together: Levels that must hold at the same time at every configuration (a push of
+            ``f_iso`` N while accelerating at ``a_iso`` m/s^2 in every direction).
         variants: The variants checked (default: all, including ``sized``).
         singular: ``fail`` counts a singular configuration as a violation of every bound
             (the default: nothing is guaranteed there); ``ignore`` skips it.
@@ -207,13 +240,28 @@ class Requirements(_Strict):
     e_max: Bound | None = None
     kappa_Ev: Bound | None = None
     kappa_Ew: Bound | None = None
+    f_iso: Bound | None = None
+    m_iso: Bound | None = None
+    max_payload: Bound | None = None
+    together: Levels | None = None
     variants: list[str] | None = None
     singular: Literal["fail", "ignore"] = "fail"
 
+    @field_validator(*MAGNITUDES)
+    @classmethod
+    def _magnitude(cls, bound: Bound | None) -> Bound | None:
+        for side in ("min", "max"):
+            value = None if bound is None else getattr(bound, side)
+            if value is not None and value < 0:
+                raise ValueError(f"{side} must be >= 0 (a magnitude), got {value:g}")
+        return bound
+
     @model_validator(mode="after")
     def _something(self) -> Requirements:
-        if all(getattr(self, m) is None for m in METRICS):
-            raise ValueError(f"state at least one of {', '.join(METRICS)}")
+        if all(getattr(self, m) is None for m in METRICS) and not (
+            self.together and self.together.stated()
+        ):
+            raise ValueError(f"state at least one of {', '.join(METRICS)} or together")
         return self
 
     def bounds(self) -> dict[str, Bound]:
@@ -275,7 +323,10 @@ class StudyFile(_Strict):
         variants: Named design cases: torque-bound scale factors per joint, or a
             :class:`VariantSpec` with its own tool and payload; ``{base: ones}`` when absent.
         configurations: The configurations to analyse.
-        analyses: Tables to write: ``isotropy`` (always computed) and ``ab_curve``.
+        analyses: Tables to write: ``isotropy`` (always computed), ``ab_curve``,
+            ``wrench_curve`` and ``max_payload`` (a column of isotropy.csv).
+        max_payload: The levels the largest payload must still allow (default all 0: the
+            heaviest payload held at rest); only with ``max_payload`` in analyses.
         requirements: Optional CI gate.
         sizing: Optional actuator sizing (the sizing layer's schema).
         output: Output options.
@@ -291,7 +342,10 @@ class StudyFile(_Strict):
     velocity_weights: Annotated[list[float], Field(min_length=6, max_length=6)] | None = None
     variants: dict[str, VariantEntry] | None = None
     configurations: Configurations
-    analyses: Annotated[list[Literal["isotropy", "ab_curve"]], Field(min_length=1)] = ["isotropy"]
+    analyses: Annotated[
+        list[Literal["isotropy", "ab_curve", "wrench_curve", "max_payload"]], Field(min_length=1)
+    ] = ["isotropy"]
+    max_payload: Levels | None = None
     requirements: Requirements | None = None
     sizing: SizingSpec | None = None
     output: OutputOptions = OutputOptions()

@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from isodesign.atomic import atomic_file
 from isodesign.study.chunk_summaries import Summary
-from isodesign.study.chunks import SUMMARY_FLOATS, SUMMARY_JOINTS, ChunkResult
+from isodesign.study.chunks import ChunkResult
 
 CHUNK_DIR = ".chunks"
 
@@ -86,7 +86,11 @@ class ChunkStore:
         arrays: dict[str, NDArray[Any]] = {}
         with atomic_file(self.rows_path(result.index), durable=False) as stream:
             offset = 0
-            for table, tables in (("iso", result.isotropy_rows), ("ab", result.ab_curve_rows)):
+            for table, tables in (
+                ("iso", result.isotropy_rows),
+                ("ab", result.ab_curve_rows),
+                ("wc", result.wrench_curve_rows),
+            ):
                 for variant, rows in tables.items():
                     stream.write(rows)
                     arrays[f"{table}__{variant}"] = np.array([offset, offset + len(rows)])
@@ -98,7 +102,7 @@ class ChunkStore:
             np.savez(stream, **arrays)
 
     def rows(self, index: int, table: str, variant: str) -> bytes:
-        """The CSV rows of ``table`` (``iso`` or ``ab``) for one variant of one chunk."""
+        """The CSV rows of ``table`` (``iso``, ``ab`` or ``wc``) for one variant of one chunk."""
         with np.load(self.path(index)) as data:
             key = f"{table}__{variant}"
             if key not in data.files:
@@ -111,9 +115,15 @@ class ChunkStore:
     def summary(self, index: int, variants: Sequence[str]) -> Summary:
         """The numeric columns of one stored chunk, per variant of ``variants`` (joined over
         chunks by :func:`~isodesign.study.chunk_summaries.joined`)."""
-        names = (*SUMMARY_FLOATS, *SUMMARY_JOINTS, "status")
         with np.load(self.path(index)) as data:
-            return {v: {name: data[f"sum__{v}__{name}"] for name in names} for v in variants}
+            return {
+                v: {
+                    key.removeprefix(f"sum__{v}__"): data[key]
+                    for key in data.files
+                    if key.startswith(f"sum__{v}__")
+                }
+                for v in variants
+            }
 
     def discard(self) -> None:
         """Remove every chunk (after a successful merge)."""
