@@ -9,14 +9,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from isodesign.analysis.ab_curve import ABCurve, ab_curve
+from isodesign.analysis.columns import WRENCH_COLUMNS
 from isodesign.analysis.faces import Faces, evaluate_faces, joint_value, velocity_weights
 from isodesign.analysis.isotropy import isotropy_from_normalised
+from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.analysis.manipulability import dynamic_manipulability
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
 from isodesign.analysis.status import Status
 from isodesign.analysis.surface import IsotropicSurface, SpeedCurve, isotropic_surface
-from isodesign.analysis.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.description.robot import TORQUE_SCALE_RANGE, Payload, RobotDescription
 from isodesign.description.task import Task
 from isodesign.dynamics.terms import FloatArray, OperationalTerms
@@ -239,11 +240,6 @@ def analyse_configuration(
     if not norm.singular[0] and norm.torque_linear is norm.linear:
         batch = dynamic_manipulability(norm)
         yoshikawa = Yoshikawa(**{k: float(getattr(batch, k)[0]) for k in vars(batch)})
-    held = wrench_capability(
-        evaluate_wrench_map(robot, config[None, :], norm.task),
-        robot.torque_lower,
-        robot.torque_upper,
-    )
     return ConfigurationAnalysis(
         robot=robot,
         q=config,
@@ -262,14 +258,19 @@ def analyse_configuration(
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
         task=norm.task,
-        f_iso=float(held.f_iso[0]),
-        f_limit_joint=int(held.f_limit_joint[0]),
-        m_iso=float(held.m_iso[0]),
-        m_limit_joint=int(held.m_limit_joint[0]),
+        **_held(robot, config, norm.task),
         **_cross_check(
             norm, float(iso.a_iso[0]), check and status == Status.OK and norm.linear.shape[2] > 0
         ),
     )
+
+
+def _held(robot: RobotDescription, config: FloatArray, task: Task) -> dict[str, float | int]:
+    """The wrench capability at rest of one configuration (statics: singular ones too)."""
+    held = wrench_capability(
+        evaluate_wrench_map(robot, config[None, :], task), robot.torque_lower, robot.torque_upper
+    )
+    return {name: getattr(held, name)[0].item() for name in WRENCH_COLUMNS}
 
 
 def _cross_check(norm: NormalisedTerms, a_iso: float, wanted: bool) -> dict[str, object]:

@@ -48,7 +48,6 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -64,9 +63,6 @@ from isodesign.dynamics.terms import (
     OperationalTerms,
 )
 from isodesign.errors import ConfigError
-
-if TYPE_CHECKING:
-    from isodesign.analysis.wrench import JointStatics
 
 
 def joint_label(joints: tuple[int, ...]) -> str:
@@ -287,33 +283,39 @@ def evaluate_faces_and_form_bounds(
     :func:`~isodesign.dynamics.spectra.eigenvalue_bounds` on its forms weighted by ``weights``;
     on the compiled non-redundant path the bounds come from the driver, in the same pass, and
     ``jacobian_conditioning`` is NaN where the singularity test did not need it."""
-    faces, bounds, _ = evaluate_faces_bounds_and_statics(robot, q, weights)
+    faces, bounds, _ = evaluate_faces_bounds_and_source(robot, q, weights, statics=False)
     return faces, bounds
 
 
-def evaluate_faces_bounds_and_statics(
-    robot: RobotDescription, q: FloatArray, weights: FloatArray | None
-) -> tuple[Faces, FloatArray, JointStatics]:
-    """:func:`evaluate_faces_and_form_bounds` and the joint statics of the same evaluation
-    (:class:`~isodesign.analysis.wrench.JointStatics`, finite at singular configurations)."""
-    from isodesign.analysis.wrench import JointStatics, wrench_map
+def evaluate_faces_bounds_and_source(
+    robot: RobotDescription, q: FloatArray, weights: FloatArray | None, *, statics: bool
+) -> tuple[Faces, FloatArray, FloatArray | JointSpaceTerms | None]:
+    """:func:`evaluate_faces_and_form_bounds` and what the statics of the same evaluation come
+    from: with ``statics``, on the non-redundant path the driver's (N, n, 3)
+    :func:`~isodesign.dynamics.layout.joint_statics`, else the joint-space terms (None without
+    ``statics`` on the non-redundant path)."""
     from isodesign.dynamics.compiled import compiled_model
 
     task = robot.task
     scale = form_scale(weights, task)
     if non_redundant(robot, task):
-        op, bounds, statics = compiled_model(robot).operational_with_statics(
-            q, form_scale=scale, exact_conditioning=False
-        )
+        model = compiled_model(robot)
+        source = None
+        if statics:
+            op, bounds, source = model.operational_with_statics(
+                q, form_scale=scale, exact_conditioning=False
+            )
+        else:
+            op, bounds = model.operational_with_form_bounds(
+                q, form_scale=scale, exact_conditioning=False
+            )
         faces = faces_from_operational(op, task)
-        held = JointStatics.of_full_task(op.q, statics)
-        if bounds is not None:
-            return faces, bounds, held
-        return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale), held
+        if bounds is None:
+            bounds = eigenvalue_bounds(faces.velocity_forms, scale=scale)
+        return faces, bounds, source
     js = compiled_model(robot).evaluate(q)
     faces = task_faces(js, task)
-    held = JointStatics.of_wrench_map(wrench_map(js, task))
-    return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale), held
+    return faces, eigenvalue_bounds(faces.velocity_forms, scale=scale), js
 
 
 def as_faces(terms: Faces | OperationalTerms) -> Faces:

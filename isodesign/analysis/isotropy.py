@@ -41,7 +41,7 @@ from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, sing
 from isodesign.dynamics.terms import OperationalTerms
 
 if TYPE_CHECKING:
-    from isodesign.analysis.wrench import WrenchCapability
+    from isodesign.analysis.loads.wrench import WrenchCapability
 
 
 @dataclass(frozen=True, eq=False)
@@ -347,12 +347,13 @@ def isotropy_and_wrench_of_variants(
     weights: FloatArray | None = None,
 ) -> tuple[Faces, list[IsotropyBatch], list[WrenchCapability]]:
     """:func:`isotropy_of_variants` and, per pair of bounds, the wrench capability at rest
-    (:func:`~isodesign.analysis.wrench.statics_capability`) from the same evaluation, finite at
+    (:func:`~isodesign.analysis.loads.wrench.statics_capability`) from the same evaluation, finite at
     singular configurations too."""
-    from isodesign.analysis.faces import evaluate_faces_bounds_and_statics
-    from isodesign.analysis.wrench import statics_capability
+    from isodesign.analysis.faces import evaluate_faces_bounds_and_source
+    from isodesign.analysis.loads.wrench import JointStatics, statics_capability
 
-    faces, form_bounds, statics = evaluate_faces_bounds_and_statics(robot, q, weights)
+    faces, form_bounds, source = evaluate_faces_bounds_and_source(robot, q, weights, statics=True)
+    statics = JointStatics.of_source(faces.q, source, robot.task)  # type: ignore[arg-type]
     results = _of_variants(faces, form_bounds, bounds, weights)
     wrenches = [statics_capability(statics, lower, upper) for lower, upper in bounds]
     return faces, results, wrenches

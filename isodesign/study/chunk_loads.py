@@ -19,11 +19,11 @@ from isodesign.analysis.columns import PAYLOAD_COLUMNS
 from isodesign.analysis.faces import face_joints, joint_label
 from isodesign.analysis.status import Status
 from isodesign.description.robot import RobotDescription
-from isodesign.study.csv_text import Column
+from isodesign.study.outputs.csv_text import Column
 
 if TYPE_CHECKING:
-    from isodesign.analysis.requirement_rows import CapabilityRows
-    from isodesign.analysis.wrench import WrenchCapability
+    from isodesign.analysis.loads.requirement_rows import CapabilityRows
+    from isodesign.analysis.loads.wrench import WrenchCapability
 
 WRENCH_FLOATS = ("f_iso", "m_iso")
 WRENCH_JOINTS = ("f_limit_joint", "m_limit_joint")
@@ -58,7 +58,7 @@ def actuator_labels(robot: RobotDescription) -> tuple[str, ...]:
 def row_labels(robot: RobotDescription) -> tuple[str, ...]:
     """The labels of the combined requirement's row codes (0: none): the faces' actuators, then
     for a redundant arm one holding row per actuator
-    (:func:`~isodesign.analysis.requirement_rows.capability_rows`)."""
+    (:func:`~isodesign.analysis.loads.requirement_rows.capability_rows`)."""
     joints = face_joints(robot.dof, robot.task.dimension)
     if robot.task.dimension < robot.dof:
         joints = joints + tuple((i + 1,) for i in range(robot.dof))
@@ -93,14 +93,14 @@ def design_loads(
     payload: list[NDArray[np.float64] | None] = [None] * len(bounds)
     rows: list[CapabilityRows | None] = [None] * len(bounds)
     if payload_levels is not None and q.shape[0]:
-        from isodesign.analysis.payload import max_payloads_of_variants
-        from isodesign.analysis.requirement_rows import LEVELS, Requirement
+        from isodesign.analysis.loads.payload import max_payloads_of_variants
+        from isodesign.analysis.loads.requirement_rows import LEVELS, Requirement
 
         levels = Requirement(**dict(zip(LEVELS, payload_levels, strict=True)))
         found = max_payloads_of_variants(robot, q, levels, bounds, weights=weights)
         payload = [batch.max_payload for batch in found]
     if with_rows and q.shape[0]:
-        from isodesign.analysis.requirement_rows import rows_of_joint_space
+        from isodesign.analysis.loads.requirement_rows import rows_of_joint_space
         from isodesign.dynamics.compiled import compiled_model
 
         js = compiled_model(robot).evaluate(q)
@@ -132,7 +132,7 @@ def load_summary(
         columns[TOGETHER[0]] = np.full(count, np.nan)
         columns[TOGETHER[1]] = np.zeros(count, dtype=np.int16)
         if rows is not None:
-            from isodesign.analysis.requirement_rows import LEVELS, Requirement
+            from isodesign.analysis.loads.requirement_rows import LEVELS, Requirement
 
             asked = Requirement(**dict(zip(LEVELS, together, strict=True)))
             margins = rows.margins(asked)
@@ -169,7 +169,7 @@ def wrench_curve_rows(
 ) -> bytes:
     """wrench_curve.csv rows of one variant: the a-f and b-m curves of the configurations
     ``local`` (indices into ``rows``), ``config_id`` theirs."""
-    from isodesign.analysis.trade_off import wrench_curves
+    from isodesign.analysis.loads.trade_off import wrench_curves
 
     if rows is None or local.size == 0:
         return b""

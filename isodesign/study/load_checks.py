@@ -19,9 +19,9 @@ _PART_OF = {"a_iso": "linear", "f_iso": "linear", "b_iso": "angular", "m_iso": "
 
 
 def level_requirement(levels: Levels | None) -> object:
-    """The :class:`~isodesign.analysis.requirement_rows.Requirement` of a levels block (all 0
+    """The :class:`~isodesign.analysis.loads.requirement_rows.Requirement` of a levels block (all 0
     when absent)."""
-    from isodesign.analysis.requirement_rows import Requirement
+    from isodesign.analysis.loads.requirement_rows import Requirement
 
     return Requirement() if levels is None else Requirement(**levels.model_dump())
 

@@ -6,7 +6,7 @@ every bound under ``singular: fail`` (nothing is guaranteed there) and is skippe
 at rest are statics, defined at a singular configuration too, and checked on their value
 there. A configuration where no payload meets the payload levels (``max_payload`` empty)
 fails a bound on ``max_payload``. ``together`` is met where every requirement row holds with
-all its levels at once (:meth:`~isodesign.analysis.requirement_rows.CapabilityRows.met`).
+all its levels at once (:meth:`~isodesign.analysis.loads.requirement_rows.CapabilityRows.met`).
 """
 
 from __future__ import annotations

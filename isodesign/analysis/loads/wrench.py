@@ -18,7 +18,7 @@ which depend on no mass. Holding every ``|f| <= F`` at rest (``qdd = 0``, ``m = 
     m_{iso} = \\min_i \\frac{\\min(s_i^+, s_i^-)}{|e_{m,i}|},
 
 for any number of joints and any task (statics need no inverse of ``J``). Requirements that
-combine wrenches with accelerations and speed are the rows of :mod:`isodesign.analysis.requirement_rows`.
+combine wrenches with accelerations and speed are the rows of :mod:`isodesign.analysis.loads.requirement_rows`.
 """
 
 from __future__ import annotations
@@ -209,14 +209,15 @@ class JointStatics(ConfigurationBatch):
         (:func:`~isodesign.dynamics.layout.joint_statics`), for the full 6-D task."""
         return cls(q, statics[:, :, 0], statics[:, :, 1], statics[:, :, 2])
 
-    def take(self, index: np.ndarray) -> JointStatics:
-        """The configurations selected by ``index``."""
-        return JointStatics(
-            *(
-                None if value is None else value[index]
-                for value in (self.q, self.gravity, self.force_norm, self.moment_norm)
-            )  # type: ignore[arg-type]
-        )
+    @classmethod
+    def of_source(
+        cls, q: FloatArray, source: FloatArray | JointSpaceTerms, task: Task
+    ) -> JointStatics:
+        """From what :func:`~isodesign.analysis.faces.evaluate_faces_bounds_and_source` gives:
+        the driver's statics (full task) or the joint-space terms (``task``'s components)."""
+        if isinstance(source, JointSpaceTerms):
+            return cls.of_wrench_map(wrench_map(source, task))
+        return cls.of_full_task(q, source)
 
 
 def statics_capability(
