@@ -97,7 +97,10 @@ CASES = [
         },
         r"configurations\.joints: the grid has 7\.29e\+08 points, above 1e\+08.*allow_large: true",
     ),
-    ({"analyses": ["isotropy", "ab_curves"]}, r"analyses\.2: .*'isotropy', 'ab_curve', 'wrench_curve' or 'max_payload'"),
+    (
+        {"analyses": ["isotropy", "ab_curves"]},
+        r"analyses\.2: .*'isotropy', 'ab_curve', 'wrench_curve' or 'max_payload'",
+    ),
     ({"analyses": []}, r"analyses: .*at least 1"),
     ({"requirements": {"singular": "ignore"}}, r"requirements: state at least one of a_iso"),
     ({"requirements": {"a_iso": {}}}, r"requirements\.a_iso: give min, max or both"),
