@@ -65,18 +65,29 @@ def _violations(study: Study, result: StudyResult) -> list[str]:
     return lines
 
 
+HEADLINE_UNITS = {
+    "a_iso": "m/s^2",
+    "b_iso": "rad/s^2",
+    "e_max": "-",
+    "f_iso": "N",
+    "m_iso": "N*m",
+    "max_payload": "kg",
+}
+"""The headline's quantities in the terminal summary, in order, with their units."""
+
+
 def headline_table(result: StudyResult) -> str:
-    """Worst (smallest) a_iso, b_iso and e_max per variant, with the limiting joint and where."""
+    """Worst (smallest) a_iso, b_iso and e_max per variant, with the limiting joint and where,
+    then the force and moment held and the largest payload (when the study has them)."""
     cells: dict[str, dict[str, str]] = {}
     for row in result.headline:
         text = "n/a"
         if row["count"]:
             text = f"{row['min']:.4g} (j{row['worst_joint']} @ {row['worst_config']})"
         cells.setdefault(row["variant"], {})[row["metric"]] = text
-    header = ("variant", "a_iso [m/s^2]", "b_iso [rad/s^2]", "e_max [-]")
-    body = [
-        (v, c.get("a_iso", ""), c.get("b_iso", ""), c.get("e_max", "")) for v, c in cells.items()
-    ]
+    shown = [m for m in HEADLINE_UNITS if any(m in c for c in cells.values())]
+    header = ("variant", *(f"{m} [{HEADLINE_UNITS[m]}]" for m in shown))
+    body = [(v, *(c.get(m, "") for m in shown)) for v, c in cells.items()]
     widths = [max(len(r[i]) for r in (header, *body)) for i in range(len(header))]
     lines = [
         "  ".join(text.ljust(w) for text, w in zip(r, widths, strict=True)).rstrip()

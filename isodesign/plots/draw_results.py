@@ -21,7 +21,14 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import STATUSES, Status, defined_codes
 from isodesign.atomic import atomic_file
-from isodesign.plots.plans import MAP_METRICS, PANEL_LABELS, MapGrid, PlotPlan, Share
+from isodesign.plots.plans import (
+    LOAD_METRICS,
+    MAP_METRICS,
+    PANEL_LABELS,
+    MapGrid,
+    PlotPlan,
+    Share,
+)
 from isodesign.plots.worst_case import worst_case_map
 
 Columns = Mapping[str, NDArray[Any]]
@@ -58,48 +65,104 @@ def plot_results(
         return []
     figure = figure if figure is not None else empty_result_figure(plan)
     if plan.grid is not None:
-        return _per_variant(
+        drawn = _per_variant(
             summaries, directory / "maps", share, _map_drawing(plan, plan.grid, figure)
         )
-    return _per_variant(
-        summaries, directory / "distributions", share, _distribution_drawing(plan, figure)
-    )
+    else:
+        drawn = _per_variant(
+            summaries, directory / "distributions", share, _distribution_drawing(plan, figure)
+        )
+    return drawn + plot_loads(plan, summaries, directory, share)
 
 
-def _map_drawing(plan: PlotPlan, grid: MapGrid, figure: Any) -> Draw:
-    """Draws a variant's worst-case maps on ``figure`` (a map figure)."""
+def plot_loads(
+    plan: PlotPlan,
+    summaries: Mapping[str, Columns],
+    directory: Path,
+    share: Share = (0, 1),
+) -> list[Path]:
+    """The load figures, one PNG per variant: a grid's maps (``loads_<variant>.png``) or a
+    random study's distributions (``load_distributions_<variant>.png``) of the force and moment
+    held and the largest payload, each with its limiting actuator or requirement row."""
+    if not plan.loads or not plan.draws_results:
+        return []
+    labels = [(m, label) for m, _, label in LOAD_METRICS if m in plan.loads]
+    if plan.grid is not None:
+        from isodesign.plots.map_figure import MapFigure
+
+        grid = plan.grid
+        figure = MapFigure(grid.horizontal, grid.vertical, labels, grid.names)
+        return _per_variant(
+            summaries, directory / "loads", share, _map_drawing(plan, grid, figure, loads=True)
+        )
+    from isodesign.plots.distribution_figure import DistributionFigure
+
+    drawing = _distribution_drawing(plan, DistributionFigure(labels), loads=True)
+    return _per_variant(summaries, directory / "load_distributions", share, drawing)
+
+
+def _panels(plan: PlotPlan, loads: bool) -> list[tuple[str, str, bool]]:
+    """``(metric, limiting column, whether the codes are actuators to map to rows)`` of a
+    figure's panels."""
+    if not loads:
+        return [(metric, joint, False) for metric, joint, _ in MAP_METRICS]
+    return [(m, j, j != "payload_limit_row") for m, j, _ in LOAD_METRICS if m in plan.loads]
+
+
+def _codes(plan: PlotPlan, variant: str, columns: Columns, joint: str, actuator: bool) -> Any:
+    """A panel's limiting codes as indices into the figure's labels."""
+    codes = np.asarray(columns[joint], dtype=np.int64)
+    return np.asarray(plan.actuator_rows[variant])[codes] if actuator else codes
+
+
+def _labels(plan: PlotPlan, variant: str, loads: bool) -> tuple[str, ...]:
+    return plan.rows[variant] if loads else plan.faces[variant]
+
+
+def _map_drawing(plan: PlotPlan, grid: MapGrid, figure: Any, *, loads: bool = False) -> Draw:
+    """Draws a variant's worst-case maps on ``figure`` (a map figure); ``loads``: of the
+    loads, counted at singular configurations too."""
 
     def draw(stream: Any, variant: str, columns: Columns) -> None:
         maps = [
-            worst_case_map(grid, columns[metric], columns["status"], columns[joint])
-            for metric, joint, _ in MAP_METRICS
+            worst_case_map(
+                grid,
+                columns[metric],
+                columns["status"],
+                _codes(plan, variant, columns, joint, actuator),
+                statics=loads,
+            )
+            for metric, joint, actuator in _panels(plan, loads)
         ]
         figure.write(
             stream,
             _map_title(plan, variant, maps[0].others),
             maps,
-            plan.faces[variant],
+            _labels(plan, variant, loads),
             plan.levels.get(variant, {}),
         )
 
     return draw
 
 
-def _distribution_drawing(plan: PlotPlan, figure: Any) -> Draw:
-    """Draws a variant's distributions on ``figure`` (a distribution figure)."""
+def _distribution_drawing(plan: PlotPlan, figure: Any, *, loads: bool = False) -> Draw:
+    """Draws a variant's distributions on ``figure`` (a distribution figure); ``loads``: of
+    the loads, counted at singular configurations too."""
 
     def draw(stream: Any, variant: str, columns: Columns) -> None:
-        defined = defined_codes(columns["status"])
+        status = columns["status"]
+        defined = status != Status.OUT_OF_LIMITS.code if loads else defined_codes(status)
         values = {}
-        for metric, joint, _ in MAP_METRICS:
+        for metric, joint, actuator in _panels(plan, loads):
             ids = np.flatnonzero(defined & ~np.isnan(columns[metric]))
-            values[metric] = (columns[metric][ids], columns[joint][ids].astype(np.int64), ids)
+            codes = _codes(plan, variant, columns, joint, actuator)
+            values[metric] = (columns[metric][ids], codes[ids], ids)
         counted = np.bincount(columns["status"], minlength=len(STATUSES))
         figure.write(
             stream,
             _distribution_title(plan, variant, counted),
             values,
-            plan.faces[variant],
+            _labels(plan, variant, loads),
             plan.levels.get(variant, {}),
         )
 

@@ -24,12 +24,19 @@ MAP_METRICS = (
 )
 PANEL_LABELS = tuple((metric, label) for metric, _, label in MAP_METRICS)
 """``(metric, axis label)`` of the three panels of a map or distribution figure."""
+LOAD_METRICS = (
+    ("f_iso", "f_limit_joint", "f_iso [N]"),
+    ("m_iso", "m_limit_joint", "m_iso [N*m]"),
+    ("max_payload", "payload_limit_row", "max_payload [kg]"),
+)
+"""The loads' panels: the force and moment held (limiting actuator) and the largest payload
+(limiting requirement row), when the study has them."""
 DRAWN_COLUMNS = (
-    *(metric for metric, _, _ in MAP_METRICS),
-    *(j for _, j, _ in MAP_METRICS),
+    *(metric for metric, _, _ in MAP_METRICS + LOAD_METRICS),
+    *(j for _, j, _ in MAP_METRICS + LOAD_METRICS),
     "status",
 )
-"""The summary columns the maps and distributions read."""
+"""The summary columns the maps and distributions read (the loads' where present)."""
 
 Levels = Mapping[str, list[tuple[str, float]]]
 """Per map quantity, the required values as ``(kind, value)``, kind ``min`` or ``max``."""
@@ -72,6 +79,11 @@ class PlotPlan:
         faces: Per variant, the labels of its limiting codes
             (:func:`~isodesign.study.chunks.face_labels`).
         levels: Per variant, its required values (:data:`Levels`); none if it has none.
+        loads: The load metrics drawn (of :data:`LOAD_METRICS`); none: no load figures.
+        rows: Per variant, the labels of its requirement rows, index 0 for none
+            (:func:`~isodesign.study.chunk_loads.row_labels`): the load figures' codes.
+        actuator_rows: Per variant, the row code of each actuator code (0, 1 ... n): the row
+            that is that actuator alone.
     """
 
     name: str
@@ -80,6 +92,9 @@ class PlotPlan:
     curves: int
     faces: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     levels: Mapping[str, Levels] = field(default_factory=dict)
+    loads: tuple[str, ...] = ()
+    rows: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    actuator_rows: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
 
     @property
     def draws_curves(self) -> bool:
@@ -120,6 +135,6 @@ def drawn_columns(
 ) -> dict[str, dict[str, NDArray[Any]]]:
     """Per variant, the columns of ``summaries`` the figures read (:data:`DRAWN_COLUMNS`)."""
     return {
-        variant: {name: columns[name] for name in DRAWN_COLUMNS}
+        variant: {name: columns[name] for name in DRAWN_COLUMNS if name in columns}
         for variant, columns in summaries.items()
     }

@@ -18,7 +18,7 @@ from isodesign.plots.draw_curves import plot_curves
 from isodesign.plots.draw_results import empty_result_figure, plot_results
 from isodesign.plots.plans import CurvePlan, PlotPlan
 
-PLOT_PREFIXES = ("maps_", "distributions_")
+PLOT_PREFIXES = ("maps_", "distributions_", "loads_", "load_distributions_")
 
 
 def empty_figure(plan: PlotPlan) -> Any:
@@ -59,11 +59,12 @@ def write_plots(
 
 def plot_order(path: Path) -> tuple[int, str]:
     """Where ``path`` comes in a plot set as drawn by one process: curves by configuration,
-    then maps or distributions by variant name (the order of the summaries)."""
+    then maps or distributions by variant name (the order of the summaries), then the load
+    figures likewise."""
     stem = path.stem
     if stem.startswith("curves_config"):
         return 0, f"{int(stem.removeprefix('curves_config')):020d}"
-    for prefix in PLOT_PREFIXES:
+    for group, prefix in enumerate(PLOT_PREFIXES):
         if stem.startswith(prefix):
-            return 1, stem.removeprefix(prefix)
-    return 2, stem
+            return 1 + group // 2, stem.removeprefix(prefix)
+    return 3, stem

@@ -44,8 +44,11 @@ def worst_case_map(
     values: NDArray[np.float64],
     status: NDArray[np.int8],
     joints: NDArray[Any] | None = None,
+    *,
+    statics: bool = False,
 ) -> WorstCaseMap:
-    """The worst case of ``values`` (and its limiting ``joints``) over every other grid axis."""
+    """The worst case of ``values`` (and its limiting ``joints``) over every other grid axis;
+    with ``statics`` a singular configuration has a value too (a load held at rest)."""
     axes, shape = layout.axes, layout.shape
     cells = (shape[axes[0]], shape[axes[1]], -1)
 
@@ -53,7 +56,7 @@ def worst_case_map(
         return np.moveaxis(np.asarray(column).reshape(shape), axes, (0, 1)).reshape(cells)
 
     code = by_cell(status)
-    defined = defined_codes(code)
+    defined = code != Status.OUT_OF_LIMITS.code if statics else defined_codes(code)
     grid = np.where(defined, by_cell(values), np.inf)
     worst = np.argmin(grid, axis=-1)[..., None]
     has_value = defined.any(axis=-1)

@@ -31,6 +31,8 @@ WRENCH_JOINTS = ("f_limit_joint", "m_limit_joint")
 configuration within the joint limits, singular ones included (statics need no inverse)."""
 
 PAYLOAD = "max_payload"
+PAYLOAD_ROW = "payload_limit_row"
+"""The payload's summary columns: the mass [kg] and the failing row just above it."""
 TOGETHER = ("together_margin", "together_row")
 """The combined requirement's summary columns: the smallest row margin [-] (NaN where
 singular) and its row, from 1 (:func:`row_labels`)."""
@@ -70,7 +72,8 @@ class DesignLoads:
     """The load results of one design's variants on a chunk's configurations within limits.
 
     Attributes:
-        payload: Per variant, the largest payload [kg] (None: not asked).
+        payload: Per variant, the (2, N) largest payload [kg] and its limiting row (the failing
+            row just above it, :func:`row_labels`' code) (None: not asked).
         rows: Per variant, the requirement rows (None: neither curves nor a combined
             requirement asked).
     """
@@ -98,7 +101,7 @@ def design_loads(
 
         levels = Requirement(**dict(zip(LEVELS, payload_levels, strict=True)))
         found = max_payloads_of_variants(robot, q, levels, bounds, weights=weights)
-        payload = [batch.max_payload for batch in found]
+        payload = [np.stack([batch.max_payload, batch.limit_row]) for batch in found]
     if with_rows and q.shape[0]:
         from isodesign.analysis.loads.requirement_rows import rows_of_joint_space
         from isodesign.dynamics.compiled import compiled_model
@@ -126,8 +129,10 @@ def load_summary(
             columns[k][inside] = getattr(wrench, k)
     if with_payload:
         columns[PAYLOAD] = np.full(count, np.nan)
+        columns[PAYLOAD_ROW] = np.zeros(count, dtype=np.int16)
         if payload is not None:
-            columns[PAYLOAD][inside] = payload
+            columns[PAYLOAD][inside] = payload[0]
+            columns[PAYLOAD_ROW][inside] = payload[1]
     if together is not None:
         columns[TOGETHER[0]] = np.full(count, np.nan)
         columns[TOGETHER[1]] = np.zeros(count, dtype=np.int16)

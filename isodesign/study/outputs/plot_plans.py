@@ -14,7 +14,16 @@ from numpy.typing import NDArray
 
 from isodesign.analysis.status import Status
 from isodesign.description.robot import RobotDescription
-from isodesign.plots.plans import MAP_METRICS, CurveDesign, CurvePlan, Levels, MapGrid, PlotPlan
+from isodesign.plots.plans import (
+    LOAD_METRICS,
+    MAP_METRICS,
+    CurveDesign,
+    CurvePlan,
+    Levels,
+    MapGrid,
+    PlotPlan,
+)
+from isodesign.study.chunk_loads import actuator_labels, row_labels
 from isodesign.study.chunks import DesignTask, face_labels
 from isodesign.study.study_file_reader import Study
 
@@ -46,7 +55,21 @@ def plot_plan(study: Study, variants: Iterable[str] = ()) -> PlotPlan:
         curves=0 if map_axes(study) is not None else curve_limit(study),
         faces={name: face_labels(study.variant_robot(name)) for name in names},
         levels={name: requirement_levels(study, name) for name in names},
+        loads=(
+            "f_iso",
+            "m_iso",
+            *(["max_payload"] if "max_payload" in study.spec.analyses else []),
+        ),
+        rows={name: row_labels(study.variant_robot(name)) for name in names},
+        actuator_rows={name: actuator_rows(study.variant_robot(name)) for name in names},
     )
+
+
+def actuator_rows(robot: RobotDescription) -> tuple[int, ...]:
+    """Per actuator code (0: none, 1 ... n), the code of the requirement row that is that
+    actuator alone (:func:`~isodesign.study.chunk_loads.row_labels`)."""
+    rows = row_labels(robot)
+    return tuple(rows.index(label) for label in actuator_labels(robot))
 
 
 def draws_curves(study: Study) -> bool:
@@ -102,7 +125,7 @@ def requirement_levels(study: Study, variant: str) -> Levels:
     ):
         return {}
     levels: dict[str, list[tuple[str, float]]] = {}
-    for metric, _, _ in MAP_METRICS:
+    for metric, _, _ in MAP_METRICS + LOAD_METRICS:
         bound = getattr(requirements, metric)
         if bound is not None:
             levels[metric] = [

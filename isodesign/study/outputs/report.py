@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from isodesign.analysis.status import defined_codes
+from isodesign.analysis.status import Status, defined_codes
 from isodesign.arrays import finite_median
 from isodesign.atomic import atomic_write_text
+from isodesign.study.chunk_loads import actuator_labels, row_labels
 from isodesign.study.chunks import face_labels
 from isodesign.study.outputs.plausibility import plausibility_section
 from isodesign.study.requirements_gate import UNITS, format_violations
@@ -25,6 +26,13 @@ Summaries = Mapping[str, Mapping[str, NDArray[Any]]]
 
 
 HEADLINE = (("a_iso", "a_limit_joint"), ("b_iso", "b_limit_joint"), ("e_max", "e_limit_joint"))
+LOAD_HEADLINE = (
+    ("f_iso", "f_limit_joint"),
+    ("m_iso", "m_limit_joint"),
+    ("max_payload", "payload_limit_row"),
+)
+"""The loads of the headline, counted at singular configurations too (the force and moment
+are statics); the payload when the study asks for it, with its limiting row's actuators."""
 
 
 def _number(value: float) -> str:
@@ -45,31 +53,48 @@ def headline_rows(summaries: Summaries, study: Study) -> list[dict[str, Any]]:
     worst one, with the limiting joints there as the tables write them (``2`` or ``1+2``).
 
     A quantity the variant's task does not have (b_iso of a position-only task) has count 0.
+    The loads (:data:`LOAD_HEADLINE`) count every configuration within the joint limits.
     """
     rows = []
     for variant, columns in summaries.items():
+        robot = study.variant_robot(variant)
         defined = defined_codes(columns["status"])
-        labels = face_labels(study.variant_robot(variant))
-        for metric, joint in HEADLINE:
-            ids = np.flatnonzero(defined & np.isfinite(columns[metric]))
-            values = columns[metric][ids]
-            if values.size == 0:
-                rows.append({"variant": variant, "metric": metric, "count": 0})
-                continue
-            worst = int(np.argmin(values))
-            rows.append(
-                {
-                    "variant": variant,
-                    "metric": metric,
-                    "count": int(values.size),
-                    "min": float(values.min()),
-                    "median": finite_median(values),
-                    "max": float(values.max()),
-                    "worst_config": int(ids[worst]),
-                    "worst_joint": labels[int(columns[joint][ids[worst]])],
-                }
-            )
+        within = columns["status"] != Status.OUT_OF_LIMITS.code
+        quantities = [(m, j, defined, face_labels(robot)) for m, j in HEADLINE]
+        quantities += [
+            (m, j, within, row_labels(robot) if m == "max_payload" else actuator_labels(robot))
+            for m, j in LOAD_HEADLINE
+            if m in columns
+        ]
+        for metric, joint, counted, labels in quantities:
+            ids = np.flatnonzero(counted & np.isfinite(columns[metric]))
+            rows.append(_headline_row(variant, metric, columns, ids, joint, labels))
     return rows
+
+
+def _headline_row(
+    variant: str,
+    metric: str,
+    columns: Mapping[str, NDArray[Any]],
+    ids: NDArray[np.intp],
+    joint: str,
+    labels: Sequence[str],
+) -> dict[str, Any]:
+    """One headline row over the configurations ``ids``."""
+    values = columns[metric][ids]
+    if values.size == 0:
+        return {"variant": variant, "metric": metric, "count": 0}
+    worst = int(np.argmin(values))
+    return {
+        "variant": variant,
+        "metric": metric,
+        "count": int(values.size),
+        "min": float(values.min()),
+        "median": finite_median(values),
+        "max": float(values.max()),
+        "worst_config": int(ids[worst]),
+        "worst_joint": labels[int(columns[joint][ids[worst]])],
+    }
 
 
 def _overrides(study: Study, name: str) -> str:
@@ -140,7 +165,9 @@ def _headline(study: Study, summaries: Summaries) -> list[str]:
     lines = [
         "## Headline",
         "",
-        "Over the configurations with status ok or gravity_overload (worst = smallest value).",
+        "Over the configurations with status ok or gravity_overload (worst = smallest value); "
+        "the force and moment held (f_iso, m_iso) and max_payload over every configuration "
+        "within the joint limits, singular ones included.",
         "",
         "| variant | quantity | min | median | max | worst config_id | limiting joint there |",
         "|---|---|---|---|---|---|---|",
