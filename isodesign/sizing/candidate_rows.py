@@ -125,10 +125,15 @@ def violated_rows(
 
 def row_terms(coefficients: RequirementCoefficients, rows: RowSet) -> dict[str, np.ndarray]:
     """Per row: its joint and the constant coefficients of its requirement (gravity with the
-    face's sign, linear, angular, the face's velocity extreme)."""
+    face's sign, linear, angular, force, moment, the face's velocity extreme)."""
     upper = rows.face == UPPER
     index = (rows.config, rows.joint)
+    statics = {
+        name: np.zeros(len(rows)) if values is None else values[index]
+        for name, values in (("force", coefficients.force), ("moment", coefficients.moment))
+    }
     return {
+        **statics,
         "joint": rows.joint,
         "gravity": np.where(upper, 1.0, -1.0) * coefficients.gravity[index],
         "linear": coefficients.linear[index],
@@ -148,6 +153,8 @@ def row_units(
         np.abs(terms["gravity"])
         + levels.a * terms["linear"]
         + levels.b * terms["angular"]
+        + levels.f * terms["force"]
+        + levels.m * terms["moment"]
         + levels.e2 * terms["velocity"]
     )
     unit = np.maximum(np.zeros(floors.size), floors)

@@ -11,7 +11,10 @@ requirement ``(a, b, e)`` is met at a configuration iff, for every joint ``i``,
     -\\tau_{lower,i} \\ge -g_i + a |r_{v,i}| + b |r_{w,i}| - e^2 \\min(\\lambda_{min}(\\hat Q_i), 0)
 
 Both right-hand sides are linear in ``(a, b, e^2)``; for fixed inertias they do not depend on
-the torque bounds, which makes the sizing problem an LP in the bounds.
+the torque bounds, which makes the sizing problem an LP in the bounds. A force ``F`` [N] and a
+moment ``M`` [N*m] applied at the operational point at the same time add ``F |J_v[:, i]| +
+M |J_w[:, i]|`` to both sides (``J^T w`` maximised over the balls; docs/method.md, *Loads at
+the operational point*): the same for any inertia and any bound, so the rows stay linear.
 """
 
 from __future__ import annotations
@@ -38,14 +41,18 @@ class RequirementLevels:
         a: Linear acceleration magnitude [m/s^2], >= 0 (0: not required).
         b: Angular acceleration magnitude [rad/s^2], >= 0.
         e: Weighted operational speed ``sqrt(theta^T W theta)`` [-], >= 0.
+        f: Force the operational point applies, in any direction [N], >= 0.
+        m: Moment it applies, in any direction [N*m], >= 0.
     """
 
     a: float = 0.0
     b: float = 0.0
     e: float = 0.0
+    f: float = 0.0
+    m: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("a", "b", "e"):
+        for name in ("a", "b", "e", "f", "m"):
             value = getattr(self, name)
             if not np.isfinite(value) or value < 0:
                 raise ConfigError(f"requirement {name} must be finite and >= 0, got {value}")
@@ -54,9 +61,23 @@ class RequirementLevels:
     def e2(self) -> float:
         return self.e**2
 
+    @property
+    def wrench(self) -> bool:
+        """Whether a force or a moment is asked."""
+        return self.f > 0.0 or self.m > 0.0
+
     def scaled(self, t: float) -> RequirementLevels:
-        """The budget-form family: ``(t a, t b, sqrt(t) e)``, i.e. ``e^2`` scaled by ``t``."""
-        return RequirementLevels(t * self.a, t * self.b, float(np.sqrt(t)) * self.e)
+        """The budget-form family: ``(t a, t b, sqrt(t) e, t f, t m)``, i.e. ``e^2`` scaled by
+        ``t``."""
+        return RequirementLevels(
+            t * self.a, t * self.b, float(np.sqrt(t)) * self.e, t * self.f, t * self.m
+        )
+
+    def direction(self) -> tuple[float, ...]:
+        """``(a, b, e^2, f, m)`` over their largest (all 0 when nothing is asked)."""
+        values = (self.a, self.b, self.e2, self.f, self.m)
+        top = max(values)
+        return tuple(round(v / top, 12) for v in values) if top > 0 else values
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,6 +99,9 @@ class RequirementCoefficients(ConfigurationBatch):
         singular: (N,) kinematically singular configurations (their coefficients are NaN).
         coupling: (N, F, n) each face's ``c = B^T h``; None when face i is joint i.
         joints: Per face, the joints it saturates (from 1); empty: face i is joint i.
+        force: (N, F) ``|J_v c|`` [N*m per N] (face i joint i: ``|J_v[:, i]|``); None: no
+            wrench attached (:func:`with_wrench`), the force and moment terms are 0.
+        moment: (N, F) ``|J_w c|`` [N*m per N*m].
     """
 
     q: FloatArray
@@ -89,6 +113,21 @@ class RequirementCoefficients(ConfigurationBatch):
     singular: BoolArray
     coupling: FloatArray | None = None
     joints: tuple[tuple[int, ...], ...] = ()
+    force: FloatArray | None = None
+    moment: FloatArray | None = None
+
+    def wrench_torque(self, levels: RequirementLevels) -> FloatArray | float:
+        """(N, F) the torque of the force and moment of ``levels`` on each face [N*m] (0 when
+        none is asked).
+
+        Raises:
+            ConfigError: A force or moment asked of coefficients without the wrench attached.
+        """
+        if not levels.wrench:
+            return 0.0
+        if self.force is None or self.moment is None:
+            raise ConfigError("a force or moment requirement needs the wrench coefficients")
+        return levels.f * self.force + levels.m * self.moment
 
     def capacity(self, lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(N, F) what the bounds ``lower <= tau <= upper`` [N*m] offer each face pair:
@@ -127,12 +166,22 @@ class RequirementCoefficients(ConfigurationBatch):
         return np.where(involved, faces[:, :, None], np.inf).min(axis=1)
 
     def dynamic_upper(self, levels: RequirementLevels) -> FloatArray:
-        """(N, n) acceleration and velocity torque against the upper face [N*m]."""
-        return levels.a * self.linear + levels.b * self.angular + levels.e2 * self.velocity_upper
+        """(N, n) acceleration, wrench and velocity torque against the upper face [N*m]."""
+        return (
+            levels.a * self.linear
+            + levels.b * self.angular
+            + self.wrench_torque(levels)
+            + levels.e2 * self.velocity_upper
+        )
 
     def dynamic_lower(self, levels: RequirementLevels) -> FloatArray:
-        """(N, n) acceleration and velocity torque against the lower face [N*m]."""
-        return levels.a * self.linear + levels.b * self.angular + levels.e2 * self.velocity_lower
+        """(N, n) acceleration, wrench and velocity torque against the lower face [N*m]."""
+        return (
+            levels.a * self.linear
+            + levels.b * self.angular
+            + self.wrench_torque(levels)
+            + levels.e2 * self.velocity_lower
+        )
 
     def required_upper(self, levels: RequirementLevels) -> FloatArray:
         """(N, n) smallest ``tau_upper`` meeting ``levels`` [N*m]."""
@@ -161,6 +210,8 @@ class RequirementCoefficients(ConfigurationBatch):
             singular=self.singular[index],
             coupling=None if self.coupling is None else self.coupling[index],
             joints=self.joints,
+            force=None if self.force is None else self.force[index],
+            moment=None if self.moment is None else self.moment[index],
         )
 
 
@@ -197,3 +248,51 @@ def sizing_faces(robot: RobotDescription, q: FloatArray) -> Faces:
     from isodesign.analysis.faces import evaluate_faces
 
     return evaluate_faces(robot, np.atleast_2d(np.asarray(q, dtype=float)))
+
+
+def with_wrench(
+    coefficients: RequirementCoefficients, robot: RobotDescription, levels: RequirementLevels
+) -> RequirementCoefficients:
+    """``coefficients`` (at their configurations, for ``robot``'s task) with the force and
+    moment terms attached when ``levels`` asks for a wrench, else unchanged. The terms are
+    statics: they depend on the kinematics alone, not on any inertia or bound.
+
+    Raises:
+        ConfigError: A wrench asked of a redundant arm (its holding rows are not sizing rows),
+            or on a part the task lacks (the key names the level).
+    """
+    from dataclasses import replace
+
+    from isodesign.analysis.loads.wrench import evaluate_wrench_map
+
+    if not levels.wrench:
+        return coefficients
+    task = robot.task
+    _check_wrench_task(levels, robot)
+    wrench = evaluate_wrench_map(robot, coefficients.q, task)
+    parts = []
+    for rows in (wrench.force, wrench.moment):  # (N, n, k): J_t^T, the part's columns
+        if coefficients.coupling is None:
+            parts.append(np.linalg.norm(rows, axis=-1))
+        else:
+            parts.append(np.linalg.norm(coefficients.coupling @ rows, axis=-1))
+    return replace(coefficients, force=parts[0], moment=parts[1])
+
+
+def _check_wrench_task(levels: RequirementLevels, robot: RobotDescription) -> None:
+    task = robot.task
+    for name, value, present, part in (
+        ("f_iso", levels.f, task.linear_rows, "linear"),
+        ("m_iso", levels.m, task.angular_rows, "angular"),
+    ):
+        if value > 0 and not present:
+            raise ConfigError(
+                f"the task {task} has no {part} components, so {name} cannot be required",
+                key=f"sizing.requirements.{name}",
+            )
+    if task.dimension < robot.dof:
+        raise ConfigError(
+            f"a force or moment requirement in sizing needs as many joints as task components "
+            f"({robot.dof} joints, task {task}); analyse the wrench of a redundant arm instead",
+            key="sizing.requirements.f_iso" if levels.f > 0 else "sizing.requirements.m_iso",
+        )

@@ -23,7 +23,7 @@ from isodesign.sizing.sizing_block import SizingSpec
 def requirement_levels(spec: SizingSpec) -> RequirementLevels:
     """The ``requirements`` of ``spec`` as :class:`RequirementLevels`."""
     r = spec.requirements
-    return RequirementLevels(r.a_iso, r.b_iso, r.e_max)
+    return RequirementLevels(r.a_iso, r.b_iso, r.e_max, r.f_iso, r.m_iso)
 
 
 def joint_values(values: FloatArray | list | None, n: int, default: float) -> FloatArray:
@@ -175,7 +175,12 @@ class SizingProblem:
             "method": method,
             "objective": self.spec.objective,
             "solver": solver,
-            "requirements": {"a_iso": levels.a, "b_iso": levels.b, "e_max": levels.e},
+            "requirements": {
+                "a_iso": levels.a,
+                "b_iso": levels.b,
+                "e_max": levels.e,
+                **({"f_iso": levels.f, "m_iso": levels.m} if levels.wrench else {}),
+            },
             "configurations": int(self.q.shape[0]),
             "caps": [None if not np.isfinite(c) else float(c) for c in self.caps],
         }

@@ -39,16 +39,22 @@ class RequirementSpec(_Strict):
         a_iso: Linear acceleration [m/s^2].
         b_iso: Angular acceleration [rad/s^2].
         e_max: Weighted operational speed [-] at which a and b must still hold.
+        f_iso: Force [N] the operational point applies in any direction at the same time.
+        m_iso: Moment [N*m] it applies in any direction at the same time.
     """
 
     a_iso: float = Field(default=0.0, ge=0.0)
     b_iso: float = Field(default=0.0, ge=0.0)
     e_max: float = Field(default=0.0, ge=0.0)
+    f_iso: float = Field(default=0.0, ge=0.0)
+    m_iso: float = Field(default=0.0, ge=0.0)
 
     @model_validator(mode="after")
     def _something_required(self) -> RequirementSpec:
-        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0:
-            raise ValueError("give at least one positive requirement of a_iso, b_iso, e_max")
+        if not any(getattr(self, name) for name in ("a_iso", "b_iso", "e_max", "f_iso", "m_iso")):
+            raise ValueError(
+                "give at least one positive requirement of a_iso, b_iso, e_max, f_iso, m_iso"
+            )
         return self
 
 

@@ -44,15 +44,22 @@ class FacetSizing(LinearSizing):
         """Per joint, its largest share of a requirement [N*m] (the variable's unit)."""
         c = self.regular
         size = np.abs(c.gravity) + levels.a * c.linear + levels.b * c.angular
-        size = size + levels.e2 * np.maximum(c.velocity_upper, c.velocity_lower)
+        size = (
+            size
+            + c.wrench_torque(levels)
+            + levels.e2 * np.maximum(c.velocity_upper, c.velocity_lower)
+        )
         assert c.coupling is not None
         share = np.max(size[:, :, None] * np.abs(c.coupling), axis=(0, 1), initial=0.0)
         unit = np.maximum(share, self._floors())
         top = float(np.max(unit, initial=0.0))
         return np.maximum(unit, 1e-9 * top) if top > 0 else np.ones(self.n)
 
-    def _facet_rows(self, x: cp.Variable, u: FloatArray, a, b, e2) -> list[cp.Constraint]:
-        """Both faces of every (configuration, face) pair, each over its offered torque's size."""
+    def _facet_rows(
+        self, x: cp.Variable, u: FloatArray, a, b, e2, f=0.0, m=0.0
+    ) -> list[cp.Constraint]:
+        """Both faces of every (configuration, face) pair, each over its offered torque's size
+        (``f``, ``m``: the force and moment, when the wrench is attached)."""
         c = self.regular
         assert c.coupling is not None
         offered = np.abs(c.coupling).reshape(-1, self.n) * u
@@ -63,6 +70,9 @@ class FacetSizing(LinearSizing):
         gravity = c.gravity.reshape(-1)[present] / scale
         linear, angular = c.linear.reshape(-1)[present], c.angular.reshape(-1)[present]
         common = a * (linear / scale) + b * (angular / scale)
+        if c.force is not None and c.moment is not None:
+            force, moment = c.force.reshape(-1)[present], c.moment.reshape(-1)[present]
+            common = common + f * (force / scale) + m * (moment / scale)
         return [
             lhs >= gravity + common + e2 * (c.velocity_upper.reshape(-1)[present] / scale),
             lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1)[present] / scale),
@@ -92,14 +102,15 @@ class FacetSizing(LinearSizing):
         if self._min_cost is None:
             u = self._units(levels)
             x = cp.Variable(self.n, name="torque_bound_over_unit")
-            a, b, e2 = (cp.Parameter(nonneg=True, name=k) for k in ("a", "b", "e2"))
+            a, b, e2, f, m = (cp.Parameter(nonneg=True, name=k) for k in ("a", "b", "e2", "f", "m"))
             constraints = self._common_constraints(x, u)
             if self.regular.count:
-                constraints += self._facet_rows(x, u, a, b, e2)
+                constraints += self._facet_rows(x, u, a, b, e2, f, m)
             problem = cp.Problem(self._cost_objective(x, u), constraints)
-            self._min_cost = (problem, cp.multiply(u, x), (a, b, e2))
-        problem, tau, (a, b, e2) = self._min_cost
+            self._min_cost = (problem, cp.multiply(u, x), (a, b, e2, f, m))
+        problem, tau, (a, b, e2, f, m) = self._min_cost
         a.value, b.value, e2.value = levels.a, levels.b, levels.e2
+        f.value, m.value = levels.f, levels.m
         solution = self._solution(problem, tau, levels, message="minimum cost bounds found")
         if solution.found:
             return SizingSolution(
@@ -122,7 +133,9 @@ class FacetSizing(LinearSizing):
             *self._budget_constraints(x, u, weights, budget),
         ]
         if self.regular.count:
-            constraints += self._facet_rows(x, u, t * levels.a, t * levels.b, t * levels.e2)
+            constraints += self._facet_rows(
+                x, u, t * levels.a, t * levels.b, t * levels.e2, t * levels.f, t * levels.m
+            )
         problem = cp.Problem(cp.Maximize(t), constraints)
         solution = self._solution(problem, cp.multiply(u, x), levels)
         if not solution.found:

@@ -127,6 +127,11 @@ class LinearSizing(ABC):
                 "a_iso [m/s^2]": solution.levels.a,
                 "b_iso [rad/s^2]": solution.levels.b,
                 "e_max [-]": solution.levels.e,
+                **(
+                    {"f_iso [N]": solution.levels.f, "m_iso [N*m]": solution.levels.m}
+                    if levels.wrench
+                    else {}
+                ),
                 "cost": solution.objective,
                 "status": solution.status,
             }

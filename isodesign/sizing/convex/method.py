@@ -11,7 +11,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces
+from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces, with_wrench
 from isodesign.sizing.contracts import ConvexObjective
 from isodesign.sizing.convex.facets import FacetSizing
 from isodesign.sizing.convex.linear_sizing import LinearSizing
@@ -41,7 +41,9 @@ def size_convex(problem: SizingProblem) -> SizingResult:
     op = sizing_faces(problem.robot, problem.q)
     problem, keep = problem.excluding(op.jacobian_conditioning)
     op = op if np.all(keep) else op.take(np.flatnonzero(keep))
-    coefficients = requirement_coefficients(op, problem.weights)
+    coefficients = with_wrench(
+        requirement_coefficients(op, problem.weights), problem.robot, problem.levels
+    )
     method: type[LinearSizing] = ConvexSizing if coefficients.coupling is None else FacetSizing
     sizing = method.from_problem(problem, coefficients)
     form: ConvexObjective = objective_form("convex", problem.spec.objective)

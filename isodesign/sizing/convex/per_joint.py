@@ -110,14 +110,9 @@ class ConvexSizing(LinearSizing):
 
     # ----- the LP on candidate rows --------------------------------------------------------
     def _add_envelope(self, levels: RequirementLevels) -> None:
-        top = max(levels.a, levels.b, levels.e2)
-        if top <= 0:
+        direction = levels.direction()
+        if max(direction) <= 0:
             return
-        direction = (
-            round(levels.a / top, 12),
-            round(levels.b / top, 12),
-            round(levels.e2 / top, 12),
-        )
         if direction not in self._directions:
             self._directions.add(direction)
             self.rows = self.rows.union(envelope_rows(self.regular, levels))
@@ -132,6 +127,8 @@ class ConvexSizing(LinearSizing):
         a = cp.Parameter(nonneg=True, name="a")
         b = cp.Parameter(nonneg=True, name="b")
         e2 = cp.Parameter(nonneg=True, name="e2")
+        f = cp.Parameter(nonneg=True, name="f")
+        m = cp.Parameter(nonneg=True, name="m")
         constraints = self._common_constraints(x, u)
         if len(self.rows):
             j = terms["joint"]
@@ -141,10 +138,12 @@ class ConvexSizing(LinearSizing):
                 >= terms["gravity"] / scale
                 + a * (terms["linear"] / scale)
                 + b * (terms["angular"] / scale)
+                + f * (terms["force"] / scale)
+                + m * (terms["moment"] / scale)
                 + e2 * (terms["velocity"] / scale)
             )
         problem = cp.Problem(self._cost_objective(x, u), constraints)
-        return problem, tau, (a, b, e2)
+        return problem, tau, (a, b, e2, f, m)
 
     def _build_max_scale(self, levels: RequirementLevels, weights: FloatArray) -> tuple:
         assert self.baseline is not None
@@ -163,6 +162,8 @@ class ConvexSizing(LinearSizing):
             slope = (
                 levels.a * terms["linear"]
                 + levels.b * terms["angular"]
+                + levels.f * terms["force"]
+                + levels.m * terms["moment"]
                 + levels.e2 * terms["velocity"]
             )
             constraints.append(x[j] >= terms["gravity"] / u[j] + t * (slope / u[j]))
@@ -228,8 +229,9 @@ class ConvexSizing(LinearSizing):
             if key not in self._built:
                 self._built[key] = self._build_min_cost(levels)
             self._min_cost = self._built[key]
-            problem, tau, (a, b, e2) = self._min_cost
+            problem, tau, (a, b, e2, f, m) = self._min_cost
             a.value, b.value, e2.value = levels.a, levels.b, levels.e2
+            f.value, m.value = levels.f, levels.m
             return problem, tau, None
 
         solved, attempts = self._solve_on_rows(prepare, levels)
@@ -288,7 +290,7 @@ class ConvexSizing(LinearSizing):
                 self._diagnose_budget(weights, float(budget)),
                 proof="closed form: holding gravity alone breaks a cap or the budget",
             )
-        key_levels = (levels.a, levels.b, levels.e2, weights.tobytes())
+        key_levels = (levels.a, levels.b, levels.e2, levels.f, levels.m, weights.tobytes())
 
         def prepare():
             key = (*key_levels, self.rows.key())

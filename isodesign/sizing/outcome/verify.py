@@ -4,6 +4,9 @@ The sized robot is evaluated afresh (its own rotor inertias, gear ratios and car
 then checked two ways: the combined requirement ``(a, b, e)`` face by face from freshly
 computed coefficients, and each requirement alone against the analysis layer's
 :func:`isodesign.analysis.isotropy.isotropy` (``a_iso >= a``, ``b_iso >= b``, ``e_max >= e``).
+With a force or moment asked, the analysis layer's requirement rows
+(:mod:`isodesign.analysis.loads.requirement_rows`, normalised, from the joint-space terms) check
+the combined requirement a third way.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,
+    with_wrench,
 )
 
 VERIFY_TOLERANCE = 1e-6
@@ -41,6 +45,8 @@ class Verification:
         tolerance: Relative tolerance [-].
         conditioning: (N,) ``sigma_min / sigma_max`` of J (``1 / kappa(J)``).
         required: (N, n) smallest symmetric bound meeting ``levels`` [N*m] (its larger face).
+        rows_margin: (N,) with a wrench asked, the smallest margin of the analysis layer's
+            requirement rows [-] (NaN where singular); None without.
     """
 
     margin: FloatArray
@@ -52,6 +58,7 @@ class Verification:
     tolerance: float
     conditioning: FloatArray
     required: FloatArray
+    rows_margin: FloatArray | None = None
 
     @property
     def worst_margin(self) -> float:
@@ -70,6 +77,8 @@ class Verification:
         if np.any(np.isnan(self.margin)) or self.worst_margin < -self.tolerance:
             return False
         slack = 1.0 - self.tolerance
+        if self.rows_margin is not None and not bool(np.all(self.rows_margin >= -self.tolerance)):
+            return False
         return bool(
             _holds(self.a_iso, slack * self.levels.a)
             and _holds(self.b_iso, slack * self.levels.b)
@@ -101,7 +110,7 @@ def verify_design(
 
     if known is None:
         op = sizing_faces(robot, q)
-        coefficients = requirement_coefficients(op, weights)
+        coefficients = with_wrench(requirement_coefficients(op, weights), robot, levels)
     else:
         op, coefficients = known
     margin = coefficients.margins(robot.torque_lower, robot.torque_upper, levels)
@@ -122,4 +131,17 @@ def verify_design(
         tolerance=tolerance,
         conditioning=np.asarray(op.jacobian_conditioning, dtype=float),
         required=coefficients.required_symmetric(levels),
+        rows_margin=_rows_margin(robot, q, levels, weights) if levels.wrench else None,
     )
+
+
+def _rows_margin(
+    robot: RobotDescription, q: FloatArray, levels: RequirementLevels, weights: FloatArray | None
+) -> FloatArray:
+    """(N,) the smallest margin of the analysis layer's requirement rows at ``levels``."""
+    from isodesign.analysis.loads.requirement_rows import Requirement, evaluate_capability_rows
+
+    asked = Requirement(
+        a_iso=levels.a, b_iso=levels.b, f_iso=levels.f, m_iso=levels.m, e_max=levels.e
+    )
+    return evaluate_capability_rows(robot, np.atleast_2d(q), weights).margin(asked)
