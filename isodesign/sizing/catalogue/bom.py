@@ -23,6 +23,7 @@ from isodesign.sizing.catalogue.search import SearchOutcome
 from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
+    with_wrench,
     sizing_faces,
 )
 
@@ -57,7 +58,9 @@ def bill_of_materials(
 
     ``output_inertia``: each part's rotor inertia as the joint sees it (``ratio^2 J``), as in
     the catalogue's column of that name."""
-    coefficients = requirement_coefficients(sizing_faces(design, q), weights)
+    coefficients = with_wrench(
+        requirement_coefficients(sizing_faces(design, q), weights), design, levels
+    )
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
     bound = np.array([p.torque_bound for p in chosen])

@@ -112,7 +112,7 @@ class JointCheck:
             constant = np.sum(u * (r0 + d * rd), axis=-1)
             slope = np.einsum("pnk,nlk->pnl", u, rc)
             norms.append(np.maximum(smallest(constant, slope), 0.0))  # |r| >= u.r
-        acceleration = rows.levels.a * norms[0] + rows.levels.b * norms[1]
+        acceleration = rows.levels.a * norms[0] + rows.levels.b * norms[1] + rows.wrench
         gravity_low = smallest(rows.gravity0, rows.gravity_c)
         gravity_high = -smallest(-rows.gravity0, -rows.gravity_c)
         up = acceleration + gravity_low

@@ -44,6 +44,8 @@ class JointRows:
         gravity0, gravity_c: (N,), (N, L) of ``g_i`` [N*m].
         form0, form_d, form_c: (N, 6, 6), (N, 6, 6), (N, L, 6, 6) of ``Qhat_i`` (weighted).
         levels: The requirements.
+        wrench: (N,) torque of the asked force and moment, ``F |J_v[:, i]| + M |J_w[:, i]|``
+            [N*m]: kinematics alone, the same for every drive (0 without a wrench).
     """
 
     linear0: FloatArray
@@ -58,6 +60,7 @@ class JointRows:
     form_d: FloatArray
     form_c: FloatArray
     levels: RequirementLevels
+    wrench: FloatArray | float = 0.0
 
     @property
     def carried(self) -> int:
@@ -71,6 +74,7 @@ class JointRows:
         d = inertia[:, None, None]
         acceleration = self.levels.a * np.linalg.norm(lv + d * self.linear_d, axis=-1)
         acceleration += self.levels.b * np.linalg.norm(lw + d * self.angular_d, axis=-1)
+        acceleration = acceleration + self.wrench
         return acceleration, self.gravity0 + self.gravity_c @ carried
 
     def forms(self, inertia: FloatArray, carried: FloatArray, configs: np.ndarray) -> FloatArray:
@@ -101,9 +105,13 @@ class JointRows:
 
 
 def joint_rows(
-    affine: AffineTerms, levels: RequirementLevels, weights: FloatArray | None
+    affine: AffineTerms,
+    levels: RequirementLevels,
+    weights: FloatArray | None,
+    wrench: FloatArray | float = 0.0,
 ) -> tuple[JointRows, ...]:
-    """Every joint's :class:`JointRows` from the affine basis of the operational terms."""
+    """Every joint's :class:`JointRows` from the affine basis of the operational terms
+    (``wrench``: (N, n) torque of the asked force and moment [N*m], or 0)."""
     base = affine.base
     n = base.dof
     forms = weighted_forms(base.velocity_forms, weights, Task())
@@ -129,6 +137,7 @@ def joint_rows(
                 form_d=basis_forms[i, :, i],
                 form_c=basis_forms[carried][:, :, i].transpose(1, 0, 2, 3),
                 levels=levels,
+                wrench=wrench if np.isscalar(wrench) else np.asarray(wrench)[:, i],
             )
         )
     return tuple(rows)

@@ -22,6 +22,7 @@ from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec_catalogue
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
@@ -144,7 +145,8 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     stage = time.perf_counter()
-    rows = joint_rows(affine, levels, problem.weights)
+    statics = with_wrench(requirement_coefficients(affine.base, problem.weights), robot, levels)
+    rows = joint_rows(affine, levels, problem.weights, statics.wrench_torque(levels))
     speeds = affine.joint_speeds(levels.e, problem.weights)
     joints = candidates(rows, parts, allowed, speeds, objective, carries)
     outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)

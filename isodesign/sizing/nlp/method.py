@@ -12,7 +12,7 @@ import numpy as np
 
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.affine import affine_terms
-from isodesign.sizing.coefficients import requirement_coefficients
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.nlp.program import NlpSizing
 from isodesign.sizing.nlp.proof import prove_joint
@@ -57,7 +57,9 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
         problem, _ = problem.excluding(op.jacobian_conditioning)
     robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
     affine = affine_terms(robot, problem.q)
-    coefficients = requirement_coefficients(affine.base, problem.weights)
+    coefficients = with_wrench(
+        requirement_coefficients(affine.base, problem.weights), robot, levels
+    )
     convex = ConvexSizing.from_problem(problem, coefficients)
     warm = convex.min_cost(levels)
     manifest = problem.manifest("nlp", SOLVER)

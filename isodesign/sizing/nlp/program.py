@@ -39,6 +39,7 @@ may need far smaller gear ratios than the robot's, or be unreachable.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any
 
 import casadi as ca
@@ -49,7 +50,7 @@ from isodesign.arrays import FloatArray
 from isodesign.description.task import Task
 from isodesign.sizing.affine import AffineTerms
 from isodesign.sizing.candidate_rows import envelope_rows
-from isodesign.sizing.coefficients import requirement_coefficients
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.problem import SizingProblem
@@ -135,7 +136,10 @@ class NlpSizing:
         self.joint_speed_limited = self.gear_hi < hi * (1 - 1e-12)
         # the convex sizing's candidate rows at the robot's own inertias seed the active set
         kept = np.flatnonzero(regular)
-        envelope = envelope_rows(requirement_coefficients(affine.base, weights).take(kept), levels)
+        # the force and moment terms are kinematics alone: one evaluation serves every design
+        self.statics = with_wrench(requirement_coefficients(affine.base, weights), robot, levels)
+        self.wrench = np.broadcast_to(self.statics.wrench_torque(levels), affine.base.gravity.shape)
+        envelope = envelope_rows(self.statics.take(kept), levels)
         self.candidates = (kept[envelope.config], envelope.joint, envelope.face)
 
     def variable_bounds(self) -> tuple[FloatArray, FloatArray]:
@@ -197,7 +201,11 @@ class NlpSizing:
         the extreme eigenvectors (N, n, 6) of ``Qhat`` for the upper and lower faces."""
         op = self.affine.at(self.pi(x))
         _, _, tau, _, _ = self.design(x)
-        coefficients = requirement_coefficients(op, self.weights)
+        coefficients = replace(
+            requirement_coefficients(op, self.weights),
+            force=self.statics.force,
+            moment=self.statics.moment,
+        )
         forms = as_faces(op).weighted_forms(self.weights)
         regular = ~op.singular
         values, vectors = np.linalg.eigh(
@@ -295,7 +303,7 @@ class NlpSizing:
         gravity = (
             ca.DM(base.gravity[k_idx, j_idx]) + ca.DM(basis.gravity[:, k_idx, j_idx].T) @ pi_delta
         )
-        demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity
+        demand = a * norm_v + b * norm_w + ca.DM(sign) * gravity + ca.DM(self.wrench[k_idx, j_idx])
         tau_rows = tau[j_idx.tolist()]
         terms = [s[j_idx.tolist()] - demand / tau_rows + 1.0]
         cut_rows = [r for r, key in enumerate(keys) for _ in rows.cuts[key]]

@@ -77,7 +77,7 @@ class _CellBound:
             rv = base.reflected[k, joint, :3] + affine.reflected[:, k, joint, :3].T @ delta
             rw = base.reflected[k, joint, 3:] + affine.reflected[:, k, joint, 3:].T @ delta
             gravity = base.gravity[k, joint] + affine.gravity[:, k, joint] @ delta
-            accel = levels.a * cp.norm(rv) + levels.b * cp.norm(rw)
+            accel = levels.a * cp.norm(rv) + levels.b * cp.norm(rw) + nlp.wrench[k, joint]
             for sign in (1.0, -1.0):
                 velocity = 0.0
                 if levels.e2 > 0:

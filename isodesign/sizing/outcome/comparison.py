@@ -10,6 +10,7 @@ from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
+    with_wrench,
     sizing_faces,
 )
 
@@ -22,7 +23,9 @@ def achievable_scale(
 ) -> float:
     """The largest ``t`` such that ``levels.scaled(t)`` holds at every configuration of ``q``
     with the robot's own bounds (NaN if a configuration is singular)."""
-    coefficients = requirement_coefficients(sizing_faces(robot, q), weights)
+    coefficients = with_wrench(
+        requirement_coefficients(sizing_faces(robot, q), weights), robot, levels
+    )
     if np.any(coefficients.singular):
         return float("nan")
     slack_upper = robot.torque_upper - coefficients.gravity
