@@ -100,9 +100,10 @@ def seeded_catalogue(
 def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
-    weights: np.ndarray | None = None,
+    weights: np.ndarray | None = None, statics: np.ndarray | None = None,
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
-    """The optimum over every combination: (objective, part names, feasible combinations)."""
+    """The optimum over every combination: (objective, part names, feasible combinations);
+    ``statics`` (N, n): a torque [N*m] added to every row (an applied wrench's)."""
     n = robot.dof
     layout = DesignParameters(n)
     speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
@@ -117,7 +118,8 @@ def enumerate_selections(
         if carries_masses:
             p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
         coefficients = requirement_coefficients(evaluate_operational(robot, q, p), weights)
-        required = np.max(coefficients.required_symmetric(levels), axis=0)
+        rows = coefficients.required_symmetric(levels)
+        required = np.max(rows if statics is None else rows_with(coefficients, levels, statics), axis=0)
         if np.all(required <= np.array([c.torque_bound for c in combination])):
             feasible += 1
             value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)
@@ -129,3 +131,11 @@ def enumerate_selections(
 def options_of(path: Path, allowed: dict[int, list[str]], dof: int) -> list[list[Part]]:
     parts = {p.name: p for p in load_actuators(path).parts}
     return [[parts[name] for name in allowed[j + 1]] for j in range(dof)]
+
+
+def rows_with(coefficients, levels: RequirementLevels, statics: np.ndarray) -> np.ndarray:
+    """(N, n) each joint's larger face with ``statics`` added to both faces [N*m]."""
+    return np.maximum(
+        coefficients.required_upper(levels) + statics,
+        coefficients.required_lower(levels) + statics,
+    )
