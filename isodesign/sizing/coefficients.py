@@ -102,6 +102,10 @@ class RequirementCoefficients(ConfigurationBatch):
         force: (N, F) ``|J_v c|`` [N*m per N] (face i joint i: ``|J_v[:, i]|``); None: no
             wrench attached (:func:`with_wrench`), the force and moment terms are 0.
         moment: (N, F) ``|J_w c|`` [N*m per N*m].
+        holding: (N, n, 3) per joint, when faces couple joints and a wrench is attached: its
+            gravity torque ``g_i`` [N*m], ``|J_v[:, i]|`` and ``|J_w[:, i]|``, the terms of the
+            holding row ``tau_i >= |g_i| + F |J_v[:, i]| + M |J_w[:, i]|`` (the wrench held at
+            rest, ``qdd = 0``); None otherwise.
     """
 
     q: FloatArray
@@ -115,6 +119,15 @@ class RequirementCoefficients(ConfigurationBatch):
     joints: tuple[tuple[int, ...], ...] = ()
     force: FloatArray | None = None
     moment: FloatArray | None = None
+    holding: FloatArray | None = None
+
+    def holding_torque(self, levels: RequirementLevels) -> FloatArray | None:
+        """(N, n) the symmetric bound each joint needs to hold ``levels``' wrench at rest
+        [N*m] (None without holding rows)."""
+        if self.holding is None or not levels.wrench:
+            return None
+        h = self.holding
+        return np.abs(h[..., 0]) + levels.f * h[..., 1] + levels.m * h[..., 2]
 
     def wrench_torque(self, levels: RequirementLevels) -> FloatArray | float:
         """(N, F) the torque of the force and moment of ``levels`` on each face [N*m] (0 when
@@ -212,6 +225,7 @@ class RequirementCoefficients(ConfigurationBatch):
             joints=self.joints,
             force=None if self.force is None else self.force[index],
             moment=None if self.moment is None else self.moment[index],
+            holding=None if self.holding is None else self.holding[index],
         )
 
 
@@ -257,9 +271,11 @@ def with_wrench(
     moment terms attached when ``levels`` asks for a wrench, else unchanged. The terms are
     statics: they depend on the kinematics alone, not on any inertia or bound.
 
+    When faces couple joints (a redundant arm, a task with fewer components) the holding rows
+    come too: a face lets the arm move internally, holding the wrench at rest does not.
+
     Raises:
-        ConfigError: A wrench asked of a redundant arm (its holding rows are not sizing rows),
-            or on a part the task lacks (the key names the level).
+        ConfigError: A wrench on a part the task lacks (the key names the level).
     """
     from dataclasses import replace
 
@@ -268,7 +284,7 @@ def with_wrench(
     if not levels.wrench:
         return coefficients
     task = robot.task
-    _check_wrench_task(levels, robot)
+    check_wrench_task(levels.f, levels.m, robot)
     wrench = evaluate_wrench_map(robot, coefficients.q, task)
     parts = []
     for rows in (wrench.force, wrench.moment):  # (N, n, k): J_t^T, the part's columns
@@ -276,23 +292,27 @@ def with_wrench(
             parts.append(np.linalg.norm(rows, axis=-1))
         else:
             parts.append(np.linalg.norm(coefficients.coupling @ rows, axis=-1))
-    return replace(coefficients, force=parts[0], moment=parts[1])
+    holding = None
+    if coefficients.coupling is not None:
+        own = [np.linalg.norm(rows, axis=-1) for rows in (wrench.force, wrench.moment)]
+        holding = np.stack([wrench.gravity, *own], axis=-1)
+    return replace(coefficients, force=parts[0], moment=parts[1], holding=holding)
 
 
-def _check_wrench_task(levels: RequirementLevels, robot: RobotDescription) -> None:
+def check_wrench_task(force: float, moment: float, robot: RobotDescription) -> None:
+    """Raise unless ``robot``'s task has the parts a force [N] or moment [N*m] > 0 needs.
+
+    Raises:
+        ConfigError: ``sizing.requirements.m_iso`` on a task without angular components (or
+            ``f_iso`` without linear ones).
+    """
     task = robot.task
     for name, value, present, part in (
-        ("f_iso", levels.f, task.linear_rows, "linear"),
-        ("m_iso", levels.m, task.angular_rows, "angular"),
+        ("f_iso", force, task.linear_rows, "linear"),
+        ("m_iso", moment, task.angular_rows, "angular"),
     ):
         if value > 0 and not present:
             raise ConfigError(
                 f"the task {task} has no {part} components, so {name} cannot be required",
                 key=f"sizing.requirements.{name}",
             )
-    if task.dimension < robot.dof:
-        raise ConfigError(
-            f"a force or moment requirement in sizing needs as many joints as task components "
-            f"({robot.dof} joints, task {task}); analyse the wrench of a redundant arm instead",
-            key="sizing.requirements.f_iso" if levels.f > 0 else "sizing.requirements.m_iso",
-        )

@@ -78,6 +78,17 @@ class FacetSizing(LinearSizing):
             lhs >= -gravity + common + e2 * (c.velocity_lower.reshape(-1)[present] / scale),
         ]
 
+    def _holding_rows(self, x: cp.Variable, u: FloatArray, f, m) -> list[cp.Constraint]:
+        """Each joint holds the wrench at rest, ``tau_i >= |g_i| + F |J_v[:, i]| + M
+        |J_w[:, i]|`` at every configuration, over the variable's unit (``f``, ``m``: the
+        force and moment, parameters or affine in the budget form's scale)."""
+        h = self.regular.holding
+        if h is None:
+            return []
+        count = h.shape[0]
+        tau = np.ones((count, 1)) @ cp.reshape(x, (1, self.n), order="C")
+        return [tau >= np.abs(h[..., 0]) / u + f * (h[..., 1] / u) + m * (h[..., 2] / u)]
+
     def _solution(self, problem: cp.Problem, tau: cp.Expression, levels, **found) -> SizingSolution:
         wall, error = clarabel.timed_solve(problem)
         status = "solver_error" if error is not None else clarabel.solved_status(problem)
@@ -106,6 +117,7 @@ class FacetSizing(LinearSizing):
             constraints = self._common_constraints(x, u)
             if self.regular.count:
                 constraints += self._facet_rows(x, u, a, b, e2, f, m)
+                constraints += self._holding_rows(x, u, f, m)
             problem = cp.Problem(self._cost_objective(x, u), constraints)
             self._min_cost = (problem, cp.multiply(u, x), (a, b, e2, f, m))
         problem, tau, (a, b, e2, f, m) = self._min_cost
@@ -136,6 +148,7 @@ class FacetSizing(LinearSizing):
             constraints += self._facet_rows(
                 x, u, t * levels.a, t * levels.b, t * levels.e2, t * levels.f, t * levels.m
             )
+            constraints += self._holding_rows(x, u, t * levels.f, t * levels.m)
         problem = cp.Problem(cp.Maximize(t), constraints)
         solution = self._solution(problem, cp.multiply(u, x), levels)
         if not solution.found:

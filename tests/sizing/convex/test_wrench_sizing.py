@@ -116,3 +116,47 @@ def test_a_moment_on_a_position_task_names_its_key(puma, q):
 def test_a_negative_force_is_rejected():
     with pytest.raises(ConfigError, match="requirement f"):
         RequirementLevels(f=-1.0)
+
+
+@pytest.fixture(scope="module")
+def arm7():
+    from robot_support import random_arm
+
+    return random_arm(20261216, dof=7, upper_range=(150.0, 300.0), gravity=(0.0, 0.0, -9.81))
+
+
+def facet_sizing(robot, q, levels):
+    from isodesign.sizing.coefficients import sizing_faces
+    from isodesign.sizing.convex.facets import FacetSizing
+
+    coefficients = with_wrench(requirement_coefficients(sizing_faces(robot, q)), robot, levels)
+    return FacetSizing(coefficients, gear_ratios=robot.gear_ratios, baseline=robot.torque_upper)
+
+
+@pytest.mark.parametrize("task", [None, ("vx", "vy", "vz")])
+def test_a_force_alone_sizes_a_redundant_arm_to_its_holding_rows(arm7, task):
+    """The holding rows imply every face row when only a wrench is asked (triangle
+    inequality), so the optimum is each joint's largest holding torque."""
+    robot = arm7 if task is None else arm7.with_task(Task(task))
+    q = np.random.default_rng(7).uniform(-np.pi, np.pi, size=(25, robot.dof))
+    moment = MOMENT if robot.task.angular_rows else 0.0
+    levels = RequirementLevels(f=FORCE, m=moment)
+    solution = facet_sizing(robot, q, levels).min_cost(levels)
+    assert solution.status == "optimal"
+    expected = np.max(pinocchio_holding(robot, q, FORCE, moment), axis=0)
+    np.testing.assert_allclose(solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
+
+
+@pytest.mark.parametrize("task", [None, ("vx", "vy", "vz")])
+def test_a_redundant_design_for_a_push_while_accelerating_is_verified_and_tight(arm7, task):
+    robot = arm7 if task is None else arm7.with_task(Task(task))
+    q = np.random.default_rng(8).uniform(-np.pi, np.pi, size=(25, robot.dof))
+    levels = RequirementLevels(a=3.0, e=0.3, f=FORCE)
+    solution = facet_sizing(robot, q, levels).min_cost(levels)
+    assert solution.status == "optimal"
+    design = sized_robot(robot, torque_bound=solution.torque_bound)
+    check = verify_design(design, q, levels)
+    assert check.met and check.rows_margin is not None
+    assert np.nanmin(check.rows_margin) == pytest.approx(0.0, abs=1e-6)
+    tight = sized_robot(robot, torque_bound=solution.torque_bound * (1 - 1e-4))
+    assert not verify_design(tight, q, levels).met
