@@ -12,6 +12,7 @@ import numpy as np
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
 from isodesign.sizing.contracts import SizingMethod
+from isodesign.sizing.coefficients import check_wrench_task
 from isodesign.sizing.objectives import METHODS, check_arm, resolve
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem
@@ -48,5 +49,6 @@ def size_design(
         spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
     )
     check_arm(spec.method, robot)
+    check_wrench_task(spec.requirements.f_iso, spec.requirements.m_iso, robot)
     method: SizingMethod = resolve(METHODS[spec.method].entry)
     return method(problem)

@@ -26,6 +26,7 @@ from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.errors import ConfigError
+from isodesign.sizing.coefficients import check_wrench_task
 from isodesign.sizing.objectives import check_arm
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.load_checks import check_loads
@@ -212,6 +213,8 @@ def _check_sizing(
         try:
             spec.sizing.check_dof(robot.dof)
             check_arm(spec.sizing.method, robot)
+            asked = spec.sizing.requirements
+            check_wrench_task(asked.f_iso, asked.m_iso, robot)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":
