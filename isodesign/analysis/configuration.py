@@ -10,7 +10,6 @@ from typing import Required, TypedDict
 import numpy as np
 
 from isodesign.analysis.ab_curve import ABCurve, ab_curve
-from isodesign.analysis.columns import WRENCH_COLUMNS
 from isodesign.analysis.faces import Faces, evaluate_faces, joint_value, velocity_weights
 from isodesign.analysis.isotropy import isotropy_from_normalised
 from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capability
@@ -266,12 +265,24 @@ def analyse_configuration(
     )
 
 
-def _held(robot: RobotDescription, config: FloatArray, task: Task) -> dict[str, float | int]:
+class _Held(TypedDict):
+    f_iso: float
+    f_limit_joint: int
+    m_iso: float
+    m_limit_joint: int
+
+
+def _held(robot: RobotDescription, config: FloatArray, task: Task) -> _Held:
     """The wrench capability at rest of one configuration (statics: singular ones too)."""
     held = wrench_capability(
         evaluate_wrench_map(robot, config[None, :], task), robot.torque_lower, robot.torque_upper
     )
-    return {name: getattr(held, name)[0].item() for name in WRENCH_COLUMNS}
+    return _Held(
+        f_iso=float(held.f_iso[0]),
+        f_limit_joint=int(held.f_limit_joint[0]),
+        m_iso=float(held.m_iso[0]),
+        m_limit_joint=int(held.m_limit_joint[0]),
+    )
 
 
 class _CrossCheck(TypedDict, total=False):

@@ -11,8 +11,8 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
-from isodesign.sizing.contracts import SizingMethod
 from isodesign.sizing.coefficients import check_wrench_task
+from isodesign.sizing.contracts import SizingMethod
 from isodesign.sizing.objectives import METHODS, check_arm, resolve
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem

@@ -23,8 +23,8 @@ from isodesign.sizing.catalogue.search import SearchOutcome
 from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
-    with_wrench,
     sizing_faces,
+    with_wrench,
 )
 
 BOM_COLUMNS = (

@@ -137,7 +137,9 @@ def joint_rows(
                 form_d=basis_forms[i, :, i],
                 form_c=basis_forms[carried][:, :, i].transpose(1, 0, 2, 3),
                 levels=levels,
-                wrench=wrench if np.isscalar(wrench) else np.asarray(wrench)[:, i],
+                wrench=wrench
+                if isinstance(wrench, float)
+                else np.asarray(wrench, dtype=float)[:, i],
             )
         )
     return tuple(rows)

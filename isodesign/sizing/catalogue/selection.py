@@ -22,11 +22,11 @@ from isodesign.description.robot import RobotDescription
 from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec_catalogue
-from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult

@@ -56,7 +56,7 @@ class ConvexSizing(LinearSizing):
     def __init__(self, coefficients: RequirementCoefficients, **limits: Any):
         super().__init__(coefficients, **limits)
         self.rows = RowSet.empty()
-        self._directions: set[tuple[float, float, float]] = set()
+        self._directions: set[tuple[float, ...]] = set()
         self._built: dict[tuple, tuple] = {}
         self._max_scale: dict[tuple, tuple] = {}
 

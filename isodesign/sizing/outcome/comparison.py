@@ -10,8 +10,8 @@ from isodesign.description.robot import RobotDescription
 from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
-    with_wrench,
     sizing_faces,
+    with_wrench,
 )
 
 

@@ -119,7 +119,9 @@ def enumerate_selections(
             p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
         coefficients = requirement_coefficients(evaluate_operational(robot, q, p), weights)
         rows = coefficients.required_symmetric(levels)
-        required = np.max(rows if statics is None else rows_with(coefficients, levels, statics), axis=0)
+        required = np.max(
+            rows if statics is None else rows_with(coefficients, levels, statics), axis=0
+        )
         if np.all(required <= np.array([c.torque_bound for c in combination])):
             feasible += 1
             value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)

@@ -33,7 +33,6 @@ def statics_torque(robot, q) -> np.ndarray:
 @pytest.mark.parametrize("seed", [2, 3])
 def test_selection_with_a_wrench_equals_the_enumeration(puma, tmp_path, seed):
     q = regular_configurations(puma, 12, seed=seed)
-    levels = RequirementLevels(a=2.0, b=8.0, e=0.5, f=FORCE, m=MOMENT)
     moving = RequirementLevels(a=2.0, b=8.0, e=0.5)
     statics = statics_torque(puma, q)
     # parts sized around the requirement with the push, so the push decides some choices
@@ -43,7 +42,13 @@ def test_selection_with_a_wrench_equals_the_enumeration(puma, tmp_path, seed):
             "method": "catalogue",
             "catalogue": str(path),
             "objective": "min_mass",
-            "requirements": {"a_iso": 2.0, "b_iso": 8.0, "e_max": 0.5, "f_iso": FORCE, "m_iso": MOMENT},
+            "requirements": {
+                "a_iso": 2.0,
+                "b_iso": 8.0,
+                "e_max": 0.5,
+                "f_iso": FORCE,
+                "m_iso": MOMENT,
+            },
             "allowed": allowed,
         }
     )
@@ -52,7 +57,7 @@ def test_selection_with_a_wrench_equals_the_enumeration(puma, tmp_path, seed):
         puma, q, moving, options_of(path, allowed, 6),
         carries_masses=True, objective="min_mass", statics=statics,
     )  # fmt: skip
-    without, plain, _ = enumerate_selections(
+    _, plain, _ = enumerate_selections(
         puma, q, moving, options_of(path, allowed, 6), carries_masses=True, objective="min_mass"
     )
     assert plain is not None  # without the push a combination works; with it, another or none

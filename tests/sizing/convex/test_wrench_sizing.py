@@ -11,13 +11,13 @@ from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capabili
 from isodesign.description.task import Task
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.errors import ConfigError
+from isodesign.reference.pinocchio_model import build_pinocchio_model
 from isodesign.sizing.coefficients import RequirementLevels, requirement_coefficients, with_wrench
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.design import sized_robot
 from isodesign.sizing.outcome.verify import verify_design
 from isodesign.sizing.run import size_design
 from isodesign.sizing.sizing_block import SizingSpec
-from isodesign.reference.pinocchio_model import build_pinocchio_model
 
 CLOSED_FORM_TOLERANCE = 1e-6
 """Relative agreement of the LP optimum with the per-joint closed form."""
@@ -48,7 +48,9 @@ def pinocchio_holding(robot, q, force, moment):
 
 def test_a_force_and_moment_alone_size_to_the_per_joint_closed_form(puma, q):
     levels = RequirementLevels(f=FORCE, m=MOMENT)
-    coefficients = with_wrench(requirement_coefficients(evaluate_operational(puma, q)), puma, levels)
+    coefficients = with_wrench(
+        requirement_coefficients(evaluate_operational(puma, q)), puma, levels
+    )
     sizing = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
     solution = sizing.min_cost(levels)
     assert solution.status == "optimal"
@@ -66,9 +68,7 @@ def test_the_wrench_adds_its_constant_to_every_acceleration_row(puma, q):
     )
     statics = pinocchio_holding(puma, q, FORCE, MOMENT) - pinocchio_holding(puma, q, 0.0, 0.0)
     expected = np.max(
-        np.maximum(
-            coefficients.required_upper(moving), coefficients.required_lower(moving)
-        )
+        np.maximum(coefficients.required_upper(moving), coefficients.required_lower(moving))
         + statics,
         axis=0,
     )
