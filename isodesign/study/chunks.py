@@ -179,14 +179,8 @@ def _isotropy_rows(
 
 
 def run_chunk(task: ChunkTask) -> ChunkResult:
-    """Compute one chunk (runs in a worker process; imports the dynamics lazily).
-
-    Args:
-        task: The chunk.
-
-    Returns:
-        Its rows and summaries, per variant.
-    """
+    """Compute the chunk ``task`` (runs in a worker process; imports the dynamics lazily): its
+    rows and summaries, per variant."""
     from isodesign.analysis.isotropy import isotropy_and_wrench_of_variants
 
     began = time.perf_counter()
