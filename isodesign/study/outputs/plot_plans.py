@@ -56,13 +56,29 @@ def plot_plan(study: Study, variants: Iterable[str] = ()) -> PlotPlan:
         faces={name: face_labels(study.variant_robot(name)) for name in names},
         levels={name: requirement_levels(study, name) for name in names},
         loads=(
-            "f_iso",
-            "m_iso",
-            *(["max_payload"] if "max_payload" in study.spec.analyses else []),
+            ("f_iso", "m_iso", *(["max_payload"] if "max_payload" in study.spec.analyses else []))
+            if asks_loads(study)
+            else ()
         ),
         rows={name: row_labels(study.variant_robot(name)) for name in names},
         actuator_rows={name: actuator_rows(study.variant_robot(name)) for name in names},
     )
+
+
+def asks_loads(study: Study) -> bool:
+    """Whether ``study`` is about loads, so its load figures are drawn: a wrench curve or the
+    largest payload among its analyses, or a force, moment or combined requirement in its gate
+    or its sizing (the columns are written either way)."""
+    spec = study.spec
+    if {"wrench_curve", "max_payload"} & set(spec.analyses):
+        return True
+    gate = spec.requirements
+    if gate is not None and (
+        gate.f_iso is not None or gate.m_iso is not None or gate.together is not None
+    ):
+        return True
+    asked = None if spec.sizing is None else spec.sizing.requirements
+    return asked is not None and (asked.f_iso > 0 or asked.m_iso > 0)
 
 
 def actuator_rows(robot: RobotDescription) -> tuple[int, ...]:
