@@ -15,6 +15,7 @@ Package map:
 - ``load_checks``: check a study's load keys against its variants' tasks.
 - ``study_result``: the outcome of a run.
 - ``outputs``: what a run writes: CSV tables, run.json, plot plans, report.md.
+- ``duty_cycles``: the study's duty cycles: read, evaluated per variant, gated, tabulated.
 
 Typical use::
 

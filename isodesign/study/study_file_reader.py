@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import time
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -25,10 +26,12 @@ from isodesign.description.robot_file_schema import DrivesNotStatedNotice
 from isodesign.description.task import parse_task
 from isodesign.description.units import check_lengths
 from isodesign.description.urdf_hint import refuse_urdf
+from isodesign.duty.trajectory import Trajectory
 from isodesign.errors import ConfigError
 from isodesign.sizing.coefficients import check_wrench_task
-from isodesign.sizing.objectives import check_arm
+from isodesign.sizing.objectives import check_arm, check_variants_method
 from isodesign.study.configurations import ConfigurationSet, build_configurations
+from isodesign.study.duty_cycles.reading import read_duty_cycles
 from isodesign.study.load_checks import check_loads
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
@@ -58,6 +61,8 @@ class Study:
         study_hash: SHA-256 (hex, 16 chars) of :attr:`normalised`; keys chunks for resume.
         variant_robots: The robot of each variant whose tool or payload differs from
             :attr:`robot` (bounds not yet scaled); the others use :attr:`robot`.
+        duty_cycles: The study's duty cycles, in the order of the file.
+        duty_read_seconds: Time [s] taken to read (or generate) :attr:`duty_cycles`.
     """
 
     path: Path
@@ -69,6 +74,8 @@ class Study:
     normalised: dict[str, Any]
     study_hash: str
     variant_robots: dict[str, RobotDescription] = field(default_factory=dict)
+    duty_cycles: tuple[Trajectory, ...] = ()
+    duty_read_seconds: float = field(default=0.0, compare=False)
 
     @property
     def name(self) -> str:
@@ -137,11 +144,24 @@ def load_study(path: str | Path) -> Study:
     _check_requirement_variants(spec, variants_spec, file)
     check_loads(spec, [robot, *variant_robots.values()], file)
     _check_map_axes(spec, configurations, file)
+    began = time.perf_counter()
+    cycles = read_duty_cycles(spec, robot, file)
+    read_seconds = time.perf_counter() - began
     weights = np.ones(6) if spec.velocity_weights is None else np.array(spec.velocity_weights)
     normalised = _normalised(spec, robot, variants, variant_robots)
     digest = hashlib.sha256(json.dumps(normalised, sort_keys=True).encode()).hexdigest()[:16]
     return Study(
-        file, spec, robot, variants, configurations, weights, normalised, digest, variant_robots
+        file,
+        spec,
+        robot,
+        variants,
+        configurations,
+        weights,
+        normalised,
+        digest,
+        variant_robots,
+        cycles,
+        read_seconds,
     )
 
 
@@ -215,10 +235,30 @@ def _check_sizing(
             check_arm(spec.sizing.method, robot)
             asked = spec.sizing.requirements
             check_wrench_task(asked.f_iso, asked.m_iso, robot)
+            check_variants_method(spec.sizing.method, spec.sizing.variants)
+            _check_sized_variants(spec.sizing.variants or [], variants_spec)
         except ConfigError as error:
             raise ConfigError(error.detail, file=file, key=error.key) from None
     if getattr(spec.sizing, "method", None) == "catalogue":
         _check_catalogue(spec.sizing, file, robot)
+
+
+def _check_sized_variants(names: list[str], variants_spec: dict[str, Any]) -> None:
+    """The variants ``sizing.variants`` names exist and keep the torque bounds (a scaled one
+    is another design, not another use of the one sized)."""
+    for index, name in enumerate(names, 1):
+        key = f"sizing.variants.{index}"
+        if name not in variants_spec:
+            known = ", ".join(sorted(variants_spec))
+            raise ConfigError(f"unknown variant {name!r} (variants: {known})", key=key)
+        variant = variants_spec[name]
+        scale = variant.scale if isinstance(variant, VariantSpec) else variant
+        if scale is not None and any(factor != 1 for factor in scale):
+            raise ConfigError(
+                f"variant {name!r} scales the torque bounds ({list(scale)}): it is another "
+                "design; name variants that differ by tool and payload only",
+                key=key,
+            )
 
 
 def _check_requirement_variants(spec: StudyFile, variants_spec: dict[str, Any], file: Path) -> None:
@@ -301,6 +341,13 @@ def _normalised(
 ) -> dict[str, Any]:
     data = spec.model_dump(mode="json")
     data["output"].pop("dir", None)  # where results go does not change them
+    # keys at their defaults are left out, so studies that predate them keep their hash
+    if data.get("duty_cycles") is None:
+        data.pop("duty_cycles", None)
+    if data.get("requirements") is not None:
+        for key, default in (("duty_cycles", None), ("holding", False)):
+            if data["requirements"].get(key) == default:
+                data["requirements"].pop(key)
     data["variants"] = {
         name: {
             "scale": scale.tolist(),
