@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
@@ -13,6 +14,9 @@ from isodesign.sizing.coefficients import (
     sizing_faces,
     with_wrench,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def achievable_scale(
@@ -55,6 +59,8 @@ def compare_designs(
     """One row per design: worst-case and median a, b, e_max over ``q``, the limiting joints at
     the worst configuration, condition numbers, the achievable requirement scale and the torque
     added over ``reference`` (the first design by default), with changes in percent."""
+    import pandas as pd
+
     from isodesign.analysis.isotropy import isotropy
 
     names = list(designs)
