@@ -56,6 +56,9 @@ def test_a_force_and_moment_alone_size_to_the_per_joint_closed_form(puma, q):
     assert solution.status == "optimal"
     expected = np.max(pinocchio_holding(puma, q, FORCE, MOMENT), axis=0)
     np.testing.assert_allclose(solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
+    lp = sizing.lp_min_cost(levels)  # the LP on the candidate rows, through Clarabel
+    assert lp.status == "optimal" and lp.message == "minimum cost bounds found"  # not a fallback
+    np.testing.assert_allclose(lp.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
 
 
 def test_the_wrench_adds_its_constant_to_every_acceleration_row(puma, q):
@@ -73,9 +76,9 @@ def test_the_wrench_adds_its_constant_to_every_acceleration_row(puma, q):
         axis=0,
     )
     sizing = ConvexSizing(coefficients, gear_ratios=puma.gear_ratios, baseline=puma.torque_upper)
-    solution = sizing.min_cost(pushing)
-    assert solution.status == "optimal"
-    np.testing.assert_allclose(solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
+    for solution in (sizing.min_cost(pushing), sizing.lp_min_cost(pushing)):
+        assert solution.status == "optimal"
+        np.testing.assert_allclose(solution.torque_bound, expected, rtol=CLOSED_FORM_TOLERANCE)
 
 
 def test_the_sized_design_reanalysed_holds_the_force_and_is_tight(puma, q):
