@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,6 +39,9 @@ from isodesign.arrays import FloatArray, IntArray, row_norms
 from isodesign.description.robot import RobotDescription
 from isodesign.dynamics.spectra import eigenvalue_bounds, eigenvalue_range, singular_value_range
 from isodesign.dynamics.terms import OperationalTerms
+
+if TYPE_CHECKING:
+    from isodesign.analysis.loads.wrench import WrenchCapability
 
 
 @dataclass(frozen=True, eq=False)
@@ -333,6 +336,34 @@ def isotropy_of_variants(
     from isodesign.analysis.faces import evaluate_faces_and_form_bounds
 
     faces, form_bounds = evaluate_faces_and_form_bounds(robot, q, weights)
+    return faces, _of_variants(faces, form_bounds, bounds, weights)
+
+
+def isotropy_and_wrench_of_variants(
+    robot: RobotDescription,
+    q: FloatArray,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    weights: FloatArray | None = None,
+) -> tuple[Faces, list[IsotropyBatch], list[WrenchCapability]]:
+    """:func:`isotropy_of_variants` and, per pair of bounds, the wrench capability at rest
+    (:func:`~isodesign.analysis.loads.wrench.statics_capability`) from the same evaluation, finite at
+    singular configurations too."""
+    from isodesign.analysis.faces import evaluate_faces_bounds_and_source
+    from isodesign.analysis.loads.wrench import JointStatics, statics_capability
+
+    faces, form_bounds, source = evaluate_faces_bounds_and_source(robot, q, weights, statics=True)
+    statics = JointStatics.of_source(faces.q, source, robot.task)  # type: ignore[arg-type]
+    results = _of_variants(faces, form_bounds, bounds, weights)
+    wrenches = [statics_capability(statics, lower, upper) for lower, upper in bounds]
+    return faces, results, wrenches
+
+
+def _of_variants(
+    faces: Faces,
+    form_bounds: FloatArray,
+    bounds: Sequence[tuple[FloatArray, FloatArray]],
+    weights: FloatArray | None,
+) -> list[IsotropyBatch]:
     norms = [normalise(faces, lower, upper) for lower, upper in bounds]
     extremes = deciding_velocity_extremes(norms, weights, form_bounds)
-    return faces, [isotropy_from_normalised(n, weights, form_extremes=extremes) for n in norms]
+    return [isotropy_from_normalised(n, weights, form_extremes=extremes) for n in norms]

@@ -18,8 +18,9 @@ def test_isotropy_columns_begin_exactly() -> None:
     assert isotropy_columns(2) == (
         "variant", "config_id", "q1 [rad]", "q2 [rad]", "a_iso [m/s^2]", "a_limit_joint",
         "b_iso [rad/s^2]", "b_limit_joint", "e_max [-]", "e_limit_joint", "kappa_Ev [-]",
-        "kappa_Ew [-]", "status",
+        "kappa_Ew [-]", "status", "f_iso [N]", "f_limit_joint", "m_iso [N*m]", "m_limit_joint",
     )  # fmt: skip
+    assert isotropy_columns(2, payload=True)[-1] == "max_payload [kg]"
 
 
 def test_atomic_write_leaves_nothing_partial(tmp_path: Path) -> None:
