@@ -12,6 +12,7 @@ import numpy as np
 from isodesign.analysis.ab_curve import ABCurve, ab_curve
 from isodesign.analysis.faces import Faces, evaluate_faces, joint_value, velocity_weights
 from isodesign.analysis.isotropy import isotropy_from_normalised
+from isodesign.analysis.loads.wrench import evaluate_wrench_map, wrench_capability
 from isodesign.analysis.manipulability import dynamic_manipulability
 from isodesign.analysis.normalise import NormalisedTerms, normalise
 from isodesign.analysis.polytope import PolytopeCheck, polytope_check
@@ -91,6 +92,10 @@ class ConfigurationAnalysis:
     yoshikawa: Yoshikawa | None
     polytope: PolytopeCheck | None
     task: Task = field(default_factory=Task)
+    f_iso: float = math.nan
+    f_limit_joint: int = 0
+    m_iso: float = math.nan
+    m_limit_joint: int = 0
     check_warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
@@ -116,6 +121,10 @@ class ConfigurationAnalysis:
             "b_limit_joint": self.b_limit_joint or None,
             "e_max": number(self.e_max),
             "e_limit_joint": self.e_limit_joint or None,
+            "f_iso": number(self.f_iso),
+            "f_limit_joint": self.f_limit_joint or None,
+            "m_iso": number(self.m_iso),
+            "m_limit_joint": self.m_limit_joint or None,
             "kappa_Ev": number(self.kappa_Ev),
             "kappa_Ew": number(self.kappa_Ew),
             "jacobian_conditioning": number(self.jacobian_conditioning),
@@ -249,9 +258,30 @@ def analyse_configuration(
         surface=isotropic_surface(norm, 0, weights=w),
         yoshikawa=yoshikawa,
         task=norm.task,
+        **_held(robot, config, norm.task),
         **_cross_check(
             norm, float(iso.a_iso[0]), check and status == Status.OK and norm.linear.shape[2] > 0
         ),
+    )
+
+
+class _Held(TypedDict):
+    f_iso: float
+    f_limit_joint: int
+    m_iso: float
+    m_limit_joint: int
+
+
+def _held(robot: RobotDescription, config: FloatArray, task: Task) -> _Held:
+    """The wrench capability at rest of one configuration (statics: singular ones too)."""
+    held = wrench_capability(
+        evaluate_wrench_map(robot, config[None, :], task), robot.torque_lower, robot.torque_upper
+    )
+    return _Held(
+        f_iso=float(held.f_iso[0]),
+        f_limit_joint=int(held.f_limit_joint[0]),
+        m_iso=float(held.m_iso[0]),
+        m_limit_joint=int(held.m_limit_joint[0]),
     )
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.sizing.coefficients import check_wrench_task
 from isodesign.sizing.contracts import SizingMethod
 from isodesign.sizing.objectives import METHODS, check_arm, check_variants_method, resolve
 from isodesign.sizing.outcome.result import SizingResult
@@ -58,5 +59,6 @@ def size_design(
         variant_robots=variant_robots,
     )
     check_arm(spec.method, robot)
+    check_wrench_task(spec.requirements.f_iso, spec.requirements.m_iso, robot)
     method: SizingMethod = resolve(METHODS[spec.method].entry)
     return method(problem)

@@ -25,6 +25,7 @@ from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,
+    with_wrench,
 )
 from isodesign.sizing.outcome.shortfall import RequirementTerms, face_terms
 
@@ -61,7 +62,9 @@ def bill_of_materials(
     the catalogue's column of that name. When faces couple joints, ``required_torque`` is the
     largest share a face asks of the joint and ``margin`` the smallest relative margin of the
     faces that saturate it."""
-    coefficients = requirement_coefficients(sizing_faces(design, q), weights)
+    coefficients = with_wrench(
+        requirement_coefficients(sizing_faces(design, q), weights), design, levels
+    )
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
     bound = np.array([p.torque_bound for p in chosen])

@@ -17,6 +17,7 @@ import numpy as np
 
 from isodesign.analysis.faces import task_conditioning
 from isodesign.dynamics.terms import SINGULARITY_TOLERANCE
+from isodesign.errors import ConfigError
 from isodesign.sizing.catalogue.coupled_rows import CoupledCheck, joint_space_basis
 from isodesign.sizing.catalogue.coupled_search import (
     CoupledCandidates,
@@ -69,6 +70,12 @@ def size_coupled(
 ) -> SizingResult:
     """Select the drives of ``problem`` (faces coupling joints; see the module docstring)."""
     robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
+    if levels.wrench:
+        raise ConfigError(
+            "a wrench requirement (f, m) is not supported by the catalogue selection when faces "
+            "couple joints (a redundant arm or a reduced task); size it with method convex",
+            key="sizing.requirements",
+        )
     carries = not spec.motors_in_links
     basis = joint_space_basis(robot, problem.q)
     conditioning = task_conditioning(basis.jacobian[:, list(robot.task.rows)])

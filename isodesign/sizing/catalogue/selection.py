@@ -26,6 +26,7 @@ from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.search import JointCandidates, select
 from isodesign.sizing.catalogue.selected import catalogue_manifest, selected_result
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import SizingResult
@@ -150,7 +151,8 @@ def _size_per_joint(
         )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     stage = time.perf_counter()
-    rows = joint_rows(affine, levels, problem.weights)
+    statics = with_wrench(requirement_coefficients(affine.base, problem.weights), robot, levels)
+    rows = joint_rows(affine, levels, problem.weights, statics.wrench_torque(levels))
     speeds = affine.joint_speeds(levels.e, problem.weights)
     joints = candidates(rows, parts, allowed, speeds, objective, carries)
     outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)
