@@ -107,30 +107,16 @@ def test_bad_sizing_keys_exit_2(tmp_path, capsys, sizing, message):
     assert err.count("\n") == 1 and re.search(message, err), err
 
 
-@pytest.mark.parametrize(
-    ("study", "message"),
-    [
-        (
-            {"robot": "panda", "tool": None},
-            r"sizing\.method: method catalogue needs a non-redundant 6-joint arm",
-        ),
-        (
-            {"task": ["vx", "vy", "vz"]},
-            r"sizing\.method: method catalogue needs .* the full six-component task; "
-            r"'PUMA 560 \(AKB 1986\)' has 6 joints and task vx,vy,vz",
-        ),
-    ],
-)
-def test_arms_the_selection_cannot_serve_exit_2(tmp_path, capsys, study, message):
+@pytest.mark.parametrize("study", [{"robot": "panda", "tool": None}, {"task": ["vx", "vy", "vz"]}])
+def test_redundant_arms_and_reduced_tasks_validate_for_the_selection(tmp_path, capsys, study):
+    """The selection serves them too (the coupled search): validation passes."""
     path = write(tmp_path)
     data = yaml.safe_load(path.read_text())
     data.update({k: v for k, v in study.items() if v is not None})
     data = {k: v for k, v in data.items() if k not in study or study[k] is not None}
     data["configurations"] = {"kind": "random", "count": 2, "seed": 1}
     path.write_text(yaml.safe_dump(data))
-    assert main(["validate", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and re.search(message, err), err
+    assert main(["validate", str(path)]) == 0, capsys.readouterr().err
 
 
 def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(tmp_path):

@@ -68,14 +68,14 @@ def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
     assert not verify_design(weaker, q, LEVELS).met
 
 
-@pytest.mark.parametrize("method", ["nlp", "catalogue"])
-def test_the_nonlinear_methods_name_the_redundant_arm(arm7, method):
+def test_the_nlp_names_the_redundant_arm(arm7):
     with pytest.raises(
         ConfigError,
-        match=rf"method {method} needs a non-redundant 6-joint arm.*7 joints.*use method: convex",
+        match=r"method nlp needs a non-redundant 6-joint arm.*7 joints.*use method: convex",
     ):
-        check_arm(method, arm7)
+        check_arm("nlp", arm7)
     check_arm("convex", arm7)
+    check_arm("catalogue", arm7)  # the coupled search serves it
 
 
 def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
