@@ -42,14 +42,14 @@ WRENCH_CURVE_HEADER = (
     "config_id",
     "curve",
     "vertex",
-    "x_level",
-    "x",
-    "y_level",
-    "y",
+    "f [N]",
+    "a [m/s^2]",
+    "m [N*m]",
+    "b [rad/s^2]",
     "limit_joint",
 )
-"""Columns of wrench_curve.csv (long form, one row per vertex; ``x`` and ``y`` in the SI units
-of their levels: N or N*m, m/s^2 or rad/s^2)."""
+"""Columns of wrench_curve.csv (long form, one row per vertex): an ``a-f`` vertex fills f and a,
+a ``b-m`` vertex m and b, the other pair left empty."""
 
 
 def actuator_labels(robot: RobotDescription) -> tuple[str, ...]:
@@ -182,8 +182,7 @@ def wrench_curve_rows(
     for position, cid in zip(local.tolist(), config_id.tolist(), strict=True):
         for curve in wrench_curves(rows, position):
             for k, v in enumerate(curve.vertices):
-                lines.append(
-                    f"{name},{cid},{curve.name},{k},{curve.x_level},{fmt % v.x},"
-                    f"{curve.y_level},{fmt % v.y},{v.limit_joint}"
-                )
+                pair = f"{fmt % v.x},{fmt % v.y}"
+                cells = f"{pair},," if curve.name == "a-f" else f",,{pair}"
+                lines.append(f"{name},{cid},{curve.name},{k},{cells},{v.limit_joint}")
     return ("\n".join(lines) + "\n").encode() if lines else b""
