@@ -94,3 +94,14 @@ def test_the_test_extra_installs_every_module_the_tests_import():
         module: sorted(names) for module, names in provided_by.items() if not names & declared
     }
     assert not missing, f"test imports missing from the test extra: {missing}"
+
+
+def test_the_drives_notice_is_filtered_by_a_class_that_exists():
+    """The once-per-URDF notice stays out of the ``-q`` output through one pytest filter; the
+    filter names the notice's import path, so a rename would leave it naming nothing."""
+    import isodesign.description as description
+
+    filters = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["pytest"]
+    entries = [f for f in filters["ini_options"]["filterwarnings"] if "DrivesNotStated" in f]
+    assert entries == ["ignore::isodesign.description.DrivesNotStatedNotice"]
+    assert issubclass(description.DrivesNotStatedNotice, Warning)

@@ -1,0 +1,125 @@
+"""Sizing the Panda (7 joints) at random configurations, the zero angles and singular poses
+included, by every method: an answer (the sized design in sizing.csv) or a one-line reason
+(exit 2), never a traceback."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+from tempfile import TemporaryDirectory
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+from isodesign.cli.app import main
+from isodesign.description import load_robot
+
+METHODS = ("convex", "nlp", "catalogue")
+REDUNDANT_PENDING = {"nlp", "catalogue"}
+"""Methods that do not size a redundant arm yet: they answer the Panda with a one-line reason.
+Drop a method from this set when it sizes one; its answer test then runs."""
+LIMITS = load_robot("panda").joint_limits
+READY = [0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]
+SINGULAR = (
+    READY,  # q2 = 0: the axes of joints 1 and 3 aligned
+    [0.0, -90.0, 0.0, -90.0, 0.0, 90.0, 45.0],
+    [0.0, 30.0, 0.0, -120.0, 0.0, 0.0, 45.0],  # q6 = 0: the axes of joints 5 and 7 aligned
+    [0.0] * 7,  # the zero angles (q4 = 0 is outside its limits: the elbow stretched)
+)
+
+
+def _random_row(draw_unit: list[float]) -> list[float]:
+    low, high = np.degrees(LIMITS[:, 0]), np.degrees(LIMITS[:, 1])
+    return [float(v) for v in low + np.asarray(draw_unit) * (high - low)]
+
+
+rows = st.one_of(
+    st.sampled_from(SINGULAR),
+    st.lists(st.floats(0.0, 1.0), min_size=7, max_size=7).map(_random_row),
+)
+
+
+def _study(method: str, values: list[list[float]], a_iso: float, payload: float) -> dict:
+    sizing: dict[str, object] = {"method": method, "requirements": {"a_iso": a_iso}}
+    if method == "catalogue":
+        sizing["catalogue"] = "strain_wave_actuators"
+    return {
+        "name": f"panda_{method}",
+        "robot": "panda",
+        "payload": {"mass": payload},
+        "configurations": {"kind": "list", "units": "deg", "values": values},
+        "analyses": ["isotropy"],
+        "sizing": sizing,
+        "output": {"plots": False},
+    }
+
+
+def _run(study: dict, capsys) -> tuple[int, str, str | None]:
+    """Exit code, stderr, and the text of sizing.csv when one was written."""
+    with TemporaryDirectory() as folder:
+        path = Path(folder) / "study.yaml"
+        path.write_text(yaml.safe_dump(study))
+        code = main(["run", str(path), "--out", str(Path(folder) / "out"), "--quiet"])
+        sized = Path(folder) / "out" / "sizing.csv"
+        text = sized.read_text() if sized.exists() else None
+    err = capsys.readouterr().err
+    return code, err, text
+
+
+def _check_answer_or_reason(code: int, err: str, sized: str | None) -> None:
+    assert "Traceback" not in err, err
+    if code == 2:
+        errors = [line for line in err.splitlines() if line.startswith("error: ")]
+        assert len(errors) == 1 and len(errors[0]) > len("error: ") + 20, err
+    else:
+        assert code in (0, 1) and sized is not None, (code, err)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@settings(
+    max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    values=st.lists(rows, min_size=1, max_size=3),
+    a_iso=st.sampled_from([0.5, 2.0, 6.0]),
+    payload=st.sampled_from([0.0, 3.0]),
+)
+@example(values=[READY], a_iso=2.0, payload=0.0)
+@example(values=[SINGULAR[1]], a_iso=2.0, payload=0.0)
+@example(values=[[0.0] * 7], a_iso=2.0, payload=3.0)
+def test_every_method_gives_an_answer_or_a_one_line_reason(method, values, a_iso, payload, capsys):
+    code, err, sized = _run(_study(method, values, a_iso, payload), capsys)
+    _check_answer_or_reason(code, err, sized)
+    if method in REDUNDANT_PENDING:
+        assert code == 2 and f"method {method} needs a non-redundant 6-joint arm" in err, err
+
+
+@pytest.mark.parametrize(
+    "method",
+    [
+        pytest.param(
+            method,
+            marks=pytest.mark.skip(reason=f"{method} does not size a redundant arm yet"),
+        )
+        if method in REDUNDANT_PENDING
+        else method
+        for method in METHODS
+    ],
+)
+def test_every_method_sizes_the_panda_at_regular_configurations(method, capsys):
+    """Away from singular poses every method writes a sized design: a positive torque bound
+    for each of the seven joints."""
+    values = [
+        [10.0, -30.0, 20.0, -120.0, 15.0, 100.0, 45.0],
+        [-20.0, 20.0, -10.0, -90.0, 0.0, 80.0, 0.0],
+    ]
+    study = _study(method, values, 1.0, 0.0)
+    code, err, sized = _run(study, capsys)
+    assert code == 0 and sized is not None, err
+    table = list(csv.DictReader(io.StringIO(sized)))
+    assert [int(row["joint"]) for row in table] == list(range(1, 8))
+    assert all(float(row["torque_bound [N*m]"]) > 0 for row in table)
