@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from isodesign.cli.notices import warning_line
+from isodesign.cli.notices import report_warnings, warning_line
 from isodesign.cli.wording import counted
 from isodesign.errors import ConfigError
 from isodesign.study.backends import DEFAULT_BACKEND, check_backend_options
@@ -204,7 +204,15 @@ def run(
         _print_warnings(caught)
     target = output_directory(loaded, out)
     options = {"backend": backend, "workers": workers, "scheduler": scheduler}
-    result = _run_with_progress(loaded, target, quiet, resume=resume, force=force, **options)
+    with warnings.catch_warnings(record=True) as during:
+        warnings.simplefilter("always")
+        try:
+            result = _run_with_progress(loaded, target, quiet, resume=resume, force=force, **options)
+        finally:
+            shown = set() if quiet else {warning_line(w) for w in caught}
+            for line in report_warnings(during):
+                if line not in shown:  # a file read again (a catalogue) warns again
+                    print(line, file=sys.stderr)
     if not quiet:
         _print_summary(loaded, result, target)
     if not result.passed:

@@ -196,3 +196,16 @@ def test_the_document_shows_what_the_shipped_example_prints(tmp_path, capsys):
         return [head, *(line.rstrip() for line in lines[1:])]
 
     assert timing_and_folder_aside(out.splitlines()) == timing_and_folder_aside(shown)
+
+
+@pytest.mark.parametrize("quiet", [[], ["--quiet"]])
+def test_a_speed_that_looks_like_rpm_is_one_warning_line_of_the_run(tmp_path, capsys, quiet):
+    """eRob70F-50 at 60 rad/s (its 60 rpm) and ratio 50: 3000 rad/s, 28,648 rpm at the motor."""
+    study = write(tmp_path, shipped_with(3, "max_speed [rad/s]", "60"))
+    main(["run", str(study), "--out", str(tmp_path / "out"), *quiet])
+    err = capsys.readouterr().err
+    assert [line for line in err.splitlines() if "rpm" in line] == [
+        f"warning: {tmp_path / 'drives.csv'}: row 3: max_speed 60 rad/s at ratio 50 implies "
+        "28,648 rpm at the motor: was 60 rpm meant (6.28 rad/s)?"
+    ]
+    assert "UserWarning" not in err
