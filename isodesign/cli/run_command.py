@@ -207,7 +207,9 @@ def run(
     with warnings.catch_warnings(record=True) as during:
         warnings.simplefilter("always")
         try:
-            result = _run_with_progress(loaded, target, quiet, resume=resume, force=force, **options)
+            result = _run_with_progress(
+                loaded, target, quiet, resume=resume, force=force, **options
+            )
         finally:
             shown = set() if quiet else {warning_line(w) for w in caught}
             for line in report_warnings(during):
