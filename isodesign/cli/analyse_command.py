@@ -208,3 +208,7 @@ def analyse(
         typer.echo(line, err=True)
     for message in analysis.check_warnings:
         typer.echo(f"warning: {message}", err=True)
+    if not description.rotor_inertias.any() and analysis.status != Status.SINGULAR:
+        from isodesign.study.outputs.plausibility import MASSLESS_ROTORS
+
+        typer.echo(f"warning: {MASSLESS_ROTORS}", err=True)

@@ -84,3 +84,21 @@ def test_the_drive_threshold_is_far_above_the_shipped_catalogue():
     catalogue = REPO / "configs" / "catalogues" / "strain_wave_actuators.csv"
     strongest = pd.read_csv(catalogue)["peak_torque [N*m]"].max()
     assert strongest == 1180.0 and 50 * strongest <= LARGEST_DRIVE_TORQUE
+
+
+def test_analyse_flags_an_arm_without_rotor_inertias_and_only_it(capsys):
+    """The Panda's b_iso there is that of massless rotors; the PUMA states its rotors; at a
+    singular configuration (the Panda's elbow stretched) there is no a_iso or b_iso to flag."""
+    warning = f"warning: {NO_ROTORS} (rotor_inertia 0), so a_iso and b_iso leave out"
+    for robot, q, flagged in (
+        ("panda", "0,-30,0,-120,0,90,45", True),
+        ("puma560", "0,33,-24,0,87,0", False),
+        ("panda", "0,0,0,0,0,90,45", None),
+    ):
+        assert main(["analyse", robot, f"--q={q}", "--deg", "--json"]) == 0
+        captured = capsys.readouterr()
+        data = json.loads(captured.out)
+        if flagged is None:
+            assert data["a_iso"] is None and data["b_iso"] is None
+        lines = [line for line in captured.err.splitlines() if line.startswith(warning)]
+        assert len(lines) == (1 if flagged else 0), captured.err

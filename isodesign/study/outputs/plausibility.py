@@ -11,6 +11,14 @@ if TYPE_CHECKING:
     from isodesign.study.study_result import StudyResult
 
 
+MASSLESS_ROTORS = (
+    "no joint of the robot states a rotor inertia (rotor_inertia 0), so a_iso and b_iso leave "
+    "out the drives' reflected inertia G^2 J_m: values of massless rotors, an upper bound that "
+    "real geared drives lower"
+)
+"""What a robot without rotor inertias is warned of, wherever its a_iso and b_iso are read."""
+
+
 def _without_rotors(robot: RobotDescription) -> bool:
     return not robot.rotor_inertias.any()
 
@@ -27,11 +35,7 @@ def plausibility_warnings(study: Study, result: StudyResult) -> list[str]:
     if not variants:
         return []
     plural = "s" if len(variants) > 1 else ""
-    return [
-        f"variant{plural} {', '.join(variants)}: no joint of the robot states a rotor inertia "
-        "(rotor_inertia 0), so a_iso and b_iso leave out the drives' reflected inertia G^2 J_m: "
-        "values of massless rotors, an upper bound that real geared drives lower"
-    ]
+    return [f"variant{plural} {', '.join(variants)}: {MASSLESS_ROTORS}"]
 
 
 def plausibility_section(study: Study, result: StudyResult) -> list[str]:
