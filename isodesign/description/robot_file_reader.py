@@ -204,14 +204,26 @@ def resolve_task(
     return check_task_fits(task, joint_count, file=file, key=key)
 
 
+NARROWEST_BOUND = 1e-100
+"""A joint-side torque bound narrower than this [N*m] overflows the normalised dynamics."""
+
+
 def _check_finite_bounds(joints: Sequence[Joint], file: Path) -> None:
-    """Each stated bound is finite, so is its joint-side product with the gear ratio."""
+    """Each stated bound is finite, so is its joint-side product with the gear ratio, and not
+    so narrow that dividing by it overflows."""
     for i, joint in enumerate(joints, start=1):
         low, high = joint.actuator.torque_lower, joint.actuator.torque_upper
         if not (np.isfinite(low) and np.isfinite(high)):
             raise ConfigError(
                 f"the joint-side torque bound [{low:g}, {high:g}] N*m is not finite "
                 "(|gear_ratio| times the stated bound overflows)",
+                file=file,
+                key=f"joints.{i}",
+            )
+        if high - low < NARROWEST_BOUND:
+            raise ConfigError(
+                f"the joint-side torque bound [{low:g}, {high:g}] N*m is narrower than "
+                f"{NARROWEST_BOUND:g} N*m: no drive gives so little, and the analysis divides by it",
                 file=file,
                 key=f"joints.{i}",
             )

@@ -46,6 +46,24 @@ def test_bounds_from_a_file_name_the_file_and_the_joint(overflowing_robot, comma
     )
 
 
+@pytest.mark.parametrize("command", [["analyse", "--q=0,0.5,0.5"], ["validate"]])
+def test_a_bound_too_narrow_to_divide_by_names_the_file_and_the_joint(tmp_path, command, capsys):
+    """planar3's joint 2 at 1e-300 N*m motor-side (1e-298 N*m joint side, ratio 100): its
+    normalised gravity torque, about 1e298 times, would overflow; 1e-99 still analyses."""
+    data = yaml.safe_load((REPO / "configs" / "robots" / "planar3.yaml").read_text())
+    data["joints"][1]["motor_torque_bound"] = 1e-300
+    path = tmp_path / "robot.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main([command[0], str(path), *command[1:]]) == 2
+    assert _error_line(capsys.readouterr().err) == (
+        f"error: {path}: joints.2: the joint-side torque bound [-1e-298, 1e-298] N*m is narrower "
+        "than 1e-100 N*m: no drive gives so little, and the analysis divides by it"
+    )
+    data["joints"][1]["motor_torque_bound"] = 1e-99
+    path.write_text(yaml.safe_dump(data))
+    assert main([command[0], str(path), *command[1:]]) == 0
+
+
 def test_a_zero_bound_from_the_sizing_says_the_sizing_gave_it(tmp_path, capsys):
     """The minimum-cost design of the Panda at this pose asks no torque of joint 1 (the other
     six joints meet a_iso = 1 m/s^2): a zero-width bound the re-analysis cannot use."""
