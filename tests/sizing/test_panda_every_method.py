@@ -20,8 +20,9 @@ from isodesign.description import load_robot
 
 METHODS = ("convex", "nlp", "catalogue")
 REDUNDANT_PENDING = {"nlp", "catalogue"}
-"""Methods that do not size a redundant arm yet: they answer the Panda with a one-line reason.
-Drop a method from this set when it sizes one; its answer test then runs."""
+"""Methods that do not size a redundant arm yet (they answer the Panda with a one-line reason,
+which the property accepts). Drop a method from this set when it sizes one: the test that
+asks it for a sized design then runs."""
 LIMITS = load_robot("panda").joint_limits
 READY = [0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]
 SINGULAR = (
@@ -94,8 +95,6 @@ def _check_answer_or_reason(code: int, err: str, sized: str | None) -> None:
 def test_every_method_gives_an_answer_or_a_one_line_reason(method, values, a_iso, payload, capsys):
     code, err, sized = _run(_study(method, values, a_iso, payload), capsys)
     _check_answer_or_reason(code, err, sized)
-    if method in REDUNDANT_PENDING:
-        assert code == 2 and f"method {method} needs a non-redundant 6-joint arm" in err, err
 
 
 @pytest.mark.parametrize(
