@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -29,6 +30,7 @@ from isodesign.study.backends import (
     make_backend,
 )
 from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
+from isodesign.study.duty_cycles.gate import duty_verdicts
 from isodesign.study.outputs.chunk_summaries import Summary, joined
 from isodesign.study.outputs.manifest import write_manifest
 from isodesign.study.outputs.output_folder import claim_output_folder, remove_stale
@@ -41,6 +43,7 @@ from isodesign.study.study_result import StudyResult
 
 if TYPE_CHECKING:
     from isodesign.sizing.outcome.result import SizingResult
+    from isodesign.study.duty_cycles.evaluation import StudyDuty
 
 ProgressCallback = Callable[[int, int], None]
 """Called with (chunks done, chunks in total) after every chunk."""
@@ -226,9 +229,8 @@ def run_study(
             runner, study, designs, out, resume=resume, progress=progress, after_chunk=after_chunk
         )
         timings.update(evaluate=time.perf_counter() - stage, chunk_compute_summed=compute)
-
-        summaries, files, requirements = _tables_and_verdicts(
-            study, store, designs, tasks, computed, plotter, out, sizing, timings
+        summaries, files, requirements, duty = _tables_and_verdicts(
+            study, store, (designs, tasks, computed), plotter, out, sizing, timings
         )
         plots = _finish_plots(plotter, timings)
         files.update(report=out / "report.md", manifest=out / "run.json")
@@ -246,6 +248,7 @@ def run_study(
             timings=timings,
             headline=tuple(headline_rows(summaries, study)),
             curves_not_drawn=tuple(curves_not_drawn(study, summaries) if plotter else ()),
+            duty=duty,
         )
         _write_report_and_manifest(study, result, summaries, runner, backend, command)
         store.discard()
@@ -259,20 +262,24 @@ def run_study(
 def _tables_and_verdicts(
     study: Study,
     store: ChunkStore,
-    designs: list[DesignTask],
-    tasks: list[ChunkTask],
-    computed: dict[int, Summary],
+    work: tuple[list[DesignTask], list[ChunkTask], dict[int, Summary]],
     plotter: PlotWorker | None,
     out: Path,
     sizing: SizingResult | None,
     timings: dict[str, float],
-) -> tuple[Summary, dict[str, Path], RequirementReport | None]:
-    """Merge the chunk tables, write the sizing's files and check the requirements."""
+) -> tuple[Summary, dict[str, Path], RequirementReport | None, StudyDuty | None]:
+    """Merge the chunk tables (``work``: the designs, chunks and computed summaries), write
+    the sizing's files, evaluate the duty cycles and write theirs, and check the requirements."""
+    duty = _duty(study, sizing, timings)
     stage = time.perf_counter()
-    summaries, files = _merge(study, store, designs, tasks, computed, plotter, out)
+    summaries, files = _merge(study, store, *work, plotter, out)
     timings["merge"] = time.perf_counter() - stage
     files.update(_write_sizing_and_normalised_study(study, sizing, out))
-    return summaries, files, _gate(study, summaries, sizing)
+    if duty is not None:
+        from isodesign.study.duty_cycles.tables import write_duty_tables
+
+        files.update(write_duty_tables(study, duty, out))
+    return summaries, files, _gate(study, summaries, sizing, duty), duty
 
 
 def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list[Path]:
@@ -344,15 +351,40 @@ def _merge(
     return summaries, _merge_tables(study, store, variants, indices, out)
 
 
+def _duty(study: Study, sizing: SizingResult | None, timings: dict[str, float]) -> StudyDuty | None:
+    """The study's duty cycles (and holding torques) on every variant, the sizing's result
+    variant included; None if the study has neither. ``timings`` gets the time the cycles took
+    to read (when the study was loaded) and to evaluate."""
+    requirements = study.spec.requirements
+    if not study.duty_cycles and not (requirements is not None and requirements.holding):
+        return None
+    began = time.perf_counter()
+    from isodesign.study.duty_cycles.evaluation import evaluate_study_duty
+
+    variants = [(name, study.variant_robot(name), scale) for name, scale in study.variants]
+    if sizing is not None and sizing.robot is not None:
+        variants.append((result_variant(study.spec.sizing), sizing.robot, np.ones(study.robot.dof)))
+    duty = evaluate_study_duty(study, variants)
+    timings.update(
+        duty_cycles_read=study.duty_read_seconds,
+        duty_cycles_evaluate=time.perf_counter() - began,
+    )
+    return duty
+
+
 def _gate(
-    study: Study, summaries: Summary, sizing: SizingResult | None
+    study: Study, summaries: Summary, sizing: SizingResult | None, duty: StudyDuty | None
 ) -> RequirementReport | None:
     """The requirements' verdicts, if the study states requirements."""
-    if study.spec.requirements is None:
+    requirements = study.spec.requirements
+    if requirements is None:
         return None
     labels = {name: face_labels(study.variant_robot(name)) for name in summaries}
-    return check_requirements(
-        study.spec.requirements, summaries, _why_absent(study, sizing), labels
+    report = check_requirements(requirements, summaries, _why_absent(study, sizing), labels)
+    if duty is None:
+        return report
+    return replace(
+        report, duty=duty_verdicts(requirements, duty, list(requirements.variants or summaries))
     )
 
 
