@@ -229,8 +229,10 @@ def test_sizing_block_adds_the_sized_variant(
 ) -> None:
     calls: dict[str, object] = {}
 
-    def fake_size_design(spec, robot, q, study_dir, *, weights=None, config_ids=None):  # type: ignore[no-untyped-def]
-        calls.update(q=q, study_dir=study_dir)
+    def fake_size_design(
+        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None
+    ):  # type: ignore[no-untyped-def]
+        calls.update(q=q, study_dir=study_dir, variants=sorted(variant_robots or {}))
         table = pd.DataFrame(
             {"joint": [1, 2, 3, 4, 5, 6], "torque_bound [N*m]": robot.torque_upper * 2}
         )
@@ -253,6 +255,7 @@ def test_sizing_block_adds_the_sized_variant(
     assert np.all(sized[ok] > 2 * base[ok])
     assert (tmp_path / "out" / "sizing.csv").read_text().startswith("joint,torque_bound [N*m]")
     assert calls["study_dir"] == tmp_path and np.asarray(calls["q"]).shape == (3, 6)
+    assert calls["variants"] == ["base"]  # the study's variants, for sizing.variants
     assert result.sizing is not None and result.sizing.status == "optimal"
 
 
@@ -282,7 +285,9 @@ def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
 def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    def infeasible(spec, robot, q, study_dir, *, weights=None, config_ids=None):  # type: ignore[no-untyped-def]
+    def infeasible(
+        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None
+    ):  # type: ignore[no-untyped-def]
         return types.SimpleNamespace(
             status="infeasible", robot=None, table=pd.DataFrame({"joint": [1, 2, 3, 4, 5, 6]}),
             manifest={"status": "infeasible"}, tables={},
