@@ -232,7 +232,7 @@ def run_study(
         summaries, files, requirements, duty = _tables_and_verdicts(
             study, store, (designs, tasks, computed), plotter, out, sizing, timings
         )
-        plots = _finish_plots(plotter, timings)
+        plots = _finish_plots(plotter, timings, _duty_plots(study, duty, out, timings))
         files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
@@ -282,12 +282,30 @@ def _tables_and_verdicts(
     return summaries, files, _gate(study, summaries, sizing, duty), duty
 
 
-def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list[Path]:
-    """Wait for the plot worker; its wait is the plot stage the user sees."""
+def _finish_plots(
+    plotter: PlotWorker | None, timings: dict[str, float], drawn: list[Path]
+) -> list[Path]:
+    """Wait for the plot worker; its wait is the plot stage the user sees. ``drawn``: the
+    plots drawn meanwhile (the duty cycles', while the worker draws), listed after its own."""
     stage = time.perf_counter()
     plots = plotter.finish() if plotter is not None else []
     timings["plots"] = time.perf_counter() - stage
-    return plots
+    return plots + drawn
+
+
+def _duty_plots(
+    study: Study, duty: StudyDuty | None, out: Path, timings: dict[str, float]
+) -> list[Path]:
+    """The duty-cycle figures, if the study draws plots and has cycles (``timings`` gets
+    ``duty_cycles_plots``)."""
+    if duty is None or not duty.cycles or not study.spec.output.plots:
+        return []
+    stage = time.perf_counter()
+    from isodesign.study.duty_cycles.figures import write_duty_plots
+
+    drawn = write_duty_plots(study, duty, out / "plots")
+    timings["duty_cycles_plots"] = time.perf_counter() - stage
+    return drawn
 
 
 def _designs_with_sizing(study: Study, sizing: SizingResult | None) -> list[DesignTask]:

@@ -5,10 +5,10 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from isodesign.analysis.faces import Faces
 from isodesign.arrays import FloatArray
@@ -20,10 +20,13 @@ from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.outcome.shortfall import with_joint_values
 from isodesign.sizing.outcome.singular import singular_joint
-from isodesign.sizing.outcome.sizing_table import design_table
+from isodesign.sizing.outcome.sizing_table import SizingTable, design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
 from isodesign.sizing.outcome.verify import Verification, verify_design, worst_of
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:  # pandas is imported for an extra table or when a table is read as a frame
+    import pandas as pd
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -79,8 +82,8 @@ class SizingResult:
             within ``binding_tolerance`` of the bound there).
         objective: The optimal objective (cost, scale ``t`` or motor mass [kg]).
         scale: The requirement scale ``t`` of ``max_scale`` (None otherwise).
-        table: ``sizing.csv`` as a DataFrame (one row per joint); None without a design and for
-            a catalogue selection (its table is ``bom.csv``).
+        sizing_table: ``sizing.csv`` (one row per joint); None without a design and for a
+            catalogue selection (its table is ``bom.csv``). :attr:`table` is it as a DataFrame.
         manifest: Plain data for run.json (objective, solver, status, iterations, times, ...).
         message: Human-readable outcome.
         limiting_joint: 1-based joint responsible for infeasibility, if known.
@@ -100,7 +103,7 @@ class SizingResult:
     binding_config_count: np.ndarray
     objective: float
     scale: float | None
-    table: pd.DataFrame | None
+    sizing_table: SizingTable | None
     manifest: dict[str, object]
     message: str = ""
     limiting_joint: int | None = None
@@ -113,6 +116,11 @@ class SizingResult:
     @property
     def found(self) -> bool:
         return self.status in FOUND
+
+    @cached_property
+    def table(self) -> pd.DataFrame | None:
+        """``sizing.csv`` as a DataFrame (imports pandas); None without one."""
+        return None if self.sizing_table is None else self.sizing_table.frame
 
     @classmethod
     def from_solution(
@@ -161,7 +169,7 @@ class SizingResult:
                 status=solution.status,
                 robot=None,
                 binding_config_count=np.zeros(problem.dof, int),
-                table=None,
+                sizing_table=None,
                 manifest=manifest,
                 message=solution.message,
                 limiting_joint=solution.limiting_joint,
@@ -185,7 +193,7 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=_design_table(
+            sizing_table=_design_table(
                 problem, solution, train, binding, verification, drivers, design, motors
             ),
             manifest=manifest,
@@ -333,7 +341,7 @@ def _design_table(
     drivers: Drivers,
     design: RobotDescription,
     motors: MotorChoice,
-) -> pd.DataFrame:
+) -> SizingTable:
     """``sizing.csv`` of a verified design (``design``: the sized robot)."""
     gear, rotors, masses, limited = drive_train
     carried = np.zeros(problem.dof) if motors.carried_mass is None else motors.carried_mass
