@@ -7,9 +7,12 @@ Package map:
 - ``configurations``: the configuration sets (list, grid, random, workspace), block by block.
 - ``blocks``: configuration blocks made from plain data, in worker processes.
 - ``chunks``: the unit of parallel work: one chunk of configurations in, table rows out.
+- ``chunk_loads``: a chunk's loads: wrench capability, largest payload, combined requirement,
+  wrench curves.
 - ``backends``: where chunks run: threads, processes or a Dask cluster.
 - ``runner``: run a validated study: chunks, tables, plots, report, manifest.
 - ``requirements_gate``: check a study's stated bounds at every configuration.
+- ``load_checks``: check a study's load keys against its variants' tasks.
 - ``study_result``: the outcome of a run.
 - ``outputs``: what a run writes: CSV tables, run.json, plot plans, report.md.
 - ``duty_cycles``: the study's duty cycles: read, evaluated per variant, gated, tabulated.

@@ -28,9 +28,11 @@ from isodesign.description.units import check_lengths
 from isodesign.description.urdf_hint import refuse_urdf
 from isodesign.duty.trajectory import Trajectory
 from isodesign.errors import ConfigError
+from isodesign.sizing.coefficients import check_wrench_task
 from isodesign.sizing.objectives import check_arm, check_variants_method
 from isodesign.study.configurations import ConfigurationSet, build_configurations
 from isodesign.study.duty_cycles.reading import read_duty_cycles
+from isodesign.study.load_checks import check_loads
 from isodesign.study.study_file_schema import PayloadSpec, StudyFile, VariantSpec, parse_study_data
 
 SIZED_VARIANT = "sized"
@@ -140,6 +142,7 @@ def load_study(path: str | Path) -> Study:
     variants = tuple((name, np.array(scales[name], dtype=float)) for name in sorted(scales))
     configurations = build_configurations(spec.configurations, robot, file=file)
     _check_requirement_variants(spec, variants_spec, file)
+    check_loads(spec, [robot, *variant_robots.values()], file)
     _check_map_axes(spec, configurations, file)
     began = time.perf_counter()
     cycles = read_duty_cycles(spec, robot, file)
@@ -230,6 +233,8 @@ def _check_sizing(
         try:
             spec.sizing.check_dof(robot.dof)
             check_arm(spec.sizing.method, robot)
+            asked = spec.sizing.requirements
+            check_wrench_task(asked.f_iso, asked.m_iso, robot)
             check_variants_method(spec.sizing.method, spec.sizing.variants)
             _check_sized_variants(spec.sizing.variants or [], variants_spec)
         except ConfigError as error:
