@@ -233,7 +233,7 @@ def test_sizing_block_adds_the_sized_variant(
     def fake_size_design(
         spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None
     ):  # type: ignore[no-untyped-def]
-        calls.update(q=q, study_dir=study_dir)
+        calls.update(q=q, study_dir=study_dir, variants=sorted(variant_robots or {}))
         table = SizingTable(
             {"joint": np.arange(1, 7), "torque_bound [N*m]": robot.torque_upper * 2}
         )
@@ -256,6 +256,7 @@ def test_sizing_block_adds_the_sized_variant(
     assert np.all(sized[ok] > 2 * base[ok])
     assert (tmp_path / "out" / "sizing.csv").read_text().startswith("joint,torque_bound [N*m]")
     assert calls["study_dir"] == tmp_path and np.asarray(calls["q"]).shape == (3, 6)
+    assert calls["variants"] == ["base"]  # the study's variants, for sizing.variants
     assert result.sizing is not None and result.sizing.status == "optimal"
 
 
