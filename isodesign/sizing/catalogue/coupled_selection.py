@@ -29,8 +29,14 @@ from isodesign.sizing.catalogue.selected import catalogue_manifest, selected_res
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
+from isodesign.sizing.sizing_block import SizingSpec
 
 SOLVER = "branch and bound over boxes of drives, base to tip (exact)"
+MAX_COMBINATIONS = 1e5
+"""Most combinations the coupled search takes on without an explicit ``sizing.max_nodes``: its
+box bound is loose when the other joints' parts range widely, so a full catalogue on a 7-joint
+arm (41^7 combinations) may not finish; a shortlist per joint (``allowed``) keeps it exact and
+quick."""
 
 
 def part_table(catalogue: Catalogue) -> dict[str, np.ndarray]:
@@ -59,6 +65,20 @@ def infeasible_text(joints: tuple[CoupledCandidates, ...], problem: SizingProble
         f"({problem.robot.task} task: every face couples several joints, so no single joint "
         "is responsible)"
     )
+
+
+def _check_size(joints: tuple[CoupledCandidates, ...], spec: SizingSpec) -> None:
+    """Refuse, in one line, a search too large to finish unless ``max_nodes`` is set."""
+    counts = [int(c.parts.size) for c in joints]
+    total = float(np.prod([float(c) for c in counts]))
+    if total > MAX_COMBINATIONS and "max_nodes" not in spec.model_fields_set:
+        raise ConfigError(
+            f"the catalogue selection of an arm whose faces couple joints searches "
+            f"{'x'.join(map(str, counts))} = {total:.3g} combinations, more than it finishes "
+            f"quickly ({MAX_COMBINATIONS:.0e}): shortlist parts per joint with sizing.allowed, "
+            "or set sizing.max_nodes to search anyway",
+            key="sizing.allowed",
+        )
 
 
 def size_coupled(
@@ -97,6 +117,7 @@ def size_coupled(
     stage = time.perf_counter()
     table = part_table(catalogue)
     joints = tuple(coupled_candidates(allowed[j], objective, table) for j in range(n))
+    _check_size(joints, spec)
     check = CoupledCheck(basis, robot.task, levels, problem.weights)
     outcome, filtered = select_coupled(
         joints, check, carries_masses=carries, max_nodes=spec.max_nodes
