@@ -22,6 +22,7 @@ from isodesign.analysis.columns import AB_CURVE_COLUMNS, isotropy_columns
 from isodesign.analysis.status import STATUSES
 from isodesign.atomic import atomic_write_text
 from isodesign.description.robot import RobotDescription
+from isodesign.errors import ConfigError
 from isodesign.plots.process import PlotWorker
 from isodesign.study.backends import (
     DEFAULT_BACKEND,
@@ -78,6 +79,13 @@ def _size(study: Study) -> SizingResult | None:
     from isodesign.sizing.run import size_design
 
     block = study.configurations.block(0, study.configurations.count)
+    if not block.in_limits.any():
+        raise ConfigError(
+            f"none of the {block.q.shape[0]} configurations is within the joint limits: nothing"
+            " to size ('isodesign analyse' at one of them names the joint outside its limits)",
+            file=study.path,
+            key="configurations",
+        )
     return size_design(
         study.spec.sizing,
         study.robot,

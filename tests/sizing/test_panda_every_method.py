@@ -19,7 +19,7 @@ from isodesign.cli.app import main
 from isodesign.description import load_robot
 
 METHODS = ("convex", "nlp", "catalogue")
-REDUNDANT_PENDING = {"nlp", "catalogue"}
+REDUNDANT_PENDING = {"nlp"}
 """Methods that do not size a redundant arm yet (they answer the Panda with a one-line reason,
 which the property accepts). Drop a method from this set when it sizes one: the test that
 asks it for a sized design then runs."""
@@ -31,6 +31,10 @@ SINGULAR = (
     [0.0, 30.0, 0.0, -120.0, 0.0, 0.0, 45.0],  # q6 = 0: the axes of joints 5 and 7 aligned
     [0.0] * 7,  # the zero angles (q4 = 0 is outside its limits: the elbow stretched)
 )
+
+SHORTLIST = ("eRob70F-50", "eRob80H-100", "eRob110H-100")
+"""Three shipped parts allowed at every joint: 3**7 combinations, within the exact search's
+limit without `max_nodes`."""
 
 
 def _random_row(draw_unit: list[float]) -> list[float]:
@@ -48,6 +52,9 @@ def _study(method: str, values: list[list[float]], a_iso: float, payload: float)
     sizing: dict[str, object] = {"method": method, "requirements": {"a_iso": a_iso}}
     if method == "catalogue":
         sizing["catalogue"] = "strain_wave_actuators"
+        sizing["objective"] = "min_mass"
+        sizing["motors_in_links"] = True
+        sizing["allowed"] = {joint: list(SHORTLIST) for joint in range(1, 8)}
     return {
         "name": f"panda_{method}",
         "robot": "panda",
@@ -60,13 +67,13 @@ def _study(method: str, values: list[list[float]], a_iso: float, payload: float)
 
 
 def _run(study: dict, capsys) -> tuple[int, str, str | None]:
-    """Exit code, stderr, and the text of sizing.csv when one was written."""
+    """Exit code, stderr, and the text of sizing.csv (bom.csv for a catalogue) when written."""
     with TemporaryDirectory() as folder:
         path = Path(folder) / "study.yaml"
         path.write_text(yaml.safe_dump(study))
         code = main(["run", str(path), "--out", str(Path(folder) / "out"), "--quiet"])
-        sized = Path(folder) / "out" / "sizing.csv"
-        text = sized.read_text() if sized.exists() else None
+        written = [Path(folder) / "out" / name for name in ("sizing.csv", "bom.csv")]
+        text = next((path.read_text() for path in written if path.exists()), None)
     err = capsys.readouterr().err
     return code, err, text
 
