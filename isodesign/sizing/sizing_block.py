@@ -22,7 +22,11 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
-from isodesign.sizing.catalogue.catalogue_keys import CatalogueFiles, check_catalogue_keys
+from isodesign.sizing.catalogue.catalogue_keys import (
+    CatalogueFiles,
+    ServiceFactors,
+    check_catalogue_keys,
+)
 from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import check_combination, check_method, check_objective
 
@@ -39,16 +43,21 @@ class RequirementSpec(_Strict):
         a_iso: Linear acceleration [m/s^2].
         b_iso: Angular acceleration [rad/s^2].
         e_max: Weighted operational speed [-] at which a and b must still hold.
+        holding: Method catalogue: every drive holds the arm and its payload against gravity
+            at every configuration within its rated (continuous) torque.
     """
 
     a_iso: float = Field(default=0.0, ge=0.0)
     b_iso: float = Field(default=0.0, ge=0.0)
     e_max: float = Field(default=0.0, ge=0.0)
+    holding: bool = False
 
     @model_validator(mode="after")
     def _something_required(self) -> RequirementSpec:
-        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0:
-            raise ValueError("give at least one positive requirement of a_iso, b_iso, e_max")
+        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0 and not self.holding:
+            raise ValueError(
+                "give at least one positive requirement of a_iso, b_iso, e_max (or holding)"
+            )
         return self
 
 
@@ -149,6 +158,7 @@ class SizingSpec(_Strict):
     nlp: NlpSpec = NlpSpec()
     catalogue: str | CatalogueFiles | None = None
     allowed: dict[int, list[str]] | None = None
+    service_factors: ServiceFactors | None = None
     motors_in_links: bool = False
     max_nodes: int = Field(default=10_000_000, ge=1)
 

@@ -6,7 +6,8 @@ Example::
       method: catalogue
       catalogue: drives.csv            # or {motors: motors.csv, gearheads: gearheads.csv}
       objective: min_mass              # min_mass | min_cost
-      requirements: {a_iso: 2.0, b_iso: 10.0, e_max: 0.3}
+      requirements: {a_iso: 2.0, b_iso: 10.0, e_max: 0.3, holding: true}
+      service_factors: {repeated_peak: 1.2, rated: 1.5}   # optional, each rating divided
       allowed: {1: [eRob110H-100, eRob90H-100]}   # optional, joints from 1
       motors_in_links: false           # the robot's link masses exclude the drives
 
@@ -19,7 +20,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from isodesign.errors import ConfigError
 
@@ -39,7 +40,22 @@ FOREIGN_KEYS = (
     "compare_with_scale",
 )
 """Keys of the continuous methods that a catalogue selection does not use."""
-CATALOGUE_KEYS = ("catalogue", "allowed")
+CATALOGUE_KEYS = ("catalogue", "allowed", "service_factors")
+
+
+class ServiceFactors(BaseModel):
+    """Divisors of the catalogue's ratings (1: the rating as the datasheet gives it).
+
+    Attributes:
+        repeated_peak: Of the repeated (start/stop) peak torque, which the acceleration
+            requirements are met with [-].
+        rated: Of the rated (continuous) torque, which holding the payload is met with [-].
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    repeated_peak: float = Field(default=1.0, ge=1.0)
+    rated: float = Field(default=1.0, ge=1.0)
 
 
 class CatalogueFiles(BaseModel):
@@ -57,6 +73,11 @@ def check_catalogue_keys(spec: SizingSpec) -> None:
         for key in CATALOGUE_KEYS:
             if getattr(spec, key) is not None:
                 raise ValueError(f"{key} is only used by method catalogue")
+        if spec.requirements.holding:
+            raise ValueError(
+                "requirements.holding is checked by method catalogue only (against the parts' "
+                "rated torques)"
+            )
         return
     if spec.catalogue is None:
         raise ValueError("method catalogue needs a catalogue (a CSV file or {motors, gearheads})")

@@ -1,6 +1,9 @@
 """Exact feasibility of a joint's candidate parts, with bounds that spare most eigenvalues.
 
-Two tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows`:
+Two tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows`, each of two
+requirements at once: the acceleration requirement within the part's repeated peak torque and,
+when holding is required, the gravity torque ``|g_i|`` (the arm and its payload at rest) within
+its rated torque — ``g_i`` depends on the carried masses only, not on the part's inertia.
 
 * :meth:`JointCheck.feasible` — given the masses carried beyond the joint, which parts meet
   the requirement at every configuration. Norms and gravity are exact and cheap; the velocity
@@ -26,14 +29,20 @@ class JointCheck:
     Args:
         rows: The joint's requirement coefficients.
         inertia: (P,) reflected inertias of the candidate parts [kg*m^2].
-        torque: (P,) their torque bounds [N*m].
+        torque: (P,) their torque bounds for the accelerations (repeated peak) [N*m].
         reference: (L,) carried masses at which the eigenvalues are precomputed [kg].
+        holding: (P,) their torque bounds for holding (rated), None when not required [N*m].
     """
 
     def __init__(
-        self, rows: JointRows, inertia: FloatArray, torque: FloatArray, reference: FloatArray
+        self,
+        rows: JointRows,
+        inertia: FloatArray,
+        torque: FloatArray,
+        reference: FloatArray,
+        holding: FloatArray | None = None,
     ):
-        self.rows, self.inertia, self.torque = rows, inertia, torque
+        self.rows, self.inertia, self.torque, self.holding = rows, inertia, torque, holding
         self.reference = np.asarray(reference, float)
         self.exact_eigenvalues = 0
         n = rows.gravity0.shape[0]
@@ -53,6 +62,7 @@ class JointCheck:
         other = object.__new__(JointCheck)
         other.__dict__.update(self.__dict__)
         other.inertia, other.torque = self.inertia[keep], self.torque[keep]
+        other.holding = None if self.holding is None else self.holding[keep]
         if self.velocity:
             other.low_ref, other.high_ref = self.low_ref[keep], self.high_ref[keep]
         return other
@@ -65,9 +75,18 @@ class JointCheck:
         return np.maximum(self.high_ref + up, 0.0), np.maximum(-(self.low_ref + down), 0.0)
 
     def feasible(self, parts: np.ndarray, carried: FloatArray) -> np.ndarray:
-        """(len(parts),) which of ``parts`` meet the requirement everywhere with ``carried``."""
+        """(len(parts),) which of ``parts`` meet the requirements everywhere with ``carried``."""
+        acceleration, gravity = self.rows.static_terms(self.inertia[parts], carried)
+        accelerating = self._accelerating(parts, carried, acceleration, gravity)
+        if self.holding is None:
+            return accelerating
+        return accelerating & (np.max(np.abs(gravity)) <= self.holding[parts])
+
+    def _accelerating(
+        self, parts: np.ndarray, carried: FloatArray, acceleration: FloatArray, gravity: FloatArray
+    ) -> np.ndarray:
+        """Which of ``parts`` meet the acceleration requirement within their repeated peak."""
         rows = self.rows
-        acceleration, gravity = rows.static_terms(self.inertia[parts], carried)
         torque = self.torque[parts][:, None]
         upper_face = acceleration + gravity
         lower_face = acceleration - gravity
@@ -135,4 +154,9 @@ class JointCheck:
             e2 = rows.levels.e2
             up = up + e2 * np.maximum(self.high_ref + least, 0.0)
             down = down + e2 * np.maximum(-(self.low_ref + most), 0.0)
-        return np.max(np.maximum(up, down), axis=1) <= self.torque
+        possible = np.max(np.maximum(up, down), axis=1) <= self.torque
+        if self.holding is None:
+            return possible
+        # |g| >= max(least g, -(largest g)) over the box
+        holding = np.max(np.maximum(gravity_low, -gravity_high))
+        return possible & (holding <= self.holding)

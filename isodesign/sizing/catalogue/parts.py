@@ -4,10 +4,17 @@ One part a row, units in the headers, a ``source`` column citing the datasheet. 
 numbered as a spreadsheet shows them (the header is row 1, the first part row 2), so an error
 ``drives.csv: row 4, column 'mass [kg]': ...`` points at the cell to fix.
 
-A motor and a gearhead combine into a drive with the joint-side torque bound
-``min(peak_torque * ratio * efficiency, peak_output_torque)``, the reflected inertia
-``ratio^2 (rotor_inertia + input_inertia)`` and the joint speed limit
-``min(max_speed, max_input_speed) / ratio``.
+Every torque rating has its own column (``configs/catalogues/README.md`` says which datasheet
+figure goes where): ``repeated_peak_torque`` (start/stop), ``rated_torque`` (continuous), and
+optionally ``momentary_torque`` (reported, never used to meet a requirement) and
+``average_torque_limit``. A ``peak_torque`` column is refused: datasheets use the name for the
+momentary maximum as often as for the start/stop peak. A rating cell may be empty; the part is
+then ineligible where that rating is needed (a NaN here), never given an estimate.
+
+A motor and a gearhead combine into a drive whose repeated peak and rated torques are each
+``min(motor * ratio * efficiency, gearhead)``; its momentary and average-load limits are the
+gearhead's; the reflected inertia is ``ratio^2 (rotor_inertia + input_inertia)`` and the joint
+speed limit ``min(max_speed, max_input_speed) / ratio``.
 """
 
 from __future__ import annotations
@@ -21,12 +28,33 @@ from pathlib import Path
 from isodesign.errors import ConfigError
 
 TEXT_COLUMNS = ("part", "vendor", "source")
-ACTUATOR_NUMBERS = ("peak_torque [N*m]", "max_speed [rad/s]", "gear_ratio [-]", "mass [kg]")
+REPEATED_PEAK = "repeated_peak_torque [N*m]"
+RATED = "rated_torque [N*m]"
+MOMENTARY = "momentary_torque [N*m]"
+AVERAGE_LIMIT = "average_torque_limit [N*m]"
+RATINGS = (REPEATED_PEAK, RATED)
+"""Rating columns every catalogue has; a cell may be empty (the datasheet does not give it)."""
+GEAR_LIMITS = (MOMENTARY, AVERAGE_LIMIT)
+"""Optional output-side ratings of an integrated actuator or a gearhead."""
+AMBIGUOUS_TORQUES = ("peak_torque", "peak_output_torque", "max_torque", "maximum_torque")
+ACTUATOR_NUMBERS = ("max_speed [rad/s]", "gear_ratio [-]", "mass [kg]")
 ACTUATOR_INERTIAS = ("rotor_inertia [kg*m^2]", "output_inertia [kg*m^2]")
-MOTOR_NUMBERS = ("peak_torque [N*m]", "max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
+ACTUATOR_EXTRAS = (
+    "rated_speed [rad/s]",
+    "torque_constant [N*m/A]",
+    "winding_resistance [ohm]",
+    "bus_voltage [V]",
+    "thermal_resistance [K/W]",
+    "thermal_time_constant [s]",
+    "max_winding_temperature [degC]",
+    "max_axial_load [N]",
+    "max_radial_load [N]",
+    "max_tilting_moment [N*m]",
+)
+"""Optional datasheet figures read and checked but not used by the selection."""
+MOTOR_NUMBERS = ("max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
 GEARHEAD_NUMBERS = (
     "ratio [-]",
-    "peak_output_torque [N*m]",
     "max_input_speed [rad/s]",
     "input_inertia [kg*m^2]",
     "mass [kg]",
@@ -52,29 +80,42 @@ RPM = 30 / math.pi
 
 @dataclass(frozen=True)
 class Part:
-    """One drive a joint can use, joint-side figures.
+    """One drive a joint can use, joint-side figures (NaN: a rating the catalogue lacks).
 
     Attributes:
         name: Part name (``motor + gearhead`` for a combined pair).
         vendor: Vendor(s).
-        torque_bound: Peak joint-side torque [N*m] (symmetric bound).
+        repeated_peak_torque: Start/stop peak torque [N*m], the torque the acceleration
+            requirements are met with (symmetric bound).
+        rated_torque: Continuous torque [N*m]: holding, and a cycle's RMS torque.
         speed_limit: Largest joint speed [rad/s].
         gear_ratio: Reduction [-].
         reflected_inertia: Rotor inertia seen at the joint, ``ratio^2 J`` [kg*m^2].
         mass: Mass [kg].
         cost: Cost (the catalogue's unit), NaN when the catalogue gives none.
         source: Datasheet(s) the figures come from.
+        momentary_torque: Momentary maximum [N*m] (collisions, emergency stops): reported only.
+        average_torque_limit: Limit of a cycle's average load torque [N*m] (gear wear).
     """
 
     name: str
     vendor: str
-    torque_bound: float
+    repeated_peak_torque: float
+    rated_torque: float
     speed_limit: float
     gear_ratio: float
     reflected_inertia: float
     mass: float
     cost: float
     source: str
+    momentary_torque: float = math.nan
+    average_torque_limit: float = math.nan
+
+    @property
+    def torque_bound(self) -> float:
+        """The joint's symmetric torque bound [N*m] for the acceleration requirements: the
+        repeated peak (never the momentary maximum)."""
+        return self.repeated_peak_torque
 
     @property
     def rotor_inertia(self) -> float:
@@ -104,7 +145,10 @@ class Catalogue:
 
 
 def _rows(path: Path, numbers: tuple[str, ...], optional: tuple[str, ...]) -> list[dict]:
-    """The rows of ``path``, every figure checked; numbers parsed to float (None if empty)."""
+    """The rows of ``path``, every figure checked; numbers parsed to float (None if empty).
+
+    ``numbers`` must be filled in every row; the columns :data:`RATINGS` must be present but a
+    cell may be empty; ``optional`` columns may be absent."""
     if not path.is_file():
         raise ConfigError("catalogue file not found", file=path)
     with path.open(newline="", encoding="utf-8-sig") as stream:
@@ -114,14 +158,16 @@ def _rows(path: Path, numbers: tuple[str, ...], optional: tuple[str, ...]) -> li
         except StopIteration:
             raise ConfigError("the catalogue file is empty", file=path) from None
         body = list(reader)
-    known = (*TEXT_COLUMNS, *numbers, *optional)
+    known = (*TEXT_COLUMNS, *RATINGS, *numbers, *optional)
     for column in header:
+        if column.split("[")[0].strip() in AMBIGUOUS_TORQUES:
+            raise ConfigError(_ambiguous_torque(column), file=path, key="row 1")
         if column not in known:
             raise ConfigError(_unknown_column(column, known), file=path, key="row 1")
     if len(set(header)) != len(header):
         duplicate = next(c for c in header if header.count(c) > 1)
         raise ConfigError(f"column {duplicate!r} appears twice", file=path, key="row 1")
-    for column in (*TEXT_COLUMNS, *(c for c in numbers)):
+    for column in (*TEXT_COLUMNS, *RATINGS, *numbers):
         if column not in header:
             raise ConfigError(f"missing column {column!r}", file=path, key="row 1")
     rows, first_row = [], {}
@@ -167,6 +213,16 @@ def _rows(path: Path, numbers: tuple[str, ...], optional: tuple[str, ...]) -> li
     return rows
 
 
+def _ambiguous_torque(column: str) -> str:
+    return (
+        f"column {column!r} is ambiguous: a datasheet's peak or maximum torque is either the "
+        "momentary maximum (reserved for collisions and emergency stops) or the repeated peak "
+        f"at start and stop; write the start/stop peak as {REPEATED_PEAK!r}, the momentary one "
+        f"as {MOMENTARY!r}, and the continuous torque as {RATED!r} (an empty cell where the "
+        "datasheet gives none)"
+    )
+
+
 def _unknown_column(column: str, known: tuple[str, ...]) -> str:
     base = column.split("[")[0].strip()
     same = [k for k in known if k.split("[")[0].strip() == base]
@@ -209,9 +265,10 @@ def _warn_rpm(path: Path, row: dict, column: str, ratio: float | None = None) ->
 def load_actuators(path: str | Path) -> Catalogue:
     """Integrated actuators: one drive per row (see the module docstring for the columns)."""
     file = Path(path)
-    rows = _rows(file, ACTUATOR_NUMBERS, (*ACTUATOR_INERTIAS, COST))
+    rows = _rows(file, ACTUATOR_NUMBERS, (*ACTUATOR_INERTIAS, *GEAR_LIMITS, *ACTUATOR_EXTRAS, COST))
     parts = []
     for row in rows:
+        _check_order(file, row)
         rotor, output = (row.get(c) for c in ACTUATOR_INERTIAS)
         if (rotor is None) == (output is None):
             raise ConfigError(
@@ -227,16 +284,42 @@ def load_actuators(path: str | Path) -> Catalogue:
             Part(
                 name=row["part"],
                 vendor=row["vendor"],
-                torque_bound=row["peak_torque [N*m]"],
+                repeated_peak_torque=_figure(row, REPEATED_PEAK),
+                rated_torque=_figure(row, RATED),
                 speed_limit=row["max_speed [rad/s]"],
                 gear_ratio=ratio,
                 reflected_inertia=output if rotor is None else ratio**2 * rotor,
                 mass=row["mass [kg]"],
-                cost=math.nan if row.get(COST) is None else row[COST],
+                cost=_figure(row, COST),
                 source=row["source"],
+                momentary_torque=_figure(row, MOMENTARY),
+                average_torque_limit=_figure(row, AVERAGE_LIMIT),
             )
         )
     return Catalogue(tuple(parts), (str(file),))
+
+
+def _figure(row: dict, column: str) -> float:
+    """The row's figure in ``column``, NaN where the cell is empty or the column absent."""
+    value = row.get(column)
+    return math.nan if value is None else float(value)
+
+
+def _check_order(file: Path, row: dict) -> None:
+    """A rated torque above the repeated peak, or a repeated peak above the momentary maximum,
+    is a figure in the wrong column."""
+    rated, peak, momentary = (_figure(row, c) for c in (RATED, REPEATED_PEAK, MOMENTARY))
+    for low, high, low_name, high_name in (
+        (rated, peak, RATED, REPEATED_PEAK),
+        (peak, momentary, REPEATED_PEAK, MOMENTARY),
+    ):
+        if low > high:
+            raise ConfigError(
+                f"{low_name!r} {low:g} is above {high_name!r} {high:g}: is a figure in the "
+                "wrong column?",
+                file=file,
+                key=f"row {row['row']}",
+            )
 
 
 def combine(motor: dict, gearhead: dict) -> Part:
@@ -246,13 +329,17 @@ def combine(motor: dict, gearhead: dict) -> Part:
     if gearhead["vendor"] != vendor:
         vendor = f"{vendor} / {gearhead['vendor']}"
     costs = (motor.get(COST), gearhead.get(COST))
+    through = ratio * gearhead["efficiency [-]"]
     return Part(
         name=f"{motor['part']} + {gearhead['part']}",
         vendor=vendor,
-        torque_bound=min(
-            motor["peak_torque [N*m]"] * ratio * gearhead["efficiency [-]"],
-            gearhead["peak_output_torque [N*m]"],
+        # min() with a NaN would depend on the order; fmin would hide a missing rating
+        repeated_peak_torque=_smaller(
+            _figure(motor, REPEATED_PEAK) * through, _figure(gearhead, REPEATED_PEAK)
         ),
+        rated_torque=_smaller(_figure(motor, RATED) * through, _figure(gearhead, RATED)),
+        momentary_torque=_figure(gearhead, MOMENTARY),
+        average_torque_limit=_figure(gearhead, AVERAGE_LIMIT),
         speed_limit=min(motor["max_speed [rad/s]"], gearhead["max_input_speed [rad/s]"]) / ratio,
         gear_ratio=ratio,
         reflected_inertia=ratio**2
@@ -261,6 +348,11 @@ def combine(motor: dict, gearhead: dict) -> Part:
         cost=math.nan if None in costs else float(sum(costs)),
         source=f"{motor['source']}; {gearhead['source']}",
     )
+
+
+def _smaller(motor: float, gearhead: float) -> float:
+    """The pair's rating: the smaller of both, NaN (not eligible) if either lacks it."""
+    return math.nan if math.isnan(motor) or math.isnan(gearhead) else min(motor, gearhead)
 
 
 def load_motors_and_gearheads(motors: str | Path, gearheads: str | Path) -> Catalogue:
@@ -273,14 +365,16 @@ def load_motors_and_gearheads(motors: str | Path, gearheads: str | Path) -> Cata
 def _motor_rows(file: Path) -> list[dict]:
     rows = _rows(file, MOTOR_NUMBERS, (COST,))
     for row in rows:
+        _check_order(file, row)
         _warn_units(file, row, row["rotor_inertia [kg*m^2]"], 0.0)
         _warn_rpm(file, row, "max_speed [rad/s]")
     return rows
 
 
 def _gearhead_rows(file: Path) -> list[dict]:
-    rows = _rows(file, GEARHEAD_NUMBERS, (COST,))
+    rows = _rows(file, GEARHEAD_NUMBERS, (*GEAR_LIMITS, COST))
     for row in rows:
+        _check_order(file, row)
         _warn_rpm(file, row, "max_input_speed [rad/s]")
         if row["efficiency [-]"] > 1:
             raise ConfigError(

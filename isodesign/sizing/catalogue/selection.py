@@ -1,8 +1,9 @@
 """``method: catalogue``: choose one catalogue drive per joint, exactly, and re-analyse it.
 
 Steps: the affine basis of the operational terms at the study's configurations; per joint the
-candidate parts (``allowed``, the joint-speed limit at operational speed ``e``, then the
-necessary condition over the box of carried masses, tip to base); the exact branch and bound
+candidate parts (``allowed``, the parts with every rating a requirement needs
+(:mod:`isodesign.sizing.catalogue.ratings`), the joint-speed limit at operational speed ``e``,
+then the necessary condition over the box of carried masses, tip to base); the exact branch and bound
 (:mod:`isodesign.sizing.catalogue.search`); the selected robot — torque bounds, gear ratios,
 rotor inertias and, unless ``motors_in_links``, each drive's mass as a point mass at its joint's
 origin on the link before it — re-analysed at every configuration; the bill of materials
@@ -25,6 +26,7 @@ from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec
 from isodesign.sizing.catalogue.feasibility import JointCheck
 from isodesign.sizing.catalogue.joint_requirements import joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
+from isodesign.sizing.catalogue.ratings import DATASHEET_RATINGS, RatingUse
 from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
@@ -76,17 +78,21 @@ def part_cost(parts: tuple[Part, ...]) -> FloatArray:
 
 def candidates(
     rows, parts: tuple[Part, ...], allowed: list[np.ndarray], speeds: FloatArray,
-    objective: FloatArray, carries_masses: bool,
+    objective: FloatArray, carries_masses: bool, ratings: RatingUse = DATASHEET_RATINGS,
 ) -> tuple[JointCandidates, ...]:  # fmt: skip
-    """Per joint, tip to base: speed filter, then the box necessary condition."""
+    """Per joint, tip to base: the parts with the ratings needed, speed filter, then the box
+    necessary condition."""
     n = len(allowed)
     mass = np.array([p.mass for p in parts])
     inertia = np.array([p.reflected_inertia for p in parts])
-    torque = np.array([p.torque_bound for p in parts])
+    torque = ratings.peak(parts)
+    holding = ratings.holding_torque(parts)
     speed = np.array([p.speed_limit for p in parts])
+    eligible = np.array([ratings.lacking(p) is None for p in parts])
     result: list[JointCandidates | None] = [None] * n
     for j in range(n - 1, -1, -1):
-        keep = allowed[j][speed[allowed[j]] >= speeds[j]]
+        keep = allowed[j][eligible[allowed[j]]]
+        keep = keep[speed[keep] >= speeds[j]]
         keep = keep[np.lexsort((keep, objective[keep]))]
         beyond = [c for c in result[j + 1 :] if c is not None]
         if carries_masses:
@@ -94,7 +100,10 @@ def candidates(
             high = np.array([np.max(c.mass) if c.parts.size else 0.0 for c in beyond])
         else:
             low = high = np.zeros(n - 1 - j)
-        check = JointCheck(rows[j], inertia[keep], torque[keep], 0.5 * (low + high))
+        check = JointCheck(
+            rows[j], inertia[keep], torque[keep], 0.5 * (low + high),
+            None if holding is None else holding[keep],
+        )  # fmt: skip
         possible = check.possible(low, high) if keep.size else np.zeros(0, bool)
         keep, check = keep[possible], check.subset(possible)
         result[j] = JointCandidates(keep, objective[keep], mass[keep], check)
@@ -119,6 +128,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     catalogue = catalogue_for(spec, problem.study_dir, robot)
     parts = catalogue.parts
     carries = not spec.motors_in_links
+    ratings = RatingUse.from_spec(spec)
     form: CatalogueObjective = objective_form("catalogue", spec.objective)
     objective = form(parts)
     allowed = allowed_parts(spec, catalogue, n)
@@ -132,6 +142,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         catalogue=list(catalogue.files),
         parts=len(parts),
         motors_in_links=spec.motors_in_links,
+        service_factors=ratings.factors(),
+        holding=ratings.holding,
+        ineligible_parts=ratings.ineligible(parts),
         combinations=float(np.prod([float(a.size) for a in allowed])),
     )
     singular = np.flatnonzero(affine.base.singular)
@@ -146,7 +159,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     stage = time.perf_counter()
     rows = joint_rows(affine, levels, problem.weights)
     speeds = affine.joint_speeds(levels.e, problem.weights)
-    joints = candidates(rows, parts, allowed, speeds, objective, carries)
+    joints = candidates(rows, parts, allowed, speeds, objective, carries, ratings)
     outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)
     search_time = time.perf_counter() - stage
     manifest.update(
@@ -160,7 +173,7 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
     if outcome.choice is None:
         if outcome.status == "infeasible":
             joint, config, message = infeasible_message(
-                outcome, rows, speeds, allowed, parts, carries, ids
+                outcome, rows, speeds, allowed, parts, carries, ids, ratings
             )
             solution = SizingSolution.failure(
                 "infeasible", n, levels, message, joint=joint + 1, config=config
@@ -174,8 +187,9 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     chosen = [parts[i] for i in outcome.choice]
     return _selected(
-        problem, chosen, outcome, speeds, manifest, started=started, search_time=search_time
-    )
+        problem, chosen, outcome, speeds, manifest, ratings, started=started,
+        search_time=search_time,
+    )  # fmt: skip
 
 
 def _selected(
@@ -184,6 +198,7 @@ def _selected(
     outcome: SearchOutcome,
     speeds: FloatArray,
     manifest: dict[str, object],
+    ratings: RatingUse,
     *,
     started: float,
     search_time: float,
@@ -195,7 +210,7 @@ def _selected(
     levels, carries = problem.levels, not problem.spec.motors_in_links
     solution = SizingSolution(
         status="optimal",
-        torque_bound=np.array([p.torque_bound for p in chosen]),
+        torque_bound=ratings.peak(chosen),
         levels=levels,
         objective=outcome.objective,
         iterations=outcome.nodes,
@@ -216,8 +231,9 @@ def _selected(
     if result.robot is None:
         return result
     tables, totals = bill_of_materials(
-        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids
-    )
+        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids,
+        ratings,
+    )  # fmt: skip
     result.tables.update(tables)
     result.manifest.update(totals)
     # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean

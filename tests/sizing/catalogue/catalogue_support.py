@@ -25,7 +25,8 @@ from isodesign.sizing.coefficients import RequirementLevels, requirement_coeffic
 HEADER = [
     "part",
     "vendor",
-    "peak_torque [N*m]",
+    "repeated_peak_torque [N*m]",
+    "rated_torque [N*m]",
     "max_speed [rad/s]",
     "gear_ratio [-]",
     "rotor_inertia [kg*m^2]",
@@ -33,6 +34,10 @@ HEADER = [
     "cost",
     "source",
 ]
+
+
+RATED_SHARE = 0.5
+"""Rated torque of a seeded part as a share of its repeated peak (the eRob rows: 0.3 to 0.5)."""
 
 
 def write_catalogue(path: Path, rows: list[list[object]], header: list[str] = HEADER) -> Path:
@@ -87,8 +92,9 @@ def seeded_catalogue(
             name = f"J{j + 1}-{k}"
             ratio = float(rng.choice([50, 80, 100, 120]))
             reflected = rng.uniform(*inertia) * (1.0 if j < 3 else 0.2)
+            peak = need[j] * rng.uniform(0.9, 2.5)
             rows.append([
-                name, "test", need[j] * rng.uniform(0.9, 2.5),
+                name, "test", peak, RATED_SHARE * peak,
                 speed[j] * rng.choice([0.8, 1.5, 3.0]) + 1e-3, ratio, reflected / ratio**2,
                 round(rng.uniform(0.3, 3.0), 3), round(rng.uniform(100, 900), 1), "seeded test part",
             ])  # fmt: skip
@@ -100,9 +106,14 @@ def seeded_catalogue(
 def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
-    weights: np.ndarray | None = None,
+    weights: np.ndarray | None = None, holding: bool = False,
+    factors: tuple[float, float] = (1.0, 1.0),
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
-    """The optimum over every combination: (objective, part names, feasible combinations)."""
+    """The optimum over every combination: (objective, part names, feasible combinations).
+
+    A combination is feasible when each joint's requirement is within its repeated peak / the
+    first of ``factors`` and, with ``holding``, its largest ``|g_i|`` within its rated torque /
+    the second (a missing rating, NaN, fails every comparison)."""
     n = robot.dof
     layout = DesignParameters(n)
     speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
@@ -118,7 +129,12 @@ def enumerate_selections(
             p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
         coefficients = requirement_coefficients(evaluate_operational(robot, q, p), weights)
         required = np.max(coefficients.required_symmetric(levels), axis=0)
-        if np.all(required <= np.array([c.torque_bound for c in combination])):
+        peak = np.array([c.repeated_peak_torque for c in combination]) / factors[0]
+        meets = required <= peak
+        if holding:
+            rated = np.array([c.rated_torque for c in combination]) / factors[1]
+            meets &= np.max(np.abs(coefficients.gravity), axis=0) <= rated
+        if np.all(meets):
             feasible += 1
             value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)
             if value < best:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from catalogue_support import (
+    RATED_SHARE,
     enumerate_selections,
     nominal_requirement,
     options_of,
@@ -98,7 +99,8 @@ def stepped_catalogue(path, robot, q, levels, factors=(1.01, 1.5, 3.0), masses=(
         names = [f"J{j + 1}-{k}" for k in range(len(factors))]
         for name, factor, mass in zip(names, factors, masses, strict=True):
             rows.append([
-                name, "test", need[j] * factor, LARGE_MOTOR_SPEED / ratio, ratio,
+                name, "test", need[j] * factor, RATED_SHARE * need[j] * factor,
+                LARGE_MOTOR_SPEED / ratio, ratio,
                 robot.rotor_inertias[j], mass, 1.0,
                 "stepped test part",
             ])  # fmt: skip
@@ -161,23 +163,25 @@ def test_a_search_stopped_by_its_node_limit_is_not_infeasible(puma, puma_q, tmp_
     assert "without a proof" in result.message
 
 
-MOTOR_HEADER = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
-                "rotor_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip
-GEAR_HEADER = ["part", "vendor", "ratio [-]", "peak_output_torque [N*m]", "max_input_speed [rad/s]",
-               "input_inertia [kg*m^2]", "mass [kg]", "efficiency [-]", "cost", "source"]  # fmt: skip
+MOTOR_HEADER = ["part", "vendor", "repeated_peak_torque [N*m]", "rated_torque [N*m]",
+                "max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]", "cost",
+                "source"]  # fmt: skip
+GEAR_HEADER = ["part", "vendor", "ratio [-]", "repeated_peak_torque [N*m]", "rated_torque [N*m]",
+               "max_input_speed [rad/s]", "input_inertia [kg*m^2]", "mass [kg]", "efficiency [-]",
+               "cost", "source"]  # fmt: skip
 
 
 def test_motor_and_gearhead_pairs_select_like_the_same_integrated_drives(puma, puma_q, tmp_path):
     motors = write_catalogue(
         tmp_path / "motors.csv",
-        [["M-small", "maker", 0.6, 600.0, 3e-5, 0.5, 100, "motor datasheet A"],
-         ["M-large", "maker", 2.5, 450.0, 1.5e-4, 1.4, 250, "motor datasheet B"]],
+        [["M-small", "maker", 0.6, 0.3, 600.0, 3e-5, 0.5, 100, "motor datasheet A"],
+         ["M-large", "maker", 2.5, 1.0, 450.0, 1.5e-4, 1.4, 250, "motor datasheet B"]],
         MOTOR_HEADER,
     )  # fmt: skip
     gears = write_catalogue(
         tmp_path / "gears.csv",
-        [["G-50", "gears", 50, 200.0, 600.0, 1e-5, 0.4, 0.85, 150, "gear datasheet C"],
-         ["G-100", "gears", 100, 120.0, 600.0, 5e-6, 0.6, 0.75, 200, "gear datasheet D"]],
+        [["G-50", "gears", 50, 200.0, 80.0, 600.0, 1e-5, 0.4, 0.85, 150, "gear datasheet C"],
+         ["G-100", "gears", 100, 120.0, 50.0, 600.0, 5e-6, 0.6, 0.75, 200, "gear datasheet D"]],
         GEAR_HEADER,
     )  # fmt: skip
     levels = {"a_iso": 1.0, "b_iso": 4.0, "e_max": 0.3}
@@ -192,10 +196,12 @@ def test_motor_and_gearhead_pairs_select_like_the_same_integrated_drives(puma, p
     from isodesign.sizing.catalogue.parts import load_motors_and_gearheads
 
     drives = load_motors_and_gearheads(motors, gears).parts
-    header = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]", "gear_ratio [-]",
-              "output_inertia [kg*m^2]", "mass [kg]", "cost", "source"]  # fmt: skip
-    rows = [[d.name, d.vendor, d.torque_bound, d.speed_limit, d.gear_ratio, d.reflected_inertia,
-             d.mass, d.cost, d.source] for d in drives]  # fmt: skip
+    header = ["part", "vendor", "repeated_peak_torque [N*m]", "rated_torque [N*m]",
+              "max_speed [rad/s]", "gear_ratio [-]", "output_inertia [kg*m^2]", "mass [kg]",
+              "cost", "source"]  # fmt: skip
+    rows = [[d.name, d.vendor, d.repeated_peak_torque, d.rated_torque, d.speed_limit,
+             d.gear_ratio, d.reflected_inertia, d.mass, d.cost, d.source]
+            for d in drives]  # fmt: skip
     integrated = write_catalogue(tmp_path / "integrated.csv", rows, header)
     from_pairs = size_design(pairs, puma, puma_q)
     from_rows = size_design(
@@ -270,7 +276,8 @@ def test_configurations_are_named_by_their_config_id(puma, puma_q, tmp_path):
     ids = 100 + 2 * np.arange(puma_q.shape[0])
     path, allowed = stepped_catalogue(tmp_path / "stepped.csv", puma, puma_q, levels)
     chosen = size_design(catalogue_spec(path, allowed), puma, puma_q, config_ids=ids)
-    assert set(chosen.tables["bom"]["driving_config"]) <= set(ids.tolist())
+    assert set(chosen.tables["bom"]["peak_config"]) <= set(ids.tolist())
+    assert set(chosen.tables["bom"]["holding_config"]) <= set(ids.tolist())
     weak, allowed = stepped_catalogue(
         tmp_path / "weak.csv", puma, puma_q, levels, factors=(0.5, 0.7, 0.9)
     )
