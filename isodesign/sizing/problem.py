@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +19,10 @@ from isodesign.errors import ConfigError
 from isodesign.sizing.coefficients import RequirementLevels
 from isodesign.sizing.design import baseline_bounds
 from isodesign.sizing.sizing_block import SizingSpec
+
+if TYPE_CHECKING:
+    from isodesign.duty.torques import JointFriction
+    from isodesign.duty.trajectory import Trajectory
 
 
 def requirement_levels(spec: SizingSpec) -> RequirementLevels:
@@ -54,6 +59,8 @@ class SizingProblem:
         config_ids: (N,) the study's ``config_id`` of each configuration (messages and tables
             name configurations by it).
         excluded_ids: The ``config_id`` of the configurations ``sizing.exclude`` left out.
+        duty_cycles: Cycles every drive must carry within its ratings (method catalogue).
+        friction: Per-joint friction along those cycles (None: none).
     """
 
     spec: SizingSpec
@@ -69,6 +76,8 @@ class SizingProblem:
     study_dir: Path | None = None
     config_ids: np.ndarray
     excluded_ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    duty_cycles: tuple[Trajectory, ...] = ()
+    friction: JointFriction | None = None
 
     @classmethod
     def from_spec(

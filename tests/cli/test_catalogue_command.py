@@ -143,7 +143,8 @@ def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(t
     assert "Traceback" not in done.stderr
     assert re.search(
         r"status infeasible\n  no combination of the allowed parts meets the requirements: "
-        r"joint \d .*needs [\d.]+ N\*m at configuration 0 and gives [\d.]+ N\*m \(short by",
+        r"joint \d .*needs [\d.]+ N\*m at configuration 0 and its repeated peak gives [\d.]+ N\*m "
+        r"\(short by",
         done.stderr,
     ), done.stderr
     report = (tmp_path / "o" / "report.md").read_text()

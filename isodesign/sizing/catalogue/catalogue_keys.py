@@ -49,13 +49,17 @@ class ServiceFactors(BaseModel):
     Attributes:
         repeated_peak: Of the repeated (start/stop) peak torque, which the acceleration
             requirements are met with [-].
-        rated: Of the rated (continuous) torque, which holding the payload is met with [-].
+        rated: Of the rated (continuous) torque, which holding the payload and a duty cycle's
+            RMS torque are met with [-].
+        average_torque: Of the gear's average-torque limit, which a duty cycle's cubic-mean
+            torque is met with [-].
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     repeated_peak: float = Field(default=1.0, ge=1.0)
     rated: float = Field(default=1.0, ge=1.0)
+    average_torque: float = Field(default=1.0, ge=1.0)
 
 
 class CatalogueFiles(BaseModel):

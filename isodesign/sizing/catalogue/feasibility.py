@@ -1,14 +1,19 @@
 """Exact feasibility of a joint's candidate parts, with bounds that spare most eigenvalues.
 
-Two tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows`, each of two
-requirements at once: the acceleration requirement within the part's repeated peak torque and,
-when holding is required, the gravity torque ``|g_i|`` (the arm and its payload at rest) within
-its rated torque — ``g_i`` depends on the carried masses only, not on the part's inertia.
+Tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows` and the joint's
+:class:`~isodesign.sizing.catalogue.cycle_rows.CycleRows`, of every requirement at once: the
+acceleration requirement within the part's repeated peak torque; when holding is required, the
+gravity torque ``|g_i|`` (the arm and its payload at rest) within its rated torque — ``g_i``
+depends on the carried masses only, not on the part's inertia; and along each duty cycle the
+peak ``|tau|`` within the repeated peak, the RMS torque within the rated torque and the
+cubic-mean torque within the average-torque limit (the ratings of
+:class:`~isodesign.sizing.catalogue.ratings.PartBounds`).
 
 * :meth:`JointCheck.feasible` — given the masses carried beyond the joint, which parts meet
-  the requirement at every configuration. Norms and gravity are exact and cheap; the velocity
-  eigenvalues are bounded by Weyl's inequalities around eigenvalues precomputed at a reference
-  mass vector, and computed exactly only where the bound exceeds the part's torque.
+  the requirement at every configuration and along every cycle. Norms, gravity and cycle
+  torques are exact and cheap; the velocity eigenvalues are bounded by Weyl's inequalities
+  around eigenvalues precomputed at a reference mass vector, and computed exactly only where
+  the bound exceeds the part's torque.
 * :meth:`JointCheck.possible` — a *necessary* condition for a part to be feasible for some
   carried masses in a box (every mass between the lightest and heaviest part it may be): lower
   bounds of each term over the box. A part that fails it is in no feasible selection.
@@ -20,7 +25,9 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.dynamics.spectra import eigenvalue_range
+from isodesign.sizing.catalogue.cycle_rows import CycleLoads, CycleRows
 from isodesign.sizing.catalogue.joint_requirements import JointRows
+from isodesign.sizing.catalogue.ratings import PartBounds
 
 
 class JointCheck:
@@ -29,20 +36,24 @@ class JointCheck:
     Args:
         rows: The joint's requirement coefficients.
         inertia: (P,) reflected inertias of the candidate parts [kg*m^2].
-        torque: (P,) their torque bounds for the accelerations (repeated peak) [N*m].
+        bounds: Their ratings over their service factors.
         reference: (L,) carried masses at which the eigenvalues are precomputed [kg].
-        holding: (P,) their torque bounds for holding (rated), None when not required [N*m].
+        holding: Holding within the rated torque is required.
+        cycles: The joint's torque along each required duty cycle.
     """
 
     def __init__(
         self,
         rows: JointRows,
         inertia: FloatArray,
-        torque: FloatArray,
+        bounds: PartBounds,
         reference: FloatArray,
-        holding: FloatArray | None = None,
+        holding: bool = False,
+        cycles: tuple[CycleRows, ...] = (),
     ):
-        self.rows, self.inertia, self.torque, self.holding = rows, inertia, torque, holding
+        self.rows, self.inertia, self.bounds = rows, inertia, bounds
+        self.torque = bounds.peak
+        self.holding, self.cycles = holding, cycles
         self.reference = np.asarray(reference, float)
         self.exact_eigenvalues = 0
         n = rows.gravity0.shape[0]
@@ -61,8 +72,8 @@ class JointCheck:
         """The same test for the parts ``keep`` (indices or a mask) only."""
         other = object.__new__(JointCheck)
         other.__dict__.update(self.__dict__)
-        other.inertia, other.torque = self.inertia[keep], self.torque[keep]
-        other.holding = None if self.holding is None else self.holding[keep]
+        other.inertia, other.bounds = self.inertia[keep], self.bounds.subset(keep)
+        other.torque = other.bounds.peak
         if self.velocity:
             other.low_ref, other.high_ref = self.low_ref[keep], self.high_ref[keep]
         return other
@@ -77,10 +88,24 @@ class JointCheck:
     def feasible(self, parts: np.ndarray, carried: FloatArray) -> np.ndarray:
         """(len(parts),) which of ``parts`` meet the requirements everywhere with ``carried``."""
         acceleration, gravity = self.rows.static_terms(self.inertia[parts], carried)
-        accelerating = self._accelerating(parts, carried, acceleration, gravity)
-        if self.holding is None:
-            return accelerating
-        return accelerating & (np.max(np.abs(gravity)) <= self.holding[parts])
+        meets = self._accelerating(parts, carried, acceleration, gravity)
+        if self.holding:
+            meets &= np.max(np.abs(gravity)) <= self.bounds.rated[parts]
+        for cycle in self.cycles:
+            if not meets.any():
+                break
+            which = parts[meets]
+            meets[meets] = self._within(which, cycle.loads(self.inertia[which], carried))
+        return meets
+
+    def _within(self, parts: np.ndarray, loads: CycleLoads) -> np.ndarray:
+        """Which of ``parts`` carry the cycle ``loads`` within their ratings."""
+        bounds = self.bounds
+        return (
+            (loads.peak <= bounds.peak[parts])
+            & (loads.rms <= bounds.rated[parts])
+            & (loads.average <= bounds.average[parts])
+        )
 
     def _accelerating(
         self, parts: np.ndarray, carried: FloatArray, acceleration: FloatArray, gravity: FloatArray
@@ -155,8 +180,11 @@ class JointCheck:
             up = up + e2 * np.maximum(self.high_ref + least, 0.0)
             down = down + e2 * np.maximum(-(self.low_ref + most), 0.0)
         possible = np.max(np.maximum(up, down), axis=1) <= self.torque
-        if self.holding is None:
-            return possible
-        # |g| >= max(least g, -(largest g)) over the box
-        holding = np.max(np.maximum(gravity_low, -gravity_high))
-        return possible & (holding <= self.holding)
+        if self.holding:
+            # |g| >= max(least g, -(largest g)) over the box
+            holding = np.max(np.maximum(gravity_low, -gravity_high))
+            possible &= holding <= self.bounds.rated
+        everyone = np.arange(possible.size)
+        for cycle in self.cycles:
+            possible &= self._within(everyone, cycle.least_loads(self.inertia, low, high))
+        return possible

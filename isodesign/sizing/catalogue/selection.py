@@ -1,20 +1,35 @@
 """``method: catalogue``: choose one catalogue drive per joint, exactly, and re-analyse it.
 
-Steps: the affine basis of the operational terms at the study's configurations; per joint the
-candidate parts (``allowed``, the parts with every rating a requirement needs
-(:mod:`isodesign.sizing.catalogue.ratings`), the joint-speed limit at operational speed ``e``,
-then the necessary condition over the box of carried masses, tip to base); the exact branch and bound
-(:mod:`isodesign.sizing.catalogue.search`); the selected robot — torque bounds, gear ratios,
-rotor inertias and, unless ``motors_in_links``, each drive's mass as a point mass at its joint's
-origin on the link before it — re-analysed at every configuration; the bill of materials
-(``bom.csv``, the selection's only per-joint table: it writes no ``sizing.csv``).
+API: :func:`size_catalogue` ``(problem, *, cycles=None, holding=None)``. ``cycles`` are sampled
+:class:`~isodesign.duty.trajectory.Trajectory` objects (generated or logged) every drive must
+carry within its ratings (None: ``problem.duty_cycles``, with ``problem.friction``); ``holding``
+requires gravity with the payload at every configuration within the rated torque (None:
+``sizing.requirements.holding``). The selection meets every requirement together, each with its
+rating over its service factor (:mod:`isodesign.sizing.catalogue.ratings`): ``a_iso``,
+``b_iso``, ``e_max`` with the repeated peak torque; holding with the rated torque; per cycle
+its peak ``|tau|`` with the repeated peak, its RMS torque with the rated torque, its peak
+``|qd|`` with the speed limit and its cubic-mean torque with the average-torque limit.
+
+Steps: the affine basis of the operational terms at the study's configurations, and of each
+joint's torque along each cycle (:mod:`isodesign.sizing.catalogue.cycle_rows`: joint i's torque
+depends only on its own drive and the parts beyond it, affine in their inertial parameters, so
+the tip-to-base search keeps its proof); per joint the candidate parts (``allowed``, the parts
+with every rating a requirement needs, the speed limit against the operational speed ``e`` and
+every cycle's speeds, then the necessary condition over the box of carried masses, tip to
+base); the exact branch and bound (:mod:`isodesign.sizing.catalogue.search`); the selected
+robot — torque bounds, gear ratios, rotor inertias and, unless ``motors_in_links``, each drive's
+mass as a point mass at its joint's origin on the link before it — re-analysed at every
+configuration and along every cycle; the bill of materials (``bom.csv``, the selection's only
+per-joint table: it writes no ``sizing.csv``).
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import replace
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,7 +39,7 @@ from isodesign.errors import ConfigError
 from isodesign.sizing.affine import affine_terms
 from isodesign.sizing.catalogue.catalogue_keys import check_catalogue, load_spec_catalogue
 from isodesign.sizing.catalogue.feasibility import JointCheck
-from isodesign.sizing.catalogue.joint_requirements import joint_rows
+from isodesign.sizing.catalogue.joint_requirements import JointRows, joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.ratings import DATASHEET_RATINGS, RatingUse
 from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
@@ -34,6 +49,10 @@ from isodesign.sizing.outcome.result import MotorChoice, SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.sizing_block import SizingSpec
+
+if TYPE_CHECKING:
+    from isodesign.duty.trajectory import Trajectory
+    from isodesign.sizing.catalogue.cycle_rows import CycleRows
 
 
 def catalogue_for(
@@ -79,20 +98,22 @@ def part_cost(parts: tuple[Part, ...]) -> FloatArray:
 def candidates(
     rows, parts: tuple[Part, ...], allowed: list[np.ndarray], speeds: FloatArray,
     objective: FloatArray, carries_masses: bool, ratings: RatingUse = DATASHEET_RATINGS,
+    cycles: tuple[tuple[CycleRows, ...], ...] | None = None,
 ) -> tuple[JointCandidates, ...]:  # fmt: skip
-    """Per joint, tip to base: the parts with the ratings needed, speed filter, then the box
-    necessary condition."""
+    """Per joint, tip to base: the parts with the ratings needed, the speed filter (the
+    operational speed and every cycle's peak ``|qd|``), then the box necessary condition."""
     n = len(allowed)
+    cycles = cycles or ((),) * n
     mass = np.array([p.mass for p in parts])
     inertia = np.array([p.reflected_inertia for p in parts])
-    torque = ratings.peak(parts)
-    holding = ratings.holding_torque(parts)
+    bounds = ratings.bounds(parts)
     speed = np.array([p.speed_limit for p in parts])
     eligible = np.array([ratings.lacking(p) is None for p in parts])
     result: list[JointCandidates | None] = [None] * n
     for j in range(n - 1, -1, -1):
+        needed = max([speeds[j], *(c.max_speed for c in cycles[j])])
         keep = allowed[j][eligible[allowed[j]]]
-        keep = keep[speed[keep] >= speeds[j]]
+        keep = keep[speed[keep] >= needed]
         keep = keep[np.lexsort((keep, objective[keep]))]
         beyond = [c for c in result[j + 1 :] if c is not None]
         if carries_masses:
@@ -101,8 +122,8 @@ def candidates(
         else:
             low = high = np.zeros(n - 1 - j)
         check = JointCheck(
-            rows[j], inertia[keep], torque[keep], 0.5 * (low + high),
-            None if holding is None else holding[keep],
+            rows[j], inertia[keep], bounds.subset(keep), 0.5 * (low + high), ratings.holding,
+            cycles[j],
         )  # fmt: skip
         possible = check.possible(low, high) if keep.size else np.zeros(0, bool)
         keep, check = keep[possible], check.subset(possible)
@@ -118,50 +139,48 @@ def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
     return np.array([p.mass for p in parts[1:]] + [0.0])
 
 
-def size_catalogue(problem: SizingProblem) -> SizingResult:
-    """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere."""
-    from isodesign.sizing.catalogue.bom import infeasible_message
+def size_catalogue(
+    problem: SizingProblem,
+    *,
+    cycles: Sequence[Trajectory] | None = None,
+    holding: bool | None = None,
+) -> SizingResult:
+    """Select the catalogue drives of ``problem.robot`` meeting its requirements everywhere.
 
+    Args:
+        problem: The study's configurations, requirements and ``sizing:`` block.
+        cycles: Duty cycles every drive must carry within its ratings; None takes
+            ``problem.duty_cycles``.
+        holding: Holding the payload at every configuration within the rated torque; None
+            takes ``sizing.requirements.holding``.
+    """
     started = time.perf_counter()
     spec, robot, levels = problem.spec, problem.robot, problem.levels
-    n = robot.dof
+    cycles = tuple(problem.duty_cycles if cycles is None else cycles)
     catalogue = catalogue_for(spec, problem.study_dir, robot)
     parts = catalogue.parts
-    carries = not spec.motors_in_links
-    ratings = RatingUse.from_spec(spec)
+    ratings = RatingUse.from_spec(spec, holding=holding, cycles=bool(cycles))
     form: CatalogueObjective = objective_form("catalogue", spec.objective)
     objective = form(parts)
-    allowed = allowed_parts(spec, catalogue, n)
+    allowed = allowed_parts(spec, catalogue, robot.dof)
     affine = affine_terms(robot, problem.q)
     problem, keep = problem.excluding(affine.base.jacobian_conditioning)
     if not np.all(keep):
         affine = affine_terms(robot, problem.q)
-    ids = problem.config_ids
-    manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
-    manifest.update(
-        catalogue=list(catalogue.files),
-        parts=len(parts),
-        motors_in_links=spec.motors_in_links,
-        service_factors=ratings.factors(),
-        holding=ratings.holding,
-        ineligible_parts=ratings.ineligible(parts),
-        combinations=float(np.prod([float(a.size) for a in allowed])),
-    )
+    manifest = _manifest(problem, catalogue, allowed, ratings, cycles)
     singular = np.flatnonzero(affine.base.singular)
     if singular.size:
+        config = int(problem.config_ids[singular[0]])
         solution = SizingSolution.failure(
-            "infeasible", n, levels,
-            f"configuration {int(ids[singular[0]])} is singular: no drive meets a requirement "
-            "there",
-            config=int(ids[singular[0]]),
+            "infeasible", robot.dof, levels,
+            f"configuration {config} is singular: no drive meets a requirement there",
+            config=config,
         )  # fmt: skip
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     stage = time.perf_counter()
-    rows = joint_rows(affine, levels, problem.weights)
-    speeds = affine.joint_speeds(levels.e, problem.weights)
-    joints = candidates(rows, parts, allowed, speeds, objective, carries, ratings)
-    outcome = select(joints, carries_masses=carries, max_nodes=spec.max_nodes)
+    selection = _search(problem, affine, parts, allowed, objective, ratings, cycles)
     search_time = time.perf_counter() - stage
+    outcome, joints = selection.outcome, selection.joints
     manifest.update(
         search_status=outcome.status,
         nodes=outcome.nodes,
@@ -171,25 +190,80 @@ def size_catalogue(problem: SizingProblem) -> SizingResult:
         search_time_s=search_time,
     )
     if outcome.choice is None:
-        if outcome.status == "infeasible":
-            joint, config, message = infeasible_message(
-                outcome, rows, speeds, allowed, parts, carries, ids, ratings
-            )
-            solution = SizingSolution.failure(
-                "infeasible", n, levels, message, joint=joint + 1, config=config
-            )
-        else:
-            solution = SizingSolution.failure(
-                outcome.status, n, levels,
-                f"the search stopped after {outcome.nodes} partial selections without a proof "
-                "(raise sizing.max_nodes)",
-            )  # fmt: skip
+        solution = _failure(problem, selection, parts, allowed, ratings)
         return SizingResult.from_solution(problem, solution, manifest=manifest, started=started)
     chosen = [parts[i] for i in outcome.choice]
     return _selected(
-        problem, chosen, outcome, speeds, manifest, ratings, started=started,
-        search_time=search_time,
+        problem, chosen, outcome, selection.speeds, manifest, ratings, cycles,
+        started=started, search_time=search_time,
     )  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class _Selection:
+    """What the search saw and proved."""
+
+    rows: tuple[JointRows, ...]
+    cycles: tuple[tuple[CycleRows, ...], ...]
+    speeds: FloatArray
+    joints: tuple[JointCandidates, ...]
+    outcome: SearchOutcome
+
+
+def _search(
+    problem: SizingProblem, affine, parts: tuple[Part, ...], allowed: list[np.ndarray],
+    objective: FloatArray, ratings: RatingUse, cycles: tuple[Trajectory, ...],
+) -> _Selection:  # fmt: skip
+    """The requirement rows, the cycles' rows, the candidates and the exact search."""
+    from isodesign.sizing.catalogue.cycle_rows import cycle_rows
+
+    carries = not problem.spec.motors_in_links
+    rows = joint_rows(affine, problem.levels, problem.weights)
+    along = cycle_rows(problem.robot, cycles, problem.friction)
+    speeds = affine.joint_speeds(problem.levels.e, problem.weights)
+    joints = candidates(rows, parts, allowed, speeds, objective, carries, ratings, along)
+    outcome = select(joints, carries_masses=carries, max_nodes=problem.spec.max_nodes)
+    return _Selection(rows, along, speeds, joints, outcome)
+
+
+def _manifest(
+    problem: SizingProblem, catalogue: Catalogue, allowed: list[np.ndarray],
+    ratings: RatingUse, cycles: tuple[Trajectory, ...],
+) -> dict[str, object]:  # fmt: skip
+    """The selection's entries of run.json before the search."""
+    manifest = problem.manifest("catalogue", "branch and bound, tip to base (exact)")
+    manifest.update(
+        catalogue=list(catalogue.files),
+        parts=len(catalogue.parts),
+        motors_in_links=problem.spec.motors_in_links,
+        service_factors=ratings.factors(),
+        holding=ratings.holding,
+        duty_cycles=[c.name for c in cycles],
+        ineligible_parts=ratings.ineligible(catalogue.parts),
+        combinations=float(np.prod([float(a.size) for a in allowed])),
+    )
+    return manifest
+
+
+def _failure(
+    problem: SizingProblem, selection: _Selection, parts: tuple[Part, ...],
+    allowed: list[np.ndarray], ratings: RatingUse,
+) -> SizingSolution:  # fmt: skip
+    """The failed solution: proved infeasible (with the diagnosis) or stopped without proof."""
+    from isodesign.sizing.catalogue.diagnosis import infeasible_message
+
+    n, levels, outcome = problem.dof, problem.levels, selection.outcome
+    if outcome.status != "infeasible":
+        return SizingSolution.failure(
+            outcome.status, n, levels,
+            f"the search stopped after {outcome.nodes} partial selections without a proof "
+            "(raise sizing.max_nodes)",
+        )  # fmt: skip
+    joint, config, message = infeasible_message(
+        outcome, selection.rows, selection.speeds, allowed, parts,
+        not problem.spec.motors_in_links, problem.config_ids, ratings, selection.cycles,
+    )  # fmt: skip
+    return SizingSolution.failure("infeasible", n, levels, message, joint=joint + 1, config=config)
 
 
 def _selected(
@@ -199,6 +273,7 @@ def _selected(
     speeds: FloatArray,
     manifest: dict[str, object],
     ratings: RatingUse,
+    cycles: tuple[Trajectory, ...],
     *,
     started: float,
     search_time: float,
@@ -232,7 +307,7 @@ def _selected(
         return result
     tables, totals = bill_of_materials(
         result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids,
-        ratings,
+        ratings, cycles, problem.friction,
     )  # fmt: skip
     result.tables.update(tables)
     result.manifest.update(totals)
