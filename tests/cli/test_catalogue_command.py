@@ -60,8 +60,13 @@ BAD = [
         r"drives\.csv: row 3, column 'mass \[kg\]': must be a positive number, got -0\.77",
     ),
     (
-        lambda: shipped_with(5, "peak_torque [N*m]", ""),
-        r"drives\.csv: row 5, column 'peak_torque \[N\*m\]': is empty",
+        lambda: shipped_with(5, "max_speed [rad/s]", ""),
+        r"drives\.csv: row 5, column 'max_speed \[rad/s\]': is empty",
+    ),
+    (
+        lambda: SHIPPED.read_text().replace("repeated_peak_torque [N*m]", "peak_torque [N*m]"),
+        r"drives\.csv: row 1: column 'peak_torque \[N\*m\]' is ambiguous: .*"
+        r"'repeated_peak_torque \[N\*m\]'.*'momentary_torque \[N\*m\]'",
     ),
     (
         lambda: SHIPPED.read_text().replace("max_speed [rad/s]", "max_speed [rpm]"),
@@ -69,7 +74,7 @@ BAD = [
     ),
     (
         lambda: SHIPPED.read_text().replace("eRob70F-80,", "eRob70F-50,"),
-        r"drives\.csv: row 4, column 'part': duplicate part name 'eRob70F-50' \(first in row 3\)",
+        r"drives\.csv: row 3, column 'part': duplicate part name 'eRob70F-50' \(first in row 2\)",
     ),
 ]
 

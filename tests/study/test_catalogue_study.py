@@ -52,15 +52,15 @@ def test_example_selection_meets_the_requirements_everywhere(tmp_path):
     for joint, row in bom.iterrows():
         part = parts[row["part"]]
         assert row["vendor"] == part.vendor and row["source"] == part.source
-        assert row["torque_bound [N*m]"] == part.torque_bound
+        assert row["repeated_peak_torque [N*m]"] == part.repeated_peak_torque
         # the inertia the re-analysed model carries, as the joint sees it
         seen = design.rotor_inertias[joint] * design.gear_ratios[joint] ** 2
         assert row["output_inertia [kg*m^2]"] == pytest.approx(seen, rel=1e-12)
         assert row["output_inertia [kg*m^2]"] == pytest.approx(part.reflected_inertia, rel=1e-15)
-    torque, required = bom["torque_bound [N*m]"], bom["required_torque [N*m]"]
+    torque, required = bom["repeated_peak_torque [N*m]"], bom["peak_required [N*m]"]
     assert (required <= torque).all()
-    np.testing.assert_allclose(bom["margin [-]"], torque / required - 1, atol=1e-8)
-    assert (bom["required_joint_speed [rad/s]"] <= bom["max_joint_speed [rad/s]"]).all()
+    np.testing.assert_allclose(bom["peak_margin [-]"], torque / required - 1, atol=1e-8)
+    assert (bom["speed_required [rad/s]"] <= bom["max_speed [rad/s]"]).all()
     comparison = pd.read_csv(tmp_path / "sizing_comparison.csv")
     # the convex LP (Clarabel) for the selected drive train gives the continuous optimum
     coefficients = requirement_coefficients(

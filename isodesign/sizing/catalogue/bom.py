@@ -81,10 +81,14 @@ service factor / required - 1`` and the configuration or cycle that sets the req
 ``binding`` the required check of least margin."""
 
 
+NOTHING_REQUIRED = 1e-9
+"""A requirement below this [N*m or rad/s] is rounding (gravity about a vertical axis), no load."""
+
+
 def _margin(allowed: FloatArray, required: FloatArray) -> FloatArray:
     """``allowed / required - 1``, NaN where nothing is required or nothing is rated."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(required > 0, allowed / required - 1.0, np.nan)
+        return np.where(required > NOTHING_REQUIRED, allowed / required - 1.0, np.nan)
 
 
 def bill_of_materials(

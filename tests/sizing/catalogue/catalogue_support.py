@@ -1,10 +1,12 @@
 """Catalogue tests: seeded catalogues written as real CSV files, and the exhaustive enumeration
 that the exact selection must agree with.
 
-The enumeration shares nothing with the search but the compiled model: every combination of
+The enumeration shares nothing with the search but the compiled models: every combination of
 parts becomes the model's design parameters (rotor inertias, gear ratios, carried masses), the
 operational terms are evaluated afresh, and the required torques come from the analysis
-layer's coefficients; the joint speeds needed come from pinocchio's Jacobian.
+layer's coefficients; the joint speeds needed come from pinocchio's Jacobian; along a duty
+cycle the torques come from the inverse dynamics with the combination's full parameters (no
+affine split) and the cycle's statistics from ``numpy.trapezoid``.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from isodesign.description.robot import RobotDescription
+from isodesign.duty.torques import cycle_torques
+from isodesign.duty.trajectory import Trajectory
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
@@ -107,16 +111,19 @@ def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
     weights: np.ndarray | None = None, holding: bool = False,
-    factors: tuple[float, float] = (1.0, 1.0),
+    factors: tuple[float, float, float] = (1.0, 1.0, 1.0), cycles: tuple[Trajectory, ...] = (),
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
     """The optimum over every combination: (objective, part names, feasible combinations).
 
     A combination is feasible when each joint's requirement is within its repeated peak / the
-    first of ``factors`` and, with ``holding``, its largest ``|g_i|`` within its rated torque /
-    the second (a missing rating, NaN, fails every comparison)."""
+    first of ``factors``, with ``holding`` its largest ``|g_i|`` within its rated torque / the
+    second, and along every cycle (:func:`within_cycle`); a missing rating, NaN, fails every
+    comparison."""
     n = robot.dof
     layout = DesignParameters(n)
     speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
+    for cycle in cycles:
+        speeds = np.maximum(speeds, np.max(np.abs(cycle.qd), axis=0))
     best, choice, feasible = np.inf, None, 0
     signs = np.sign(robot.gear_ratios)
     for combination in itertools.product(*options):
@@ -134,12 +141,45 @@ def enumerate_selections(
         if holding:
             rated = np.array([c.rated_torque for c in combination]) / factors[1]
             meets &= np.max(np.abs(coefficients.gravity), axis=0) <= rated
+        for cycle in cycles:
+            meets &= within_cycle(robot, cycle, p, combination, factors)
         if np.all(meets):
             feasible += 1
             value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)
             if value < best:
                 best, choice = value, tuple(c.name for c in combination)
     return best, choice, feasible
+
+
+def cycle_loads(robot: RobotDescription, cycle: Trajectory, p: np.ndarray) -> dict[str, np.ndarray]:
+    """(n,) peak |tau|, RMS and speed-weighted cubic-mean torque [N*m] of ``robot`` with the
+    design parameters ``p`` along ``cycle``, integrated by ``numpy.trapezoid``."""
+    tau = cycle_torques(robot, cycle, parameters=p).torque
+    t, speed = cycle.t, np.abs(cycle.qd)
+    cubes = np.trapezoid(np.abs(tau) ** 3 * speed, t, axis=0) / np.trapezoid(speed, t, axis=0)
+    return {
+        "peak": np.max(np.abs(tau), axis=0),
+        "rms": np.sqrt(np.trapezoid(tau**2, t, axis=0) / (t[-1] - t[0])),
+        "average": np.cbrt(cubes),
+    }
+
+
+def within_cycle(
+    robot: RobotDescription, cycle: Trajectory, p: np.ndarray, combination: tuple[Part, ...],
+    factors: tuple[float, float, float],
+) -> np.ndarray:  # fmt: skip
+    """(n,) each joint's peak within its repeated peak, RMS within its rated torque and cubic
+    mean within its average-torque limit (none stated: unchecked), each over its factor."""
+    loads = cycle_loads(robot, cycle, p)
+    peak = np.array([c.repeated_peak_torque for c in combination]) / factors[0]
+    rated = np.array([c.rated_torque for c in combination]) / factors[1]
+    average = np.array([c.average_torque_limit for c in combination]) / factors[2]
+    unchecked = np.isnan(average)
+    return (
+        (loads["peak"] <= peak)
+        & (loads["rms"] <= rated)
+        & (unchecked | (loads["average"] <= average))
+    )
 
 
 def options_of(path: Path, allowed: dict[int, list[str]], dof: int) -> list[list[Part]]:
