@@ -51,7 +51,13 @@ ACTUATOR_EXTRAS = (
     "max_radial_load [N]",
     "max_tilting_moment [N*m]",
 )
-"""Optional datasheet figures read and checked but not used by the selection."""
+"""Optional datasheet figures read and checked; the first seven are kept on the part
+(:data:`DRIVE_DATA`), the bearing limits are not used."""
+DRIVE_DATA = dict(zip(ACTUATOR_EXTRAS[:7], (
+    "rated_speed", "torque_constant", "winding_resistance", "bus_voltage",
+    "thermal_resistance", "thermal_time_constant", "max_winding_temperature",
+), strict=True))  # fmt: skip
+"""Column -> :class:`Part` field of the optional speed, electrical and thermal data."""
 MOTOR_NUMBERS = ("max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
 GEARHEAD_NUMBERS = (
     "ratio [-]",
@@ -96,6 +102,13 @@ class Part:
         source: Datasheet(s) the figures come from.
         momentary_torque: Momentary maximum [N*m] (collisions, emergency stops): reported only.
         average_torque_limit: Limit of a cycle's average load torque [N*m] (gear wear).
+        rated_speed: Speed at which the rated torque holds [rad/s].
+        torque_constant: Output-side torque constant [N*m/A].
+        winding_resistance: Winding resistance [ohm].
+        bus_voltage: Supply voltage [V].
+        thermal_resistance: Winding to ambient [K/W].
+        thermal_time_constant: Of the winding [s].
+        max_winding_temperature: [degC].
     """
 
     name: str
@@ -110,6 +123,13 @@ class Part:
     source: str
     momentary_torque: float = math.nan
     average_torque_limit: float = math.nan
+    rated_speed: float = math.nan
+    torque_constant: float = math.nan
+    winding_resistance: float = math.nan
+    bus_voltage: float = math.nan
+    thermal_resistance: float = math.nan
+    thermal_time_constant: float = math.nan
+    max_winding_temperature: float = math.nan
 
     @property
     def torque_bound(self) -> float:
@@ -294,6 +314,7 @@ def load_actuators(path: str | Path) -> Catalogue:
                 source=row["source"],
                 momentary_torque=_figure(row, MOMENTARY),
                 average_torque_limit=_figure(row, AVERAGE_LIMIT),
+                **{name: _figure(row, column) for column, name in DRIVE_DATA.items()},
             )
         )
     return Catalogue(tuple(parts), (str(file),))

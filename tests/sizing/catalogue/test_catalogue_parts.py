@@ -9,7 +9,11 @@ import pytest
 from catalogue_support import HEADER, write_catalogue
 
 from isodesign.errors import ConfigError
-from isodesign.sizing.catalogue.parts import load_actuators, load_motors_and_gearheads
+from isodesign.sizing.catalogue.parts import (
+    DRIVE_DATA,
+    load_actuators,
+    load_motors_and_gearheads,
+)
 
 SHIPPED = Path(__file__).resolve().parents[3] / "configs" / "catalogues"
 GOOD = ["A-100", "V", 70.0, 30.0, 3.14, 100.0, 4.7e-5, 0.87, 10.0, "datasheet A"]
@@ -225,3 +229,21 @@ def test_the_shipped_ratings_are_ordered_as_the_datasheet_gives_them():
     for p in parts.values():
         assert p.rated_torque <= p.average_torque_limit <= p.repeated_peak_torque
         assert p.repeated_peak_torque <= p.momentary_torque, p.name
+
+
+def test_speed_electrical_and_thermal_figures_are_kept_and_absent_ones_missing(tmp_path):
+    extra = {
+        "rated_speed [rad/s]": 2.0,
+        "torque_constant [N*m/A]": 9.5,
+        "winding_resistance [ohm]": 0.8,
+        "bus_voltage [V]": 48.0,
+        "thermal_resistance [K/W]": 1.7,
+        "thermal_time_constant [s]": 900.0,
+        "max_winding_temperature [degC]": 120.0,
+    }
+    path = write_catalogue(tmp_path / "e.csv", [[*GOOD, *extra.values()]], [*HEADER, *extra])
+    (part,) = load_actuators(path).parts
+    for column, field in DRIVE_DATA.items():
+        assert getattr(part, field) == extra[column], column
+    (plain,) = load_actuators(write_catalogue(tmp_path / "p.csv", [GOOD])).parts
+    assert all(math.isnan(getattr(plain, field)) for field in DRIVE_DATA.values())
