@@ -5,7 +5,10 @@ The method named by ``sizing.method`` is looked up in :data:`isodesign.sizing.ob
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +20,10 @@ from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.problem import SizingProblem
 from isodesign.sizing.sizing_block import SizingSpec
 
+if TYPE_CHECKING:
+    from isodesign.duty.torques import JointFriction
+    from isodesign.duty.trajectory import Trajectory
+
 
 def size_design(
     spec: SizingSpec,
@@ -26,6 +33,8 @@ def size_design(
     *,
     weights: FloatArray | None = None,
     config_ids: np.ndarray | None = None,
+    cycles: Sequence[Trajectory] = (),
+    friction: JointFriction | None = None,
 ) -> SizingResult:
     """Size the actuators of ``robot`` to meet ``spec`` at every configuration of ``q``.
 
@@ -36,6 +45,9 @@ def size_design(
         study_dir: The study's folder (a catalogue's path is relative to it).
         weights: The study's velocity weights, used unless ``spec.velocity_weights`` is set.
         config_ids: (N,) the study's ``config_id`` of each configuration (default 0..N-1).
+        cycles: Duty cycles (sampled trajectories): a catalogue selection carries each within
+            every rating; every method reports the rated torque they need.
+        friction: Per-joint friction along the cycles (None: none).
 
     Returns:
         The :class:`SizingResult`; infeasible requirements give status ``infeasible`` with the
@@ -47,6 +59,7 @@ def size_design(
     problem = SizingProblem.from_spec(
         spec, robot, q, weights=weights, study_dir=study_dir, config_ids=config_ids
     )
+    problem = replace(problem, duty_cycles=tuple(cycles), friction=friction)
     check_arm(spec.method, robot)
     method: SizingMethod = resolve(METHODS[spec.method].entry)
     return method(problem)

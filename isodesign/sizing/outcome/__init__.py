@@ -15,6 +15,8 @@ Package map:
 - :mod:`~isodesign.sizing.outcome.singular`: which actuator a kinematic singularity
   overloads first.
 - :mod:`~isodesign.sizing.outcome.sizing_table`: ``sizing.csv`` and its companions.
+- :mod:`~isodesign.sizing.outcome.rated_need`: the rated torque a design needs (holding, the
+  cycles' RMS), beside its peak bounds.
 - :mod:`~isodesign.sizing.outcome.summary_text`: the text of a sizing for the terminal and
   report.md.
 """

@@ -18,6 +18,7 @@ from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positi
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
 from isodesign.sizing.outcome.singular import singular_joint
+from isodesign.sizing.outcome.rated_need import rated_columns, with_rated_columns
 from isodesign.sizing.outcome.sizing_table import design_table
 from isodesign.sizing.outcome.solution import FOUND, SizingSolution
 from isodesign.sizing.outcome.verify import Verification, verify_design
@@ -184,7 +185,12 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=_design_table(problem, solution, train, binding, verification, drivers),
+            table=with_rated_columns(
+                _design_table(problem, solution, train, binding, verification, drivers),
+                rated_columns(
+                    design, problem.q, problem.config_ids, problem.duty_cycles, problem.friction
+                ),
+            ),
             manifest=manifest,
             message=message,
             verification=verification,

@@ -5,7 +5,8 @@ its requirement within ``binding_tolerance`` of the bound), caps and lower bound
 configuration with its largest requirement, which drives the bound (``driving_config``, a study
 ``config_id``), with ``kappa(J)`` there and that requirement over the joint's median.
 
-``sizing.csv`` has one row per joint of the sized design. A sizing that found no design
+``sizing.csv`` has one row per joint of the sized design; after these columns, the rated
+torque the design needs (:mod:`isodesign.sizing.outcome.rated_need`). A sizing that found no design
 writes no ``sizing.csv`` (an earlier run's is removed): its reasons are in run.json, report.md
 and on the terminal. Nor does a catalogue selection (its result has no ``table``): its
 per-joint table is ``bom.csv``. Extra tables (``pareto``, ``comparison``) go to ``sizing_<name>.csv``.
