@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 import pandas as pd
@@ -236,7 +237,7 @@ def limiting_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
     text = "limited by: " + "; ".join(
         f"{rating} at {', '.join(joints)}" for rating, joints in by_check.items()
     )
-    factors = totals.get("service_factors") or {}
+    factors = cast("dict[str, float]", totals.get("service_factors") or {})
     if factors:
         text += " (service factors: " + ", ".join(f"{k} {v:g}" for k, v in factors.items()) + ")"
     if not totals.get("holding", False):
@@ -252,7 +253,7 @@ def limiting_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
             "; cubic-mean torque unchecked at joint(s) "
             f"{', '.join(map(str, unstated))} (no average-torque limit in the catalogue)"
         )
-    lacking = totals.get("ineligible_parts") or {}
+    lacking = cast("dict[str, str]", totals.get("ineligible_parts") or {})
     if lacking:
         text += f"; {len(lacking)} part(s) left out for a missing rating: " + ", ".join(
             f"{name} ({column})" for name, column in lacking.items()

@@ -1,7 +1,7 @@
 """The continuous (rated) torque a sized design needs, beside its peak bounds in ``sizing.csv``.
 
 A drive's rated torque must hold the arm and its payload at rest (``max_k |g_i(q_k)|`` over the
-study's configurations) and carry every duty cycle's RMS torque (the sized arm's own inverse
+study's configurations, the inverse dynamics at rest) and carry every duty cycle's RMS torque (the sized arm's own inverse
 dynamics along the cycle, :func:`isodesign.duty.cycle_torques`, friction included). The columns
 report both, where each is set, and the larger as ``rated_torque_needed [N*m]``; a design
 without cycles reports holding alone.
@@ -41,10 +41,12 @@ def rated_columns(
 ) -> dict[str, object]:
     """The :data:`RATED_COLUMNS` of ``design`` at configurations ``q`` and along ``cycles``
     (:class:`~isodesign.duty.trajectory.Trajectory`) with ``friction``."""
-    from isodesign.dynamics.compiled import evaluate_operational
+    from isodesign.duty.torques import inverse_dynamics
 
     n = design.dof
-    gravity = np.abs(evaluate_operational(design, q).gravity)  # (N, n)
+    rest = np.zeros_like(q)
+    # at rest the inverse dynamics is gravity (with the payload); a redundant arm has it too
+    gravity = np.abs(inverse_dynamics(design).evaluate(q, rest, rest, None, None))  # (N, n)
     holding = np.max(gravity, axis=0)
     rms, names = np.full(n, np.nan), np.array([""] * n, dtype=object)
     if cycles:
