@@ -18,7 +18,7 @@ Joint lists have one entry per joint (checked against the robot in
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
@@ -45,19 +45,27 @@ class RequirementSpec(_Strict):
         e_max: Weighted operational speed [-] at which a and b must still hold.
         holding: Method catalogue: every drive holds the arm and its payload against gravity
             at every configuration within its rated (continuous) torque.
+        duty_cycles: Names of the study's duty cycles every drive must carry within each
+            rating (method catalogue selects by them; every method reports the rated torque
+            they need); the study checks that each names one of its ``duty_cycles``.
     """
 
     a_iso: float = Field(default=0.0, ge=0.0)
     b_iso: float = Field(default=0.0, ge=0.0)
     e_max: float = Field(default=0.0, ge=0.0)
     holding: bool = False
+    duty_cycles: Annotated[list[str], Field(min_length=1)] | None = None
 
     @model_validator(mode="after")
     def _something_required(self) -> RequirementSpec:
-        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0 and not self.holding:
+        stated = self.holding or self.duty_cycles
+        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0 and not stated:
             raise ValueError(
-                "give at least one positive requirement of a_iso, b_iso, e_max (or holding)"
+                "give at least one positive requirement of a_iso, b_iso, e_max "
+                "(or holding, duty_cycles)"
             )
+        if self.duty_cycles and len(set(self.duty_cycles)) != len(self.duty_cycles):
+            raise ValueError("a duty cycle is named twice")
         return self
 
 

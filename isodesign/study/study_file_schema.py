@@ -52,7 +52,7 @@ _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 _FLOAT_FORMAT = re.compile(r"^%[-+ #0]*\d*(\.\d+)?[eEfFgG]$")
 """One printf float conversion and nothing else (``%d`` would silently truncate the values)."""
 
-BOOLEAN_KEYS = frozenset({"allow_large", "plots", "scaling", "motors_in_links"})
+BOOLEAN_KEYS = frozenset({"allow_large", "plots", "scaling", "motors_in_links", "holding"})
 """The only keys whose value may be true/false; anywhere else a boolean is an error (YAML
 reads yes/no/on/off as booleans, and pydantic would take them as 1 and 0)."""
 
