@@ -185,12 +185,7 @@ class SizingResult:
             status=status,
             robot=design,
             binding_config_count=binding,
-            table=with_rated_columns(
-                _design_table(problem, solution, train, binding, verification, drivers),
-                rated_columns(
-                    design, problem.q, problem.config_ids, problem.duty_cycles, problem.friction
-                ),
-            ),
+            table=_design_table(problem, solution, (design, train), binding, verification, drivers),
             manifest=manifest,
             message=message,
             verification=verification,
@@ -306,14 +301,18 @@ def _add_extra_tables(
 def _design_table(
     problem: SizingProblem,
     solution: SizingSolution,
-    drive_train: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
+    sized: tuple[RobotDescription, tuple[FloatArray, FloatArray, FloatArray, np.ndarray]],
     binding: np.ndarray,
     verification: Verification,
     drivers: Drivers,
 ) -> pd.DataFrame:
-    """``sizing.csv`` of a verified design."""
-    gear, rotors, masses, limited = drive_train
-    return design_table(
+    """``sizing.csv`` of a verified design (``sized``: the design and its drive train), the
+    rated torque it needs after the peak bounds."""
+    design, (gear, rotors, masses, limited) = sized
+    rated = rated_columns(
+        design, problem.q, problem.config_ids, problem.duty_cycles, problem.friction
+    )
+    table = design_table(
         bound=solution.torque_bound,
         gear=gear,
         rotors=rotors,
@@ -330,3 +329,4 @@ def _design_table(
         tolerance=problem.spec.binding_tolerance,
         drivers=drivers,
     )
+    return with_rated_columns(table, rated)
