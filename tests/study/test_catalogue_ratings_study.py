@@ -119,9 +119,7 @@ def loads(robot, q: np.ndarray, out: Path) -> dict[str, np.ndarray]:
     for m in np.unique(mass):  # the cycle's payload, a point mass at the tool point
         reference = build_pinocchio_model(robot.with_payload(Payload(float(m))))
         models[m] = (reference.model, reference.data)
-    tau = np.array(
-        [pin.rnea(*models[mass[k]], qs[k], qds[k], qdds[k]) for k in range(t.size)]
-    )
+    tau = np.array([pin.rnea(*models[mass[k]], qs[k], qds[k], qdds[k]) for k in range(t.size)])
     own = build_pinocchio_model(robot)  # the study's 3 kg
     holding = np.abs([pin.computeGeneralizedGravity(own.model, own.data, r) for r in q])
     return {
@@ -146,7 +144,9 @@ def test_the_momentary_choice_breaks_a_rating_the_rated_choice_meets_every_one(t
     assert broken.any(), "the momentary choice should break a rating"
 
     after, q, out = run(
-        tmp_path / "after", "strain_wave_actuators", {"duty_cycles": ["pick_place"], "holding": True}
+        tmp_path / "after",
+        "strain_wave_actuators",
+        {"duty_cycles": ["pick_place"], "holding": True},
     )
     chosen = list(after.sizing.tables["bom"]["part"])
     assert chosen != parts

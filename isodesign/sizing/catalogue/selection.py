@@ -208,6 +208,8 @@ class _Selection:
     speeds: FloatArray
     joints: tuple[JointCandidates, ...]
     outcome: SearchOutcome
+    fastest: np.ndarray
+    """(n,) per joint, the configuration row where the operational speed asks the most."""
 
 
 def _search(
@@ -223,7 +225,8 @@ def _search(
     speeds = affine.joint_speeds(problem.levels.e, problem.weights)
     joints = candidates(rows, parts, allowed, speeds, objective, carries, ratings, along)
     outcome = select(joints, carries_masses=carries, max_nodes=problem.spec.max_nodes)
-    return _Selection(rows, along, speeds, joints, outcome)
+    fastest = affine.fastest_rows(problem.weights)
+    return _Selection(rows, along, speeds, joints, outcome, fastest)
 
 
 def _manifest(
@@ -262,6 +265,7 @@ def _failure(
     joint, config, message = infeasible_message(
         outcome, selection.rows, selection.speeds, allowed, parts,
         not problem.spec.motors_in_links, problem.config_ids, ratings, selection.cycles,
+        selection.fastest,
     )  # fmt: skip
     return SizingSolution.failure("infeasible", n, levels, message, joint=joint + 1, config=config)
 

@@ -18,6 +18,8 @@ SIZED_HEADER = (
     "kappa(J) there",
     "x median",
     "at cap",
+    "link mass [kg]",
+    "carried [kg]",
 )
 CHANGE_RESOLUTION = 1e-3
 """Changes below this [%] print as 0 (solver round-off on a bound that did not move)."""
@@ -59,9 +61,20 @@ def sized_rows(result: Any) -> list[tuple[str, ...]]:
                 _number(float(row.get("kappa_J_at_driving [-]", np.nan))),
                 _number(float(row.get("driving_over_median [-]", np.nan))),
                 at_cap,
+                _number(float(row.get("link_mass [kg]", np.nan))),
+                _number(float(row.get("carried_mass [kg]", np.nan))),
             )
         )
     return rows
+
+
+def link_mass_note(result: Any) -> str:
+    """``link masses: <the assumption>`` of a found design (empty when the method does not
+    say)."""
+    assumption = (getattr(result, "manifest", {}) or {}).get("link_masses")
+    if getattr(result, "robot", None) is None or not assumption:
+        return ""
+    return f"link masses: {assumption}"
 
 
 def headline(result: Any) -> str:
@@ -82,6 +95,28 @@ def headline(result: Any) -> str:
     if manifest.get("scale") is not None:
         text += f"; requirement scale t = {float(manifest['scale']):.6g}"
     return text
+
+
+def _robot_text(robot: dict[str, Any]) -> tuple[str, str]:
+    tool = ", ".join(f"{float(x):g}" for x in robot.get("tool", []))
+    return f"[{tool}] m", f"{float(robot.get('payload_kg', 0.0)):g} kg"
+
+
+def sized_for(result: Any) -> str:
+    """Which tool and payload the design serves: ``sized for the study's tool [..] m and payload
+    [..] kg``, or ``sized for variants `a` (tool [..] m, payload [..] kg), ...``; empty when the
+    manifest does not say."""
+    covered = (getattr(result, "manifest", {}) or {}).get("sized_for")
+    if not isinstance(covered, dict) or not covered.get("robots"):
+        return ""
+    if covered.get("variants") is None:
+        tool, payload = _robot_text(covered["robots"][0])
+        return f"sized for the study's tool {tool} and payload {payload}"
+    parts = []
+    for robot in covered["robots"]:
+        tool, payload = _robot_text(robot)
+        parts.append(f"`{robot['variant']}` (tool {tool}, payload {payload})")
+    return "sized for variants " + ", ".join(parts)
 
 
 def reasons(result: Any) -> list[str]:
@@ -113,6 +148,8 @@ def reasons(result: Any) -> list[str]:
         lines.append(
             f"  IPOPT: {manifest['ipopt_status']} after {manifest.get('rounds', '?')} round(s)"
         )
+    if sized_for(result):
+        lines.append(f"  {sized_for(result)}")
     return lines
 
 
@@ -128,9 +165,11 @@ def terminal_lines(result: Any) -> list[str]:
     if getattr(result, "robot", None) is None:
         return []
     rows = sized_rows(result)
-    lines = [headline(result)]
+    lines = [headline(result), *([f"  {sized_for(result)}"] if sized_for(result) else [])]
     if rows:
         lines += ["  " + line for line in text_table(SIZED_HEADER, rows)]
+    if link_mass_note(result):
+        lines.append(f"  {link_mass_note(result)}")
     lines += [f"warning: {w}" for w in getattr(result, "warnings", ())]
     return lines
 
@@ -138,6 +177,8 @@ def terminal_lines(result: Any) -> list[str]:
 def markdown_lines(result: Any) -> list[str]:
     """The report's sizing section body (status, sized table or reasons, warnings)."""
     lines = [headline(result) + ".", ""]
+    if getattr(result, "robot", None) is not None and sized_for(result):
+        lines += [f"The design is {sized_for(result)}.", ""]
     rows = sized_rows(result)
     if rows:
         lines += [
@@ -145,6 +186,8 @@ def markdown_lines(result: Any) -> list[str]:
             "|" + "---|" * len(SIZED_HEADER),
             *("| " + " | ".join(row) + " |" for row in rows),
         ]
+        if link_mass_note(result):
+            lines += ["", link_mass_note(result)[0].upper() + link_mass_note(result)[1:] + "."]
     elif getattr(result, "robot", None) is None:
         lines += ["```", *reasons(result), "```"]
     for warning in getattr(result, "warnings", ()):
