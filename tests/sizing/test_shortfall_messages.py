@@ -103,7 +103,18 @@ def _slow_catalogue(path, puma, q, speed_factor: float):
         limit = speeds[j] * (speed_factor if j == 2 else 3.0)
         ratio = abs(float(puma.gear_ratios[j]))
         rows.append(
-            [f"J{j + 1}", "test", 5000.0, 2500.0, limit, ratio, 1e-5, 1.0, 1.0, "seeded for the test"]
+            [
+                f"J{j + 1}",
+                "test",
+                5000.0,
+                2500.0,
+                limit,
+                ratio,
+                1e-5,
+                1.0,
+                1.0,
+                "seeded for the test",
+            ]
         )
     return write_catalogue(path, rows, HEADER), {j + 1: [f"J{j + 1}"] for j in range(6)}
 
