@@ -159,3 +159,19 @@ def test_the_momentary_choice_breaks_a_rating_the_rated_choice_meets_every_one(t
         assert need["speed"][j] <= figures["max_speed [rad/s]"] * (1 + 1e-9), (j, part)
     bom = after.sizing.tables["bom"]
     np.testing.assert_allclose(bom["holding_required [N*m]"], need["holding"], rtol=1e-6, atol=1e-9)
+
+
+def test_a_sizing_cycle_the_study_does_not_have_is_one_line_exit_2(tmp_path, capsys):
+    from isodesign.cli.app import main
+
+    data = yaml.safe_load(yaml.safe_dump(STUDY))
+    data["sizing"]["catalogue"] = "strain_wave_actuators"
+    data["sizing"]["requirements"]["duty_cycles"] = ["pick_place", "wave"]
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(data))
+    assert main(["validate", str(path)]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert error == [
+        f"error: {path}: sizing.requirements.duty_cycles.2: unknown duty cycle 'wave' "
+        "(cycles: pick_place)"
+    ]

@@ -229,7 +229,7 @@ def test_sizing_block_adds_the_sized_variant(
 ) -> None:
     calls: dict[str, object] = {}
 
-    def fake_size_design(spec, robot, q, study_dir, *, weights=None, config_ids=None):  # type: ignore[no-untyped-def]
+    def fake_size_design(spec, robot, q, study_dir, *, weights=None, config_ids=None, **_):  # type: ignore[no-untyped-def]
         calls.update(q=q, study_dir=study_dir)
         table = pd.DataFrame(
             {"joint": [1, 2, 3, 4, 5, 6], "torque_bound [N*m]": robot.torque_upper * 2}
@@ -282,7 +282,7 @@ def test_manifest_and_normalised_copy(grid_run: GridRun) -> None:
 def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    def infeasible(spec, robot, q, study_dir, *, weights=None, config_ids=None):  # type: ignore[no-untyped-def]
+    def infeasible(spec, robot, q, study_dir, *, weights=None, config_ids=None, **_):  # type: ignore[no-untyped-def]
         return types.SimpleNamespace(
             status="infeasible", robot=None, table=pd.DataFrame({"joint": [1, 2, 3, 4, 5, 6]}),
             manifest={"status": "infeasible"}, tables={},
