@@ -74,6 +74,7 @@ def _size(study: Study) -> SizingResult | None:
     if study.spec.sizing is None:
         return None
     from isodesign.sizing.run import size_design
+    from isodesign.study.duty_cycles.reading import sizing_duty_cycles
 
     block = study.configurations.block(0, study.configurations.count)
     return size_design(
@@ -84,6 +85,7 @@ def _size(study: Study) -> SizingResult | None:
         weights=study.weights,
         config_ids=np.flatnonzero(block.in_limits),
         variant_robots={name: study.variant_robot(name) for name in study.variant_names},
+        cycles=sizing_duty_cycles(study.spec, study.duty_cycles),
     )
 
 

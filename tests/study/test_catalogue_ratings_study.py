@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pinocchio as pin
-import pytest
 import yaml
 
 from isodesign.description.robot import Payload
@@ -130,7 +129,6 @@ def loads(robot, q: np.ndarray, out: Path) -> dict[str, np.ndarray]:
     }
 
 
-@pytest.mark.slow
 def test_the_momentary_choice_breaks_a_rating_the_rated_choice_meets_every_one(tmp_path):
     sheet = datasheet()
     (tmp_path / "before").mkdir()

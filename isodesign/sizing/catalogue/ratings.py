@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from isodesign.arrays import FloatArray
+from isodesign.description.robot import ActuatorRatings
 from isodesign.sizing.catalogue.parts import RATED, REPEATED_PEAK, Part
 
 
@@ -105,6 +106,22 @@ class RatingUse:
         """Part name -> the rating column it lacks, for the parts no joint may use."""
         return {p.name: column for p in parts if (column := self.lacking(p)) is not None}
 
+    def actuator_ratings(self, part: Part) -> ActuatorRatings:
+        """The ratings a selected ``part`` gives its joint of the re-analysed robot, the torques
+        over their service factors, so the study's duty-cycle evaluation checks the variant
+        against what the selection met (None where the catalogue states nothing)."""
+
+        def stated(value: float) -> float | None:
+            return None if math.isnan(value) else float(value)
+
+        return ActuatorRatings(
+            rated_torque=stated(part.rated_torque / self.rated_factor),
+            repeated_peak_torque=stated(part.repeated_peak_torque / self.repeated_peak_factor),
+            max_speed=stated(part.speed_limit),
+            average_torque_limit=stated(part.average_torque_limit / self.average_factor),
+            **{name: stated(getattr(part, name)) for name in ELECTRICAL_AND_THERMAL},
+        )
+
     def factors(self) -> dict[str, float]:
         """The service factors, as ``run.json`` records them."""
         return {
@@ -113,6 +130,16 @@ class RatingUse:
             "average_torque": self.average_factor,
         }
 
+
+ELECTRICAL_AND_THERMAL = (
+    "torque_constant",
+    "winding_resistance",
+    "bus_voltage",
+    "thermal_resistance",
+    "thermal_time_constant",
+    "max_winding_temperature",
+)
+"""The :class:`Part` fields a selected drive passes on to its joint's ratings unchanged."""
 
 DATASHEET_RATINGS = RatingUse()
 """The ratings as the datasheet gives them, no holding requirement."""

@@ -309,8 +309,10 @@ def _selected(
     )
     if result.robot is None:
         return result
+    robot = _rated_robot(result.robot, chosen, ratings)
+    result = replace(result, robot=robot)
     tables, totals = bill_of_materials(
-        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids,
+        robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids,
         ratings, cycles, problem.friction,
     )  # fmt: skip
     result.tables.update(tables)
@@ -318,3 +320,14 @@ def _selected(
     # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
     # nothing for a choice among parts, so a selection writes none
     return replace(result, table=None)
+
+
+def _rated_robot(
+    robot: RobotDescription, chosen: list[Part], ratings: RatingUse
+) -> RobotDescription:
+    """``robot`` with each joint's actuator carrying the ratings of its selected part."""
+    joints = tuple(
+        replace(joint, actuator=replace(joint.actuator, ratings=ratings.actuator_ratings(part)))
+        for joint, part in zip(robot.joints, chosen, strict=True)
+    )
+    return replace(robot, joints=joints)

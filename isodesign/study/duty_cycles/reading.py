@@ -123,20 +123,28 @@ def read_duty_cycles(
     return cycles
 
 
-def _check_duty_requirements(spec: StudyFile, robot: RobotDescription, file: Path) -> None:
-    """The cycles the requirements name exist; a gate on cycles or holding has a rated
-    torque at every joint of the robot file (the catalogue's variant brings its own)."""
-    requirements = spec.requirements
-    if requirements is None:
-        return
+def _check_names(asked: list[str] | None, spec: StudyFile, file: Path, key: str) -> None:
+    """Every cycle name in ``asked`` (at ``key``) is one of the study's ``duty_cycles``."""
     names = list(spec.duty_cycles or {})
-    for index, name in enumerate(requirements.duty_cycles or (), start=1):
+    for index, name in enumerate(asked or (), start=1):
         if name not in names:
             raise ConfigError(
                 f"unknown duty cycle {name!r} (cycles: {', '.join(names) or 'none'})",
                 file=file,
-                key=f"requirements.duty_cycles.{index}",
+                key=f"{key}.{index}",
             )
+
+
+def _check_duty_requirements(spec: StudyFile, robot: RobotDescription, file: Path) -> None:
+    """The cycles the requirements and the sizing name exist; a gate on cycles or holding has
+    a rated torque at every joint of the robot file (the catalogue's variant brings its own)."""
+    if spec.sizing is not None:
+        asked = spec.sizing.requirements.duty_cycles
+        _check_names(asked, spec, file, "sizing.requirements.duty_cycles")
+    requirements = spec.requirements
+    if requirements is None:
+        return
+    _check_names(requirements.duty_cycles, spec, file, "requirements.duty_cycles")
     gated = "duty_cycles" if requirements.duty_cycles else "holding" if requirements.holding else ""
     if not gated or getattr(spec.sizing, "method", None) == "catalogue":
         return
@@ -152,7 +160,12 @@ def _check_duty_requirements(spec: StudyFile, robot: RobotDescription, file: Pat
             )
 
 
-def study_duty_cycles(study: object) -> tuple[Trajectory, ...]:
-    """The duty cycles of a loaded :class:`~isodesign.study.study_file_reader.Study`, as the
-    sizing's catalogue selection checks its candidate drives against."""
-    return tuple(getattr(study, "duty_cycles", ()))
+def sizing_duty_cycles(
+    spec: StudyFile, cycles: tuple[Trajectory, ...]
+) -> tuple[Trajectory, ...]:
+    """The study's ``cycles`` that ``sizing.requirements.duty_cycles`` names, in its order:
+    those a catalogue selection carries within every rating (every sizing reports the rated
+    torque they need)."""
+    asked = [] if spec.sizing is None else spec.sizing.requirements.duty_cycles or []
+    by_name = {cycle.name: cycle for cycle in cycles}
+    return tuple(by_name[name] for name in asked)
