@@ -82,5 +82,5 @@ def test_the_drive_threshold_is_far_above_the_shipped_catalogue():
     from isodesign.sizing.outcome.bound_checks import LARGEST_DRIVE_TORQUE
 
     catalogue = REPO / "configs" / "catalogues" / "strain_wave_actuators.csv"
-    strongest = pd.read_csv(catalogue)["peak_torque [N*m]"].max()
+    strongest = pd.read_csv(catalogue)["momentary_torque [N*m]"].max()
     assert strongest == 1180.0 and 50 * strongest <= LARGEST_DRIVE_TORQUE

@@ -77,11 +77,11 @@ def _csv(path: Path, rows: list[list[object]]) -> Path:
     return path
 
 
-MOTOR_HEADER = ["part", "vendor", "peak_torque [N*m]", "max_speed [rad/s]",
-                "rotor_inertia [kg*m^2]", "mass [kg]", "source"]  # fmt: skip
-GEARHEAD_HEADER = ["part", "vendor", "ratio [-]", "peak_output_torque [N*m]",
-                   "max_input_speed [rad/s]", "input_inertia [kg*m^2]", "mass [kg]",
-                   "efficiency [-]", "source"]  # fmt: skip
+MOTOR_HEADER = ["part", "vendor", "repeated_peak_torque [N*m]", "rated_torque [N*m]",
+                "max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]", "source"]  # fmt: skip
+GEARHEAD_HEADER = ["part", "vendor", "ratio [-]", "repeated_peak_torque [N*m]",
+                   "rated_torque [N*m]", "max_input_speed [rad/s]", "input_inertia [kg*m^2]",
+                   "mass [kg]", "efficiency [-]", "source"]  # fmt: skip
 
 
 def test_catalogues_are_validated_by_their_columns(
@@ -89,16 +89,16 @@ def test_catalogues_are_validated_by_their_columns(
 ) -> None:
     """The shipped actuator catalogue, a motor file and a gearhead file, told apart by their
     columns and checked row by row as the sizing reads them."""
-    motors = _csv(tmp_path / "motors.csv", [MOTOR_HEADER, ["M1", "V", 0.5, 800, 2e-5, 0.4, "m"]])
+    motors = _csv(tmp_path / "motors.csv", [MOTOR_HEADER, ["M1", "V", 0.5, 0.2, 800, 2e-5, 0.4, "m"]])
     gears = _csv(
         tmp_path / "gears.csv",
-        [GEARHEAD_HEADER, ["G1", "V", 100, 120, 600, 1e-5, 0.5, 0.8, "g"],
-         ["G2", "V", 50, 60, 600, 1e-5, 0.4, 0.9, "g"]],
+        [GEARHEAD_HEADER, ["G1", "V", 100, 120, 50, 600, 1e-5, 0.5, 0.8, "g"],
+         ["G2", "V", 50, 60, 25, 600, 1e-5, 0.4, 0.9, "g"]],
     )  # fmt: skip
     shipped = REPO / "configs" / "catalogues" / "strain_wave_actuators.csv"
     assert main(["validate", str(shipped), str(motors), str(gears)]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0].endswith("ok (catalogue of 41 integrated actuators)")
+    assert out[0].endswith("ok (catalogue of 30 integrated actuators)")
     assert out[1].endswith("ok (catalogue of 1 motor)")
     assert out[2].endswith("ok (catalogue of 2 gearheads)")
 
@@ -107,11 +107,11 @@ def test_catalogues_are_validated_by_their_columns(
     ("rows", "message"),
     [
         (
-            [GEARHEAD_HEADER, ["G1", "V", 100, 120, 600, 1e-5, 0.5, 1.2, "g"]],
+            [GEARHEAD_HEADER, ["G1", "V", 100, 120, 50, 600, 1e-5, 0.5, 1.2, "g"]],
             "gears.csv: row 2, column 'efficiency [-]': must lie in (0, 1], got 1.2",
         ),
         (
-            [MOTOR_HEADER, ["M1", "V", 0.5, "fast", 2e-5, 0.4, "m"]],
+            [MOTOR_HEADER, ["M1", "V", 0.5, 0.2, "fast", 2e-5, 0.4, "m"]],
             "gears.csv: row 2, column 'max_speed [rad/s]': 'fast' is not a number",
         ),
         (

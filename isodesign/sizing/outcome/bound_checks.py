@@ -19,7 +19,7 @@ from isodesign.errors import ConfigError
 LARGEST_DRIVE_TORQUE = 1e5
 """Joint torque [N*m] above which a sized bound describes no drive made.
 
-About 85 times the strongest part of the shipped catalogue (ZeroErr eRob170H, 1180 N*m peak,
+About 85 times the strongest part of the shipped catalogue (ZeroErr eRob170H, 1180 N*m momentary,
 ``configs/catalogues/strain_wave_actuators.csv``, with its datasheet): room for the larger drives
 of heavy industrial arms, while a sizing asking more (a requirement out of the arm's reach, or a
 configuration near a singularity: 1e9 N*m is seen) is told so rather than read as a design.
