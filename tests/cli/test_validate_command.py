@@ -89,7 +89,9 @@ def test_catalogues_are_validated_by_their_columns(
 ) -> None:
     """The shipped actuator catalogue, a motor file and a gearhead file, told apart by their
     columns and checked row by row as the sizing reads them."""
-    motors = _csv(tmp_path / "motors.csv", [MOTOR_HEADER, ["M1", "V", 0.5, 0.2, 800, 2e-5, 0.4, "m"]])
+    motors = _csv(
+        tmp_path / "motors.csv", [MOTOR_HEADER, ["M1", "V", 0.5, 0.2, 800, 2e-5, 0.4, "m"]]
+    )
     gears = _csv(
         tmp_path / "gears.csv",
         [GEARHEAD_HEADER, ["G1", "V", 100, 120, 50, 600, 1e-5, 0.5, 0.8, "g"],

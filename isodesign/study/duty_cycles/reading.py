@@ -160,9 +160,7 @@ def _check_duty_requirements(spec: StudyFile, robot: RobotDescription, file: Pat
             )
 
 
-def sizing_duty_cycles(
-    spec: StudyFile, cycles: tuple[Trajectory, ...]
-) -> tuple[Trajectory, ...]:
+def sizing_duty_cycles(spec: StudyFile, cycles: tuple[Trajectory, ...]) -> tuple[Trajectory, ...]:
     """The study's ``cycles`` that ``sizing.requirements.duty_cycles`` names, in its order:
     those a catalogue selection carries within every rating (every sizing reports the rated
     torque they need)."""
