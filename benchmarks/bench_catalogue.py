@@ -1,8 +1,7 @@
 """Catalogue selection benchmark: 30 real parts per joint on the UR5 at 2,000 configurations.
 
-The parts are the 30 lightest-series rows of ``configs/catalogues/strain_wave_actuators.csv``
-(every row but the eRob142H and eRob170H series and the RH-32), allowed on every joint: 30^6 =
-7.3e8 combinations. The drives' masses load the links (``motors_in_links: false``), so the
+The parts are the 30 rows of ``configs/catalogues/strain_wave_actuators.csv`` (ZeroErr eRob 70F
+to 170H), allowed on every joint: 30^6 = 7.3e8 combinations. The drives' masses load the links (``motors_in_links: false``), so the
 joints are coupled. Target (2 cores): under 10 s end to end (affine basis, search,
 re-analysis, BOM). The alternative is enumeration, each combination's dynamics evaluated
 afresh and checked: timed on a seeded sample and extrapolated to every combination.
@@ -32,7 +31,8 @@ from isodesign.sizing.sizing_block import SizingSpec
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "studies" / "examples" / "robots" / "ur5.yaml"
 CATALOGUE = ROOT / "configs" / "catalogues" / "strain_wave_actuators.csv"
-LEFT_OUT = ("eRob142H", "eRob170H", "EPS-RH-32")
+LEFT_OUT: tuple[str, ...] = ()
+"""Series left out of the benchmark (none: the catalogue has 30 rows)."""
 REQUIREMENTS = {"a_iso": 2.0, "b_iso": 8.0, "e_max": 0.5}
 BOX = np.deg2rad([[-30, 30], [-105, -45], [90, 135], [-90, 0], [75, 120], [-90, 90]])
 """A well-conditioned region of the UR5 workspace [rad] (no singular configuration)."""
@@ -40,7 +40,7 @@ BOX = np.deg2rad([[-30, 30], [-105, -45], [90, 135], [-90, 0], [75, 120], [-90, 
 
 def parts_file(folder: Path) -> Path:
     lines = CATALOGUE.read_text().splitlines(keepends=True)
-    kept = [lines[0]] + [line for line in lines[1:] if not line.startswith(LEFT_OUT)]
+    kept = [lines[0]] + [line for line in lines[1:] if not (LEFT_OUT and line.startswith(LEFT_OUT))]
     path = folder / "thirty.csv"
     path.write_text("".join(kept))
     return path
