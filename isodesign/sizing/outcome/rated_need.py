@@ -13,10 +13,10 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.sizing.outcome.sizing_table import SizingTable
 
 if TYPE_CHECKING:
     from isodesign.duty.torques import JointFriction
@@ -71,6 +71,7 @@ def rated_columns(
     }
 
 
-def with_rated_columns(table: pd.DataFrame, columns: dict[str, object]) -> pd.DataFrame:
+def with_rated_columns(table: SizingTable, columns: dict[str, object]) -> SizingTable:
     """``table`` with the :data:`RATED_COLUMNS` after its own."""
-    return table.assign(**{name: columns[name] for name in RATED_COLUMNS})
+    rated = {name: np.asarray(columns[name]) for name in RATED_COLUMNS}
+    return SizingTable({**table.columns, **rated})
