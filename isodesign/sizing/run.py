@@ -14,6 +14,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import RobotDescription
+from isodesign.sizing.coefficients import check_wrench_task
 from isodesign.sizing.contracts import SizingMethod
 from isodesign.sizing.objectives import METHODS, check_arm, check_variants_method, resolve
 from isodesign.sizing.outcome.result import SizingResult
@@ -71,5 +72,6 @@ def size_design(
     )
     problem = replace(problem, duty_cycles=tuple(cycles), friction=friction)
     check_arm(spec.method, robot)
+    check_wrench_task(spec.requirements.f_iso, spec.requirements.m_iso, robot)
     method: SizingMethod = resolve(METHODS[spec.method].entry)
     return method(problem)

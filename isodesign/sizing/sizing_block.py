@@ -48,6 +48,8 @@ class RequirementSpec(_Strict):
         a_iso: Linear acceleration [m/s^2].
         b_iso: Angular acceleration [rad/s^2].
         e_max: Weighted operational speed [-] at which a and b must still hold.
+        f_iso: Force [N] the operational point applies in any direction at the same time.
+        m_iso: Moment [N*m] it applies in any direction at the same time.
         holding: Method catalogue: every drive holds the arm and its payload against gravity
             at every configuration within its rated (continuous) torque.
         duty_cycles: Names of the study's duty cycles every drive must carry within each
@@ -58,15 +60,19 @@ class RequirementSpec(_Strict):
     a_iso: float = Field(default=0.0, ge=0.0)
     b_iso: float = Field(default=0.0, ge=0.0)
     e_max: float = Field(default=0.0, ge=0.0)
+    f_iso: float = Field(default=0.0, ge=0.0)
+    m_iso: float = Field(default=0.0, ge=0.0)
     holding: bool = False
     duty_cycles: Annotated[list[str], Field(min_length=1)] | None = None
 
     @model_validator(mode="after")
     def _something_required(self) -> RequirementSpec:
-        stated = self.holding or self.duty_cycles
-        if self.a_iso == 0 and self.b_iso == 0 and self.e_max == 0 and not stated:
+        levels = ("a_iso", "b_iso", "e_max", "f_iso", "m_iso")
+        if not any(getattr(self, name) for name in levels) and not (
+            self.holding or self.duty_cycles
+        ):
             raise ValueError(
-                "give at least one positive requirement of a_iso, b_iso, e_max "
+                "give at least one positive requirement of a_iso, b_iso, e_max, f_iso, m_iso "
                 "(or holding, duty_cycles)"
             )
         if self.duty_cycles and len(set(self.duty_cycles)) != len(self.duty_cycles):

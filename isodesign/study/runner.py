@@ -29,6 +29,7 @@ from isodesign.study.backends import (
     check_backend_options,
     make_backend,
 )
+from isodesign.study.chunk_loads import WRENCH_CURVE_HEADER, actuator_labels, row_labels
 from isodesign.study.chunks import ChunkTask, DesignTask, face_labels, run_chunk
 from isodesign.study.duty_cycles.gate import duty_verdicts
 from isodesign.study.outputs.chunk_summaries import Summary, joined
@@ -37,8 +38,9 @@ from isodesign.study.outputs.output_folder import claim_output_folder, remove_st
 from isodesign.study.outputs.plot_plans import curves_not_drawn, plot_plans
 from isodesign.study.outputs.report import headline_rows, write_report
 from isodesign.study.outputs.tables import ChunkStore, merge_table
-from isodesign.study.requirements_gate import RequirementReport, check_requirements
+from isodesign.study.requirements_gate import GateLabels, RequirementReport, check_requirements
 from isodesign.study.study_file_reader import Study, result_variant
+from isodesign.study.study_file_schema import Levels
 from isodesign.study.study_result import StudyResult
 
 if TYPE_CHECKING:
@@ -116,9 +118,29 @@ def plan_tasks(study: Study, designs: tuple[DesignTask, ...]) -> list[ChunkTask]
                 ab_curve="ab_curve" in study.spec.analyses,
                 ab_curve_limit=study.spec.output.ab_curve_limit,
                 float_format=study.spec.output.float_format,
+                wrench_curve="wrench_curve" in study.spec.analyses,
+                payload_levels=_levels(study.spec.max_payload)
+                if "max_payload" in study.spec.analyses
+                else None,
+                together=_together(study),
             )
         )
     return tasks
+
+
+def _levels(levels: Levels | None) -> tuple[float, ...]:
+    """The levels of a block in the order of the requirement rows' levels (0 when absent)."""
+    from isodesign.analysis.loads.requirement_rows import LEVELS
+
+    return tuple(0.0 if levels is None else float(getattr(levels, name)) for name in LEVELS)
+
+
+def _together(study: Study) -> tuple[float, ...] | None:
+    """The combined requirement's levels, None when the study states none."""
+    requirements = study.spec.requirements
+    if requirements is None or requirements.together is None:
+        return None
+    return _levels(requirements.together)
 
 
 def _run_chunks(
@@ -163,12 +185,18 @@ def _merge_tables(
 ) -> dict[str, Path]:
     files = {"isotropy": out / "isotropy.csv"}
     header = isotropy_columns(
-        study.robot.dof, study.robot.prismatic.tolist(), study.configurations.columns
+        study.robot.dof,
+        study.robot.prismatic.tolist(),
+        study.configurations.columns,
+        payload="max_payload" in study.spec.analyses,
     )
     merge_table(files["isotropy"], header, store, "iso", variants, indices)
     if "ab_curve" in study.spec.analyses:
         files["ab_curve"] = out / "ab_curve.csv"
         merge_table(files["ab_curve"], AB_CURVE_COLUMNS, store, "ab", variants, indices)
+    if "wrench_curve" in study.spec.analyses:
+        files["wrench_curve"] = out / "wrench_curve.csv"
+        merge_table(files["wrench_curve"], WRENCH_CURVE_HEADER, store, "wc", variants, indices)
     return files
 
 
@@ -234,7 +262,7 @@ def run_study(
         summaries, files, requirements, duty = _tables_and_verdicts(
             study, store, (designs, tasks, computed), plotter, out, sizing, timings
         )
-        plots = _finish_plots(plotter, timings)
+        plots = _finish_plots(plotter, timings, _duty_plots(study, duty, out, timings))
         files.update(report=out / "report.md", manifest=out / "run.json")
         timings["total"] = time.perf_counter() - began
         result = StudyResult(
@@ -284,12 +312,30 @@ def _tables_and_verdicts(
     return summaries, files, _gate(study, summaries, sizing, duty), duty
 
 
-def _finish_plots(plotter: PlotWorker | None, timings: dict[str, float]) -> list[Path]:
-    """Wait for the plot worker; its wait is the plot stage the user sees."""
+def _finish_plots(
+    plotter: PlotWorker | None, timings: dict[str, float], drawn: list[Path]
+) -> list[Path]:
+    """Wait for the plot worker; its wait is the plot stage the user sees. ``drawn``: the
+    plots drawn meanwhile (the duty cycles', while the worker draws), listed after its own."""
     stage = time.perf_counter()
     plots = plotter.finish() if plotter is not None else []
     timings["plots"] = time.perf_counter() - stage
-    return plots
+    return plots + drawn
+
+
+def _duty_plots(
+    study: Study, duty: StudyDuty | None, out: Path, timings: dict[str, float]
+) -> list[Path]:
+    """The duty-cycle figures, if the study draws plots and has cycles (``timings`` gets
+    ``duty_cycles_plots``)."""
+    if duty is None or not duty.cycles or not study.spec.output.plots:
+        return []
+    stage = time.perf_counter()
+    from isodesign.study.duty_cycles.figures import write_duty_plots
+
+    drawn = write_duty_plots(study, duty, out / "plots")
+    timings["duty_cycles_plots"] = time.perf_counter() - stage
+    return drawn
 
 
 def _designs_with_sizing(study: Study, sizing: SizingResult | None) -> list[DesignTask]:
@@ -381,7 +427,14 @@ def _gate(
     requirements = study.spec.requirements
     if requirements is None:
         return None
-    labels = {name: face_labels(study.variant_robot(name)) for name in summaries}
+    labels = {
+        name: GateLabels(
+            face_labels(study.variant_robot(name)),
+            actuator_labels(study.variant_robot(name)),
+            row_labels(study.variant_robot(name)),
+        )
+        for name in summaries
+    }
     report = check_requirements(requirements, summaries, _why_absent(study, sizing), labels)
     if duty is None:
         return report

@@ -28,6 +28,7 @@ from isodesign.sizing.coefficients import (
     RequirementLevels,
     requirement_coefficients,
     sizing_faces,
+    with_wrench,
 )
 
 CHECKS = (
@@ -108,7 +109,9 @@ def bill_of_materials(
 
     ``output_inertia``: each part's rotor inertia as the joint sees it (``ratio^2 J``), as in
     the catalogue's column of that name. Holding is reported whether or not it is required."""
-    coefficients = requirement_coefficients(sizing_faces(design, q), weights)
+    coefficients = with_wrench(
+        requirement_coefficients(sizing_faces(design, q), weights), design, levels
+    )
     required = coefficients.required_symmetric(levels)
     worst = np.max(required, axis=0)
     holding = np.abs(coefficients.gravity)

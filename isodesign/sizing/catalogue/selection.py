@@ -43,6 +43,7 @@ from isodesign.sizing.catalogue.joint_requirements import JointRows, joint_rows
 from isodesign.sizing.catalogue.parts import Catalogue, Part
 from isodesign.sizing.catalogue.ratings import DATASHEET_RATINGS, RatingUse
 from isodesign.sizing.catalogue.search import JointCandidates, SearchOutcome, select
+from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
 from isodesign.sizing.contracts import CatalogueObjective
 from isodesign.sizing.objectives import objective_form
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
@@ -219,8 +220,11 @@ def _search(
     """The requirement rows, the cycles' rows, the candidates and the exact search."""
     from isodesign.sizing.catalogue.cycle_rows import cycle_rows
 
-    carries = not problem.spec.motors_in_links
-    rows = joint_rows(affine, problem.levels, problem.weights)
+    carries, levels = not problem.spec.motors_in_links, problem.levels
+    statics = with_wrench(
+        requirement_coefficients(affine.base, problem.weights), problem.robot, levels
+    )
+    rows = joint_rows(affine, levels, problem.weights, statics.wrench_torque(levels))
     along = cycle_rows(problem.robot, cycles, problem.friction)
     speeds = affine.joint_speeds(problem.levels.e, problem.weights)
     joints = candidates(rows, parts, allowed, speeds, objective, carries, ratings, along)

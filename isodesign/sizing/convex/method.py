@@ -15,6 +15,7 @@ from isodesign.sizing.coefficients import (
     requirement_coefficients,
     sizing_faces,
     stacked_coefficients,
+    with_wrench,
 )
 from isodesign.sizing.contracts import ConvexObjective
 from isodesign.sizing.convex.linear_sizing import LinearSizing
@@ -46,10 +47,14 @@ def max_scale(sizing: LinearSizing, problem: SizingProblem) -> SizingSolution:
 def size_convex(problem: SizingProblem) -> SizingResult:
     """Size ``problem`` with the convex method (see the module docstring)."""
     started = time.perf_counter()
-    ops = [sizing_faces(robot, problem.q) for _, robot in problem.covered_robots()]
+    covered = problem.covered_robots()
+    ops = [sizing_faces(robot, problem.q) for _, robot in covered]
     problem, keep = problem.excluding(np.min([op.jacobian_conditioning for op in ops], axis=0))
     ops = ops if np.all(keep) else [op.take(np.flatnonzero(keep)) for op in ops]
-    parts = [requirement_coefficients(op, problem.weights) for op in ops]
+    parts = [
+        with_wrench(requirement_coefficients(op, problem.weights), robot, problem.levels)
+        for op, (_, robot) in zip(ops, covered, strict=True)
+    ]
     coefficients = stacked_coefficients(parts)
     method: type[LinearSizing] = ConvexSizing
     if coefficients.coupling is not None:  # the faces couple joints: every row an LP row

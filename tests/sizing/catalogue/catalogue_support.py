@@ -110,7 +110,7 @@ def seeded_catalogue(
 def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
-    weights: np.ndarray | None = None, holding: bool = False,
+    weights: np.ndarray | None = None, statics: np.ndarray | None = None, holding: bool = False,
     factors: tuple[float, float, float] = (1.0, 1.0, 1.0), cycles: tuple[Trajectory, ...] = (),
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
     """The optimum over every combination: (objective, part names, feasible combinations).
@@ -118,7 +118,7 @@ def enumerate_selections(
     A combination is feasible when each joint's requirement is within its repeated peak / the
     first of ``factors``, with ``holding`` its largest ``|g_i|`` within its rated torque / the
     second, and along every cycle (:func:`within_cycle`); a missing rating, NaN, fails every
-    comparison."""
+    comparison. ``statics`` (N, n): a torque [N*m] added to every row (an applied wrench's)."""
     n = robot.dof
     layout = DesignParameters(n)
     speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
@@ -135,7 +135,10 @@ def enumerate_selections(
         if carries_masses:
             p[layout.carried_mass] = [c.mass for c in combination[1:]] + [0.0]
         coefficients = requirement_coefficients(evaluate_operational(robot, q, p), weights)
-        required = np.max(coefficients.required_symmetric(levels), axis=0)
+        rows = coefficients.required_symmetric(levels)
+        required = np.max(
+            rows if statics is None else rows_with(coefficients, levels, statics), axis=0
+        )
         peak = np.array([c.repeated_peak_torque for c in combination]) / factors[0]
         meets = required <= peak
         if holding:
@@ -185,3 +188,11 @@ def within_cycle(
 def options_of(path: Path, allowed: dict[int, list[str]], dof: int) -> list[list[Part]]:
     parts = {p.name: p for p in load_actuators(path).parts}
     return [[parts[name] for name in allowed[j + 1]] for j in range(dof)]
+
+
+def rows_with(coefficients, levels: RequirementLevels, statics: np.ndarray) -> np.ndarray:
+    """(N, n) each joint's larger face with ``statics`` added to both faces [N*m]."""
+    return np.maximum(
+        coefficients.required_upper(levels) + statics,
+        coefficients.required_lower(levels) + statics,
+    )
