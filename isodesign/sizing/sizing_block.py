@@ -23,11 +23,15 @@ payload are sized, and the outputs say so.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
 
-from isodesign.sizing.catalogue.catalogue_keys import CatalogueFiles, check_catalogue_keys
+from isodesign.sizing.catalogue.catalogue_keys import (
+    CatalogueFiles,
+    ServiceFactors,
+    check_catalogue_keys,
+)
 from isodesign.sizing.nlp.motors import MotorFamily
 from isodesign.sizing.objectives import check_combination, check_method, check_objective
 
@@ -46,6 +50,11 @@ class RequirementSpec(_Strict):
         e_max: Weighted operational speed [-] at which a and b must still hold.
         f_iso: Force [N] the operational point applies in any direction at the same time.
         m_iso: Moment [N*m] it applies in any direction at the same time.
+        holding: Method catalogue: every drive holds the arm and its payload against gravity
+            at every configuration within its rated (continuous) torque.
+        duty_cycles: Names of the study's duty cycles every drive must carry within each
+            rating (method catalogue selects by them; every method reports the rated torque
+            they need); the study checks that each names one of its ``duty_cycles``.
     """
 
     a_iso: float = Field(default=0.0, ge=0.0)
@@ -53,13 +62,21 @@ class RequirementSpec(_Strict):
     e_max: float = Field(default=0.0, ge=0.0)
     f_iso: float = Field(default=0.0, ge=0.0)
     m_iso: float = Field(default=0.0, ge=0.0)
+    holding: bool = False
+    duty_cycles: Annotated[list[str], Field(min_length=1)] | None = None
 
     @model_validator(mode="after")
     def _something_required(self) -> RequirementSpec:
-        if not any(getattr(self, name) for name in ("a_iso", "b_iso", "e_max", "f_iso", "m_iso")):
+        levels = ("a_iso", "b_iso", "e_max", "f_iso", "m_iso")
+        if not any(getattr(self, name) for name in levels) and not (
+            self.holding or self.duty_cycles
+        ):
             raise ValueError(
-                "give at least one positive requirement of a_iso, b_iso, e_max, f_iso, m_iso"
+                "give at least one positive requirement of a_iso, b_iso, e_max, f_iso, m_iso "
+                "(or holding, duty_cycles)"
             )
+        if self.duty_cycles and len(set(self.duty_cycles)) != len(self.duty_cycles):
+            raise ValueError("a duty cycle is named twice")
         return self
 
 
@@ -160,6 +177,7 @@ class SizingSpec(_Strict):
     nlp: NlpSpec = NlpSpec()
     catalogue: str | CatalogueFiles | None = None
     allowed: dict[int, list[str]] | None = None
+    service_factors: ServiceFactors | None = None
     motors_in_links: bool = False
     max_nodes: int = Field(default=10_000_000, ge=1)
     variants: list[str] | None = Field(default=None, min_length=1)

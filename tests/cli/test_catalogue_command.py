@@ -60,8 +60,13 @@ BAD = [
         r"drives\.csv: row 3, column 'mass \[kg\]': must be a positive number, got -0\.77",
     ),
     (
-        lambda: shipped_with(5, "peak_torque [N*m]", ""),
-        r"drives\.csv: row 5, column 'peak_torque \[N\*m\]': is empty",
+        lambda: shipped_with(5, "max_speed [rad/s]", ""),
+        r"drives\.csv: row 5, column 'max_speed \[rad/s\]': is empty",
+    ),
+    (
+        lambda: SHIPPED.read_text().replace("repeated_peak_torque [N*m]", "peak_torque [N*m]"),
+        r"drives\.csv: row 1: column 'peak_torque \[N\*m\]' is ambiguous: .*"
+        r"'repeated_peak_torque \[N\*m\]'.*'momentary_torque \[N\*m\]'",
     ),
     (
         lambda: SHIPPED.read_text().replace("max_speed [rad/s]", "max_speed [rpm]"),
@@ -69,7 +74,7 @@ BAD = [
     ),
     (
         lambda: SHIPPED.read_text().replace("eRob70F-80,", "eRob70F-50,"),
-        r"drives\.csv: row 4, column 'part': duplicate part name 'eRob70F-50' \(first in row 3\)",
+        r"drives\.csv: row 3, column 'part': duplicate part name 'eRob70F-50' \(first in row 2\)",
     ),
 ]
 
@@ -130,7 +135,8 @@ def test_infeasible_catalogue_exits_1_naming_joint_configuration_and_shortfall(t
     assert re.search(
         r"status infeasible\n  no combination of the allowed parts meets the requirements: "
         r"joint \d .*needs [\d.]+ N\*m at configuration 0 \(q = \[0, 33, -24, 0, 87, 0\] deg\), "
-        r"driven by \w+ \(acceleration .* N\*m\), and gives [\d.]+ N\*m \(short by",
+        r"driven by \w+ \(acceleration .* N\*m\), and its repeated peak gives [\d.]+ N\*m "
+        r"\(short by",
         done.stderr,
     ), done.stderr
     report = (tmp_path / "o" / "report.md").read_text()
@@ -187,11 +193,11 @@ def test_the_document_shows_what_the_shipped_example_prints(tmp_path, capsys):
 @pytest.mark.parametrize("quiet", [[], ["--quiet"]])
 def test_a_speed_that_looks_like_rpm_is_one_warning_line_of_the_run(tmp_path, capsys, quiet):
     """eRob70F-50 at 60 rad/s (its 60 rpm) and ratio 50: 3000 rad/s, 28,648 rpm at the motor."""
-    study = write(tmp_path, shipped_with(3, "max_speed [rad/s]", "60"))
+    study = write(tmp_path, shipped_with(2, "max_speed [rad/s]", "60"))
     main(["run", str(study), "--out", str(tmp_path / "out"), *quiet])
     err = capsys.readouterr().err
     assert [line for line in err.splitlines() if "rpm" in line] == [
-        f"warning: {tmp_path / 'drives.csv'}: row 3: max_speed 60 rad/s at ratio 50 implies "
+        f"warning: {tmp_path / 'drives.csv'}: row 2: max_speed 60 rad/s at ratio 50 implies "
         "28,648 rpm at the motor: was 60 rpm meant (6.28 rad/s)?"
     ]
     assert "UserWarning" not in err

@@ -83,8 +83,10 @@ def _check_answer_or_reason(code: int, err: str, sized: str | None) -> None:
     if code == 2:
         errors = [line for line in err.splitlines() if line.startswith("error: ")]
         assert len(errors) == 1 and len(errors[0]) > len("error: ") + 20, err
+    elif code == 1:  # no design (the reason printed) or a design that misses the gate
+        assert sized is not None or "sizing found no design: status infeasible" in err, err
     else:
-        assert code in (0, 1) and sized is not None, (code, err)
+        assert code == 0 and sized is not None, (code, err)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -128,4 +130,5 @@ def test_every_method_sizes_the_panda_at_regular_configurations(method, capsys):
     assert code == 0 and sized is not None, err
     table = list(csv.DictReader(io.StringIO(sized)))
     assert [int(row["joint"]) for row in table] == list(range(1, 8))
-    assert all(float(row["torque_bound [N*m]"]) > 0 for row in table)
+    bound = "torque_bound [N*m]" if method != "catalogue" else "repeated_peak_torque [N*m]"
+    assert all(float(row[bound]) > 0 for row in table)

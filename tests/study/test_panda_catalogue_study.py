@@ -43,7 +43,7 @@ def test_panda_example_selects_shipped_drives_that_meet_the_requirements(tmp_pat
     chosen = [parts[name] for name in bom["part"]]
     allowed = study.spec.sizing.allowed
     assert all(p.name in allowed[j + 1] for j, p in enumerate(chosen))
-    np.testing.assert_allclose(bom["torque_bound [N*m]"], [p.torque_bound for p in chosen])
+    np.testing.assert_allclose(bom["repeated_peak_torque [N*m]"], [p.torque_bound for p in chosen])
     assert bom["mass [kg]"].sum() == pytest.approx(sum(p.mass for p in chosen))
 
     # optimality, checked independently: a lighter allowed part at any one joint fails the

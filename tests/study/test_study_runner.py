@@ -231,7 +231,7 @@ def test_sizing_block_adds_the_sized_variant(
     calls: dict[str, object] = {}
 
     def fake_size_design(
-        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None
+        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None, **_
     ):  # type: ignore[no-untyped-def]
         calls.update(q=q, study_dir=study_dir, variants=sorted(variant_robots or {}))
         table = SizingTable(
@@ -287,7 +287,7 @@ def test_a_failed_sizing_fails_the_run_without_a_sized_variant(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     def infeasible(
-        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None
+        spec, robot, q, study_dir, *, weights=None, config_ids=None, variant_robots=None, **_
     ):  # type: ignore[no-untyped-def]
         return types.SimpleNamespace(
             status="infeasible", robot=None, table=pd.DataFrame({"joint": [1, 2, 3, 4, 5, 6]}),

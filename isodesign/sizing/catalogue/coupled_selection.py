@@ -25,6 +25,7 @@ from isodesign.sizing.catalogue.coupled_search import (
     select_coupled,
 )
 from isodesign.sizing.catalogue.parts import Catalogue
+from isodesign.sizing.catalogue.ratings import RatingUse
 from isodesign.sizing.catalogue.selected import catalogue_manifest, selected_result
 from isodesign.sizing.outcome.result import SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
@@ -67,6 +68,28 @@ def infeasible_text(joints: tuple[CoupledCandidates, ...], problem: SizingProble
     )
 
 
+def _check_ratings(ratings: RatingUse, cycles: bool) -> None:
+    """The coupled search meets the accelerations with the repeated peak only: refuse what it
+    would leave unchecked rather than report a design that may break a rating."""
+    unchecked = [
+        key
+        for key, asked in (
+            ("sizing.requirements.holding", ratings.holding),
+            ("sizing.requirements.duty_cycles", cycles),
+            ("sizing.service_factors", ratings.factors() != RatingUse().factors()),
+        )
+        if asked
+    ]
+    if unchecked:
+        raise ConfigError(
+            "the catalogue selection checks holding, duty cycles and service factors only where "
+            "faces do not couple joints (a non-redundant arm with the full task); here it checks "
+            "the repeated peak alone: leave the key out, or size with method convex (its "
+            "rated-torque report covers holding and the cycles)",
+            key=unchecked[0],
+        )
+
+
 def _check_size(joints: tuple[CoupledCandidates, ...], spec: SizingSpec) -> None:
     """Refuse, in one line, a search too large to finish unless ``max_nodes`` is set."""
     counts = [int(c.parts.size) for c in joints]
@@ -87,9 +110,11 @@ def size_coupled(
     objective: np.ndarray,
     allowed: list[np.ndarray],
     started: float,
+    ratings: RatingUse,
 ) -> SizingResult:
     """Select the drives of ``problem`` (faces coupling joints; see the module docstring)."""
     robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
+    _check_ratings(ratings, bool(problem.duty_cycles))
     if levels.wrench:
         raise ConfigError(
             "a wrench requirement (f, m) is not supported by the catalogue selection when faces "
@@ -103,7 +128,7 @@ def size_coupled(
     if not np.all(keep):
         basis = joint_space_basis(robot, problem.q)
         conditioning = conditioning[keep]
-    manifest = catalogue_manifest(problem, catalogue, allowed, SOLVER)
+    manifest = catalogue_manifest(problem, catalogue, allowed, SOLVER, ratings)
     singular = np.flatnonzero(~(conditioning >= SINGULARITY_TOLERANCE))
     ids = problem.config_ids
     if singular.size:
@@ -145,9 +170,8 @@ def size_coupled(
     pi = np.concatenate(
         [[p.reflected_inertia for p in chosen], [p.mass if carries else 0.0 for p in chosen[1:]]]
     )
-    _, speeds = check.exact(
-        pi[None], np.array([[p.torque_bound for p in chosen]]), np.full((1, n), np.inf)
-    )
+    _, speeds = check.exact(pi[None], ratings.peak(chosen)[None], np.full((1, n), np.inf))
     return selected_result(
-        problem, chosen, outcome, speeds[0], manifest, started=started, search_time=search_time
-    )
+        problem, chosen, outcome, speeds[0], manifest, ratings,
+        started=started, search_time=search_time,
+    )  # fmt: skip

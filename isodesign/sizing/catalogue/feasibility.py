@@ -1,11 +1,19 @@
 """Exact feasibility of a joint's candidate parts, with bounds that spare most eigenvalues.
 
-Two tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows`:
+Tests on :class:`~isodesign.sizing.catalogue.joint_requirements.JointRows` and the joint's
+:class:`~isodesign.sizing.catalogue.cycle_rows.CycleRows`, of every requirement at once: the
+acceleration requirement within the part's repeated peak torque; when holding is required, the
+gravity torque ``|g_i|`` (the arm and its payload at rest) within its rated torque — ``g_i``
+depends on the carried masses only, not on the part's inertia; and along each duty cycle the
+peak ``|tau|`` within the repeated peak, the RMS torque within the rated torque and the
+cubic-mean torque within the average-torque limit (the ratings of
+:class:`~isodesign.sizing.catalogue.ratings.PartBounds`).
 
 * :meth:`JointCheck.feasible` — given the masses carried beyond the joint, which parts meet
-  the requirement at every configuration. Norms and gravity are exact and cheap; the velocity
-  eigenvalues are bounded by Weyl's inequalities around eigenvalues precomputed at a reference
-  mass vector, and computed exactly only where the bound exceeds the part's torque.
+  the requirement at every configuration and along every cycle. Norms, gravity and cycle
+  torques are exact and cheap; the velocity eigenvalues are bounded by Weyl's inequalities
+  around eigenvalues precomputed at a reference mass vector, and computed exactly only where
+  the bound exceeds the part's torque.
 * :meth:`JointCheck.possible` — a *necessary* condition for a part to be feasible for some
   carried masses in a box (every mass between the lightest and heaviest part it may be): lower
   bounds of each term over the box. A part that fails it is in no feasible selection.
@@ -17,7 +25,9 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.dynamics.spectra import eigenvalue_range
+from isodesign.sizing.catalogue.cycle_rows import CycleLoads, CycleRows
 from isodesign.sizing.catalogue.joint_requirements import JointRows
+from isodesign.sizing.catalogue.ratings import PartBounds
 
 
 class JointCheck:
@@ -26,14 +36,24 @@ class JointCheck:
     Args:
         rows: The joint's requirement coefficients.
         inertia: (P,) reflected inertias of the candidate parts [kg*m^2].
-        torque: (P,) their torque bounds [N*m].
+        bounds: Their ratings over their service factors.
         reference: (L,) carried masses at which the eigenvalues are precomputed [kg].
+        holding: Holding within the rated torque is required.
+        cycles: The joint's torque along each required duty cycle.
     """
 
     def __init__(
-        self, rows: JointRows, inertia: FloatArray, torque: FloatArray, reference: FloatArray
+        self,
+        rows: JointRows,
+        inertia: FloatArray,
+        bounds: PartBounds,
+        reference: FloatArray,
+        holding: bool = False,
+        cycles: tuple[CycleRows, ...] = (),
     ):
-        self.rows, self.inertia, self.torque = rows, inertia, torque
+        self.rows, self.inertia, self.bounds = rows, inertia, bounds
+        self.torque = bounds.peak
+        self.holding, self.cycles = holding, cycles
         self.reference = np.asarray(reference, float)
         self.exact_eigenvalues = 0
         n = rows.gravity0.shape[0]
@@ -52,7 +72,8 @@ class JointCheck:
         """The same test for the parts ``keep`` (indices or a mask) only."""
         other = object.__new__(JointCheck)
         other.__dict__.update(self.__dict__)
-        other.inertia, other.torque = self.inertia[keep], self.torque[keep]
+        other.inertia, other.bounds = self.inertia[keep], self.bounds.subset(keep)
+        other.torque = other.bounds.peak
         if self.velocity:
             other.low_ref, other.high_ref = self.low_ref[keep], self.high_ref[keep]
         return other
@@ -65,9 +86,32 @@ class JointCheck:
         return np.maximum(self.high_ref + up, 0.0), np.maximum(-(self.low_ref + down), 0.0)
 
     def feasible(self, parts: np.ndarray, carried: FloatArray) -> np.ndarray:
-        """(len(parts),) which of ``parts`` meet the requirement everywhere with ``carried``."""
+        """(len(parts),) which of ``parts`` meet the requirements everywhere with ``carried``."""
+        acceleration, gravity = self.rows.static_terms(self.inertia[parts], carried)
+        meets = self._accelerating(parts, carried, acceleration, gravity)
+        if self.holding:
+            meets &= np.max(np.abs(gravity)) <= self.bounds.rated[parts]
+        for cycle in self.cycles:
+            if not meets.any():
+                break
+            which = parts[meets]
+            meets[meets] = self._within(which, cycle.loads(self.inertia[which], carried))
+        return meets
+
+    def _within(self, parts: np.ndarray, loads: CycleLoads) -> np.ndarray:
+        """Which of ``parts`` carry the cycle ``loads`` within their ratings."""
+        bounds = self.bounds
+        return (
+            (loads.peak <= bounds.peak[parts])
+            & (loads.rms <= bounds.rated[parts])
+            & (loads.average <= bounds.average[parts])
+        )
+
+    def _accelerating(
+        self, parts: np.ndarray, carried: FloatArray, acceleration: FloatArray, gravity: FloatArray
+    ) -> np.ndarray:
+        """Which of ``parts`` meet the acceleration requirement within their repeated peak."""
         rows = self.rows
-        acceleration, gravity = rows.static_terms(self.inertia[parts], carried)
         torque = self.torque[parts][:, None]
         upper_face = acceleration + gravity
         lower_face = acceleration - gravity
@@ -135,4 +179,12 @@ class JointCheck:
             e2 = rows.levels.e2
             up = up + e2 * np.maximum(self.high_ref + least, 0.0)
             down = down + e2 * np.maximum(-(self.low_ref + most), 0.0)
-        return np.max(np.maximum(up, down), axis=1) <= self.torque
+        possible = np.max(np.maximum(up, down), axis=1) <= self.torque
+        if self.holding:
+            # |g| >= max(least g, -(largest g)) over the box
+            holding = np.max(np.maximum(gravity_low, -gravity_high))
+            possible &= holding <= self.bounds.rated
+        everyone = np.arange(possible.size)
+        for cycle in self.cycles:
+            possible &= self._within(everyone, cycle.least_loads(self.inertia, low, high))
+        return possible

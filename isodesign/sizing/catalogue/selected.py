@@ -1,18 +1,25 @@
-"""The result of a catalogue selection: its run.json entries, the selected robot re-analysed,
-and the bill of materials as the table of record (both the tip-to-base and the coupled search)."""
+"""The result of a catalogue selection: its run.json entries, the selected robot re-analysed
+with each joint carrying its part's ratings, and the bill of materials as the table of record
+(both the tip-to-base and the coupled search)."""
 
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from isodesign.arrays import FloatArray
+from isodesign.description.robot import RobotDescription
 from isodesign.sizing.catalogue.parts import Catalogue, Part
+from isodesign.sizing.catalogue.ratings import RatingUse
 from isodesign.sizing.catalogue.search import SearchOutcome
 from isodesign.sizing.outcome.result import MotorChoice, SizingResult
 from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
+
+if TYPE_CHECKING:
+    from isodesign.duty.trajectory import Trajectory
 
 
 def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
@@ -24,14 +31,23 @@ def carried_masses(parts: list[Part], carries_masses: bool) -> FloatArray:
 
 
 def catalogue_manifest(
-    problem: SizingProblem, catalogue: Catalogue, allowed: list[np.ndarray], solver: str
+    problem: SizingProblem,
+    catalogue: Catalogue,
+    allowed: list[np.ndarray],
+    solver: str,
+    ratings: RatingUse,
+    cycles: tuple[Trajectory, ...] = (),
 ) -> dict[str, object]:
-    """The selection's entries of run.json (after ``sizing.exclude``)."""
+    """The selection's entries of run.json before the search (after ``sizing.exclude``)."""
     manifest = problem.manifest("catalogue", solver)
     manifest.update(
         catalogue=list(catalogue.files),
         parts=len(catalogue.parts),
         motors_in_links=problem.spec.motors_in_links,
+        service_factors=ratings.factors(),
+        holding=ratings.holding,
+        duty_cycles=[c.name for c in cycles],
+        ineligible_parts=ratings.ineligible(catalogue.parts),
         combinations=float(np.prod([float(a.size) for a in allowed])),
     )
     return manifest
@@ -43,6 +59,8 @@ def selected_result(
     outcome: SearchOutcome,
     speeds: FloatArray,
     manifest: dict[str, object],
+    ratings: RatingUse,
+    cycles: tuple[Trajectory, ...] = (),
     *,
     started: float,
     search_time: float,
@@ -54,7 +72,7 @@ def selected_result(
     levels, carries = problem.levels, not problem.spec.motors_in_links
     solution = SizingSolution(
         status="optimal",
-        torque_bound=np.array([p.torque_bound for p in chosen]),
+        torque_bound=ratings.peak(chosen),
         levels=levels,
         objective=outcome.objective,
         iterations=outcome.nodes,
@@ -74,11 +92,25 @@ def selected_result(
     )
     if result.robot is None:
         return result
+    robot = rated_robot(result.robot, chosen, ratings)
+    result = replace(result, robot=robot)
     tables, totals = bill_of_materials(
-        result.robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids
-    )
+        robot, problem.q, levels, problem.weights, chosen, speeds, problem.config_ids,
+        ratings, cycles, problem.friction,
+    )  # fmt: skip
     result.tables.update(tables)
     result.manifest.update(totals)
     # bom.csv is the table of record: the convex sizing.csv's cost, caps and lower bounds mean
     # nothing for a choice among parts, so a selection writes none
     return replace(result, sizing_table=None)
+
+
+def rated_robot(
+    robot: RobotDescription, chosen: list[Part], ratings: RatingUse
+) -> RobotDescription:
+    """``robot`` with each joint's actuator carrying the ratings of its selected part."""
+    joints = tuple(
+        replace(joint, actuator=replace(joint.actuator, ratings=ratings.actuator_ratings(part)))
+        for joint, part in zip(robot.joints, chosen, strict=True)
+    )
+    return replace(robot, joints=joints)

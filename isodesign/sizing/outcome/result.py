@@ -18,6 +18,7 @@ from isodesign.sizing.design import NEGLIGIBLE_MASS, sized_robot
 from isodesign.sizing.outcome.bound_checks import beyond_any_drive, check_positive_bounds
 from isodesign.sizing.outcome.comparison import compare_designs
 from isodesign.sizing.outcome.drivers import Drivers, dominance_warning, driving_configurations
+from isodesign.sizing.outcome.rated_need import rated_columns, with_rated_columns
 from isodesign.sizing.outcome.shortfall import with_joint_values
 from isodesign.sizing.outcome.singular import singular_joint
 from isodesign.sizing.outcome.sizing_table import SizingTable, design_table
@@ -342,10 +343,14 @@ def _design_table(
     design: RobotDescription,
     motors: MotorChoice,
 ) -> SizingTable:
-    """``sizing.csv`` of a verified design (``design``: the sized robot)."""
+    """``sizing.csv`` of a verified design (``design``: the sized robot), the rated torque it
+    needs after the peak bounds."""
     gear, rotors, masses, limited = drive_train
     carried = np.zeros(problem.dof) if motors.carried_mass is None else motors.carried_mass
-    return design_table(
+    rated = rated_columns(
+        design, problem.q, problem.config_ids, problem.duty_cycles, problem.friction
+    )
+    table = design_table(
         bound=solution.torque_bound,
         gear=gear,
         rotors=rotors,
@@ -365,3 +370,4 @@ def _design_table(
         drivers=drivers,
         sized_for=";".join(name for name, _ in problem.variant_robots) or "study",
     )
+    return with_rated_columns(table, rated)

@@ -1,10 +1,12 @@
 """Catalogue tests: seeded catalogues written as real CSV files, and the exhaustive enumeration
 that the exact selection must agree with.
 
-The enumeration shares nothing with the search but the compiled model: every combination of
+The enumeration shares nothing with the search but the compiled models: every combination of
 parts becomes the model's design parameters (rotor inertias, gear ratios, carried masses), the
 operational terms are evaluated afresh, and the required torques come from the analysis
-layer's coefficients; the joint speeds needed come from pinocchio's Jacobian.
+layer's coefficients; the joint speeds needed come from pinocchio's Jacobian; along a duty
+cycle the torques come from the inverse dynamics with the combination's full parameters (no
+affine split) and the cycle's statistics from ``numpy.trapezoid``.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from isodesign.description.robot import RobotDescription
+from isodesign.duty.torques import cycle_torques
+from isodesign.duty.trajectory import Trajectory
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.dynamics.parameters import DesignParameters, nominal_parameters
 from isodesign.reference.pinocchio_model import build_pinocchio_model
@@ -25,7 +29,8 @@ from isodesign.sizing.coefficients import RequirementLevels, requirement_coeffic
 HEADER = [
     "part",
     "vendor",
-    "peak_torque [N*m]",
+    "repeated_peak_torque [N*m]",
+    "rated_torque [N*m]",
     "max_speed [rad/s]",
     "gear_ratio [-]",
     "rotor_inertia [kg*m^2]",
@@ -33,6 +38,10 @@ HEADER = [
     "cost",
     "source",
 ]
+
+
+RATED_SHARE = 0.5
+"""Rated torque of a seeded part as a share of its repeated peak (the eRob rows: 0.3 to 0.5)."""
 
 
 def write_catalogue(path: Path, rows: list[list[object]], header: list[str] = HEADER) -> Path:
@@ -87,8 +96,9 @@ def seeded_catalogue(
             name = f"J{j + 1}-{k}"
             ratio = float(rng.choice([50, 80, 100, 120]))
             reflected = rng.uniform(*inertia) * (1.0 if j < 3 else 0.2)
+            peak = need[j] * rng.uniform(0.9, 2.5)
             rows.append([
-                name, "test", need[j] * rng.uniform(0.9, 2.5),
+                name, "test", peak, RATED_SHARE * peak,
                 speed[j] * rng.choice([0.8, 1.5, 3.0]) + 1e-3, ratio, reflected / ratio**2,
                 round(rng.uniform(0.3, 3.0), 3), round(rng.uniform(100, 900), 1), "seeded test part",
             ])  # fmt: skip
@@ -100,13 +110,20 @@ def seeded_catalogue(
 def enumerate_selections(
     robot: RobotDescription, q: np.ndarray, levels: RequirementLevels,
     options: list[list[Part]], *, carries_masses: bool, objective: str,
-    weights: np.ndarray | None = None, statics: np.ndarray | None = None,
+    weights: np.ndarray | None = None, statics: np.ndarray | None = None, holding: bool = False,
+    factors: tuple[float, float, float] = (1.0, 1.0, 1.0), cycles: tuple[Trajectory, ...] = (),
 ) -> tuple[float, tuple[str, ...] | None, int]:  # fmt: skip
-    """The optimum over every combination: (objective, part names, feasible combinations);
-    ``statics`` (N, n): a torque [N*m] added to every row (an applied wrench's)."""
+    """The optimum over every combination: (objective, part names, feasible combinations).
+
+    A combination is feasible when each joint's requirement is within its repeated peak / the
+    first of ``factors``, with ``holding`` its largest ``|g_i|`` within its rated torque / the
+    second, and along every cycle (:func:`within_cycle`); a missing rating, NaN, fails every
+    comparison. ``statics`` (N, n): a torque [N*m] added to every row (an applied wrench's)."""
     n = robot.dof
     layout = DesignParameters(n)
     speeds = joint_speeds_pinocchio(robot, q, levels.e, weights)
+    for cycle in cycles:
+        speeds = np.maximum(speeds, np.max(np.abs(cycle.qd), axis=0))
     best, choice, feasible = np.inf, None, 0
     signs = np.sign(robot.gear_ratios)
     for combination in itertools.product(*options):
@@ -122,12 +139,50 @@ def enumerate_selections(
         required = np.max(
             rows if statics is None else rows_with(coefficients, levels, statics), axis=0
         )
-        if np.all(required <= np.array([c.torque_bound for c in combination])):
+        peak = np.array([c.repeated_peak_torque for c in combination]) / factors[0]
+        meets = required <= peak
+        if holding:
+            rated = np.array([c.rated_torque for c in combination]) / factors[1]
+            meets &= np.max(np.abs(coefficients.gravity), axis=0) <= rated
+        for cycle in cycles:
+            meets &= within_cycle(robot, cycle, p, combination, factors)
+        if np.all(meets):
             feasible += 1
             value = sum(c.mass if objective == "min_mass" else c.cost for c in combination)
             if value < best:
                 best, choice = value, tuple(c.name for c in combination)
     return best, choice, feasible
+
+
+def cycle_loads(robot: RobotDescription, cycle: Trajectory, p: np.ndarray) -> dict[str, np.ndarray]:
+    """(n,) peak |tau|, RMS and speed-weighted cubic-mean torque [N*m] of ``robot`` with the
+    design parameters ``p`` along ``cycle``, integrated by ``numpy.trapezoid``."""
+    tau = cycle_torques(robot, cycle, parameters=p).torque
+    t, speed = cycle.t, np.abs(cycle.qd)
+    cubes = np.trapezoid(np.abs(tau) ** 3 * speed, t, axis=0) / np.trapezoid(speed, t, axis=0)
+    return {
+        "peak": np.max(np.abs(tau), axis=0),
+        "rms": np.sqrt(np.trapezoid(tau**2, t, axis=0) / (t[-1] - t[0])),
+        "average": np.cbrt(cubes),
+    }
+
+
+def within_cycle(
+    robot: RobotDescription, cycle: Trajectory, p: np.ndarray, combination: tuple[Part, ...],
+    factors: tuple[float, float, float],
+) -> np.ndarray:  # fmt: skip
+    """(n,) each joint's peak within its repeated peak, RMS within its rated torque and cubic
+    mean within its average-torque limit (none stated: unchecked), each over its factor."""
+    loads = cycle_loads(robot, cycle, p)
+    peak = np.array([c.repeated_peak_torque for c in combination]) / factors[0]
+    rated = np.array([c.rated_torque for c in combination]) / factors[1]
+    average = np.array([c.average_torque_limit for c in combination]) / factors[2]
+    unchecked = np.isnan(average)
+    return (
+        (loads["peak"] <= peak)
+        & (loads["rms"] <= rated)
+        & (unchecked | (loads["average"] <= average))
+    )
 
 
 def options_of(path: Path, allowed: dict[int, list[str]], dof: int) -> list[list[Part]]:

@@ -93,8 +93,9 @@ def seeded(tmp_path, robot, q, levels, seed: int, per_joint: int):
         for k in range(per_joint):
             ratio = float(rng.choice([50, 80, 100]))
             reflected = rng.uniform(0.02, 0.3) * (1.0 if j < 4 else 0.2)
+            peak = need[j] * rng.uniform(1.0, 2.5)
             rows.append([
-                f"J{j + 1}-{k}", "test", need[j] * rng.uniform(1.0, 2.5),
+                f"J{j + 1}-{k}", "test", peak, 0.45 * peak,
                 speed[j] * rng.choice([0.7, 2.0, 4.0]) + 1e-3, ratio, reflected / ratio**2,
                 round(rng.uniform(0.3, 2.0), 3), round(rng.uniform(100, 900), 1), "seeded",
             ])  # fmt: skip
@@ -165,8 +166,8 @@ def test_panda_selection_equals_exhaustive_enumeration(
     assert result.robot is not None
     speeds = pinocchio_speeds(result.robot, q, levels.e)
     bom = result.tables["bom"]
-    np.testing.assert_allclose(bom["required_joint_speed [rad/s]"], speeds, rtol=1e-6)
-    assert np.all(bom["margin [-]"] >= -1e-9)
+    np.testing.assert_allclose(bom["speed_required [rad/s]"], speeds, rtol=1e-6)
+    assert np.all(bom["peak_margin [-]"] >= -1e-9)
 
 
 @pytest.mark.parametrize("seed", [5, 6, 7])
