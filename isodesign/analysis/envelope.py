@@ -78,7 +78,8 @@ def lower_envelope(
             vertices += [EnvelopeVertex(float(next_wall), 0.0, wall)]
             break
         if ground <= next_line:
-            vertices.append(EnvelopeVertex(float(ground), 0.0, current))
+            # round-off may put the zero a hair before the last crossing: x never goes back
+            vertices.append(EnvelopeVertex(float(max(ground, x)), 0.0, current))
             break
         candidates = steeper[crossing <= next_line * (1.0 + TIE_TOLERANCE)]
         previous = current
