@@ -78,8 +78,10 @@ def lower_envelope(
             vertices += [EnvelopeVertex(float(next_wall), 0.0, wall)]
             break
         if ground <= next_line:
-            # round-off may put the zero a hair before the last crossing: x never goes back
-            vertices.append(EnvelopeVertex(float(max(ground, x)), 0.0, current))
+            if ground < x:  # round-off put the zero a hair before the last crossing
+                last = vertices.pop()
+                vertices.append(EnvelopeVertex(float(ground), last.y, last.constraint))
+            vertices.append(EnvelopeVertex(float(ground), 0.0, current))
             break
         candidates = steeper[crossing <= next_line * (1.0 + TIE_TOLERANCE)]
         previous = current
