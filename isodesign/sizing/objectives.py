@@ -181,7 +181,6 @@ register_method(
         "nlp",
         "isodesign.sizing.nlp.method:size_nlp",
         "motors and gear ratios under IPOPT",
-        serves="non-redundant",
     )
 )
 register_method(

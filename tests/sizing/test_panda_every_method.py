@@ -19,7 +19,7 @@ from isodesign.cli.app import main
 from isodesign.description import load_robot
 
 METHODS = ("convex", "nlp", "catalogue")
-REDUNDANT_PENDING = {"nlp"}
+REDUNDANT_PENDING: set[str] = set()
 """Methods that do not size a redundant arm yet (they answer the Panda with a one-line reason,
 which the property accepts). Drop a method from this set when it sizes one: the test that
 asks it for a sized design then runs."""

@@ -10,9 +10,10 @@ import time
 
 import numpy as np
 
+from isodesign.analysis.faces import non_redundant
 from isodesign.dynamics.compiled import evaluate_operational
 from isodesign.sizing.affine import affine_terms
-from isodesign.sizing.coefficients import requirement_coefficients, with_wrench
+from isodesign.sizing.coefficients import requirement_coefficients, sizing_faces, with_wrench
 from isodesign.sizing.convex.per_joint import ConvexSizing
 from isodesign.sizing.nlp.program import NlpSizing
 from isodesign.sizing.nlp.proof import prove_joint
@@ -21,11 +22,20 @@ from isodesign.sizing.outcome.solution import SizingSolution
 from isodesign.sizing.problem import SizingProblem
 
 SOLVER = "IPOPT (CasADi, exact derivatives)"
+SPEED_TOLERANCE = 1e-6
+"""Relative excess of a motor speed over its limit accepted in a found design [-]."""
 
 
 def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str | None]:
     """``infeasible`` only with a per-joint proof (:mod:`isodesign.sizing.nlp.proof`); otherwise
-    the search failed: ``solver_error``."""
+    the search failed: ``solver_error``. The per-joint proof serves a non-redundant arm only:
+    where faces couple joints the verdict stays ``solver_error``."""
+    if not non_redundant(nlp.robot):
+        text = (
+            "not proven infeasible: the faces couple joints, so no per-joint bound applies; "
+            "IPOPT may have missed a feasible design"
+        )
+        return "solver_error", f"{message}; {text}", None
     violation, _, _ = nlp.exact(x)
     per_joint = np.nanmax(violation, axis=(0, 2))
     tried = []
@@ -50,19 +60,61 @@ def _proven(nlp: NlpSizing, x: np.ndarray, message: str) -> tuple[str, str, str 
     return "solver_error", f"{message}; {text}", None
 
 
-def size_nlp(problem: SizingProblem) -> SizingResult:
-    """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp.program`)."""
-    started = time.perf_counter()
+def _speed_shortfall(nlp: NlpSizing, x: np.ndarray, status: str) -> tuple[int, str] | None:
+    """Where the joint speeds move with the inertias (faces that couple joints), the found
+    design's motor speeds checked against their limits: the first joint (from 1) beyond its
+    limit and a message, or None."""
+    from isodesign.sizing.nlp.coupled import CoupledNlpSizing
+
+    if not isinstance(nlp, CoupledNlpSizing) or not nlp.speed_rows:
+        return None
+    if status not in ("optimal", "optimal_inaccurate"):
+        return None
+    needed = nlp.joint_speeds(x)
+    over = np.flatnonzero(needed > nlp.speed * (1 + SPEED_TOLERANCE))
+    if over.size == 0:
+        return None
+    j = int(over[0])
+    return j + 1, (
+        f"the design found needs motor speed {needed[j]:.4g} rad/s at joint {j + 1}, above its "
+        f"limit {nlp.speed[j]:.4g} rad/s"
+    )
+
+
+def _warm_start(problem: SizingProblem) -> tuple[SizingProblem, SizingSolution, NlpSizing]:
+    """The problem (excluded configurations dropped), the convex (fixed-inertia) optimum and
+    the NLP: per joint for a non-redundant arm, over the zonotope's faces otherwise."""
+    robot, levels = problem.robot, problem.levels
+    coupled = not non_redundant(robot)
     if problem.spec.exclude is not None:
-        op = evaluate_operational(problem.robot, problem.q)
-        problem, _ = problem.excluding(op.jacobian_conditioning)
-    robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
+        conditioning = (
+            sizing_faces(robot, problem.q).jacobian_conditioning
+            if coupled
+            else evaluate_operational(robot, problem.q).jacobian_conditioning
+        )
+        problem, _ = problem.excluding(conditioning)
+    if coupled:
+        from isodesign.sizing.convex.facets import FacetSizing
+        from isodesign.sizing.nlp.coupled import CoupledNlpSizing
+
+        nlp: NlpSizing = CoupledNlpSizing(problem)
+        faces = sizing_faces(robot, problem.q)
+        coefficients = requirement_coefficients(faces, problem.weights)
+        warm = FacetSizing.from_problem(problem, coefficients).min_cost(levels)
+        return problem, warm, nlp
     affine = affine_terms(robot, problem.q)
     coefficients = with_wrench(
         requirement_coefficients(affine.base, problem.weights), robot, levels
     )
-    convex = ConvexSizing.from_problem(problem, coefficients)
-    warm = convex.min_cost(levels)
+    warm = ConvexSizing.from_problem(problem, coefficients).min_cost(levels)
+    return problem, warm, NlpSizing(problem, affine)
+
+
+def size_nlp(problem: SizingProblem) -> SizingResult:
+    """Nonlinear sizing of ``problem`` (see :mod:`isodesign.sizing.nlp.program`)."""
+    started = time.perf_counter()
+    problem, warm, nlp = _warm_start(problem)
+    robot, spec, levels, n = problem.robot, problem.spec, problem.levels, problem.dof
     manifest = problem.manifest("nlp", SOLVER)
     manifest.update(
         warm_start={"status": warm.status, "objective_value": warm.objective},
@@ -71,7 +123,6 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     )
     if not warm.found and (warm.status != "infeasible" or "singular" in warm.message):
         return SizingResult.from_solution(problem, warm, manifest=manifest, started=started)
-    nlp = NlpSizing(problem, affine)
     if warm.found:
         x0 = np.concatenate(
             [warm.torque_bound / np.abs(robot.gear_ratios) / nlp.motor0, np.ones(n)]
@@ -82,6 +133,9 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     wall = time.perf_counter()
     status, x, info = nlp.solve(x0)
     wall = time.perf_counter() - wall
+    shortfall = _speed_shortfall(nlp, x, status)
+    if shortfall is not None:
+        status = "solver_error"
     motor, gear, tau, rotor, added = nlp.design(x)
     masses = nlp.family.mass(motor, nlp.motor0)
     manifest.update(
@@ -93,11 +147,13 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
         speed_limited_gears=[int(j) + 1 for j in np.flatnonzero(nlp.joint_speed_limited)],
         total_motor_mass_kg=float(np.sum(masses)),
     )
-    objective = float(np.sum(masses)) if spec.objective == "min_mass" else float(convex.cost @ tau)
+    objective = float(np.sum(masses)) if spec.objective == "min_mass" else float(nlp.cost @ tau)
     found = status in ("optimal", "optimal_inaccurate")
     joint, config = None, None
     message = f"IPOPT: {info['ipopt_status']} after {info['rounds']} round(s)"
-    if not found:
+    if shortfall is not None:
+        joint, message = shortfall
+    elif not found:
         joint, config, message = nlp.diagnose(x)
         if status == "infeasible":
             status, message, proof = _proven(nlp, x, message)

@@ -123,6 +123,7 @@ class NlpSizing:
         self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
         self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
         self.groups = [list(g) for g in problem.shared_motors]
+        self.row_groups = n
         regular = ~affine.base.singular
         self.q_base = as_faces(affine.base).weighted_forms(weights)
         self.q_basis = weighted_forms(affine.velocity_forms, weights, Task())
@@ -251,9 +252,10 @@ class NlpSizing:
         n = self.robot.dof
         y = ca.SX.sym("y", 2 * n)
         x = ca.exp(y)
-        s = ca.SX.sym("s", n) if phase1 else ca.DM.ones(n) * -SAFETY
+        groups = self.row_groups
+        s = ca.SX.sym("s", groups) if phase1 else ca.DM.ones(groups) * -SAFETY
         motor, _, tau, _, _ = self.design(x)
-        g_terms = self._requirement_rows(rows, self.pi(x) - self.affine.nominal, s, tau)
+        g_terms = self._design_rows(rows, x, s, tau)
         count = sum(t.shape[0] for t in g_terms)
         lbg, ubg = [np.zeros(count)], [np.full(count, np.inf)]
         for term, lower, upper in self._limit_rows(y, tau):
@@ -269,10 +271,11 @@ class NlpSizing:
             variables = ca.vertcat(y, s)
             # The objective only breaks ties among the designs of least violation.
             objective = ca.sum1(s) + PHASE1_TIE_BREAK * objective
-            y_lo = np.append(y_lo, np.full(n, -PHASE1_MARGIN))
-            y_hi = np.append(y_hi, np.full(n, np.inf))
+            y_lo = np.append(y_lo, np.full(groups, -PHASE1_MARGIN))
+            y_hi = np.append(y_hi, np.full(groups, np.inf))
             start, _, _ = self.exact(np.exp(y0))
-            y0 = np.append(y0, np.maximum(np.nanmax(start, axis=(0, 2)), 0.0) + 1.0)
+            worst = np.nanmax(np.where(np.isnan(start), -np.inf, start), axis=(0, 2))
+            y0 = np.append(y0, np.maximum(worst, 0.0) + 1.0)
         problem = {"x": variables, "f": objective, "g": ca.vertcat(*g_terms)}
         result, stats = self._ipopt(
             problem, y0, (y_lo, y_hi), (np.concatenate(lbg), np.concatenate(ubg))
@@ -281,6 +284,10 @@ class NlpSizing:
         if phase1:
             x_out = np.append(x_out, result[2 * n :])
         return x_out, stats
+
+    def _design_rows(self, rows: _Rows, x, s, tau) -> list:
+        """The requirement rows of the active set at the symbolic variables ``x``."""
+        return self._requirement_rows(rows, self.pi(x) - self.affine.nominal, s, tau)
 
     def _requirement_rows(self, rows: _Rows, pi_delta, s, tau) -> list:
         """The relative requirement rows ``s_j - demand / tau_j + 1 >= 0`` of the active set
@@ -389,12 +396,17 @@ class NlpSizing:
         carried mass grow with the torque slower than the demand they add. Returns the feasible
         ``x``, or None when the steps diverge, stall or run into a cap or a range limit.
         """
+        return self._restore(x, lambda violation: np.nanmax(violation, axis=(0, 2)))
+
+    def _restore(self, x: FloatArray, per_joint_of) -> FloatArray | None:
+        """:meth:`restore` with ``per_joint_of(violation)`` the (n,) largest violation of
+        each joint."""
         n = self.robot.dof
         x = x.copy()
         _, ubx = self.variable_bounds()
         for _ in range(RESTORE_STEPS):
             violation, _, _ = self.exact(x)
-            per_joint = np.nanmax(violation, axis=(0, 2))
+            per_joint = per_joint_of(violation)
             if not np.all(np.isfinite(per_joint)):
                 return None
             if np.all(per_joint <= 0.0):

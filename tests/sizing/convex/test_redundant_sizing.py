@@ -68,14 +68,24 @@ def test_a_design_below_the_lp_optimum_fails_the_reanalysis(arm7, q):
     assert not verify_design(weaker, q, LEVELS).met
 
 
-def test_the_nlp_names_the_redundant_arm(arm7):
+def test_every_method_serves_the_redundant_arm(arm7):
+    for method in ("convex", "nlp", "catalogue"):
+        check_arm(method, arm7)  # the faces of the zonotope serve every method
+
+
+def test_a_method_for_non_redundant_arms_names_the_redundant_arm(arm7, monkeypatch):
+    from isodesign.sizing import objectives
+
+    monkeypatch.setitem(
+        objectives.METHODS,
+        "per_joint",
+        objectives.Method("per_joint", "no.module:none", "per joint", serves="non-redundant"),
+    )
     with pytest.raises(
         ConfigError,
-        match=r"method nlp needs a non-redundant 6-joint arm.*7 joints.*use method: convex",
+        match=r"method per_joint needs a non-redundant 6-joint arm.*7 joints.*use method: convex",
     ):
-        check_arm("nlp", arm7)
-    check_arm("convex", arm7)
-    check_arm("catalogue", arm7)  # the coupled search serves it
+        check_arm("per_joint", arm7)
 
 
 def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
@@ -104,7 +114,7 @@ def test_a_panda_study_sizes_its_drives_through_the_convex_method(tmp_path):
     assert all(float(row[9]) >= 5.0 * (1 - 1e-6) for row in sized if row[0] == "sized")
 
 
-def test_an_nlp_study_of_the_panda_fails_validation_naming_the_method(tmp_path, capsys):
+def test_an_nlp_study_of_the_panda_validates(tmp_path, capsys):
     from isodesign.cli.app import main
 
     study = tmp_path / "panda_nlp.yaml"
@@ -118,10 +128,7 @@ def test_an_nlp_study_of_the_panda_fails_validation_naming_the_method(tmp_path, 
         "  objective: min_mass\n"
         "  requirements: {a_iso: 5.0, b_iso: 20.0, e_max: 0.5}\n"
     )
-    assert main(["validate", str(study)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "Traceback" not in err, err
-    assert "panda_nlp.yaml: sizing.method: method nlp needs a non-redundant 6-joint arm" in err
+    assert main(["validate", str(study)]) == 0, capsys.readouterr().err
 
 
 def test_only_the_per_joint_sizing_has_a_closed_form(arm7, q, puma):

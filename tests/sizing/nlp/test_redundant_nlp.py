@@ -1,0 +1,172 @@
+"""Nonlinear sizing of arms whose faces couple joints: the 7-joint Panda and a reduced task.
+
+The closed-form face rows are checked against the analysis's faces at a design far from the
+robot's, and the sized designs against an independent re-analysis in pinocchio: the zonotope of
+task accelerations at rest, ``B (tau - g)`` with ``B = J A^-1`` from pinocchio's mass matrix,
+its face normals found afresh (a null vector of each subset of ``B``'s columns), must hold the
+required ball of accelerations at every configuration.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import casadi as ca
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from isodesign.analysis.faces import task_faces
+from isodesign.description import load_robot
+from isodesign.description.task import parse_task
+from isodesign.sizing.catalogue.coupled_rows import joint_space_basis
+from isodesign.sizing.coefficients import RequirementLevels
+from isodesign.sizing.nlp.face_rows import FaceRows
+from isodesign.sizing.run import size_design
+from isodesign.sizing.sizing_block import SizingSpec
+
+ROW_TOLERANCE = 1e-9
+"""Relative agreement of the closed-form rows with the analysis's faces."""
+VERIFY_TOLERANCE = 1e-6
+"""Relative margin every independently found face must keep."""
+BINDING = 1e-4
+"""The optimum leaves some face of some configuration within this relative margin (the test
+would pass a design far above the requirement otherwise)."""
+PANDA_Q_DEG = np.array(
+    [
+        [10.0, -30.0, 20.0, -120.0, 15.0, 100.0, 45.0],
+        [-20.0, 20.0, -10.0, -90.0, 0.0, 80.0, 0.0],
+        [40.0, 10.0, -30.0, -60.0, 30.0, 120.0, -30.0],
+        [-60.0, -20.0, 50.0, -140.0, -40.0, 60.0, 90.0],
+    ]
+)
+
+
+@pytest.fixture(scope="module")
+def panda():
+    return load_robot("panda")
+
+
+@pytest.fixture(scope="module")
+def reduced(puma):
+    return puma.with_task(parse_task("vx,vy,vz"))
+
+
+def _rows_agree(robot, q, weights):
+    basis = joint_space_basis(robot, q)
+    rows = FaceRows(basis, robot.task, weights)
+    n = robot.dof
+    rng = np.random.default_rng(7)
+    pi = np.concatenate([rng.uniform(0.5, 3.0, n), rng.uniform(0.0, 2.0, n - 1)])
+    pi[:n] *= robot.gear_ratios**2 * robot.rotor_inertias + 1e-3
+    faces = task_faces(basis.at(pi[None]), robot.task)
+    forms = faces.weighted_forms(weights)
+    symbol = ca.SX.sym("pi", pi.size)
+    m = robot.task.dimension
+    checked = 0
+    for k in range(q.shape[0]):
+        shared = rows.configuration(k, symbol)
+        gamma = rows.christoffel(k, symbol)
+        for f in range(len(rows.subsets)):
+            face = rows.face(k, f, shared)
+            u = rng.normal(size=m)
+            value = rows.velocity(k, face, shared, gamma, u)
+            out = ca.Function("f", [symbol], [face["c"], face["h"], face["load"], value])(pi)
+            c, h, load, velocity = (np.asarray(v, dtype=float).reshape(-1) for v in out)
+            expected_c = faces.coupling[k, f]
+            if not np.any(expected_c):
+                continue
+            factor = np.sign(c @ expected_c) / np.max(np.abs(c))
+            normal = np.zeros(m)
+            normal[list(robot.task.linear_rows)] = faces.linear[k, f]
+            normal[list(robot.task.angular_rows)] = faces.angular[k, f]
+            np.testing.assert_allclose(factor * c, expected_c, atol=ROW_TOLERANCE)
+            scale = np.max(np.abs(normal))
+            np.testing.assert_allclose(factor * h, normal, atol=ROW_TOLERANCE * scale)
+            assert factor * load == pytest.approx(faces.gravity[k, f], abs=ROW_TOLERANCE * scale)
+            form = u @ forms[k, f] @ u
+            assert factor * velocity[0] == pytest.approx(
+                form, abs=ROW_TOLERANCE * np.max(np.abs(forms[k, f])) * (u @ u)
+            )
+            checked += 1
+    assert checked >= q.shape[0] * len(rows.subsets) // 2
+
+
+def test_closed_form_rows_are_the_analysis_faces_of_the_panda(panda):
+    _rows_agree(panda, np.radians(PANDA_Q_DEG[:2]), np.array([1.0, 1.0, 1.0, 2.0, 2.0, 2.0]))
+
+
+def test_closed_form_rows_are_the_analysis_faces_of_a_position_task(reduced, puma_q):
+    _rows_agree(reduced, puma_q[:2], None)
+
+
+def _independent_margin(robot, q, levels) -> np.ndarray:
+    """(N,) smallest relative margin over freshly computed faces (pinocchio dynamics)."""
+    reference = load_reference(robot)
+    model, data = reference.model, reference.data
+    rows = list(robot.task.rows)
+    linear, angular = list(robot.task.linear_rows), list(robot.task.angular_rows)
+    tau = robot.torque_upper
+    n, m = robot.dof, robot.task.dimension
+    margins = []
+    for config in q:
+        mass = pin.crba(model, data, config)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        gravity = pin.computeGeneralizedGravity(model, data, config)
+        jt = reference.tool_jacobian(config)[rows]
+        b = jt @ np.linalg.inv(mass)
+        worst = np.inf
+        for subset in itertools.combinations(range(n), m - 1):
+            h = np.linalg.svd(b[:, list(subset)].T)[2][-1]
+            c = b.T @ h
+            if np.max(np.abs(c)) < 1e-9 * np.linalg.norm(b):
+                continue
+            offered = np.abs(c) @ tau
+            need = levels.a * np.linalg.norm(h[linear]) + levels.b * np.linalg.norm(h[angular])
+            worst = min(worst, (offered - abs(c @ gravity) - need) / offered)
+        margins.append(worst)
+    return np.array(margins)
+
+
+def load_reference(robot):
+    from isodesign.reference.pinocchio_model import build_pinocchio_model
+
+    return build_pinocchio_model(robot)
+
+
+def _sized(robot, q, requirements):
+    spec = SizingSpec.model_validate(
+        {
+            "method": "nlp",
+            "objective": "min_mass",
+            "requirements": requirements,
+            "nlp": {"gear_ratio_range": [0.3, 3.0]},
+        }
+    )
+    result = size_design(spec, robot, q)
+    assert result.status == "optimal", result.message
+    assert result.verification is not None and result.verification.met
+    return result
+
+
+def test_the_panda_nlp_design_holds_every_face_in_pinocchio(panda):
+    q = np.radians(PANDA_Q_DEG)
+    result = _sized(panda, q, {"a_iso": 2.0, "b_iso": 5.0})
+    margin = _independent_margin(result.robot, q, RequirementLevels(a=2.0, b=5.0))
+    assert np.all(margin >= -VERIFY_TOLERANCE), margin
+    assert np.min(margin) <= BINDING, margin
+    # the design is not the robot's own
+    assert not np.allclose(result.torque_bound, panda.torque_upper)
+
+
+def test_a_position_task_nlp_design_holds_every_face_in_pinocchio(reduced, puma_q):
+    q = puma_q[:6]
+    result = _sized(reduced, q, {"a_iso": 3.0})
+    margin = _independent_margin(result.robot, q, RequirementLevels(a=3.0))
+    assert np.all(margin >= -VERIFY_TOLERANCE), margin
+    assert np.min(margin) <= BINDING, margin
+
+
+def test_the_panda_nlp_with_speed_is_verified_by_the_analysis(panda):
+    result = _sized(panda, np.radians(PANDA_Q_DEG[:3]), {"a_iso": 1.0, "e_max": 0.3})
+    assert np.min(result.verification.margin) <= BINDING
