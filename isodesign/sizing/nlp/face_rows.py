@@ -40,6 +40,13 @@ SMOOTH_ABS = 1e-9
 """``eps`` of the smooth ``|c_k|``, relative to the face's coupling at the start [-]."""
 
 
+def _sparse(matrix: FloatArray) -> ca.DM:
+    """``matrix`` as a CasADi matrix without its zero entries (they would be nodes of every
+    expression and of its derivatives otherwise)."""
+    out = ca.DM(matrix)
+    return ca.sparsify(out)
+
+
 class FaceRows:
     """Face rows of a redundant arm at N configurations (see the module docstring).
 
@@ -78,11 +85,11 @@ class FaceRows:
         b, n = self.basis, self.n
         mass = ca.reshape(
             ca.DM(b.mass0[k].reshape(-1, order="F"))
-            + ca.DM(b.mass[:, k].reshape(b.size, -1, order="F").T) @ pi,
+            + _sparse(b.mass[:, k].reshape(b.size, -1, order="F").T) @ pi,
             n,
             n,
         )
-        gravity = ca.DM(b.gravity0[k]) + ca.DM(b.gravity[:, k].T) @ pi
+        gravity = ca.DM(b.gravity0[k]) + _sparse(b.gravity[:, k].T) @ pi
         null, pinv = ca.DM(self.null[k]), ca.DM(self.pinv[k])
         inner = null.T @ mass @ null
         jbar = pinv - null @ ca.solve(inner, null.T @ mass @ pinv)
@@ -117,7 +124,7 @@ class FaceRows:
         """``u^T Q u`` of the face's ``+h`` side (SX)."""
         w = terms["jbar"] @ ca.DM(self.form_scale * u)
         ww = ca.kron(w, w)
-        hessian_part = ca.dot(face["h"], ca.DM(self.hessian[k]) @ ww)
+        hessian_part = ca.dot(face["h"], _sparse(self.hessian[k]) @ ww)
         return -(hessian_part - ca.dot(face["c"], gamma @ ww))
 
     def demand(self, face: dict, levels, sign: float):

@@ -19,6 +19,7 @@ import pytest
 from isodesign.analysis.faces import task_faces
 from isodesign.description import load_robot
 from isodesign.description.task import parse_task
+from isodesign.reference.pinocchio_model import TOOL_FRAME, build_pinocchio_model
 from isodesign.sizing.catalogue.coupled_rows import joint_space_basis
 from isodesign.sizing.coefficients import RequirementLevels
 from isodesign.sizing.nlp.face_rows import FaceRows
@@ -100,20 +101,40 @@ def test_closed_form_rows_are_the_analysis_faces_of_a_position_task(reduced, pum
     _rows_agree(reduced, puma_q[:2], None)
 
 
-def _independent_margin(robot, q, levels) -> np.ndarray:
-    """(N,) smallest relative margin over freshly computed faces (pinocchio dynamics)."""
-    reference = load_reference(robot)
-    model, data = reference.model, reference.data
-    rows = list(robot.task.rows)
-    linear, angular = list(robot.task.linear_rows), list(robot.task.angular_rows)
-    tau = robot.torque_upper
-    n, m = robot.dof, robot.task.dimension
-    margins = []
+def _reference(robot, result):
+    """Pinocchio's model of ``robot`` rebuilt by hand for the sized design: the carried masses
+    as point masses at joint i+1's origin on link i, the reflected rotor inertias as armature."""
+    model = build_pinocchio_model(robot).model
+    carried = result.table["carried_mass [kg]"].to_numpy()
+    for i in range(robot.dof - 1):
+        origin = robot.joints[i + 1].placement[:3, 3]
+        model.inertias[i + 1] = model.inertias[i + 1] + pin.Inertia(
+            carried[i], np.array(origin), np.zeros((3, 3))
+        )
+    model.armature = result.gear_ratio**2 * result.rotor_inertia
+    return model
+
+
+def _pinocchio_terms(robot, result, q):
+    """Per configuration: the mass matrix, gravity torque and task Jacobian from pinocchio."""
+    model = _reference(robot, result)
+    data = model.createData()
+    frame = model.getFrameId(TOOL_FRAME)
     for config in q:
         mass = pin.crba(model, data, config)
         mass = np.triu(mass) + np.triu(mass, 1).T
-        gravity = pin.computeGeneralizedGravity(model, data, config)
-        jt = reference.tool_jacobian(config)[rows]
+        gravity = pin.computeGeneralizedGravity(model, data, config).copy()
+        jacobian = pin.computeFrameJacobian(model, data, config, frame, pin.LOCAL_WORLD_ALIGNED)
+        yield mass, gravity, np.array(jacobian)[list(robot.task.rows)]
+
+
+def _independent_margin(robot, result, q, levels) -> np.ndarray:
+    """(N,) smallest relative margin over freshly computed faces at rest (pinocchio)."""
+    linear, angular = list(robot.task.linear_rows), list(robot.task.angular_rows)
+    tau = result.torque_bound
+    n, m = robot.dof, robot.task.dimension
+    margins = []
+    for mass, gravity, jt in _pinocchio_terms(robot, result, q):
         b = jt @ np.linalg.inv(mass)
         worst = np.inf
         for subset in itertools.combinations(range(n), m - 1):
@@ -126,12 +147,6 @@ def _independent_margin(robot, q, levels) -> np.ndarray:
             worst = min(worst, (offered - abs(c @ gravity) - need) / offered)
         margins.append(worst)
     return np.array(margins)
-
-
-def load_reference(robot):
-    from isodesign.reference.pinocchio_model import build_pinocchio_model
-
-    return build_pinocchio_model(robot)
 
 
 def _sized(robot, q, requirements):
@@ -151,8 +166,8 @@ def _sized(robot, q, requirements):
 
 def test_the_panda_nlp_design_holds_every_face_in_pinocchio(panda):
     q = np.radians(PANDA_Q_DEG)
-    result = _sized(panda, q, {"a_iso": 2.0, "b_iso": 5.0})
-    margin = _independent_margin(result.robot, q, RequirementLevels(a=2.0, b=5.0))
+    result = _sized(panda, q, {"a_iso": 8.0, "b_iso": 30.0})
+    margin = _independent_margin(panda, result, q, RequirementLevels(a=8.0, b=30.0))
     assert np.all(margin >= -VERIFY_TOLERANCE), margin
     assert np.min(margin) <= BINDING, margin
     # the design is not the robot's own
@@ -162,11 +177,25 @@ def test_the_panda_nlp_design_holds_every_face_in_pinocchio(panda):
 def test_a_position_task_nlp_design_holds_every_face_in_pinocchio(reduced, puma_q):
     q = puma_q[:6]
     result = _sized(reduced, q, {"a_iso": 3.0})
-    margin = _independent_margin(result.robot, q, RequirementLevels(a=3.0))
+    margin = _independent_margin(reduced, result, q, RequirementLevels(a=3.0))
     assert np.all(margin >= -VERIFY_TOLERANCE), margin
     assert np.min(margin) <= BINDING, margin
 
 
-def test_the_panda_nlp_with_speed_is_verified_by_the_analysis(panda):
-    result = _sized(panda, np.radians(PANDA_Q_DEG[:3]), {"a_iso": 1.0, "e_max": 0.3})
-    assert np.min(result.verification.margin) <= BINDING
+def test_the_panda_nlp_with_speed_is_verified_and_keeps_the_motor_speeds(panda):
+    """The analysis re-verifies the design with its velocity terms, and the joint speeds of the
+    dynamically consistent inverse (from pinocchio's mass matrix) stay within each motor's
+    limit at the sized gear ratios."""
+    q = np.radians(PANDA_Q_DEG)
+    e = 0.5
+    result = _sized(panda, q, {"a_iso": 10.0, "b_iso": 30.0, "e_max": e})
+    limit = np.array([joint.actuator.motor_speed_max for joint in panda.joints])
+    slack = []
+    for mass, _, jt in _pinocchio_terms(panda, result, q):
+        inverse = np.linalg.solve(mass, jt.T)
+        jbar = inverse @ np.linalg.inv(jt @ inverse)
+        speed = e * np.linalg.norm(jbar, axis=1) * np.abs(result.gear_ratio)
+        slack.append(1.0 - speed / limit)
+    assert np.min(slack) >= -1e-6, slack
+    # a face or a motor speed binds: the design is no larger than it needs to be
+    assert min(np.min(result.verification.margin), np.min(slack)) <= BINDING
