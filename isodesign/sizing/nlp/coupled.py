@@ -30,6 +30,11 @@ from isodesign.sizing.nlp.program import ACTIVE_BAND, NlpSizing, _Rows
 from isodesign.sizing.problem import SizingProblem
 
 
+DEGENERATE = 1e-8
+"""A face whose coupling is below this times the largest of its configuration's is left out
+(its normal is rounding: the null space of ``B`` has no component on its joints) [-]."""
+
+
 class CoupledNlpSizing(NlpSizing):
     """The NLP over the faces of a coupled arm (see the module docstring)."""
 
@@ -63,7 +68,8 @@ class CoupledNlpSizing(NlpSizing):
         self.speed = problem.motor_speed_limits()
         self.speed_rows = levels.e > 0 and bool(np.any(np.isfinite(self.speed)))
         self.joint_speed_limited = np.zeros(n, bool)
-        self.candidates: tuple[np.ndarray, ...] = (np.zeros(0, int),) * 3
+        none = np.zeros(0, int)
+        self.candidates = (none, none, none)
 
     def _faces(self, pi: FloatArray):
         return task_faces(self.basis.at(np.asarray(pi)[None]), self.robot.task)
@@ -103,14 +109,18 @@ class CoupledNlpSizing(NlpSizing):
         mine = self.faces.couplings(mass)
         flip = np.einsum("nfk,nfk->nf", mine, np.nan_to_num(coefficients.coupling)) < 0
         violation = np.where(flip[..., None], violation[..., ::-1], violation)
-        violation[absent] = -np.inf
         self.scale = np.max(np.abs(mine), axis=-1)
+        # a face whose coupling is rounding (the null space misses those joints) is absent too
+        largest = np.max(self.scale, axis=-1, keepdims=True)
+        self.scale = np.where(self.scale > DEGENERATE * largest, self.scale, 0.0)
+        violation[absent | (self.scale == 0.0) & ~faces.singular[:, None]] = -np.inf
         forms = faces.weighted_forms(self.weights)
         m = forms.shape[-1]
         upper = np.zeros(forms.shape[:3])
         lower = np.zeros(forms.shape[:3])
         regular = ~faces.singular
-        _, vectors = np.linalg.eigh(0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2)))
+        symmetric = np.nan_to_num(0.5 * (forms[regular] + np.swapaxes(forms[regular], -1, -2)))
+        _, vectors = np.linalg.eigh(symmetric)
         big, small = vectors[..., :, m - 1], vectors[..., :, 0]
         flipped = flip[regular][..., None]
         upper[regular] = np.where(flipped, small, big)
@@ -119,8 +129,7 @@ class CoupledNlpSizing(NlpSizing):
 
     def _per_joint(self, violation: FloatArray) -> FloatArray:
         """(n,) each joint's largest violation over the faces that saturate it."""
-        per_face = np.nanmax(np.where(np.isfinite(violation), violation, np.nan), axis=(0, 2))
-        per_face = np.nan_to_num(per_face, nan=-np.inf)
+        per_face = np.max(np.where(np.isfinite(violation), violation, -np.inf), axis=(0, 2))
         out = np.full(self.robot.dof, -1.0)  # a joint no face saturates: nothing to raise
         for f, subset in enumerate(self.faces.subsets):
             out[list(subset)] = np.maximum(out[list(subset)], per_face[f])

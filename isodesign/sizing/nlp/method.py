@@ -130,6 +130,9 @@ def size_nlp(problem: SizingProblem) -> SizingResult:
     else:
         # Infeasible with the present motors and gears (caps): other gears may still work.
         x0 = np.ones(2 * n)
+    if not non_redundant(robot):
+        # a face can leave a joint without need (a zero warm bound): start within the ranges
+        x0 = np.clip(x0, *nlp.variable_bounds())
     wall = time.perf_counter()
     status, x, info = nlp.solve(x0)
     wall = time.perf_counter() - wall
