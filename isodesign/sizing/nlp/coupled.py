@@ -29,7 +29,6 @@ from isodesign.sizing.nlp.face_rows import SMOOTH_ABS, FaceRows
 from isodesign.sizing.nlp.program import ACTIVE_BAND, NlpSizing, _Rows
 from isodesign.sizing.problem import SizingProblem
 
-
 DEGENERATE = 1e-8
 """A face whose coupling is below this times the largest of its configuration's is left out
 (its normal is rounding: the null space of ``B`` has no component on its joints) [-]."""

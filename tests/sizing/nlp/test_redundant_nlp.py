@@ -149,11 +149,11 @@ def _independent_margin(robot, result, q, levels) -> np.ndarray:
     return np.array(margins)
 
 
-def _sized(robot, q, requirements):
+def _sized(robot, q, requirements, objective="min_cost"):
     spec = SizingSpec.model_validate(
         {
             "method": "nlp",
-            "objective": "min_mass",
+            "objective": objective,
             "requirements": requirements,
             "nlp": {"gear_ratio_range": [0.3, 3.0]},
         }
@@ -176,7 +176,7 @@ def test_the_panda_nlp_design_holds_every_face_in_pinocchio(panda):
 
 def test_a_position_task_nlp_design_holds_every_face_in_pinocchio(reduced, puma_q):
     q = puma_q[:6]
-    result = _sized(reduced, q, {"a_iso": 3.0})
+    result = _sized(reduced, q, {"a_iso": 3.0}, "min_mass")
     margin = _independent_margin(reduced, result, q, RequirementLevels(a=3.0))
     assert np.all(margin >= -VERIFY_TOLERANCE), margin
     assert np.min(margin) <= BINDING, margin
