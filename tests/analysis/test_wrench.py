@@ -1,8 +1,8 @@
 """Wrench capability and requirement rows against independent computations.
 
 References share nothing with :mod:`isodesign.analysis` beyond the robot description:
-pinocchio's A, J and g, pycapacity's force polytope (vertex enumeration, then qhull's facets),
-one cvxpy SOCP per row (the row's largest torque over the balls) and one LP per demand
+pinocchio's A, J and g, pycapacity's force polytope (its vertex enumeration, then qhull's
+facets), one cvxpy SOCP per row (the row's largest torque over the balls) and one LP per demand
 (cvxpy + Clarabel: a torque within the bounds that produces it), and the zonotope of
 ``loads_support`` (SVD null vectors).
 """
@@ -29,10 +29,19 @@ from isodesign.errors import ConfigError
 SEED = 20261220
 AGREEMENT = 1e-9
 """Relative agreement of f_iso and m_iso with the closed form on pinocchio's J and g [-]."""
-POLYTOPE_AGREEMENT = 1e-7
-"""Relative agreement with pycapacity's force polytope [-]: its vertex enumeration leaves the
-vertices' torques up to 5e-8 N*m outside bounds of about 100 N*m (measured on the PUMA), so its
-facets are no closer than that."""
+POLYTOPE_AGREEMENT = 1e-9
+"""Relative agreement with the largest ball in pycapacity's force polytope [-]; measured at 40
+configurations of each arm, the largest gap is 3e-13 with the scaling of
+:data:`POLYTOPE_SCALE` and qhull unjoggled. What limits pycapacity as it is called by default:
+its vertex enumeration rounds the vertices' torques to 1e-7 N*m (``np.around(.., 7)``), which
+left the ball up to 5e-9 off (relative), and its ``find_halfplanes`` runs qhull with joggled
+input (``QJ``), which moves the facets by up to 1.4e-9 (relative) more."""
+POLYTOPE_SCALE = 2.0**14
+"""pycapacity's polytope is computed with the torque bounds and gravity times this [-]: the
+force polytope ``{f : tau_min <= J^T f + g <= tau_max}`` is homogeneous in (tau_min, tau_max,
+g), a power of two scales exactly in floating point, and at torques of about 3e6 N*m the
+rounding to 1e-7 N*m is 3e-14 relative while round-off stays well inside pycapacity's own
+1e-7 feasibility tolerances (at 2^20 they reject every vertex)."""
 SOLVER_AGREEMENT = 1e-7
 """Relative agreement of a row with its SOCP optimum (Clarabel's accuracy) [-]."""
 POSITION = parse_task("vx,vy,vz")
@@ -75,13 +84,19 @@ def closed_form(robot: RobotDescription, ref: Reference) -> tuple[float, float]:
 
 
 def polytope_ball(robot: RobotDescription, jacobian: np.ndarray, gravity: np.ndarray) -> float:
-    """The largest ball about 0 in pycapacity's force polytope ``{f : J^T f = tau - g}``."""
+    """The largest ball about 0 in pycapacity's force polytope ``{f : J^T f = tau - g}``: its
+    vertices (``force_polytope``, bounds and gravity scaled by :data:`POLYTOPE_SCALE`), their
+    facets by qhull without joggle, the smallest offset over the normal's length, unscaled."""
     from pycapacity.robot import force_polytope
+    from scipy.spatial import ConvexHull
 
-    polytope = force_polytope(jacobian, robot.torque_upper, robot.torque_lower, t_bias=gravity)
-    polytope.find_halfplanes()
-    normals, offsets = np.asarray(polytope.H), np.ravel(polytope.d)
-    return float(np.min(offsets / np.linalg.norm(normals, axis=1)))
+    scale = POLYTOPE_SCALE
+    polytope = force_polytope(
+        jacobian, scale * robot.torque_upper, scale * robot.torque_lower, t_bias=scale * gravity
+    )
+    equations = ConvexHull(np.asarray(polytope.vertices).T).equations
+    normals, offsets = equations[:, :-1], -equations[:, -1]
+    return float(np.min(offsets / np.linalg.norm(normals, axis=1))) / scale
 
 
 @pytest.mark.parametrize("robot_name", ["puma_loaded", "panda"])
@@ -89,7 +104,7 @@ def test_f_iso_and_m_iso_are_the_closed_form_and_the_force_polytope_ball(
     robot_name: str, request: pytest.FixtureRequest
 ) -> None:
     robot = request.getfixturevalue(robot_name)
-    q = configurations(robot, 12)
+    q = configurations(robot, 16)
     capability = wrench_capability(
         evaluate_wrench_map(robot, q), robot.torque_lower, robot.torque_upper
     )
@@ -114,7 +129,7 @@ def test_f_iso_and_m_iso_are_the_closed_form_and_the_force_polytope_ball(
         if not rows.singular[k]:
             assert rows.isotropic("f_iso")[0][k] == pytest.approx(force, rel=AGREEMENT)
             assert rows.isotropic("m_iso")[0][k] == pytest.approx(moment, rel=AGREEMENT)
-    assert checked >= 8
+    assert checked >= 12
 
 
 def test_the_limiting_joint_is_the_one_a_slightly_larger_force_overloads(
