@@ -48,6 +48,14 @@ CHECKS = (
 )  # fmt: skip
 """The BOM's checks: column prefix, unit, the catalogue rating it is met with, what names the
 place that sets the requirement (a configuration, a cycle or nothing), and the text's name."""
+BEARING_CHECKS = (
+    ("axial", "N", "max_axial_load [N]", "max_axial_load"),
+    ("radial", "N", "max_radial_load [N]", "max_radial_load"),
+    ("tilting", "N*m", "max_tilting_moment [N*m]", "max_tilting_moment"),
+)
+"""The output bearing's checks, reported only (not a selection constraint, never binding):
+column prefix, unit, the part's limit column and its :class:`Part` field. The load is the
+largest over the configurations at rest with the payload (:func:`_bearing_columns`)."""
 RATING_COLUMNS = (
     "repeated_peak_torque [N*m]",
     "rated_torque [N*m]",
@@ -71,6 +79,16 @@ BOM_COLUMNS = (
             *(() if where is None else (f"{prefix}_{where}",)),
         )
     ),
+    *(
+        column
+        for prefix, unit, limit, _ in BEARING_CHECKS
+        for column in (
+            limit,
+            f"{prefix}_required [{unit}]",
+            f"{prefix}_margin [-]",
+            f"{prefix}_config",
+        )
+    ),
     "binding",
     "mass [kg]",
     "cost",
@@ -81,7 +99,8 @@ and each cycle's peak within the repeated peak, holding and each cycle's RMS tor
 rated torque, the operational and each cycle's speed within the speed limit, each cycle's
 cubic-mean torque within the average-torque limit) the requirement, the margin ``rating /
 service factor / required - 1`` and the configuration or cycle that sets the requirement;
-``binding`` the required check of least margin."""
+then the bearing checks (:data:`BEARING_CHECKS`: the part's limit, the load, the margin and
+the configuration, reported only); ``binding`` the required check of least margin."""
 
 
 NOTHING_REQUIRED = 1e-9
@@ -124,6 +143,33 @@ def _peak_check(
     face_margin = coefficients.margins(-bound, bound, levels)
     tightest = np.min(face_margin, axis=0)
     return bound / (1.0 + tightest), bound, ids[np.argmin(face_margin, axis=0)]
+
+
+NEGLIGIBLE_LOAD = 1e-9
+"""Bearing loads below this [N or N*m] are round-off of a zero (no axial force on a horizontal
+axis under gravity alone)."""
+
+
+def _bearing_columns(
+    design: RobotDescription, q: FloatArray, chosen: list[Part], ids: np.ndarray
+) -> dict[str, object]:
+    """Per joint the largest axial force, radial force and tilting moment its output bearing
+    carries over the configurations ``q`` at rest with the payload (the bearing loads of the
+    selected ``design``), the part's limits and the margins (NaN where the part states none)."""
+    from isodesign.analysis.loads.bearing_loads import bearing_loads
+
+    loads = bearing_loads(design, q)
+    values = (np.abs(loads.axial_force), loads.radial_force, loads.tilting_moment)
+    columns: dict[str, object] = {}
+    for (prefix, unit, limit, field), load in zip(BEARING_CHECKS, values, strict=True):
+        have = np.array([getattr(p, field) for p in chosen], dtype=float)
+        need = np.max(load, axis=0)
+        need = np.where(need < NEGLIGIBLE_LOAD, 0.0, need)
+        columns[limit] = have
+        columns[f"{prefix}_required [{unit}]"] = need
+        columns[f"{prefix}_margin [-]"] = _margin(have, need)
+        columns[f"{prefix}_config"] = ids[np.argmax(load, axis=0)]
+    return columns
 
 
 def _part_columns(chosen: list[Part]) -> dict[str, object]:
@@ -193,6 +239,7 @@ def bill_of_materials(
         columns[f"{prefix}_margin [-]"] = margins[prefix]
         if where is not None:
             columns[f"{prefix}_{where}"] = place
+    columns.update(_bearing_columns(design, q, chosen, ids))
     columns["binding"] = _binding(margins, ratings.holding)
     worst = checks["peak"][0]  # per joint (a face's share when faces couple joints)
     bom = pd.DataFrame(columns, columns=list(BOM_COLUMNS))
@@ -235,6 +282,14 @@ def bom_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
         shown[f"{prefix} need/rating [{unit}]"] = [
             f"{a:.4g} / {b:.4g}" for a, b in zip(need, bom[rating], strict=True)
         ]
+        shown[f"{prefix} margin"] = [_percent(v) for v in bom[f"{prefix}_margin [-]"]]
+    for prefix, unit, limit, _ in BEARING_CHECKS:
+        if not np.any(np.isfinite(bom[limit].to_numpy(float))):
+            continue  # no part states the limit
+        shown[f"{prefix} load/limit [{unit}]"] = [
+            f"{a:.4g} / {b:.4g}" for a, b in zip(bom[f"{prefix}_required [{unit}]"], bom[limit],
+                                                 strict=True)
+        ]  # fmt: skip
         shown[f"{prefix} margin"] = [_percent(v) for v in bom[f"{prefix}_margin [-]"]]
     shown["binding"] = [_binding_label(bom, i) for i in range(len(bom))]
     shown["mass [kg]"] = [f"{v:.4g}" for v in bom["mass [kg]"]]
@@ -295,6 +350,17 @@ def limiting_text(bom: pd.DataFrame, totals: dict[str, object]) -> str:
         text += (
             "; cubic-mean torque unchecked at joint(s) "
             f"{', '.join(map(str, unstated))} (no average-torque limit in the catalogue)"
+        )
+    overloaded = [
+        f"joint {j} {prefix}"
+        for prefix, *_ in BEARING_CHECKS
+        for j, margin in zip(bom["joint"], bom[f"{prefix}_margin [-]"], strict=True)
+        if margin < 0.0
+    ]
+    if overloaded:
+        text += (
+            f"; output bearing above its limit at rest ({', '.join(overloaded)}; reported, "
+            "not a selection constraint)"
         )
     lacking = cast("dict[str, str]", totals.get("ineligible_parts") or {})
     if lacking:

@@ -51,13 +51,17 @@ ACTUATOR_EXTRAS = (
     "max_radial_load [N]",
     "max_tilting_moment [N*m]",
 )
-"""Optional datasheet figures read and checked; the first seven are kept on the part
-(:data:`DRIVE_DATA`), the bearing limits are not used."""
+"""Optional datasheet figures read and checked, all kept on the part (:data:`DRIVE_DATA`,
+:data:`BEARING_DATA`); the bearing limits are reported in the BOM, not a selection constraint."""
 DRIVE_DATA = dict(zip(ACTUATOR_EXTRAS[:7], (
     "rated_speed", "torque_constant", "winding_resistance", "bus_voltage",
     "thermal_resistance", "thermal_time_constant", "max_winding_temperature",
 ), strict=True))  # fmt: skip
 """Column -> :class:`Part` field of the optional speed, electrical and thermal data."""
+BEARING_DATA = dict(zip(ACTUATOR_EXTRAS[7:], (
+    "max_axial_load", "max_radial_load", "max_tilting_moment",
+), strict=True))  # fmt: skip
+"""Column -> :class:`Part` field of the output bearing's limits."""
 MOTOR_NUMBERS = ("max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
 GEARHEAD_NUMBERS = (
     "ratio [-]",
@@ -109,6 +113,9 @@ class Part:
         thermal_resistance: Winding to ambient [K/W].
         thermal_time_constant: Of the winding [s].
         max_winding_temperature: [degC].
+        max_axial_load: Output bearing's largest axial force [N].
+        max_radial_load: Output bearing's largest radial force [N].
+        max_tilting_moment: Output bearing's largest tilting moment [N*m].
     """
 
     name: str
@@ -130,6 +137,9 @@ class Part:
     thermal_resistance: float = math.nan
     thermal_time_constant: float = math.nan
     max_winding_temperature: float = math.nan
+    max_axial_load: float = math.nan
+    max_radial_load: float = math.nan
+    max_tilting_moment: float = math.nan
 
     @property
     def torque_bound(self) -> float:
@@ -316,6 +326,7 @@ def load_actuators(path: str | Path) -> Catalogue:
                 momentary_torque=_figure(row, MOMENTARY),
                 average_torque_limit=_figure(row, AVERAGE_LIMIT),
                 **{name: _figure(row, column) for column, name in DRIVE_DATA.items()},
+                **{name: _figure(row, column) for column, name in BEARING_DATA.items()},
             )
         )
     return Catalogue(tuple(parts), (str(file),))
