@@ -12,8 +12,8 @@ momentary maximum as often as for the start/stop peak. A rating cell may be empt
 then ineligible where that rating is needed (a NaN here), never given an estimate.
 
 A motor and a gearhead combine into a drive whose repeated peak and rated torques are each
-``min(motor * ratio * efficiency, gearhead)``; its momentary and average-load limits are the
-gearhead's; the reflected inertia is ``ratio^2 (rotor_inertia + input_inertia)`` and the joint
+``min(motor * ratio * efficiency, gearhead)``; its momentary and average-load limits and its
+output bearing's limits are the gearhead's; the reflected inertia is ``ratio^2 (rotor_inertia + input_inertia)`` and the joint
 speed limit ``min(max_speed, max_input_speed) / ratio``.
 """
 
@@ -380,6 +380,7 @@ def combine(motor: dict, gearhead: dict) -> Part:
         mass=motor["mass [kg]"] + gearhead["mass [kg]"],
         cost=math.nan if motor_cost is None or gear_cost is None else motor_cost + gear_cost,
         source=f"{motor['source']}; {gearhead['source']}",
+        **{name: _figure(gearhead, column) for column, name in BEARING_DATA.items()},
     )
 
 
@@ -405,7 +406,7 @@ def _motor_rows(file: Path) -> list[dict]:
 
 
 def _gearhead_rows(file: Path) -> list[dict]:
-    rows = _rows(file, GEARHEAD_NUMBERS, (*GEAR_LIMITS, COST))
+    rows = _rows(file, GEARHEAD_NUMBERS, (*GEAR_LIMITS, *BEARING_DATA, COST))
     for row in rows:
         _check_order(file, row)
         _warn_rpm(file, row, "max_input_speed [rad/s]")

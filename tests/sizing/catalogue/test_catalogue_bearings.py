@@ -95,6 +95,7 @@ def test_bom_bearing_loads_are_pinocchios_and_only_reported(puma, tmp_path) -> N
     assert load_actuators(with_limits).parts[0].max_tilting_moment == LIMITS[2]
     result = size_design(spec_of(with_limits), robot, q, config_ids=ids)
     assert result.status == "optimal" and result.robot is not None
+    assert result.robot.payload is not None and result.robot.payload.mass == 2.0
     bom, other = result.tables["bom"], plain.tables["bom"]
     # reported only: the same choice and the same binding checks, overloaded or not
     assert list(bom["part"]) == list(other["part"])

@@ -50,9 +50,11 @@ def test_motor_and_gearhead_pairs_follow_the_formulas(tmp_path):
     )  # fmt: skip
     gears = write_catalogue(
         tmp_path / "g.csv",
-        [["G1", "HD", 100, 120.0, 50.0, 600.0, 1e-5, 0.5, 0.8, 300, "g1", 240.0, 70.0]],
-        [*GEARHEADS, "momentary_torque [N*m]", "average_torque_limit [N*m]"],
-    )
+        [["G1", "HD", 100, 120.0, 50.0, 600.0, 1e-5, 0.5, 0.8, 300, "g1", 240.0, 70.0,
+          900.0, 800.0, 45.0]],
+        [*GEARHEADS, "momentary_torque [N*m]", "average_torque_limit [N*m]",
+         "max_axial_load [N]", "max_radial_load [N]", "max_tilting_moment [N*m]"],
+    )  # fmt: skip
     parts = load_motors_and_gearheads(motors, gears).parts
     assert [p.name for p in parts] == ["M1 + G1", "M2 + G1"]
     weak, strong = parts
@@ -65,6 +67,12 @@ def test_motor_and_gearhead_pairs_follow_the_formulas(tmp_path):
     assert weak.reflected_inertia == pytest.approx(100**2 * (2e-5 + 1e-5))
     assert weak.mass == pytest.approx(0.9) and weak.cost == 400
     assert weak.vendor == "Maxon / HD" and weak.source == "m1; g1"
+    for part in parts:  # the output bearing is the gearhead's
+        assert (part.max_axial_load, part.max_radial_load, part.max_tilting_moment) == (
+            900.0,
+            800.0,
+            45.0,
+        )
 
 
 @pytest.mark.parametrize(
