@@ -12,8 +12,8 @@ momentary maximum as often as for the start/stop peak. A rating cell may be empt
 then ineligible where that rating is needed (a NaN here), never given an estimate.
 
 A motor and a gearhead combine into a drive whose repeated peak and rated torques are each
-``min(motor * ratio * efficiency, gearhead)``; its momentary and average-load limits are the
-gearhead's; the reflected inertia is ``ratio^2 (rotor_inertia + input_inertia)`` and the joint
+``min(motor * ratio * efficiency, gearhead)``; its momentary and average-load limits and its
+output bearing's limits are the gearhead's; the reflected inertia is ``ratio^2 (rotor_inertia + input_inertia)`` and the joint
 speed limit ``min(max_speed, max_input_speed) / ratio``.
 """
 
@@ -51,13 +51,17 @@ ACTUATOR_EXTRAS = (
     "max_radial_load [N]",
     "max_tilting_moment [N*m]",
 )
-"""Optional datasheet figures read and checked; the first seven are kept on the part
-(:data:`DRIVE_DATA`), the bearing limits are not used."""
+"""Optional datasheet figures read and checked, all kept on the part (:data:`DRIVE_DATA`,
+:data:`BEARING_DATA`); the bearing limits are reported in the BOM, not a selection constraint."""
 DRIVE_DATA = dict(zip(ACTUATOR_EXTRAS[:7], (
     "rated_speed", "torque_constant", "winding_resistance", "bus_voltage",
     "thermal_resistance", "thermal_time_constant", "max_winding_temperature",
 ), strict=True))  # fmt: skip
 """Column -> :class:`Part` field of the optional speed, electrical and thermal data."""
+BEARING_DATA = dict(zip(ACTUATOR_EXTRAS[7:], (
+    "max_axial_load", "max_radial_load", "max_tilting_moment",
+), strict=True))  # fmt: skip
+"""Column -> :class:`Part` field of the output bearing's limits."""
 MOTOR_NUMBERS = ("max_speed [rad/s]", "rotor_inertia [kg*m^2]", "mass [kg]")
 GEARHEAD_NUMBERS = (
     "ratio [-]",
@@ -109,6 +113,9 @@ class Part:
         thermal_resistance: Winding to ambient [K/W].
         thermal_time_constant: Of the winding [s].
         max_winding_temperature: [degC].
+        max_axial_load: Output bearing's largest axial force [N].
+        max_radial_load: Output bearing's largest radial force [N].
+        max_tilting_moment: Output bearing's largest tilting moment [N*m].
     """
 
     name: str
@@ -130,6 +137,9 @@ class Part:
     thermal_resistance: float = math.nan
     thermal_time_constant: float = math.nan
     max_winding_temperature: float = math.nan
+    max_axial_load: float = math.nan
+    max_radial_load: float = math.nan
+    max_tilting_moment: float = math.nan
 
     @property
     def torque_bound(self) -> float:
@@ -316,6 +326,7 @@ def load_actuators(path: str | Path) -> Catalogue:
                 momentary_torque=_figure(row, MOMENTARY),
                 average_torque_limit=_figure(row, AVERAGE_LIMIT),
                 **{name: _figure(row, column) for column, name in DRIVE_DATA.items()},
+                **{name: _figure(row, column) for column, name in BEARING_DATA.items()},
             )
         )
     return Catalogue(tuple(parts), (str(file),))
@@ -369,6 +380,7 @@ def combine(motor: dict, gearhead: dict) -> Part:
         mass=motor["mass [kg]"] + gearhead["mass [kg]"],
         cost=math.nan if motor_cost is None or gear_cost is None else motor_cost + gear_cost,
         source=f"{motor['source']}; {gearhead['source']}",
+        **{name: _figure(gearhead, column) for column, name in BEARING_DATA.items()},
     )
 
 
@@ -394,7 +406,7 @@ def _motor_rows(file: Path) -> list[dict]:
 
 
 def _gearhead_rows(file: Path) -> list[dict]:
-    rows = _rows(file, GEARHEAD_NUMBERS, (*GEAR_LIMITS, COST))
+    rows = _rows(file, GEARHEAD_NUMBERS, (*GEAR_LIMITS, *BEARING_DATA, COST))
     for row in rows:
         _check_order(file, row)
         _warn_rpm(file, row, "max_input_speed [rad/s]")
