@@ -89,7 +89,11 @@ def _check_answer_or_reason(code: int, err: str, sized: str | None) -> None:
         assert code == 0 and sized is not None, (code, err)
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize(
+    "method",
+    # the NLP re-verifies each of its designs on a freshly compiled model: ~20 s here
+    [pytest.param(m, marks=pytest.mark.slow) if m == "nlp" else m for m in METHODS],
+)
 @settings(
     max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )

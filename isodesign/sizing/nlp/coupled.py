@@ -158,8 +158,8 @@ class CoupledNlpSizing(NlpSizing):
         by_config: dict[int, list[tuple[int, int]]] = {}
         for k, f, side in rows.cuts:
             by_config.setdefault(k, []).append((f, side))
-        speeds = np.flatnonzero(~self.singular) if self.speed_rows else np.zeros(0, int)
-        for k in sorted(set(by_config) | {int(k) for k in speeds}):
+        speeds = set(np.flatnonzero(~self.singular).tolist()) if self.speed_rows else set()
+        for k in sorted(set(by_config) | speeds):
             shared = self.faces.configuration(k, pi)
             gamma = self.faces.christoffel(k, pi) if e2 > 0 else None
             built: dict[int, dict] = {}
@@ -175,18 +175,16 @@ class CoupledNlpSizing(NlpSizing):
                 for u in rows.cuts[(k, f, side)]:
                     value = self.faces.velocity(k, face, shared, gamma, u)
                     terms.append(s[f] - (demand + e2 * sign * value) / support + 1.0)
-            if self.speed_rows and k in set(speeds.tolist()):
+            if k in speeds:
                 terms.append(self._speed_row(shared["jbar"], x))
         return [ca.vertcat(*terms)] if terms else []
 
     def _speed_row(self, jbar, x):
         """``1 - (|G_i| e |(J_bar W^-1/2)_i| / omega_i)^2 >= 0`` for joints with a limit."""
-        n = self.robot.dof
         limited = np.flatnonzero(np.isfinite(self.speed))
         _, gear, _, _, _ = self.design(x)
         rows = jbar @ ca.DM(np.diag(self.faces.form_scale))
         speed2 = ca.sum2(rows**2) * self.levels.e2 * gear**2
-        del n
         return 1.0 - speed2[limited.tolist()] / ca.DM(self.speed[limited] ** 2)
 
     def restore(self, x: FloatArray) -> FloatArray | None:

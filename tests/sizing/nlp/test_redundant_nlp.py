@@ -199,3 +199,24 @@ def test_the_panda_nlp_with_speed_is_verified_and_keeps_the_motor_speeds(panda):
     assert np.min(slack) >= -1e-6, slack
     # a face or a motor speed binds: the design is no larger than it needs to be
     assert min(np.min(result.verification.margin), np.min(slack)) <= BINDING
+
+
+def test_a_force_on_the_panda_nlp_is_a_one_line_error_naming_the_key(panda):
+    from isodesign.errors import ConfigError
+
+    spec = SizingSpec.model_validate(
+        {"method": "nlp", "requirements": {"a_iso": 1.0, "f_iso": 10.0}}
+    )
+    with pytest.raises(ConfigError, match="use method: convex") as raised:
+        size_design(spec, panda, np.radians(PANDA_Q_DEG[:1]))
+    assert raised.value.key == "sizing.requirements"
+    assert "\n" not in str(raised.value)
+
+
+def test_the_panda_nlp_sizes_the_ready_pose_whose_faces_half_vanish(panda):
+    """At q2 = 0 the axes of joints 1 and 3 align: 10 of the 21 faces couple no actuator and
+    others only by rounding; the NLP leaves them out as the analysis does, and the design is
+    re-verified."""
+    q = np.radians(np.array([[0.0, 0.0, 0.0, -90.0, 0.0, 90.0, 45.0]]))
+    result = _sized(panda, q, {"a_iso": 10.0, "b_iso": 30.0})
+    assert np.min(result.verification.margin) <= BINDING
