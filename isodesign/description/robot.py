@@ -134,6 +134,10 @@ class Actuator:
         torque_upper: Joint-side upper torque bound [N*m] (force [N] if prismatic).
         motor_speed_max: Motor speed limit [rad/s], if known.
         ratings: The drive's rated values for duty cycles, if any are stated.
+        viscous_friction: Joint-side viscous friction [N*m*s/rad] (N*s/m if prismatic), >= 0:
+            its torque ``viscous_friction * qd`` enters the duty cycles' torques.
+        coulomb_friction: Joint-side Coulomb friction [N*m] (N if prismatic), >= 0:
+            ``coulomb_friction * sign(qd)`` along the duty cycles (none at rest).
     """
 
     gear_ratio: float
@@ -142,6 +146,8 @@ class Actuator:
     torque_upper: float
     motor_speed_max: float | None = None
     ratings: ActuatorRatings | None = None
+    viscous_friction: float = 0.0
+    coulomb_friction: float = 0.0
 
     @property
     def reflected_inertia(self) -> float:
@@ -336,6 +342,7 @@ class RobotDescription:
                             if j.actuator.ratings is None
                             else {"ratings": j.actuator.ratings.to_dict()}
                         ),
+                        **_friction_of(j.actuator),
                     },
                 }
                 for j in self.joints
@@ -383,9 +390,20 @@ class RobotDescription:
         data = self.to_dict()
         del data["task"]
         for joint in data["joints"]:  # type: ignore[attr-defined]
-            joint["actuator"].pop("ratings", None)  # ratings change no dynamics term
+            for key in ("ratings", "viscous_friction", "coulomb_friction"):
+                joint["actuator"].pop(key, None)  # ratings and friction change no model term
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _friction_of(actuator: Actuator) -> dict[str, float]:
+    """The actuator's friction coefficients, stated only when present (older plain data and
+    fingerprints stay as they were)."""
+    values = {
+        "viscous_friction": actuator.viscous_friction,
+        "coulomb_friction": actuator.coulomb_friction,
+    }
+    return {key: value for key, value in values.items() if value != 0.0}
 
 
 def _actuator(data: dict[str, object]) -> Actuator:

@@ -261,6 +261,9 @@ class ActuatorSpec(_Strict):
             [s] > 0 (both or neither, and only with the electrical data).
         max_winding_temperature: Winding temperature limit [degC] above the 25 degC ambient
             (only with the thermal data).
+        viscous_friction: Joint-side viscous friction [N*m*s/rad] >= 0; default 0. With
+            ``coulomb_friction`` [N*m] >= 0 (default 0) it enters the duty cycles' torques as
+            ``viscous_friction * qd + coulomb_friction * sign(qd)``.
     """
 
     name: str | None = None
@@ -280,6 +283,8 @@ class ActuatorSpec(_Strict):
     thermal_resistance: Positive | None = None
     thermal_time_constant: Positive | None = None
     max_winding_temperature: Number | None = None
+    viscous_friction: NonNegative = 0.0
+    coulomb_friction: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _at_most_one_bound(self) -> ActuatorSpec:
@@ -331,6 +336,8 @@ class ActuatorSpec(_Strict):
             torque_upper=upper,
             motor_speed_max=self.motor_speed_max,
             ratings=self.ratings(),
+            viscous_friction=self.viscous_friction,
+            coulomb_friction=self.coulomb_friction,
         )
 
 

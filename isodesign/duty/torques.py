@@ -249,6 +249,15 @@ def inverse_dynamics(robot: RobotDescription) -> InverseDynamics:
     return model
 
 
+def robot_friction(robot: RobotDescription) -> JointFriction | None:
+    """The friction the robot file states for its joints, None where every coefficient is 0."""
+    viscous = np.array([j.actuator.viscous_friction for j in robot.joints])
+    coulomb = np.array([j.actuator.coulomb_friction for j in robot.joints])
+    if not (np.any(viscous) or np.any(coulomb)):
+        return None
+    return JointFriction(viscous, coulomb)
+
+
 def cycle_torques(
     robot: RobotDescription,
     trajectory: Trajectory,
@@ -263,7 +272,9 @@ def cycle_torques(
         trajectory: The cycle; its joint count must be the robot's.
         parameters: Design parameters ``p`` (rotor inertias, gear ratios, link and carried
             masses); the robot's nominal ones if None.
-        friction: Per-joint viscous and Coulomb friction; none if None.
+        friction: Per-joint viscous and Coulomb friction; None takes the robot file's
+            (:func:`robot_friction`: each actuator's ``viscous_friction`` and
+            ``coulomb_friction``, none where all are 0).
 
     Raises:
         ConfigError: The trajectory, parameters or friction do not fit the robot.
@@ -276,6 +287,7 @@ def cycle_torques(
     rigid = inverse_dynamics(robot).evaluate(
         trajectory.q, trajectory.qd, trajectory.qdd, trajectory.payload, parameters
     )
+    friction = robot_friction(robot) if friction is None else friction
     if friction is None:
         return CycleTorques(trajectory, rigid, np.zeros_like(rigid))
     losses = friction.torque(trajectory.qd)

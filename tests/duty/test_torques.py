@@ -135,3 +135,31 @@ def test_bad_friction_and_payload_are_refused() -> None:
     q, qd, qdd = random_motion(6, 4, SEED)
     with pytest.raises(ConfigError, match="payload"):
         inverse_dynamics(puma()).evaluate(q, qd, qdd, np.array([0.0, np.nan, 0.0, 0.0]))
+
+
+def test_friction_stated_in_the_robot_file_enters_every_cycle(tmp_path) -> None:
+    """``viscous_friction`` and ``coulomb_friction`` of a robot file's joints are the cycle's
+    friction when none is passed, round-trip through the plain data the workers get, and change
+    no fingerprint (no model term)."""
+    import yaml
+
+    from isodesign.description import load_robot
+    from isodesign.shipped import shipped_folder
+
+    shipped = shipped_folder("robots") / "planar3.yaml"
+    data, plain = yaml.safe_load(shipped.read_text()), load_robot(shipped)
+    coefficients = [(0.4, 1.5), (0.0, 0.8), (0.2, 0.0)]
+    for joint, (viscous, coulomb) in zip(data["joints"], coefficients, strict=True):
+        joint.update(viscous_friction=viscous, coulomb_friction=coulomb)
+    path = tmp_path / "planar3_friction.yaml"
+    path.write_text(yaml.safe_dump(data))
+    robot = load_robot(path)
+    q, qd, qdd = random_motion(3, 30, SEED + 6)
+    qd[7] = 0.0
+    trajectory = Trajectory("random", np.arange(30.0), q, qd, qdd, None)
+    expected = rnea_loop(robot, q, qd, qdd)
+    expected += np.array([0.4, 0.0, 0.2]) * qd + np.array([1.5, 0.8, 0.0]) * np.sign(qd)
+    close(cycle_torques(robot, trajectory).torque, expected)
+    close(cycle_torques(RobotDescription.from_dict(robot.to_dict()), trajectory).torque, expected)
+    close(cycle_torques(plain, trajectory).torque, rnea_loop(plain, q, qd, qdd))
+    assert robot.fingerprint() == plain.fingerprint()
