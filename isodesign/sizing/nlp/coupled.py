@@ -38,7 +38,7 @@ class CoupledNlpSizing(NlpSizing):
     """The NLP over the faces of a coupled arm (see the module docstring)."""
 
     def __init__(self, problem: SizingProblem):
-        robot, spec, levels = problem.robot, problem.spec, problem.levels
+        robot, levels = problem.robot, problem.levels
         if levels.wrench:
             raise ConfigError(
                 "method nlp does not size a redundant arm or a reduced task for a force or "
@@ -46,19 +46,7 @@ class CoupledNlpSizing(NlpSizing):
                 key="sizing.requirements",
             )
         n = robot.dof
-        self.robot, self.levels, self.spec = robot, levels, spec
-        self.config_ids, self.weights = problem.config_ids, problem.weights
-        self.family = spec.nlp.motors
-        self.gear0 = np.abs(robot.gear_ratios)
-        self.baseline = problem.baseline
-        self.motor0 = self.baseline / self.gear0
-        self.rotor0 = robot.rotor_inertias
-        carrier = np.array([np.inf] + [j.inertial.mass for j in robot.joints[:-1]])
-        self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
-        self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
-        self.groups = [list(g) for g in problem.shared_motors]
-        lo, hi = spec.nlp.gear_ratio_range
-        self.gear_lo, self.gear_hi = lo * np.ones(n), hi * np.ones(n)
+        self._motors(problem)
         self.basis = joint_space_basis(robot, problem.q)
         self.faces = FaceRows(self.basis, robot.task, self.weights)
         self.row_groups = len(self.faces.subsets)

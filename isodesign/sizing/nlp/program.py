@@ -106,30 +106,20 @@ class NlpSizing:
         affine: The affine basis of the robot's operational terms at the configurations.
     """
 
+    gear_lo: FloatArray
+    gear_hi: FloatArray
+    """The range of each joint's gear ratio over the robot's [-]."""
+
     def __init__(self, problem: SizingProblem, affine: AffineTerms):
-        robot, spec, weights = problem.robot, problem.spec, problem.weights
+        self._motors(problem)
+        robot, spec, weights, levels = problem.robot, problem.spec, self.weights, self.levels
         n = robot.dof
-        self.robot, self.affine, self.levels, self.spec = robot, affine, problem.levels, spec
-        self.config_ids = problem.config_ids
-        levels = problem.levels
-        self.weights = weights
-        self.family: MotorFamily = spec.nlp.motors
-        self.gear0 = np.abs(robot.gear_ratios)
-        self.baseline = problem.baseline
-        self.motor0 = self.baseline / self.gear0
-        self.rotor0 = robot.rotor_inertias
-        # Motor i sits on link i-1 (joint 1's on the base, which carries anything).
-        carrier = np.array([np.inf] + [j.inertial.mass for j in robot.joints[:-1]])
-        self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
-        self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
-        self.groups = [list(g) for g in problem.shared_motors]
+        self.affine = affine
         self.row_groups = n
         regular = ~affine.base.singular
         self.q_base = as_faces(affine.base).weighted_forms(weights)
         self.q_basis = weighted_forms(affine.velocity_forms, weights, Task())
-        lo, hi = spec.nlp.gear_ratio_range
-        self.gear_lo = lo * np.ones(n)
-        self.gear_hi = hi * np.ones(n)
+        hi = spec.nlp.gear_ratio_range[1]
         speed = problem.motor_speed_limits()
         if levels.e > 0 and np.any(regular):
             joint_speed = affine.joint_speeds(levels.e, weights)
@@ -144,6 +134,27 @@ class NlpSizing:
         self.wrench = np.broadcast_to(self.statics.wrench_torque(levels), affine.base.gravity.shape)
         envelope = envelope_rows(self.statics.take(kept), levels)
         self.candidates = (kept[envelope.config], envelope.joint, envelope.face)
+
+    def _motors(self, problem: SizingProblem) -> None:
+        """The problem's motors as the program starts from them, shared by every form of the
+        rows: the robot's gears, rotor inertias and motor torques, the smallest motor each
+        carrying link allows, costs, caps, shared motors and the gear-ratio range."""
+        robot, spec = problem.robot, problem.spec
+        self.robot, self.levels, self.spec = robot, problem.levels, spec
+        self.config_ids, self.weights = problem.config_ids, problem.weights
+        self.family: MotorFamily = spec.nlp.motors
+        self.gear0 = np.abs(robot.gear_ratios)
+        self.baseline = problem.baseline
+        self.motor0 = self.baseline / self.gear0
+        self.rotor0 = robot.rotor_inertias
+        # Motor i sits on link i-1 (joint 1's on the base, which carries anything).
+        carrier = np.array([np.inf] + [j.inertial.mass for j in robot.joints[:-1]])
+        self.smallest_motor = self.family.smallest_torque(self.motor0, carrier) / self.motor0
+        self.cost, self.caps, self.lower = problem.cost, problem.caps, problem.lower_bounds
+        self.groups = [list(g) for g in problem.shared_motors]
+        lo, hi = spec.nlp.gear_ratio_range
+        self.gear_lo = lo * np.ones(robot.dof)
+        self.gear_hi = hi * np.ones(robot.dof)
 
     def variable_bounds(self) -> tuple[FloatArray, FloatArray]:
         """Bounds of ``x = [m / m0, |G| / |G0|]``."""
