@@ -23,6 +23,7 @@ import numpy as np
 
 from isodesign.arrays import FloatArray
 from isodesign.description.robot import ActuatorRatings
+from isodesign.description.robot_file_schema import ELECTRICAL_KEYS, THERMAL_KEYS
 from isodesign.sizing.catalogue.parts import RATED, REPEATED_PEAK, Part
 
 
@@ -131,14 +132,7 @@ class RatingUse:
         }
 
 
-ELECTRICAL_AND_THERMAL = (
-    "torque_constant",
-    "winding_resistance",
-    "bus_voltage",
-    "thermal_resistance",
-    "thermal_time_constant",
-    "max_winding_temperature",
-)
+ELECTRICAL_AND_THERMAL = (*ELECTRICAL_KEYS, *THERMAL_KEYS, "max_winding_temperature")
 """The :class:`Part` fields a selected drive passes on to its joint's ratings unchanged."""
 
 DATASHEET_RATINGS = RatingUse()
