@@ -249,6 +249,14 @@ def inverse_dynamics(robot: RobotDescription) -> InverseDynamics:
     return model
 
 
+def holding_torques(robot: RobotDescription, q: FloatArray) -> FloatArray:
+    """(N, n) |joint torque| [N*m] holding ``robot`` and its payload still at ``q`` (N, n): the
+    inverse dynamics at zero velocity and acceleration, each joint's own gravity torque for any
+    arm, redundant included."""
+    rest = np.zeros_like(q)
+    return np.abs(inverse_dynamics(robot).evaluate(q, rest, rest, None, None))
+
+
 def robot_friction(robot: RobotDescription) -> JointFriction | None:
     """The friction the robot file states for its joints, None where every coefficient is 0."""
     viscous = np.array([j.actuator.viscous_friction for j in robot.joints])

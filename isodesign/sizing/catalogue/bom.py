@@ -118,12 +118,10 @@ NEGLIGIBLE_TORQUE = 1e-9
 
 
 def _holding_torques(design: RobotDescription, q: FloatArray) -> FloatArray:
-    """(N, n) |joint torque| holding the arm and payload at rest (the inverse dynamics at zero
-    velocity and acceleration: a joint's own gravity torque for any arm, redundant included)."""
-    from isodesign.duty.torques import inverse_dynamics
+    """:func:`~isodesign.duty.torques.holding_torques`, round-off of a zero set to 0."""
+    from isodesign.duty.torques import holding_torques
 
-    rest = np.zeros_like(q)
-    holding = np.abs(inverse_dynamics(design).evaluate(q, rest, rest, None, None))
+    holding = holding_torques(design, q)
     return np.where(holding < NEGLIGIBLE_TORQUE, 0.0, holding)
 
 

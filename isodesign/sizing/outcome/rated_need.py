@@ -41,12 +41,10 @@ def rated_columns(
 ) -> dict[str, object]:
     """The :data:`RATED_COLUMNS` of ``design`` at configurations ``q`` and along ``cycles``
     (:class:`~isodesign.duty.trajectory.Trajectory`) with ``friction``."""
-    from isodesign.duty.torques import inverse_dynamics
+    from isodesign.duty.torques import holding_torques
 
     n = design.dof
-    rest = np.zeros_like(q)
-    # at rest the inverse dynamics is gravity (with the payload); a redundant arm has it too
-    gravity = np.abs(inverse_dynamics(design).evaluate(q, rest, rest, None, None))  # (N, n)
+    gravity = holding_torques(design, q)  # (N, n)
     holding = np.max(gravity, axis=0)
     rms, names = np.full(n, np.nan), np.array([""] * n, dtype=object)
     if cycles:
