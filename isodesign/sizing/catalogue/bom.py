@@ -128,8 +128,6 @@ def _holding_torques(design: RobotDescription, q: FloatArray) -> FloatArray:
 def _peak_check(
     coefficients: RequirementCoefficients,
     levels: RequirementLevels,
-    required: FloatArray,
-    worst: FloatArray,
     bound: FloatArray,
     ids: np.ndarray,
 ) -> tuple[FloatArray, FloatArray, np.ndarray]:
@@ -137,7 +135,8 @@ def _peak_check(
     couple joints, a joint's peak margin is that of its tightest face and ``peak_required`` the
     bound over one plus that margin; the driving configuration is that face's."""
     if coefficients.coupling is None:
-        return worst, bound, ids[np.argmax(required, axis=0)]
+        required = coefficients.required_symmetric(levels)
+        return np.max(required, axis=0), bound, ids[np.argmax(required, axis=0)]
     face_margin = coefficients.margins(-bound, bound, levels)
     tightest = np.min(face_margin, axis=0)
     return bound / (1.0 + tightest), bound, ids[np.argmin(face_margin, axis=0)]
@@ -209,15 +208,13 @@ def bill_of_materials(
     coefficients = with_wrench(
         requirement_coefficients(sizing_faces(design, q), weights), design, levels
     )
-    required = coefficients.required_symmetric(levels)
-    worst = np.max(required, axis=0)
     holding = _holding_torques(design, q)
     bound = ratings.peak(chosen)
     ids = np.asarray(config_ids)
     n = len(chosen)
     columns = _part_columns(chosen)
     checks = {
-        "peak": _peak_check(coefficients, levels, required, worst, bound, ids),
+        "peak": _peak_check(coefficients, levels, bound, ids),
         "holding": (
             np.max(holding, axis=0),
             ratings.rated(chosen),
