@@ -249,12 +249,15 @@ def inverse_dynamics(robot: RobotDescription) -> InverseDynamics:
     return model
 
 
-def holding_torques(robot: RobotDescription, q: FloatArray) -> FloatArray:
-    """(N, n) |joint torque| [N*m] holding ``robot`` and its payload still at ``q`` (N, n): the
-    inverse dynamics at zero velocity and acceleration, each joint's own gravity torque for any
-    arm, redundant included."""
+def holding_torques(
+    robot: RobotDescription, q: FloatArray, payload: float | None = None
+) -> FloatArray:
+    """(N, n) |joint torque| [N*m] holding ``robot`` still at ``q`` (N, n) with its payload, or
+    a ``payload`` mass [kg] in its place: the inverse dynamics at zero velocity and
+    acceleration, each joint's own gravity torque for any arm, redundant included."""
     rest = np.zeros_like(q)
-    return np.abs(inverse_dynamics(robot).evaluate(q, rest, rest, None, None))
+    masses = None if payload is None else np.full(q.shape[0], payload)
+    return np.abs(inverse_dynamics(robot).evaluate(q, rest, rest, masses, None))
 
 
 def robot_friction(robot: RobotDescription) -> JointFriction | None:

@@ -141,17 +141,15 @@ def holding_torques(
     """Per joint, the largest |g_i(q)| over the configurations of ``blocks`` ((m, n) joint
     values [rad], (m,) config_ids) with ``payload`` [kg] held, and the variant's (scaled)
     rated torque."""
-    from isodesign.duty.torques import inverse_dynamics
+    from isodesign.duty.torques import holding_torques
 
-    model = inverse_dynamics(robot)
     columns = np.arange(robot.dof)
     worst = np.full(robot.dof, -1.0)
     where = np.zeros(robot.dof, dtype=np.int64)
     for q, ids in blocks:
         if q.shape[0] == 0:
             continue
-        zeros = np.zeros_like(q)
-        gravity = np.abs(model.evaluate(q, zeros, zeros, np.full(q.shape[0], payload)))
+        gravity = holding_torques(robot, q, payload)
         index = np.argmax(gravity, axis=0)
         better = gravity[index, columns] > worst
         worst = np.where(better, gravity[index, columns], worst)
